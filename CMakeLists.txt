@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(neatpilot VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(NEATPILOT_WERROR "Treat compiler warnings as errors" ON)
+option(NEATPILOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NEATPILOT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(NEATPILOT_TESTS "Build the GoogleTest suites" ON)
+
+if(NEATPILOT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# warnings live on an interface target so every module opts in the same way
+add_library(np_warnings INTERFACE)
+target_compile_options(np_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# GCC 12 reports false -Wrestrict hits inside libstdc++'s string concatenation at -O3 (GCC PR 105329)
+target_compile_options(np_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(NEATPILOT_WERROR)
+  target_compile_options(np_warnings INTERFACE -Werror)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_subdirectory(msp)
+add_subdirectory(sim)
+add_subdirectory(hil)
+add_subdirectory(host)
+add_subdirectory(firmware_export)
+
+if(NEATPILOT_TESTS OR NEATPILOT_FUZZ)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

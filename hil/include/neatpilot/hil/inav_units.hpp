@@ -1,0 +1,27 @@
+// SI truth -> INAV MSP_SIMULATOR fields. The one place INAV's units and sign conventions live.
+//
+// INAV reads acc in milli-g and gyro in deg/s * 16, both on body axes that match FLU (x forward,
+// y left, z up: level reads (0, 0, +1000), a right roll is +x, pitch-up is -y, a clockwise yaw
+// is -z). Attitude is roll right-down +, pitch nose-down +, yaw clockwise from north, in tenths
+// of a degree.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "neatpilot/msp/messages.hpp"
+#include "neatpilot/sim/frames.hpp"
+
+namespace hil {
+
+/// Rounds and clamps into int16 (the field saturates rather than wraps).
+std::int16_t saturateI16(double v);
+
+std::array<std::int16_t, 3> inavAccMilliG(const sim::Vec3& specific_force_body_mps2);
+std::array<std::int16_t, 3> inavGyroDpsX16(const sim::Vec3& rates_body_radps);
+std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::Quat& q_body_to_world);
+
+/// International Standard Atmosphere pressure at an altitude above mean sea level.
+std::uint32_t isaPressurePa(double altitude_m);
+
+}  // namespace hil

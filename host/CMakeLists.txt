@@ -1,0 +1,26 @@
+add_subdirectory(neat)
+
+# np_host_lib: configuration, FC addressing, the commands' logic; only host/ logs and parses CLI
+add_library(np_host_lib
+  lib/src/bench_msp.cpp
+  lib/src/config.cpp
+  lib/src/fc_address.cpp
+  lib/src/fc_info.cpp
+  lib/src/machine_info.cpp
+  lib/src/settings_table.cpp)
+target_include_directories(np_host_lib PUBLIC lib/include)
+target_link_libraries(np_host_lib
+  PUBLIC np_neat np_sim np_hil np_msp np_msp_serial nlohmann_json::nlohmann_json spdlog::spdlog
+         Threads::Threads
+  PRIVATE np_warnings)
+
+add_executable(neatpilot
+  app/main.cpp
+  app/cli_common.cpp
+  app/cmd_bench.cpp
+  app/cmd_dump_config.cpp
+  app/cmd_fc_info.cpp
+  app/cmd_ports.cpp)
+target_link_libraries(neatpilot PRIVATE np_host_lib np_fwexport Boost::program_options np_warnings)
+set_target_properties(neatpilot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS neatpilot RUNTIME DESTINATION bin)

@@ -1,0 +1,52 @@
+#include "cli_common.hpp"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "neatpilot/host/fc_address.hpp"
+
+namespace cli {
+
+void addCommonOptions(po::options_description& desc, CommonOptions& c) {
+  desc.add_options()
+      ("help,h", po::bool_switch(&c.help), "show this help")
+      ("config", po::value(&c.config_files)->composing(), "INI file; repeatable, later files override earlier ones")
+      ("set", po::value(&c.overrides)->composing(), "override one setting: section.key=value")
+      ("log-level", po::value(&c.log_level)->default_value("info"), "trace, debug, info, warn, error or off")
+      ("json", po::bool_switch(&c.json), "print a machine-readable summary");
+}
+
+po::variables_map parse(int argc, char** argv, const po::options_description& desc,
+                        const po::positional_options_description* positional) {
+  po::variables_map vm;
+  try {
+    auto parser = po::command_line_parser(argc, argv).options(desc);
+    if (positional) parser.positional(*positional);
+    po::store(parser.run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw host::UsageError(e.what());
+  }
+  return vm;
+}
+
+host::Config setUp(const CommonOptions& c) {
+  const auto level = spdlog::level::from_str(c.log_level);
+  if (level == spdlog::level::off && c.log_level != "off") {
+    throw host::UsageError("--log-level " + c.log_level + ": use trace, debug, info, warn, error or off");
+  }
+  // logs go to stderr so that --json output on stdout stays parseable
+  auto logger = spdlog::stderr_color_mt("neatpilot");
+  logger->set_level(level);
+  logger->set_pattern("%H:%M:%S.%e %^%l%$ %v");
+  spdlog::set_default_logger(logger);
+  return host::Config::load(c.config_files, c.overrides);
+}
+
+void printHelp(const char* usage, const po::options_description& desc) {
+  std::cout << usage << "\n\n" << desc << "\n";
+}
+
+}  // namespace cli

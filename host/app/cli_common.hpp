@@ -1,0 +1,39 @@
+// Options every subcommand shares (the CLI contract of DESIGN.md) and the subcommand entry points.
+#pragma once
+
+#include <boost/program_options.hpp>
+#include <string>
+#include <vector>
+
+#include "neatpilot/host/config.hpp"
+
+namespace cli {
+
+namespace po = boost::program_options;
+
+struct CommonOptions {
+  std::vector<std::string> config_files;
+  std::vector<std::string> overrides;
+  std::string log_level = "info";
+  bool json = false;
+  bool help = false;
+};
+
+/// Adds --help, --config, --set, --log-level and --json.
+void addCommonOptions(po::options_description& desc, CommonOptions& common);
+
+/// Parses argv of one subcommand; throws host::UsageError with boost's reason.
+po::variables_map parse(int argc, char** argv, const po::options_description& desc,
+                        const po::positional_options_description* positional = nullptr);
+
+/// Applies the log level and loads the layered configuration.
+host::Config setUp(const CommonOptions& common);
+
+void printHelp(const char* usage, const po::options_description& desc);
+
+int runPorts(int argc, char** argv);
+int runFcInfo(int argc, char** argv);
+int runBench(int argc, char** argv);
+int runDumpConfig(int argc, char** argv);
+
+}  // namespace cli

@@ -1,0 +1,53 @@
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/fc_info.hpp"
+
+namespace cli {
+
+msp::ClientOptions clientOptions(const host::Config& config) {
+  msp::ClientOptions o;
+  o.timeout = std::chrono::milliseconds(config.getInt("msp.timeout_ms"));
+  o.retries = config.getInt("msp.retries");
+  o.version = config.getInt("msp.version") == 2 ? msp::Version::V2 : msp::Version::V1;
+  return o;
+}
+
+int runFcInfo(int argc, char** argv) {
+  CommonOptions common;
+  std::string fc;
+  po::options_description desc("fc-info options");
+  addCommonOptions(desc, common);
+  desc.add_options()("fc", po::value(&fc), "serial:PATH, tcp:HOST:PORT or betaflight-sitl[:HOST]");
+  parse(argc, argv, desc);
+  if (common.help) {
+    printHelp("usage: neatpilot fc-info --fc BACKEND [--json]\n\n"
+              "Asks an FC over MSP who it is and what blocks arming. Sends MSP requests only.",
+              desc);
+    return 0;
+  }
+  const auto config = setUp(common);
+  if (fc.empty()) throw host::UsageError("--fc is required, e.g. --fc serial:/dev/ttyACM0 or --fc tcp:127.0.0.1:5761");
+  const auto address = host::parseFcAddress(fc);
+  auto transport = host::openMspTransport(address, config);
+  msp::Client client(*transport, clientOptions(config));
+  host::FcInfo info;
+  try {
+    info = host::queryFcInfo(client);
+  } catch (const msp::ClientError& e) {
+    if (e.kind() != msp::ClientError::Kind::Timeout) throw;
+    throw msp::ClientError(e.kind(), std::string(e.what()) +
+                                         "; is it an FC with MSP on this port, and is the baud rate right?");
+  }
+  if (common.json) {
+    std::cout << host::toJson(info).dump(2) << "\n";
+  } else {
+    std::cout << host::toText(info);
+  }
+  return 0;
+}
+
+}  // namespace cli

@@ -1,0 +1,71 @@
+// neatpilot: one program, one subcommand per job (DESIGN.md, "Command line").
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <string_view>
+
+#include "cli_common.hpp"
+#include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/msp/client.hpp"
+#include "neatpilot/msp/transport.hpp"
+
+namespace {
+
+struct Subcommand {
+  std::string_view name;
+  int (*run)(int, char**);
+  std::string_view summary;
+};
+
+constexpr Subcommand kSubcommands[] = {
+    {"fc-info", cli::runFcInfo, "identify an FC over MSP: firmware, board, sensors, arming blockers"},
+    {"ports", cli::runPorts, "list serial ports, optionally probe each for an MSP FC"},
+    {"bench", cli::runBench, "measure throughput and print JSON"},
+    {"dump-config", cli::runDumpConfig, "print the effective configuration as INI, with every key documented"},
+};
+
+void usage(std::ostream& out) {
+  out << "usage: neatpilot <subcommand> [options]   (neatpilot <subcommand> --help for its options)\n\n";
+  for (const auto& s : kSubcommands) {
+    out << "  " << s.name << std::string(14 - s.name.size(), ' ') << s.summary << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(std::cerr);
+    return 2;
+  }
+  const std::string_view name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    usage(std::cout);
+    return 0;
+  }
+  for (const auto& s : kSubcommands) {
+    if (s.name != name) continue;
+    // one-line reason on stderr; 2 = the input was wrong, 1 = the world was (FC, port, I/O)
+    try {
+      return s.run(argc - 1, argv + 1);
+    } catch (const host::UsageError& e) {
+      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      return 2;
+    } catch (const host::ConfigError& e) {
+      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      return 2;
+    } catch (const msp::TransportError& e) {
+      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      return 1;
+    } catch (const msp::ClientError& e) {
+      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      return 1;
+    } catch (const std::exception& e) {
+      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      return 1;
+    }
+  }
+  std::cerr << "neatpilot: unknown subcommand '" << name << "'\n";
+  usage(std::cerr);
+  return 2;
+}

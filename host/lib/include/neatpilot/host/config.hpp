@@ -1,0 +1,58 @@
+// Layered configuration: built-in defaults, then INI files in order, then --set overrides.
+// Every key is declared once in the settings table (settings_table.cpp) with its type, default,
+// range, unit and help; loading rejects unknown keys and bad values with file and line.
+#pragma once
+
+#include <map>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace host {
+
+enum class SettingType { Int, Double, Bool, String };
+
+struct SettingSpec {
+  std::string_view key;  // "section.name"
+  SettingType type;
+  std::string_view default_value;
+  double min = 0;  // numeric types only
+  double max = 0;
+  std::string_view unit;
+  std::string_view help;
+};
+
+/// All settings neatpilot knows, sorted by key.
+std::span<const SettingSpec> settingsTable();
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Config {
+ public:
+  /// Defaults only.
+  Config();
+  /// Throws ConfigError naming the file and line (or the --set argument) at fault.
+  static Config load(const std::vector<std::string>& files, const std::vector<std::string>& overrides);
+
+  int getInt(std::string_view key) const;
+  double getDouble(std::string_view key) const;
+  bool getBool(std::string_view key) const;
+  const std::string& getString(std::string_view key) const;
+
+  /// One INI file that reproduces this configuration, each key with its help as a comment.
+  std::string toIni() const;
+
+  /// Applies one "section.key=value" (the --set form); `where` names the source in errors.
+  void set(std::string_view key, std::string_view value, const std::string& where);
+  void mergeIniText(std::string_view text, const std::string& source_name);
+
+ private:
+  std::map<std::string, std::string, std::less<>> values_;
+};
+
+}  // namespace host

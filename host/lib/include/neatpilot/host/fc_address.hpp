@@ -1,0 +1,39 @@
+// The --fc backend names shared by every subcommand.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "neatpilot/host/config.hpp"
+#include "neatpilot/msp/transport.hpp"
+
+namespace host {
+
+struct FcAddress {
+  enum class Kind { Loopback, Serial, Tcp, BetaflightSitl };
+  Kind kind = Kind::Loopback;
+  std::string path;  // Serial
+  std::string host;  // Tcp, BetaflightSitl
+  std::uint16_t port = 0;
+  std::string text;  // as the user wrote it
+};
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// `loopback`, `serial:/dev/ttyACM0`, `tcp:HOST:PORT`, `betaflight-sitl[:HOST]`.
+/// Throws UsageError saying which forms exist.
+FcAddress parseFcAddress(std::string_view text);
+
+/// Betaflight SITL serves MSP on UART1 = TCP 5761.
+inline constexpr std::uint16_t kBetaflightSitlMspPort = 5761;
+
+/// Opens the MSP byte stream of a serial, TCP or SITL backend (the loopback has none).
+std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const Config& config);
+
+}  // namespace host

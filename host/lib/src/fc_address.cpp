@@ -1,0 +1,68 @@
+#include "neatpilot/host/fc_address.hpp"
+
+#include <charconv>
+
+#include "neatpilot/msp/serial_transport.hpp"
+#include "neatpilot/msp/tcp_transport.hpp"
+
+namespace host {
+namespace {
+
+constexpr std::string_view kForms =
+    "use loopback, serial:/dev/ttyACM0, tcp:HOST:PORT or betaflight-sitl[:HOST]";
+
+std::uint16_t parsePort(std::string_view s, std::string_view whole) {
+  unsigned v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || v == 0 || v > 65535) {
+    throw UsageError("--fc " + std::string(whole) + ": '" + std::string(s) + "' is not a TCP port");
+  }
+  return static_cast<std::uint16_t>(v);
+}
+
+}  // namespace
+
+FcAddress parseFcAddress(std::string_view text) {
+  FcAddress a;
+  a.text = std::string(text);
+  if (text == "loopback") {
+    a.kind = FcAddress::Kind::Loopback;
+  } else if (text.starts_with("serial:")) {
+    a.kind = FcAddress::Kind::Serial;
+    a.path = std::string(text.substr(7));
+    if (a.path.empty()) throw UsageError("--fc serial: needs a device path, e.g. serial:/dev/ttyACM0");
+  } else if (text.starts_with("tcp:")) {
+    a.kind = FcAddress::Kind::Tcp;
+    const auto rest = text.substr(4);
+    const auto colon = rest.rfind(':');
+    if (colon == std::string_view::npos || colon == 0) {
+      throw UsageError("--fc " + a.text + ": expected tcp:HOST:PORT, e.g. tcp:127.0.0.1:5761");
+    }
+    a.host = std::string(rest.substr(0, colon));
+    a.port = parsePort(rest.substr(colon + 1), text);
+  } else if (text == "betaflight-sitl" || text.starts_with("betaflight-sitl:")) {
+    a.kind = FcAddress::Kind::BetaflightSitl;
+    a.host = text.size() > 16 ? std::string(text.substr(16)) : "127.0.0.1";
+    if (a.host.empty()) a.host = "127.0.0.1";
+    a.port = kBetaflightSitlMspPort;
+  } else {
+    throw UsageError("--fc " + a.text + ": unknown backend; " + std::string(kForms));
+  }
+  return a;
+}
+
+std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const Config& config) {
+  switch (address.kind) {
+    case FcAddress::Kind::Serial:
+      return std::make_unique<msp::SerialTransport>(address.path, config.getInt("serial.baud"));
+    case FcAddress::Kind::Tcp:
+    case FcAddress::Kind::BetaflightSitl:
+      return std::make_unique<msp::TcpTransport>(address.host, address.port);
+    case FcAddress::Kind::Loopback:
+      break;
+  }
+  throw UsageError("--fc loopback is the in-process virtual FC and has no MSP port to open; "
+                   "give serial:PATH, tcp:HOST:PORT or betaflight-sitl");
+}
+
+}  // namespace host

@@ -1,0 +1,124 @@
+// Bounded little-endian payload reader and writer over caller-owned spans.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace msp {
+
+/// Reads past the end yield zeros and latch ok() to false, so a decoder can read every field and
+/// check once at the end.
+class Reader {
+ public:
+  explicit Reader(std::span<const std::uint8_t> data) : data_(data) {}
+
+  std::uint8_t u8() { return static_cast<std::uint8_t>(take(1)); }
+  std::uint16_t u16() { return static_cast<std::uint16_t>(take(2)); }
+  std::uint32_t u32() { return static_cast<std::uint32_t>(take(4)); }
+  std::int8_t i8() { return static_cast<std::int8_t>(u8()); }
+  std::int16_t i16() { return static_cast<std::int16_t>(u16()); }
+  std::int32_t i32() { return static_cast<std::int32_t>(u32()); }
+  float f32() {
+    const std::uint32_t bits = u32();
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    return f;
+  }
+  /// Copies n bytes into `out` (zeros past the end).
+  void bytes(std::span<std::uint8_t> out) {
+    for (auto& b : out) b = u8();
+  }
+  /// Fixed-width text field; trailing NULs are dropped.
+  std::string text(std::size_t n) {
+    std::string s;
+    for (std::size_t i = 0; i < n; ++i) s.push_back(static_cast<char>(u8()));
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    return s;
+  }
+  /// u8 length, then that many characters.
+  std::string pstring() { return text(u8()); }
+  void skip(std::size_t n) {
+    if (n > remaining()) {
+      ok_ = false;
+      pos_ = data_.size();
+    } else {
+      pos_ += n;
+    }
+  }
+
+  std::size_t remaining() const { return data_.size() - pos_; }
+  std::size_t position() const { return pos_; }
+  bool ok() const { return ok_; }
+
+ private:
+  std::uint64_t take(std::size_t n) {
+    if (n > remaining()) {
+      ok_ = false;
+      pos_ = data_.size();
+      return 0;
+    }
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(data_[pos_ + i]) << (8 * i);
+    pos_ += n;
+    return v;
+  }
+
+  std::span<const std::uint8_t> data_;
+  std::size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+/// Writes past the end are dropped and latch ok() to false.
+class Writer {
+ public:
+  explicit Writer(std::span<std::uint8_t> out) : out_(out) {}
+
+  void u8(std::uint8_t v) { put(v, 1); }
+  void u16(std::uint16_t v) { put(v, 2); }
+  void u32(std::uint32_t v) { put(v, 4); }
+  void i8(std::int8_t v) { u8(static_cast<std::uint8_t>(v)); }
+  void i16(std::int16_t v) { u16(static_cast<std::uint16_t>(v)); }
+  void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
+  void f32(float f) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    u32(bits);
+  }
+  void bytes(std::span<const std::uint8_t> data) {
+    for (auto b : data) u8(b);
+  }
+  /// Fixed-width text field, padded with NULs or cut to n.
+  void text(std::string_view s, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) u8(i < s.size() ? static_cast<std::uint8_t>(s[i]) : 0);
+  }
+  /// u8 length, then the characters (cut to 255).
+  void pstring(std::string_view s) {
+    const std::size_t n = s.size() > 255 ? 255 : s.size();
+    u8(static_cast<std::uint8_t>(n));
+    text(s, n);
+  }
+
+  std::size_t size() const { return pos_; }
+  bool ok() const { return ok_; }
+  std::span<const std::uint8_t> written() const { return {out_.data(), pos_}; }
+
+ private:
+  void put(std::uint64_t v, std::size_t n) {
+    if (n > out_.size() - pos_) {
+      ok_ = false;
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) out_[pos_ + i] = static_cast<std::uint8_t>(v >> (8 * i));
+    pos_ += n;
+  }
+
+  std::span<std::uint8_t> out_;
+  std::size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+}  // namespace msp

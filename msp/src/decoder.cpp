@@ -1,0 +1,185 @@
+#include "neatpilot/msp/decoder.hpp"
+
+#include <algorithm>
+
+#include "neatpilot/msp/crc.hpp"
+
+namespace msp {
+namespace {
+
+constexpr std::size_t kEnvelopeExtra = 6;  // flag, cmd16, len16, crc
+
+bool isDirection(std::uint8_t b) { return b == '<' || b == '>' || b == '!'; }
+
+}  // namespace
+
+Decoder::Decoder(std::size_t max_payload) : max_payload_(std::min(max_payload, kMaxPayload)) {}
+
+DecodeEvent Decoder::fail(DecodeEvent why) {
+  state_ = State::Idle;
+  switch (why) {
+    case DecodeEvent::ChecksumError: ++stats_.checksum_errors; break;
+    case DecodeEvent::Oversize: ++stats_.oversize; break;
+    case DecodeEvent::Malformed: ++stats_.malformed; break;
+    default: break;
+  }
+  return why;
+}
+
+DecodeEvent Decoder::feed(std::uint8_t b) {
+  switch (state_) {
+    case State::Idle:
+      if (b == '$') {
+        state_ = State::Preamble;
+      } else {
+        ++stats_.skipped_bytes;
+      }
+      return DecodeEvent::None;
+
+    case State::Preamble:
+      if (b == 'M') {
+        state_ = State::V1Direction;
+      } else if (b == 'X') {
+        state_ = State::V2Direction;
+      } else if (b == '$') {
+        ++stats_.skipped_bytes;  // the earlier '$' was noise; this one may start a frame
+      } else {
+        stats_.skipped_bytes += 2;
+        state_ = State::Idle;
+      }
+      return DecodeEvent::None;
+
+    case State::V1Direction:
+    case State::V2Direction:
+      if (!isDirection(b)) {
+        stats_.skipped_bytes += 3;
+        state_ = (b == '$') ? State::Preamble : State::Idle;
+        return DecodeEvent::None;
+      }
+      direction_ = static_cast<Direction>(b);
+      state_ = (state_ == State::V1Direction) ? State::V1Size : State::V2Flag;
+      return DecodeEvent::None;
+
+    case State::V1Size:
+      expected_ = b;
+      check_ = b;
+      jumbo_ = (b == 0xFF);
+      state_ = State::V1Cmd;
+      return DecodeEvent::None;
+
+    case State::V1Cmd: {
+      cmd_ = b;
+      check_ ^= b;
+      if (jumbo_) {
+        // a host never sends jumbo frames, and a device must not accept them
+        if (direction_ == Direction::Request) return fail(DecodeEvent::Malformed);
+        state_ = State::V1JumboLenLo;
+        return DecodeEvent::None;
+      }
+      break;  // header complete: check the size below
+    }
+
+    case State::V1JumboLenLo:
+      expected_ = b;
+      check_ ^= b;
+      state_ = State::V1JumboLenHi;
+      return DecodeEvent::None;
+
+    case State::V1JumboLenHi:
+      expected_ |= static_cast<std::size_t>(b) << 8;
+      check_ ^= b;
+      break;  // header complete
+
+    case State::V1Payload:
+      buffer_[received_++] = b;
+      check_ ^= b;
+      if (received_ == expected_) state_ = State::V1Checksum;
+      return DecodeEvent::None;
+
+    case State::V1Checksum:
+      state_ = State::Idle;
+      if (b != check_) return fail(DecodeEvent::ChecksumError);
+      return finishV1();
+
+    case State::V2Flag:
+      flags_ = b;
+      check_ = crc8DvbS2(0, b);
+      state_ = State::V2CmdLo;
+      return DecodeEvent::None;
+
+    case State::V2CmdLo:
+      cmd_ = b;
+      check_ = crc8DvbS2(check_, b);
+      state_ = State::V2CmdHi;
+      return DecodeEvent::None;
+
+    case State::V2CmdHi:
+      cmd_ = static_cast<std::uint16_t>(cmd_ | (b << 8));
+      check_ = crc8DvbS2(check_, b);
+      state_ = State::V2LenLo;
+      return DecodeEvent::None;
+
+    case State::V2LenLo:
+      expected_ = b;
+      check_ = crc8DvbS2(check_, b);
+      state_ = State::V2LenHi;
+      return DecodeEvent::None;
+
+    case State::V2LenHi:
+      expected_ |= static_cast<std::size_t>(b) << 8;
+      check_ = crc8DvbS2(check_, b);
+      if (expected_ > max_payload_) return fail(DecodeEvent::Oversize);
+      received_ = 0;
+      state_ = expected_ ? State::V2Payload : State::V2Crc;
+      return DecodeEvent::None;
+
+    case State::V2Payload:
+      buffer_[received_++] = b;
+      check_ = crc8DvbS2(check_, b);
+      if (received_ == expected_) state_ = State::V2Crc;
+      return DecodeEvent::None;
+
+    case State::V2Crc:
+      state_ = State::Idle;
+      if (b != check_) return fail(DecodeEvent::ChecksumError);
+      return finishV2();
+  }
+
+  // a v1 header (plain or jumbo) just completed
+  const std::size_t limit = max_payload_ + (cmd_ == kV2OverV1Cmd ? kEnvelopeExtra : 0);
+  if (expected_ > limit) return fail(DecodeEvent::Oversize);
+  received_ = 0;
+  state_ = expected_ ? State::V1Payload : State::V1Checksum;
+  return DecodeEvent::None;
+}
+
+DecodeEvent Decoder::finishV1() {
+  if (cmd_ != kV2OverV1Cmd) {
+    frame_ = FrameView{jumbo_ ? Version::V1Jumbo : Version::V1, direction_, 0, cmd_,
+                       std::span<const std::uint8_t>(buffer_.data(), expected_)};
+    ++stats_.frames;
+    return DecodeEvent::Frame;
+  }
+  // v2 envelope: flag, cmd16, len16, payload, crc8 must fill the v1 payload exactly
+  if (expected_ < kEnvelopeExtra) return fail(DecodeEvent::Malformed);
+  const std::size_t inner_len = buffer_[3] | (static_cast<std::size_t>(buffer_[4]) << 8);
+  if (inner_len + kEnvelopeExtra != expected_) return fail(DecodeEvent::Malformed);
+  if (inner_len > max_payload_) return fail(DecodeEvent::Oversize);
+  const std::uint8_t crc =
+      crc8DvbS2(0, std::span<const std::uint8_t>(buffer_.data(), inner_len + 5));
+  if (crc != buffer_[inner_len + 5]) return fail(DecodeEvent::ChecksumError);
+  const auto inner_cmd = static_cast<std::uint16_t>(buffer_[1] | (buffer_[2] << 8));
+  frame_ = FrameView{Version::V2OverV1, direction_, buffer_[0], inner_cmd,
+                     std::span<const std::uint8_t>(buffer_.data() + 5, inner_len)};
+  ++stats_.frames;
+  return DecodeEvent::Frame;
+}
+
+DecodeEvent Decoder::finishV2() {
+  frame_ = FrameView{Version::V2, direction_, flags_, cmd_,
+                     std::span<const std::uint8_t>(buffer_.data(), expected_)};
+  ++stats_.frames;
+  return DecodeEvent::Frame;
+}
+
+}  // namespace msp

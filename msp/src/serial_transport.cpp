@@ -1,0 +1,166 @@
+#include "neatpilot/msp/serial_transport.hpp"
+
+#include <fcntl.h>
+#include <libserialport.h>
+#include <poll.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+#include <utility>
+
+namespace msp {
+namespace {
+
+[[noreturn]] void throwOpenError(const std::string& path, int err) {
+  switch (err) {
+    case ENOENT:
+    case ENODEV:
+    case ENXIO:
+      throw TransportError(TransportErrorKind::NotFound,
+                           "serial:" + path + ": no such port (is the board plugged in? "
+                           "`neatpilot ports` lists what is there)");
+    case EACCES:
+    case EPERM:
+      throw TransportError(TransportErrorKind::PermissionDenied,
+                           "serial:" + path + ": permission denied (add yourself to the dialout "
+                           "group: sudo usermod -aG dialout $USER, then log in again)");
+    case EBUSY:
+    case EWOULDBLOCK:
+      throw TransportError(TransportErrorKind::Busy,
+                           "serial:" + path + ": port is busy (another program holds it: a "
+                           "configurator, ModemManager or another neatpilot)");
+    case ENOTTY:
+      throw TransportError(TransportErrorKind::Io, "serial:" + path + ": not a serial port");
+    default:
+      throw TransportError(TransportErrorKind::Io,
+                           "serial:" + path + ": cannot open: " + std::strerror(err));
+  }
+}
+
+speed_t speedFor(int baud) {
+  constexpr std::array<std::pair<int, speed_t>, 16> kSpeeds{{
+      {9600, B9600}, {19200, B19200}, {38400, B38400}, {57600, B57600}, {115200, B115200},
+      {230400, B230400}, {460800, B460800}, {500000, B500000}, {576000, B576000},
+      {921600, B921600}, {1000000, B1000000}, {1152000, B1152000}, {1500000, B1500000},
+      {2000000, B2000000}, {3000000, B3000000}, {4000000, B4000000},
+  }};
+  for (const auto& [rate, speed] : kSpeeds) {
+    if (rate == baud) return speed;
+  }
+  throw TransportError(TransportErrorKind::Io,
+                       "baud rate " + std::to_string(baud) + " is not a standard rate (use 115200)");
+}
+
+}  // namespace
+
+SerialTransport::SerialTransport(const std::string& path, int baud) : path_(path) {
+  const speed_t speed = speedFor(baud);
+  fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) throwOpenError(path, errno);
+  auto fail = [&](int err) {
+    ::close(fd_);
+    fd_ = -1;
+    throwOpenError(path, err);
+  };
+  if (!::isatty(fd_)) fail(ENOTTY);
+  // an advisory lock and TIOCEXCL, so two programs never interleave bytes on one FC
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) fail(errno == EWOULDBLOCK ? EBUSY : errno);
+  if (::ioctl(fd_, TIOCEXCL) != 0) fail(errno);
+  termios tio{};
+  if (::tcgetattr(fd_, &tio) != 0) fail(errno);
+  ::cfmakeraw(&tio);  // 8 data bits, no parity, no echo, no line discipline
+  tio.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | CRTSCTS);
+  tio.c_cflag |= CLOCAL | CREAD;
+  tio.c_iflag &= ~static_cast<tcflag_t>(IXON | IXOFF | IXANY);
+  tio.c_cc[VMIN] = 0;
+  tio.c_cc[VTIME] = 0;
+  ::cfsetispeed(&tio, speed);
+  ::cfsetospeed(&tio, speed);
+  if (::tcsetattr(fd_, TCSANOW, &tio) != 0) fail(errno);
+  ::tcflush(fd_, TCIOFLUSH);
+}
+
+SerialTransport::~SerialTransport() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void SerialTransport::write(std::span<const std::uint8_t> bytes) {
+  if (bytes.empty()) return;
+  if (bytes.size() < 3 || bytes[0] != '$' || (bytes[1] != 'M' && bytes[1] != 'X')) {
+    throw std::logic_error("refusing to write non-MSP bytes to " + describe());
+  }
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EAGAIN) {
+      pollfd p{fd_, POLLOUT, 0};
+      if (::poll(&p, 1, 1000) <= 0) throw TransportError(TransportErrorKind::Io, describe() + ": write timed out");
+      continue;
+    }
+    throw TransportError(TransportErrorKind::Disconnected,
+                         describe() + ": write failed: " + std::strerror(errno) + " (device unplugged?)");
+  }
+}
+
+std::size_t SerialTransport::read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) {
+  pollfd p{fd_, POLLIN, 0};
+  const int ms = timeout.count() <= 0 ? 0 : static_cast<int>((timeout.count() + 999) / 1000);
+  const int rc = ::poll(&p, 1, ms);
+  if (rc < 0) {
+    if (errno == EINTR) return 0;
+    throw TransportError(TransportErrorKind::Io, describe() + ": poll failed: " + std::strerror(errno));
+  }
+  if (rc == 0) return 0;
+  if (p.revents & (POLLHUP | POLLERR | POLLNVAL) && !(p.revents & POLLIN)) {
+    throw TransportError(TransportErrorKind::Disconnected, describe() + ": device disappeared");
+  }
+  const ssize_t n = ::read(fd_, out.data(), out.size());
+  if (n > 0) return static_cast<std::size_t>(n);
+  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
+  // readable but nothing to read: the other side hung up (USB unplug, pty master closed)
+  throw TransportError(TransportErrorKind::Disconnected,
+                       describe() + ": device disappeared" + (n < 0 ? std::string(": ") + std::strerror(errno) : ""));
+}
+
+std::vector<SerialPortInfo> listSerialPorts() {
+  std::vector<SerialPortInfo> result;
+  sp_port** ports = nullptr;
+  if (sp_list_ports(&ports) != SP_OK) return result;
+  for (sp_port** p = ports; *p; ++p) {
+    SerialPortInfo info;
+    info.path = sp_get_port_name(*p);
+    if (const char* d = sp_get_port_description(*p)) info.description = d;
+    switch (sp_get_port_transport(*p)) {
+      case SP_TRANSPORT_USB: {
+        info.transport = "usb";
+        int vid = 0, pid = 0;
+        if (sp_get_port_usb_vid_pid(*p, &vid, &pid) == SP_OK) {
+          info.usb_vid = static_cast<std::uint16_t>(vid);
+          info.usb_pid = static_cast<std::uint16_t>(pid);
+        }
+        if (const char* s = sp_get_port_usb_manufacturer(*p)) info.usb_manufacturer = s;
+        if (const char* s = sp_get_port_usb_product(*p)) info.usb_product = s;
+        if (const char* s = sp_get_port_usb_serial(*p)) info.usb_serial = s;
+        break;
+      }
+      case SP_TRANSPORT_BLUETOOTH: info.transport = "bluetooth"; break;
+      default: info.transport = "native"; break;
+    }
+    result.push_back(std::move(info));
+  }
+  sp_free_port_list(ports);
+  return result;
+}
+
+}  // namespace msp

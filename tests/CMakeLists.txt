@@ -1,0 +1,42 @@
+include(GoogleTest)
+
+if(NEATPILOT_TESTS)
+  find_package(GTest REQUIRED)
+
+  # shared test helpers: capture file reader, replaying MSP peers
+  add_library(np_test_support STATIC support/capture.cpp support/replay_fc.cpp support/run_process.cpp)
+  target_include_directories(np_test_support PUBLIC support)
+  target_link_libraries(np_test_support PUBLIC np_msp GTest::gtest PRIVATE np_warnings)
+  target_compile_definitions(np_test_support PUBLIC
+    NEATPILOT_TESTDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
+
+  function(np_add_test name)
+    cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${T_SOURCES})
+    target_link_libraries(${name} PRIVATE ${T_LIBS} np_test_support GTest::gtest_main np_warnings)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endfunction()
+
+  np_add_test(test_msp
+    SOURCES msp/crc_test.cpp msp/decoder_test.cpp msp/encoder_test.cpp msp/messages_test.cpp
+           
+            msp/capture_test.cpp msp/client_test.cpp msp/transport_test.cpp msp/fc_flags_test.cpp
+    LIBS np_msp np_msp_serial util)
+  np_add_test(test_sim SOURCES sim/frames_test.cpp LIBS np_sim)
+  np_add_test(test_hil SOURCES hil/inav_units_test.cpp LIBS np_hil)
+  np_add_test(test_neat SOURCES neat/activation_test.cpp LIBS np_neat)
+  np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp LIBS np_fwexport)
+  np_add_test(test_host SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp
+    LIBS np_host_lib np_msp_serial util)
+  target_compile_definitions(test_host PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>")
+  add_dependencies(test_host neatpilot)
+endif()
+
+if(NEATPILOT_FUZZ)
+  add_executable(msp_decoder_fuzz fuzz/msp_decoder_fuzz.cpp)
+  target_compile_options(msp_decoder_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(msp_decoder_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(msp_decoder_fuzz PRIVATE np_msp)
+  # the library itself gets coverage instrumentation too, so the fuzzer sees the state machine
+  target_compile_options(np_msp PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+endif()

@@ -1,0 +1,44 @@
+#include <gtest/gtest.h>
+
+#include "neatpilot/hil/inav_units.hpp"
+
+namespace {
+
+using sim::Quat;
+using sim::Vec3;
+
+TEST(InavUnits, LevelReadsPlus1000MilliG) {
+  const auto acc = hil::inavAccMilliG(sim::specificForceBody(Quat::Identity(), Vec3::Zero()));
+  EXPECT_EQ(acc, (std::array<std::int16_t, 3>{0, 0, 1000}));
+}
+
+TEST(InavUnits, GyroSignsMatchInavsAxes) {
+  // a right roll is +x; pitching the nose up is -y in FLU; a clockwise yaw is -z
+  EXPECT_EQ(hil::inavGyroDpsX16(Vec3(1, 0, 0))[0], 917);  // 57.2958 deg/s * 16
+  EXPECT_LT(hil::inavGyroDpsX16(Vec3(0, -0.5, 0))[1], 0);
+  EXPECT_EQ(hil::inavGyroDpsX16(Vec3(0, 0, -sim::kPi))[2], -2880);
+}
+
+TEST(InavUnits, Saturates) {
+  EXPECT_EQ(hil::saturateI16(1e9), 32767);
+  EXPECT_EQ(hil::saturateI16(-1e9), -32768);
+  EXPECT_EQ(hil::inavGyroDpsX16(Vec3(100, 0, 0))[0], 32767);  // 5730 deg/s is off the scale
+}
+
+TEST(InavUnits, AttitudeConventions) {
+  // facing north, right side 10 degrees down, nose 5 degrees down
+  const Quat q = sim::quatFromEuler({10 * sim::kPi / 180, 5 * sim::kPi / 180, sim::kPi / 2});
+  const auto att = hil::inavAttitudeDecideg(q);
+  EXPECT_EQ(att[0], 100);
+  EXPECT_EQ(att[1], 50);
+  EXPECT_EQ(att[2], 0);
+  // facing east is heading 90 degrees
+  EXPECT_EQ(hil::inavAttitudeDecideg(Quat::Identity())[2], 900);
+}
+
+TEST(InavUnits, IsaPressure) {
+  EXPECT_EQ(hil::isaPressurePa(0), 101325u);
+  EXPECT_NEAR(static_cast<double>(hil::isaPressurePa(1000)), 89875.0, 5.0);
+}
+
+}  // namespace

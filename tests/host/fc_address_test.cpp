@@ -1,0 +1,42 @@
+#include <gtest/gtest.h>
+
+#include "neatpilot/host/fc_address.hpp"
+
+namespace {
+
+using Kind = host::FcAddress::Kind;
+
+TEST(FcAddress, ParsesEveryBackend) {
+  EXPECT_EQ(host::parseFcAddress("loopback").kind, Kind::Loopback);
+  const auto s = host::parseFcAddress("serial:/dev/ttyACM0");
+  EXPECT_EQ(s.kind, Kind::Serial);
+  EXPECT_EQ(s.path, "/dev/ttyACM0");
+  const auto t = host::parseFcAddress("tcp:127.0.0.1:5761");
+  EXPECT_EQ(t.kind, Kind::Tcp);
+  EXPECT_EQ(t.host, "127.0.0.1");
+  EXPECT_EQ(t.port, 5761);
+  const auto b = host::parseFcAddress("betaflight-sitl");
+  EXPECT_EQ(b.kind, Kind::BetaflightSitl);
+  EXPECT_EQ(b.host, "127.0.0.1");
+  EXPECT_EQ(b.port, host::kBetaflightSitlMspPort);
+  EXPECT_EQ(host::parseFcAddress("betaflight-sitl:10.1.2.3").host, "10.1.2.3");
+}
+
+TEST(FcAddress, RejectsMalformedNames) {
+  EXPECT_THROW(host::parseFcAddress("usb"), host::UsageError);
+  EXPECT_THROW(host::parseFcAddress("serial:"), host::UsageError);
+  EXPECT_THROW(host::parseFcAddress("tcp:localhost"), host::UsageError);
+  EXPECT_THROW(host::parseFcAddress("tcp:localhost:99999"), host::UsageError);
+  EXPECT_THROW(host::parseFcAddress("tcp:localhost:http"), host::UsageError);
+  try {
+    host::parseFcAddress("usb0");
+  } catch (const host::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("serial:/dev/ttyACM0"), std::string::npos);
+  }
+}
+
+TEST(FcAddress, LoopbackHasNoMspPort) {
+  EXPECT_THROW(host::openMspTransport(host::parseFcAddress("loopback"), host::Config{}), host::UsageError);
+}
+
+}  // namespace
