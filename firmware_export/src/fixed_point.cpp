@@ -5,7 +5,9 @@
 
 namespace fwexport {
 
-double QFormat::resolution() const { return std::ldexp(1.0, -frac_bits); }
+double QFormat::resolution() const {
+  return std::ldexp(1.0, -frac_bits);
+}
 double QFormat::maxValue() const {
   return static_cast<double>(std::numeric_limits<std::int32_t>::max()) * resolution();
 }
@@ -28,7 +30,9 @@ std::int32_t toFixed(double v, QFormat q) {
   return static_cast<std::int32_t>(scaled);
 }
 
-double fromFixed(std::int32_t v, QFormat q) { return std::ldexp(static_cast<double>(v), -q.frac_bits); }
+double fromFixed(std::int32_t v, QFormat q) {
+  return std::ldexp(static_cast<double>(v), -q.frac_bits);
+}
 
 std::int32_t mulFixed(std::int32_t a, std::int32_t b, QFormat q) {
   const std::int64_t product = static_cast<std::int64_t>(a) * b;

@@ -10,12 +10,13 @@
 namespace cli {
 
 void addCommonOptions(po::options_description& desc, CommonOptions& c) {
-  desc.add_options()
-      ("help,h", po::bool_switch(&c.help), "show this help")
-      ("config", po::value(&c.config_files)->composing(), "INI file; repeatable, later files override earlier ones")
-      ("set", po::value(&c.overrides)->composing(), "override one setting: section.key=value")
-      ("log-level", po::value(&c.log_level)->default_value("info"), "trace, debug, info, warn, error or off")
-      ("json", po::bool_switch(&c.json), "print a machine-readable summary");
+  desc.add_options()("help,h", po::bool_switch(&c.help), "show this help")(
+      "config", po::value(&c.config_files)->composing(),
+      "INI file; repeatable, later files override earlier ones")(
+      "set", po::value(&c.overrides)->composing(), "override one setting: section.key=value")(
+      "log-level", po::value(&c.log_level)->default_value("info"),
+      "trace, debug, info, warn, error or off")("json", po::bool_switch(&c.json),
+                                                "print a machine-readable summary");
 }
 
 po::variables_map parse(int argc, char** argv, const po::options_description& desc,
@@ -35,7 +36,8 @@ po::variables_map parse(int argc, char** argv, const po::options_description& de
 host::Config setUp(const CommonOptions& c) {
   const auto level = spdlog::level::from_str(c.log_level);
   if (level == spdlog::level::off && c.log_level != "off") {
-    throw host::UsageError("--log-level " + c.log_level + ": use trace, debug, info, warn, error or off");
+    throw host::UsageError("--log-level " + c.log_level +
+                           ": use trace, debug, info, warn, error or off");
   }
   // logs go to stderr so that --json output on stdout stays parseable
   auto logger = spdlog::stderr_color_mt("neatpilot");

@@ -13,10 +13,13 @@ int runBench(int argc, char** argv) {
   bool quick = false;
   po::options_description desc("bench options");
   addCommonOptions(desc, common);
-  desc.add_options()("quick", po::bool_switch(&quick), "a short pass (a tenth of the work) for smoke tests");
+  desc.add_options()("quick", po::bool_switch(&quick),
+                     "a short pass (a tenth of the work) for smoke tests");
   parse(argc, argv, desc);
   if (common.help) {
-    printHelp("usage: neatpilot bench [--quick]\n\nPrints one JSON object; units are in the key names.", desc);
+    printHelp(
+        "usage: neatpilot bench [--quick]\n\nPrints one JSON object; units are in the key names.",
+        desc);
     return 0;
   }
   const auto config = setUp(common);

@@ -24,13 +24,16 @@ int runFcInfo(int argc, char** argv) {
   desc.add_options()("fc", po::value(&fc), "serial:PATH, tcp:HOST:PORT or betaflight-sitl[:HOST]");
   parse(argc, argv, desc);
   if (common.help) {
-    printHelp("usage: neatpilot fc-info --fc BACKEND [--json]\n\n"
-              "Asks an FC over MSP who it is and what blocks arming. Sends MSP requests only.",
-              desc);
+    printHelp(
+        "usage: neatpilot fc-info --fc BACKEND [--json]\n\n"
+        "Asks an FC over MSP who it is and what blocks arming. Sends MSP requests only.",
+        desc);
     return 0;
   }
   const auto config = setUp(common);
-  if (fc.empty()) throw host::UsageError("--fc is required, e.g. --fc serial:/dev/ttyACM0 or --fc tcp:127.0.0.1:5761");
+  if (fc.empty())
+    throw host::UsageError(
+        "--fc is required, e.g. --fc serial:/dev/ttyACM0 or --fc tcp:127.0.0.1:5761");
   const auto address = host::parseFcAddress(fc);
   auto transport = host::openMspTransport(address, config);
   msp::Client client(*transport, clientOptions(config));
@@ -39,8 +42,9 @@ int runFcInfo(int argc, char** argv) {
     info = host::queryFcInfo(client);
   } catch (const msp::ClientError& e) {
     if (e.kind() != msp::ClientError::Kind::Timeout) throw;
-    throw msp::ClientError(e.kind(), std::string(e.what()) +
-                                         "; is it an FC with MSP on this port, and is the baud rate right?");
+    throw msp::ClientError(
+        e.kind(),
+        std::string(e.what()) + "; is it an FC with MSP on this port, and is the baud rate right?");
   }
   if (common.json) {
     std::cout << host::toJson(info).dump(2) << "\n";

@@ -46,9 +46,10 @@ int runPorts(int argc, char** argv) {
   std::vector<std::string> extra;
   po::options_description desc("ports options");
   addCommonOptions(desc, common);
-  desc.add_options()
-      ("probe", po::bool_switch(&do_probe), "ask each port for MSP_FC_VARIANT (sends MSP only)")
-      ("port", po::value(&extra)->composing(), "also probe this device path (e.g. a pty); repeatable");
+  desc.add_options()("probe", po::bool_switch(&do_probe),
+                     "ask each port for MSP_FC_VARIANT (sends MSP only)")(
+      "port", po::value(&extra)->composing(),
+      "also probe this device path (e.g. a pty); repeatable");
   parse(argc, argv, desc);
   if (common.help) {
     printHelp("usage: neatpilot ports [--probe] [--port PATH]...", desc);
@@ -84,7 +85,8 @@ int runPorts(int argc, char** argv) {
   for (const auto& j : list) {
     std::cout << j["path"].get<std::string>();
     if (j.contains("usb_vid_pid")) std::cout << "  " << j["usb_vid_pid"].get<std::string>();
-    if (!j["description"].get<std::string>().empty()) std::cout << "  " << j["description"].get<std::string>();
+    if (!j["description"].get<std::string>().empty())
+      std::cout << "  " << j["description"].get<std::string>();
     if (do_probe) std::cout << "  -> " << j["probe"].get<std::string>();
     std::cout << "\n";
   }

@@ -18,14 +18,17 @@ struct Subcommand {
 };
 
 constexpr Subcommand kSubcommands[] = {
-    {"fc-info", cli::runFcInfo, "identify an FC over MSP: firmware, board, sensors, arming blockers"},
+    {"fc-info", cli::runFcInfo,
+     "identify an FC over MSP: firmware, board, sensors, arming blockers"},
     {"ports", cli::runPorts, "list serial ports, optionally probe each for an MSP FC"},
     {"bench", cli::runBench, "measure throughput and print JSON"},
-    {"dump-config", cli::runDumpConfig, "print the effective configuration as INI, with every key documented"},
+    {"dump-config", cli::runDumpConfig,
+     "print the effective configuration as INI, with every key documented"},
 };
 
 void usage(std::ostream& out) {
-  out << "usage: neatpilot <subcommand> [options]   (neatpilot <subcommand> --help for its options)\n\n";
+  out << "usage: neatpilot <subcommand> [options]   (neatpilot <subcommand> --help for its "
+         "options)\n\n";
   for (const auto& s : kSubcommands) {
     out << "  " << s.name << std::string(14 - s.name.size(), ' ') << s.summary << "\n";
   }

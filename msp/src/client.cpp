@@ -9,11 +9,13 @@ Client::Client(Transport& transport, ClientOptions options)
     : transport_(transport), options_(options), decoder_(kMaxPayload) {}
 
 Version Client::versionFor(std::uint16_t cmd) const {
-  if (cmd >= kV2OverV1Cmd) return options_.version == Version::V2OverV1 ? Version::V2OverV1 : Version::V2;
+  if (cmd >= kV2OverV1Cmd)
+    return options_.version == Version::V2OverV1 ? Version::V2OverV1 : Version::V2;
   return options_.version;
 }
 
-void Client::writeFrame(std::uint16_t cmd, std::span<const std::uint8_t> payload, std::uint8_t flags) {
+void Client::writeFrame(std::uint16_t cmd, std::span<const std::uint8_t> payload,
+                        std::uint8_t flags) {
   const FrameHeader header{versionFor(cmd), Direction::Request, cmd, flags};
   const auto n = encodeFrame(header, payload, tx_);
   if (!n) {
@@ -29,7 +31,9 @@ std::optional<Reply> Client::awaitReply(std::uint16_t cmd,
                                         std::chrono::steady_clock::time_point deadline) {
   for (;;) {
     while (rx_pos_ < rx_len_) {
-      const auto event = decoder_.feed(rx_[rx_pos_++]);
+      DecodeEvent event;
+      rx_pos_ += decoder_.feed(
+          std::span<const std::uint8_t>(rx_.data() + rx_pos_, rx_len_ - rx_pos_), event);
       if (event != DecodeEvent::Frame) continue;
       const FrameView& f = decoder_.frame();
       if (f.direction == Direction::Request) continue;  // our own echo on a loop-back line
@@ -55,7 +59,8 @@ Reply Client::request(std::uint16_t cmd, std::span<const std::uint8_t> payload) 
     const auto start = std::chrono::steady_clock::now();
     writeFrame(cmd, payload, 0);
     if (auto reply = awaitReply(cmd, start + options_.timeout)) {
-      const std::chrono::duration<double, std::milli> rtt = std::chrono::steady_clock::now() - start;
+      const std::chrono::duration<double, std::milli> rtt =
+          std::chrono::steady_clock::now() - start;
       recordRtt(rtt.count());
       ++stats_.replies;
       if (reply->direction == Direction::Error) ++stats_.error_replies;
@@ -78,7 +83,10 @@ void Client::send(std::uint16_t cmd, std::span<const std::uint8_t> payload) {
 void Client::drain() {
   for (;;) {
     while (rx_pos_ < rx_len_) {
-      if (decoder_.feed(rx_[rx_pos_++]) == DecodeEvent::Frame) ++stats_.unmatched_replies;
+      DecodeEvent event;
+      rx_pos_ += decoder_.feed(
+          std::span<const std::uint8_t>(rx_.data() + rx_pos_, rx_len_ - rx_pos_), event);
+      if (event == DecodeEvent::Frame) ++stats_.unmatched_replies;
     }
     rx_len_ = transport_.read(rx_, std::chrono::microseconds(0));
     rx_pos_ = 0;
@@ -90,7 +98,8 @@ void Client::drain() {
 Reply Client::checked(const Reply& reply) const {
   if (reply.direction == Direction::Error) {
     throw ClientError(ClientError::Kind::ErrorReply,
-                      transport_.describe() + ": the FC rejected " + std::string(id::name(reply.cmd)) +
+                      transport_.describe() + ": the FC rejected " +
+                          std::string(id::name(reply.cmd)) +
                           " (error reply: unsupported here or refused)");
   }
   return reply;

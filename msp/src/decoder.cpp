@@ -1,6 +1,7 @@
 #include "neatpilot/msp/decoder.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "neatpilot/msp/crc.hpp"
 
@@ -9,7 +10,9 @@ namespace {
 
 constexpr std::size_t kEnvelopeExtra = 6;  // flag, cmd16, len16, crc
 
-bool isDirection(std::uint8_t b) { return b == '<' || b == '>' || b == '!'; }
+bool isDirection(std::uint8_t b) {
+  return b == '<' || b == '>' || b == '!';
+}
 
 }  // namespace
 
@@ -18,10 +21,17 @@ Decoder::Decoder(std::size_t max_payload) : max_payload_(std::min(max_payload, k
 DecodeEvent Decoder::fail(DecodeEvent why) {
   state_ = State::Idle;
   switch (why) {
-    case DecodeEvent::ChecksumError: ++stats_.checksum_errors; break;
-    case DecodeEvent::Oversize: ++stats_.oversize; break;
-    case DecodeEvent::Malformed: ++stats_.malformed; break;
-    default: break;
+    case DecodeEvent::ChecksumError:
+      ++stats_.checksum_errors;
+      break;
+    case DecodeEvent::Oversize:
+      ++stats_.oversize;
+      break;
+    case DecodeEvent::Malformed:
+      ++stats_.malformed;
+      break;
+    default:
+      break;
   }
   return why;
 }
@@ -151,6 +161,30 @@ DecodeEvent Decoder::feed(std::uint8_t b) {
   received_ = 0;
   state_ = expected_ ? State::V1Payload : State::V1Checksum;
   return DecodeEvent::None;
+}
+
+std::size_t Decoder::feed(std::span<const std::uint8_t> bytes, DecodeEvent& event) {
+  std::size_t i = 0;
+  while (i < bytes.size()) {
+    const bool v1 = state_ == State::V1Payload;
+    if (v1 || state_ == State::V2Payload) {
+      const std::size_t run = std::min(expected_ - received_, bytes.size() - i);
+      const auto chunk = bytes.subspan(i, run);
+      std::memcpy(buffer_.data() + received_, chunk.data(), run);
+      check_ = v1 ? xorChecksum(check_, chunk) : crc8DvbS2(check_, chunk);
+      received_ += run;
+      i += run;
+      if (received_ == expected_) state_ = v1 ? State::V1Checksum : State::V2Crc;
+      continue;
+    }
+    const DecodeEvent e = feed(bytes[i++]);
+    if (e != DecodeEvent::None) {
+      event = e;
+      return i;
+    }
+  }
+  event = DecodeEvent::None;
+  return i;
 }
 
 DecodeEvent Decoder::finishV1() {

@@ -7,13 +7,17 @@
 namespace msp {
 namespace {
 
-constexpr std::size_t kV1Overhead = 6;      // '$' 'M' dir size cmd chk
-constexpr std::size_t kJumboOverhead = 8;   // + u16 length
-constexpr std::size_t kV2Overhead = 9;      // '$' 'X' dir flag cmd16 len16 crc
+constexpr std::size_t kV1Overhead = 6;       // '$' 'M' dir size cmd chk
+constexpr std::size_t kJumboOverhead = 8;    // + u16 length
+constexpr std::size_t kV2Overhead = 9;       // '$' 'X' dir flag cmd16 len16 crc
 constexpr std::size_t kV2EnvelopeExtra = 6;  // flag cmd16 len16 crc inside a v1 payload
 
-std::uint8_t lo(std::size_t v) { return static_cast<std::uint8_t>(v & 0xFF); }
-std::uint8_t hi(std::size_t v) { return static_cast<std::uint8_t>((v >> 8) & 0xFF); }
+std::uint8_t lo(std::size_t v) {
+  return static_cast<std::uint8_t>(v & 0xFF);
+}
+std::uint8_t hi(std::size_t v) {
+  return static_cast<std::uint8_t>((v >> 8) & 0xFF);
+}
 
 }  // namespace
 
@@ -58,7 +62,8 @@ std::optional<std::size_t> encodeFrame(const FrameHeader& header,
     *p++ = hi(n);
     if (n) std::memcpy(p, payload.data(), n);
     p += n;
-    *p = crc8DvbS2(0, std::span<const std::uint8_t>(crc_start, static_cast<std::size_t>(p - crc_start)));
+    *p = crc8DvbS2(
+        0, std::span<const std::uint8_t>(crc_start, static_cast<std::size_t>(p - crc_start)));
     return *size;
   }
 
@@ -86,14 +91,16 @@ std::optional<std::size_t> encodeFrame(const FrameHeader& header,
     *p++ = hi(n);
     if (n) std::memcpy(p, payload.data(), n);
     p += n;
-    const auto inner = std::span<const std::uint8_t>(crc_start, static_cast<std::size_t>(p - crc_start));
+    const auto inner =
+        std::span<const std::uint8_t>(crc_start, static_cast<std::size_t>(p - crc_start));
     *p = crc8DvbS2(0, inner);
     ++p;
   } else {
     if (n) std::memcpy(p, payload.data(), n);
     p += n;
   }
-  *p = xorChecksum(0, std::span<const std::uint8_t>(xor_start, static_cast<std::size_t>(p - xor_start)));
+  *p = xorChecksum(
+      0, std::span<const std::uint8_t>(xor_start, static_cast<std::size_t>(p - xor_start)));
   return *size;
 }
 

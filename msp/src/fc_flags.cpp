@@ -6,13 +6,35 @@ namespace msp {
 namespace {
 
 // Betaflight master (runtime_config.h), bit 0 upwards; bit 29 ARM_SWITCH is handled apart
-constexpr std::array<std::string_view, 29> kBetaflightDisable{
-    "NO_GYRO",       "FAILSAFE",     "RX_FAILSAFE",   "NOT_DISARMED",   "BOXFAILSAFE",
-    "RUNAWAY_TAKEOFF", "CRASH_DETECTED", "THROTTLE",   "ANGLE",          "BOOT_GRACE_TIME",
-    "NOPREARM",      "LOAD",         "CALIBRATING",   "CLI",            "CMS_MENU",
-    "BST",           "MSP",          "PARALYZE",      "GPS",            "RESC",
-    "DSHOT_TELEM",   "REBOOT_REQUIRED", "DSHOT_BITBANG", "ACC_CALIBRATION", "MOTOR_PROTOCOL",
-    "CRASHFLIP",     "ALTHOLD",      "POSHOLD",       "AUTOPILOT"};
+constexpr std::array<std::string_view, 29> kBetaflightDisable{"NO_GYRO",
+                                                              "FAILSAFE",
+                                                              "RX_FAILSAFE",
+                                                              "NOT_DISARMED",
+                                                              "BOXFAILSAFE",
+                                                              "RUNAWAY_TAKEOFF",
+                                                              "CRASH_DETECTED",
+                                                              "THROTTLE",
+                                                              "ANGLE",
+                                                              "BOOT_GRACE_TIME",
+                                                              "NOPREARM",
+                                                              "LOAD",
+                                                              "CALIBRATING",
+                                                              "CLI",
+                                                              "CMS_MENU",
+                                                              "BST",
+                                                              "MSP",
+                                                              "PARALYZE",
+                                                              "GPS",
+                                                              "RESC",
+                                                              "DSHOT_TELEM",
+                                                              "REBOOT_REQUIRED",
+                                                              "DSHOT_BITBANG",
+                                                              "ACC_CALIBRATION",
+                                                              "MOTOR_PROTOCOL",
+                                                              "CRASHFLIP",
+                                                              "ALTHOLD",
+                                                              "POSHOLD",
+                                                              "AUTOPILOT"};
 
 struct NamedBit {
   std::uint32_t bit;
@@ -53,12 +75,14 @@ constexpr std::array<NamedBit, 29> kInavFlags{{
     {30, "LANDING_DETECTED", true},
 }};
 
-constexpr std::array<std::string_view, 7> kBetaflightSensors{"ACC",  "BARO", "MAG",    "GPS",
-                                                            "RANGEFINDER", "GYRO", "OPTICALFLOW"};
-constexpr std::array<std::string_view, 8> kInavSensors{"ACC",         "BARO",    "MAG",   "GPS",
+constexpr std::array<std::string_view, 7> kBetaflightSensors{
+    "ACC", "BARO", "MAG", "GPS", "RANGEFINDER", "GYRO", "OPTICALFLOW"};
+constexpr std::array<std::string_view, 8> kInavSensors{"ACC",         "BARO",   "MAG",   "GPS",
                                                        "RANGEFINDER", "OPFLOW", "PITOT", "TEMP"};
 
-std::string unknownBit(std::uint32_t bit) { return "BIT" + std::to_string(bit); }
+std::string unknownBit(std::uint32_t bit) {
+  return "BIT" + std::to_string(bit);
+}
 
 }  // namespace
 
@@ -70,9 +94,12 @@ FcFamily familyFromVariant(std::string_view variant) {
 
 std::string_view familyName(FcFamily family) {
   switch (family) {
-    case FcFamily::Betaflight: return "Betaflight";
-    case FcFamily::Inav: return "INAV";
-    case FcFamily::Unknown: break;
+    case FcFamily::Betaflight:
+      return "Betaflight";
+    case FcFamily::Inav:
+      return "INAV";
+    case FcFamily::Unknown:
+      break;
   }
   return "unknown";
 }

@@ -8,13 +8,16 @@ MemoryEndpoint::MemoryEndpoint(std::shared_ptr<detail::ByteRing> in,
                                std::shared_ptr<detail::ByteRing> out)
     : in_(std::move(in)), out_(std::move(out)) {}
 
-MemoryEndpoint::~MemoryEndpoint() { close(); }
+MemoryEndpoint::~MemoryEndpoint() {
+  close();
+}
 
 void MemoryEndpoint::write(std::span<const std::uint8_t> bytes) {
   auto& ring = *out_;
   {
     std::lock_guard lock(ring.mutex);
-    if (ring.writer_closed) throw TransportError(TransportErrorKind::Disconnected, "memory pipe closed");
+    if (ring.writer_closed)
+      throw TransportError(TransportErrorKind::Disconnected, "memory pipe closed");
     const std::size_t capacity = ring.data.size();
     if (bytes.size() > capacity - ring.size) {
       throw TransportError(TransportErrorKind::Io, "memory pipe full: the peer is not reading");

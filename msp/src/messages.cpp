@@ -110,7 +110,9 @@ std::optional<ApiVersion> ApiVersion::decode(Payload p) {
   return finish(r, std::move(v));
 }
 
-void FcVariant::encode(Writer& w) const { w.text(code, 4); }
+void FcVariant::encode(Writer& w) const {
+  w.text(code, 4);
+}
 std::optional<FcVariant> FcVariant::decode(Payload p) {
   Reader r(p);
   FcVariant v;
@@ -194,10 +196,18 @@ std::optional<BuildInfo> BuildInfo::decode(Payload p) {
 
 // ---- status ----
 
-void Status::encode(Writer& w) const { writeStatus(w, *this, false); }
-std::optional<Status> Status::decode(Payload p) { return decodeStatus<Status>(p, false); }
-void StatusEx::encode(Writer& w) const { writeStatus(w, *this, true); }
-std::optional<StatusEx> StatusEx::decode(Payload p) { return decodeStatus<StatusEx>(p, true); }
+void Status::encode(Writer& w) const {
+  writeStatus(w, *this, false);
+}
+std::optional<Status> Status::decode(Payload p) {
+  return decodeStatus<Status>(p, false);
+}
+void StatusEx::encode(Writer& w) const {
+  writeStatus(w, *this, true);
+}
+std::optional<StatusEx> StatusEx::decode(Payload p) {
+  return decodeStatus<StatusEx>(p, true);
+}
 
 void InavStatus::encode(Writer& w) const {
   w.u16(cycle_time_us);
@@ -307,7 +317,9 @@ std::optional<RxMap> RxMap::decode(Payload p) {
   return m;
 }
 
-void BoxIds::encode(Writer& w) const { w.bytes(ids); }
+void BoxIds::encode(Writer& w) const {
+  w.bytes(ids);
+}
 std::optional<BoxIds> BoxIds::decode(Payload p) {
   BoxIds b;
   b.ids.assign(p.begin(), p.end());
@@ -338,7 +350,9 @@ std::optional<BoxNames> BoxNames::decode(Payload p) {
 std::uint8_t modeRangeStepFromUs(int us) {
   return static_cast<std::uint8_t>(std::clamp((us - 900) / 25, 0, 48));
 }
-int modeRangeUsFromStep(std::uint8_t step) { return 900 + 25 * step; }
+int modeRangeUsFromStep(std::uint8_t step) {
+  return 900 + 25 * step;
+}
 
 void ModeRanges::encode(Writer& w) const {
   for (const auto& m : ranges) {

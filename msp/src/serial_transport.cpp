@@ -23,18 +23,21 @@ namespace {
     case ENODEV:
     case ENXIO:
       throw TransportError(TransportErrorKind::NotFound,
-                           "serial:" + path + ": no such port (is the board plugged in? "
-                           "`neatpilot ports` lists what is there)");
+                           "serial:" + path +
+                               ": no such port (is the board plugged in? "
+                               "`neatpilot ports` lists what is there)");
     case EACCES:
     case EPERM:
       throw TransportError(TransportErrorKind::PermissionDenied,
-                           "serial:" + path + ": permission denied (add yourself to the dialout "
-                           "group: sudo usermod -aG dialout $USER, then log in again)");
+                           "serial:" + path +
+                               ": permission denied (add yourself to the dialout "
+                               "group: sudo usermod -aG dialout $USER, then log in again)");
     case EBUSY:
     case EWOULDBLOCK:
       throw TransportError(TransportErrorKind::Busy,
-                           "serial:" + path + ": port is busy (another program holds it: a "
-                           "configurator, ModemManager or another neatpilot)");
+                           "serial:" + path +
+                               ": port is busy (another program holds it: a "
+                               "configurator, ModemManager or another neatpilot)");
     case ENOTTY:
       throw TransportError(TransportErrorKind::Io, "serial:" + path + ": not a serial port");
     default:
@@ -45,16 +48,28 @@ namespace {
 
 speed_t speedFor(int baud) {
   constexpr std::array<std::pair<int, speed_t>, 16> kSpeeds{{
-      {9600, B9600}, {19200, B19200}, {38400, B38400}, {57600, B57600}, {115200, B115200},
-      {230400, B230400}, {460800, B460800}, {500000, B500000}, {576000, B576000},
-      {921600, B921600}, {1000000, B1000000}, {1152000, B1152000}, {1500000, B1500000},
-      {2000000, B2000000}, {3000000, B3000000}, {4000000, B4000000},
+      {9600, B9600},
+      {19200, B19200},
+      {38400, B38400},
+      {57600, B57600},
+      {115200, B115200},
+      {230400, B230400},
+      {460800, B460800},
+      {500000, B500000},
+      {576000, B576000},
+      {921600, B921600},
+      {1000000, B1000000},
+      {1152000, B1152000},
+      {1500000, B1500000},
+      {2000000, B2000000},
+      {3000000, B3000000},
+      {4000000, B4000000},
   }};
   for (const auto& [rate, speed] : kSpeeds) {
     if (rate == baud) return speed;
   }
-  throw TransportError(TransportErrorKind::Io,
-                       "baud rate " + std::to_string(baud) + " is not a standard rate (use 115200)");
+  throw TransportError(TransportErrorKind::Io, "baud rate " + std::to_string(baud) +
+                                                   " is not a standard rate (use 115200)");
 }
 
 }  // namespace
@@ -105,11 +120,13 @@ void SerialTransport::write(std::span<const std::uint8_t> bytes) {
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno == EAGAIN) {
       pollfd p{fd_, POLLOUT, 0};
-      if (::poll(&p, 1, 1000) <= 0) throw TransportError(TransportErrorKind::Io, describe() + ": write timed out");
+      if (::poll(&p, 1, 1000) <= 0)
+        throw TransportError(TransportErrorKind::Io, describe() + ": write timed out");
       continue;
     }
-    throw TransportError(TransportErrorKind::Disconnected,
-                         describe() + ": write failed: " + std::strerror(errno) + " (device unplugged?)");
+    throw TransportError(
+        TransportErrorKind::Disconnected,
+        describe() + ": write failed: " + std::strerror(errno) + " (device unplugged?)");
   }
 }
 
@@ -119,7 +136,8 @@ std::size_t SerialTransport::read(std::span<std::uint8_t> out, std::chrono::micr
   const int rc = ::poll(&p, 1, ms);
   if (rc < 0) {
     if (errno == EINTR) return 0;
-    throw TransportError(TransportErrorKind::Io, describe() + ": poll failed: " + std::strerror(errno));
+    throw TransportError(TransportErrorKind::Io,
+                         describe() + ": poll failed: " + std::strerror(errno));
   }
   if (rc == 0) return 0;
   if (p.revents & (POLLHUP | POLLERR | POLLNVAL) && !(p.revents & POLLIN)) {
@@ -130,7 +148,8 @@ std::size_t SerialTransport::read(std::span<std::uint8_t> out, std::chrono::micr
   if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
   // readable but nothing to read: the other side hung up (USB unplug, pty master closed)
   throw TransportError(TransportErrorKind::Disconnected,
-                       describe() + ": device disappeared" + (n < 0 ? std::string(": ") + std::strerror(errno) : ""));
+                       describe() + ": device disappeared" +
+                           (n < 0 ? std::string(": ") + std::strerror(errno) : ""));
 }
 
 std::vector<SerialPortInfo> listSerialPorts() {
@@ -154,8 +173,12 @@ std::vector<SerialPortInfo> listSerialPorts() {
         if (const char* s = sp_get_port_usb_serial(*p)) info.usb_serial = s;
         break;
       }
-      case SP_TRANSPORT_BLUETOOTH: info.transport = "bluetooth"; break;
-      default: info.transport = "native"; break;
+      case SP_TRANSPORT_BLUETOOTH:
+        info.transport = "bluetooth";
+        break;
+      default:
+        info.transport = "native";
+        break;
     }
     result.push_back(std::move(info));
   }

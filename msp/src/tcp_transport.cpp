@@ -15,16 +15,22 @@
 namespace msp {
 namespace {
 
-std::string errnoText(int err) { return std::strerror(err); }
+std::string errnoText(int err) {
+  return std::strerror(err);
+}
 
 TransportErrorKind kindForConnectErrno(int err) {
   switch (err) {
-    case ECONNREFUSED: return TransportErrorKind::Refused;
+    case ECONNREFUSED:
+      return TransportErrorKind::Refused;
     case EHOSTUNREACH:
-    case ENETUNREACH: return TransportErrorKind::NotFound;
+    case ENETUNREACH:
+      return TransportErrorKind::NotFound;
     case EACCES:
-    case EPERM: return TransportErrorKind::PermissionDenied;
-    default: return TransportErrorKind::Io;
+    case EPERM:
+      return TransportErrorKind::PermissionDenied;
+    default:
+      return TransportErrorKind::Io;
   }
 }
 
@@ -49,8 +55,8 @@ TcpTransport::TcpTransport(const std::string& host, std::uint16_t port,
   }
   int last_errno = ECONNREFUSED;
   for (addrinfo* ai = found; ai && fd_ < 0; ai = ai->ai_next) {
-    const int fd = ::socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK,
-                            ai->ai_protocol);
+    const int fd =
+        ::socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, ai->ai_protocol);
     if (fd < 0) {
       last_errno = errno;
       continue;
@@ -84,7 +90,8 @@ TcpTransport::TcpTransport(const std::string& host, std::uint16_t port,
   if (fd_ < 0) {
     const auto kind = kindForConnectErrno(last_errno);
     std::string hint = kind == TransportErrorKind::Refused ? " (is the FC or SITL running?)" : "";
-    throw TransportError(kind, "tcp:" + peer_ + ": cannot connect: " + errnoText(last_errno) + hint);
+    throw TransportError(kind,
+                         "tcp:" + peer_ + ": cannot connect: " + errnoText(last_errno) + hint);
   }
   const int one = 1;
   ::setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);

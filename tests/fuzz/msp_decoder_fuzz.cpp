@@ -50,7 +50,8 @@ void checkReencode(const msp::FrameView& f) {
       ++frames;
       const auto& g = again.frame();
       if (g.cmd != f.cmd || g.direction != f.direction || g.payload.size() != f.payload.size() ||
-          (f.payload.size() && std::memcmp(g.payload.data(), f.payload.data(), f.payload.size()) != 0)) {
+          (f.payload.size() &&
+           std::memcmp(g.payload.data(), f.payload.data(), f.payload.size()) != 0)) {
         std::abort();
       }
     }
@@ -61,15 +62,35 @@ void checkReencode(const msp::FrameView& f) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static msp::Decoder host_side(msp::kMaxPayload);
-  static msp::Decoder device_side(msp::kFcMaxRequestPayload);
+  msp::Decoder host_side(msp::kMaxPayload);
+  msp::Decoder device_side(msp::kFcMaxRequestPayload);
+  msp::Decoder bulk(msp::kMaxPayload);
+  std::size_t bulk_pos = 0;
   for (std::size_t i = 0; i < size; ++i) {
-    for (msp::Decoder* d : {&host_side, &device_side}) {
-      if (d->feed(data[i]) != msp::DecodeEvent::Frame) continue;
-      const auto& f = d->frame();
-      if (f.payload.size() > d->maxPayload()) std::abort();
-      decodeAllMessages(f.payload);
-      checkReencode(f);
+    const auto e = host_side.feed(data[i]);
+    if (e != msp::DecodeEvent::None) {
+      // the bulk path must stop at the very same byte with the same event and frame
+      msp::DecodeEvent be = msp::DecodeEvent::None;
+      while (bulk_pos < size && be == msp::DecodeEvent::None) {
+        bulk_pos += bulk.feed(std::span<const std::uint8_t>(data + bulk_pos, size - bulk_pos), be);
+      }
+      if (be != e || bulk_pos != i + 1) std::abort();
+      if (e == msp::DecodeEvent::Frame) {
+        const auto& f = host_side.frame();
+        const auto& g = bulk.frame();
+        if (f.cmd != g.cmd || f.payload.size() != g.payload.size() ||
+            (f.payload.size() &&
+             std::memcmp(f.payload.data(), g.payload.data(), f.payload.size()) != 0)) {
+          std::abort();
+        }
+        if (f.payload.size() > host_side.maxPayload()) std::abort();
+        decodeAllMessages(f.payload);
+        checkReencode(f);
+      }
+    }
+    if (device_side.feed(data[i]) == msp::DecodeEvent::Frame &&
+        device_side.frame().payload.size() > msp::kFcMaxRequestPayload) {
+      std::abort();
     }
   }
   return 0;

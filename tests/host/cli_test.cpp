@@ -18,7 +18,9 @@ nptest::ProcessResult neatpilot(std::vector<std::string> args) {
   return runProcess(args);
 }
 
-std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+std::size_t lines(const std::string& s) {
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
 void expectSitlIdentity(const nlohmann::json& j) {
   EXPECT_EQ(j["variant"], "BTFL");
@@ -95,7 +97,8 @@ TEST(Cli, BadInputExitsWithTwo) {
   EXPECT_EQ(neatpilot({"fc-info", "--fc", "usb0"}).exit_code, 2);
   EXPECT_EQ(neatpilot({"fc-info"}).exit_code, 2);
   EXPECT_EQ(neatpilot({"fc-info", "--fc", "loopback"}).exit_code, 2);
-  const auto bad_set = neatpilot({"fc-info", "--fc", "tcp:127.0.0.1:1", "--set", "msp.timeout_ms=fast"});
+  const auto bad_set =
+      neatpilot({"fc-info", "--fc", "tcp:127.0.0.1:1", "--set", "msp.timeout_ms=fast"});
   EXPECT_EQ(bad_set.exit_code, 2);
   EXPECT_NE(bad_set.err.find("msp.timeout_ms"), std::string::npos);
   EXPECT_EQ(neatpilot({"fc-info", "--no-such-flag"}).exit_code, 2);
@@ -149,7 +152,8 @@ TEST(Cli, DumpConfigAppliesOverrides) {
 }
 
 TEST(Cli, BenchPrintsTheMspFigures) {
-  const auto r = neatpilot({"bench", "--quick", "--set", "bench.msp_frames=20000", "--log-level", "warn"});
+  const auto r =
+      neatpilot({"bench", "--quick", "--set", "bench.msp_frames=20000", "--log-level", "warn"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["msp_decode_ns"].get<double>(), 0.0);

@@ -36,7 +36,8 @@ TEST(FcAddress, RejectsMalformedNames) {
 }
 
 TEST(FcAddress, LoopbackHasNoMspPort) {
-  EXPECT_THROW(host::openMspTransport(host::parseFcAddress("loopback"), host::Config{}), host::UsageError);
+  EXPECT_THROW(host::openMspTransport(host::parseFcAddress("loopback"), host::Config{}),
+               host::UsageError);
 }
 
 }  // namespace

@@ -16,7 +16,9 @@ using nptest::findExchange;
 
 class Capture : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { all_ = new std::vector<nptest::CapturedExchange>(nptest::loadBetaflightCapture()); }
+  static void SetUpTestSuite() {
+    all_ = new std::vector<nptest::CapturedExchange>(nptest::loadBetaflightCapture());
+  }
   static void TearDownTestSuite() { delete all_; }
 
   // the single frame of an exchange's reply
@@ -54,7 +56,9 @@ class Capture : public ::testing::Test {
 };
 std::vector<nptest::CapturedExchange>* Capture::all_ = nullptr;
 
-TEST_F(Capture, HasAllExchanges) { EXPECT_EQ(all_->size(), 26u); }
+TEST_F(Capture, HasAllExchanges) {
+  EXPECT_EQ(all_->size(), 26u);
+}
 
 TEST_F(Capture, Identification) {
   const auto api = decoded<msp::ApiVersion>("MSP_API_VERSION v1");
@@ -151,7 +155,8 @@ TEST_F(Capture, EncoderReproducesTheRequestsSent) {
   arm.slot = 0;
   arm.range = {0, 0, msp::modeRangeStepFromUs(1700), msp::modeRangeStepFromUs(2100)};
   arm.has_link = true;
-  EXPECT_EQ(requestFrame(arm), findExchange(*all_, "MSP_SET_MODE_RANGE v1 slot0 ARM AUX1 1700-2100").tx);
+  EXPECT_EQ(requestFrame(arm),
+            findExchange(*all_, "MSP_SET_MODE_RANGE v1 slot0 ARM AUX1 1700-2100").tx);
 
   msp::SetRawRc rc;
   rc.count = 8;
@@ -160,7 +165,8 @@ TEST_F(Capture, EncoderReproducesTheRequestsSent) {
 
   EXPECT_EQ(requestFrame(msp::Reboot{}), nptest::fromHex("244D3C004444"));
   std::array<std::uint8_t, 16> out{};
-  auto n = msp::encodeFrame({msp::Version::V2, msp::Direction::Request, msp::id::kStatus, 0}, {}, out);
+  auto n =
+      msp::encodeFrame({msp::Version::V2, msp::Direction::Request, msp::id::kStatus, 0}, {}, out);
   EXPECT_EQ(std::vector<std::uint8_t>(out.begin(), out.begin() + static_cast<long>(*n)),
             findExchange(*all_, "MSP_STATUS v2 native").tx);
 }
@@ -176,12 +182,17 @@ TEST_F(Capture, BadChecksumRequestIsRejectedLikeTheFirmwareDoes) {
 TEST_F(Capture, TwoRequestsInOneWriteAndLeadingGarbage) {
   msp::Decoder d(msp::kFcMaxRequestPayload);
   int frames = 0;
-  for (auto b : findExchange(*all_, "two requests in one write: MSP_API_VERSION + MSP_FC_VARIANT v1").tx) {
+  for (auto b :
+       findExchange(*all_, "two requests in one write: MSP_API_VERSION + MSP_FC_VARIANT v1").tx) {
     frames += d.feed(b) == msp::DecodeEvent::Frame;
   }
   EXPECT_EQ(frames, 2);
   frames = 0;
-  for (auto b : findExchange(*all_, "garbage then MSP_FC_VARIANT v1 (leading non-$ bytes are skipped, no reboot char)").tx) {
+  for (auto b :
+       findExchange(
+           *all_,
+           "garbage then MSP_FC_VARIANT v1 (leading non-$ bytes are skipped, no reboot char)")
+           .tx) {
     frames += d.feed(b) == msp::DecodeEvent::Frame;
   }
   EXPECT_EQ(frames, 1);

@@ -21,6 +21,16 @@ TEST(Crc8DvbS2, IsComputableAtCompileTime) {
   EXPECT_EQ(c, 0xD5);
 }
 
+TEST(Crc8DvbS2, TableAgreesWithTheBitwiseDefinition) {
+  for (int crc = 0; crc < 256; ++crc) {
+    for (int b = 0; b < 256; ++b) {
+      ASSERT_EQ(
+          msp::crc8DvbS2(static_cast<std::uint8_t>(crc), static_cast<std::uint8_t>(b)),
+          msp::crc8DvbS2Bitwise(static_cast<std::uint8_t>(crc), static_cast<std::uint8_t>(b)));
+    }
+  }
+}
+
 TEST(XorChecksum, FoldsBytes) {
   const std::uint8_t data[] = {0x03, 0x01, 0x00, 0x01, 0x31};
   EXPECT_EQ(msp::xorChecksum(0, data), 0x32);

@@ -32,7 +32,8 @@ FeedResult feedAll(msp::Decoder& d, const std::vector<std::uint8_t>& bytes) {
     const auto e = d.feed(b);
     if (e == msp::DecodeEvent::Frame) {
       const auto& f = d.frame();
-      r.frames.push_back({f.version, f.direction, f.flags, f.cmd, {f.payload.begin(), f.payload.end()}});
+      r.frames.push_back(
+          {f.version, f.direction, f.flags, f.cmd, {f.payload.begin(), f.payload.end()}});
     } else if (e != msp::DecodeEvent::None) {
       r.errors.push_back(e);
     }
@@ -89,7 +90,8 @@ TEST(Decoder, JumboReply) {
   std::vector<std::uint8_t> payload(287);
   for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<std::uint8_t>(i);
   msp::Decoder d;
-  const auto r = feedAll(d, frameBytes({msp::Version::V1Jumbo, msp::Direction::Response, 116, 0}, payload));
+  const auto r =
+      feedAll(d, frameBytes({msp::Version::V1Jumbo, msp::Direction::Response, 116, 0}, payload));
   ASSERT_EQ(r.frames.size(), 1u);
   EXPECT_EQ(r.frames[0].version, msp::Version::V1Jumbo);
   EXPECT_EQ(r.frames[0].payload, payload);
@@ -121,9 +123,12 @@ TEST(Decoder, SplitInputAtEveryBoundary) {
 TEST(Decoder, ConcatenatedFramesOfMixedVersions) {
   std::vector<std::uint8_t> stream;
   for (int i = 0; i < 10; ++i) {
-    const auto v = (i % 3 == 0) ? msp::Version::V1 : (i % 3 == 1) ? msp::Version::V2 : msp::Version::V2OverV1;
-    const auto f = frameBytes({v, msp::Direction::Response, static_cast<std::uint16_t>(100 + i), 0},
-                              std::vector<std::uint8_t>(static_cast<std::size_t>(i), static_cast<std::uint8_t>(i)));
+    const auto v = (i % 3 == 0)   ? msp::Version::V1
+                   : (i % 3 == 1) ? msp::Version::V2
+                                  : msp::Version::V2OverV1;
+    const auto f = frameBytes(
+        {v, msp::Direction::Response, static_cast<std::uint16_t>(100 + i), 0},
+        std::vector<std::uint8_t>(static_cast<std::size_t>(i), static_cast<std::uint8_t>(i)));
     stream.insert(stream.end(), f.begin(), f.end());
   }
   msp::Decoder d;
@@ -148,7 +153,8 @@ TEST(Decoder, CorruptedByteIsCountedAndTheNextFrameStillDecodes) {
     msp::Decoder d;
     const auto r = feedAll(d, stream);
     ASSERT_FALSE(r.frames.empty()) << "byte " << i;
-    EXPECT_EQ(r.frames.back().payload, (std::vector<std::uint8_t>{0x00, 0x01, 0x31})) << "byte " << i;
+    EXPECT_EQ(r.frames.back().payload, (std::vector<std::uint8_t>{0x00, 0x01, 0x31}))
+        << "byte " << i;
     EXPECT_EQ(d.stats().checksum_errors + d.stats().oversize, 1u) << "byte " << i;
   }
 }
@@ -210,6 +216,60 @@ TEST(Decoder, V2OverV1WithInconsistentLengthIsMalformed) {
   const auto r = feedAll(d, frame);
   EXPECT_TRUE(r.frames.empty());
   EXPECT_EQ(d.stats().malformed, 1u);
+}
+
+// the bulk path must see exactly what byte-by-byte feeding sees, whatever the chunking
+TEST(Decoder, BulkFeedMatchesBytewiseFeed) {
+  std::mt19937 rng(99);
+  std::vector<std::uint8_t> stream;
+  for (int i = 0; i < 300; ++i) {
+    const auto v = static_cast<msp::Version>(rng() % 4);
+    const auto dir =
+        v == msp::Version::V1Jumbo ? msp::Direction::Response : msp::Direction::Request;
+    std::vector<std::uint8_t> payload(rng() % 300);
+    for (auto& b : payload) b = static_cast<std::uint8_t>(rng());
+    std::array<std::uint8_t, msp::kMaxFrame> buf{};
+    const auto cmd = static_cast<std::uint16_t>(
+        v == msp::Version::V1 || v == msp::Version::V1Jumbo ? rng() % 255 : rng());
+    if (const auto n = msp::encodeFrame({v, dir, cmd, 0}, payload, buf)) {
+      stream.insert(stream.end(), buf.begin(), buf.begin() + static_cast<long>(*n));
+    }
+    if (rng() % 4 == 0) stream.push_back(static_cast<std::uint8_t>(rng()));        // noise
+    if (rng() % 8 == 0 && !stream.empty()) stream[rng() % stream.size()] ^= 0x40;  // corruption
+  }
+  msp::Decoder bytewise(1000);
+  std::vector<std::pair<msp::DecodeEvent, std::vector<std::uint8_t>>> expected;
+  for (auto b : stream) {
+    const auto e = bytewise.feed(b);
+    if (e != msp::DecodeEvent::None) {
+      expected.emplace_back(e, e == msp::DecodeEvent::Frame
+                                   ? std::vector<std::uint8_t>(bytewise.frame().payload.begin(),
+                                                               bytewise.frame().payload.end())
+                                   : std::vector<std::uint8_t>{});
+    }
+  }
+  ASSERT_GT(expected.size(), 100u);
+  for (std::size_t chunk : {1u, 7u, 64u, 100000u}) {
+    msp::Decoder bulk(1000);
+    std::vector<std::pair<msp::DecodeEvent, std::vector<std::uint8_t>>> got;
+    for (std::size_t start = 0; start < stream.size(); start += chunk) {
+      std::span<const std::uint8_t> part(stream.data() + start,
+                                         std::min(chunk, stream.size() - start));
+      while (!part.empty()) {
+        msp::DecodeEvent e;
+        const auto used = bulk.feed(part, e);
+        part = part.subspan(used);
+        if (e != msp::DecodeEvent::None) {
+          got.emplace_back(e, e == msp::DecodeEvent::Frame
+                                  ? std::vector<std::uint8_t>(bulk.frame().payload.begin(),
+                                                              bulk.frame().payload.end())
+                                  : std::vector<std::uint8_t>{});
+        }
+      }
+    }
+    EXPECT_EQ(got, expected) << "chunk " << chunk;
+    EXPECT_EQ(bulk.stats().skipped_bytes, bytewise.stats().skipped_bytes);
+  }
 }
 
 TEST(Decoder, RandomNoiseNeverYieldsBadFramesAndKeepsWorking) {

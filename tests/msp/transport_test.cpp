@@ -157,5 +157,4 @@ TEST(Serial, DeviceGoingAwayIsADisconnect) {
       msp::TransportError);
 }
 
-
 }  // namespace

@@ -10,7 +10,8 @@ using neat::Activation;
 
 TEST(Activation, HandComputedValues) {
   EXPECT_DOUBLE_EQ(neat::activate(Activation::SteepenedSigmoid, 0.0), 0.5);
-  EXPECT_NEAR(neat::activate(Activation::SteepenedSigmoid, 0.5), 1.0 / (1.0 + std::exp(-2.45)), 1e-15);
+  EXPECT_NEAR(neat::activate(Activation::SteepenedSigmoid, 0.5), 1.0 / (1.0 + std::exp(-2.45)),
+              1e-15);
   EXPECT_NEAR(neat::activate(Activation::SteepenedSigmoid, 1.0), 0.992608, 1e-6);
   EXPECT_NEAR(neat::activate(Activation::Sigmoid, 1.0), 0.731059, 1e-6);
   EXPECT_NEAR(neat::activate(Activation::Gaussian, 1.0), 0.367879, 1e-6);

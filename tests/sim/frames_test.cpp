@@ -14,11 +14,13 @@ void expectNear(const Vec3& a, const Vec3& b, double tol = 1e-12) {
 }
 
 TEST(Frames, AccelerometerReadsPlusOneGAtRest) {
-  expectNear(sim::specificForceBody(Quat::Identity(), Vec3::Zero()), Vec3(0, 0, sim::kStandardGravity));
+  expectNear(sim::specificForceBody(Quat::Identity(), Vec3::Zero()),
+             Vec3(0, 0, sim::kStandardGravity));
 }
 
 TEST(Frames, FreeFallReadsZero) {
-  expectNear(sim::specificForceBody(Quat::Identity(), Vec3(0, 0, -sim::kStandardGravity)), Vec3::Zero());
+  expectNear(sim::specificForceBody(Quat::Identity(), Vec3(0, 0, -sim::kStandardGravity)),
+             Vec3::Zero());
 }
 
 TEST(Frames, RollingRightMovesGravityOntoBodyY) {
@@ -41,8 +43,8 @@ TEST(Frames, EulerRoundTrip) {
 }
 
 TEST(Frames, HeadingIsClockwiseFromNorth) {
-  EXPECT_NEAR(sim::headingFromEnuYaw(sim::kPi / 2), 0.0, 1e-12);       // facing north
-  EXPECT_NEAR(sim::headingFromEnuYaw(0.0), sim::kPi / 2, 1e-12);       // facing east
+  EXPECT_NEAR(sim::headingFromEnuYaw(sim::kPi / 2), 0.0, 1e-12);           // facing north
+  EXPECT_NEAR(sim::headingFromEnuYaw(0.0), sim::kPi / 2, 1e-12);           // facing east
   EXPECT_NEAR(sim::headingFromEnuYaw(sim::kPi), 3 * sim::kPi / 2, 1e-12);  // facing west
 }
 

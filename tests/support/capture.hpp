@@ -15,6 +15,7 @@ struct CapturedExchange {
 
 std::vector<std::uint8_t> fromHex(const std::string& hex);
 std::vector<CapturedExchange> loadBetaflightCapture();
-const CapturedExchange& findExchange(const std::vector<CapturedExchange>& all, const std::string& name);
+const CapturedExchange& findExchange(const std::vector<CapturedExchange>& all,
+                                     const std::string& name);
 
 }  // namespace nptest

@@ -143,7 +143,8 @@ void FdTransport::write(std::span<const std::uint8_t> bytes) {
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw msp::TransportError(msp::TransportErrorKind::Disconnected, name_ + ": write failed");
+    if (n <= 0)
+      throw msp::TransportError(msp::TransportErrorKind::Disconnected, name_ + ": write failed");
     done += static_cast<std::size_t>(n);
   }
 }

@@ -39,10 +39,16 @@ double timePerIteration(std::uint64_t n, const std::function<std::uint64_t(std::
   return best;
 }
 
+// bytes arrive from a transport in chunks: feed each frame as one chunk
 std::uint64_t feedFrames(msp::Decoder& d, std::span<const std::uint8_t> frame, std::uint64_t n) {
   std::uint64_t frames = 0;
   for (std::uint64_t i = 0; i < n; ++i) {
-    for (auto b : frame) frames += d.feed(b) == msp::DecodeEvent::Frame;
+    std::size_t pos = 0;
+    while (pos < frame.size()) {
+      msp::DecodeEvent e;
+      pos += d.feed(frame.subspan(pos), e);
+      frames += e == msp::DecodeEvent::Frame;
+    }
   }
   return frames;
 }
@@ -55,7 +61,8 @@ MspBenchResult benchMsp(std::uint64_t frames) {
   const auto request = sampleSimulatorRequest();
   std::array<std::uint8_t, 64> payload{};
   std::array<std::uint8_t, 96> frame{};
-  const msp::FrameHeader header{msp::Version::V2, msp::Direction::Request, msp::id::kInavSimulator, 0};
+  const msp::FrameHeader header{msp::Version::V2, msp::Direction::Request, msp::id::kInavSimulator,
+                                0};
 
   r.simulator_encode_ns = timePerIteration(frames, [&](std::uint64_t n) {
     std::uint64_t bytes = 0;
@@ -74,15 +81,19 @@ MspBenchResult benchMsp(std::uint64_t frames) {
   const auto len = msp::encodeFrame(header, w.written(), frame).value();
   const std::span<const std::uint8_t> sim_frame(frame.data(), len);
   msp::Decoder decoder;
-  r.simulator_decode_ns = timePerIteration(frames, [&](std::uint64_t n) { return feedFrames(decoder, sim_frame, n); });
+  r.simulator_decode_ns =
+      timePerIteration(frames, [&](std::uint64_t n) { return feedFrames(decoder, sim_frame, n); });
   if (decoder.stats().frames != 3 * frames) throw std::logic_error("bench: decoder lost frames");
 
   // the figure that matters on the hot path: bytes in, typed message out
   r.simulator_full_decode_ns = timePerIteration(frames, [&](std::uint64_t n) {
     std::uint64_t sum = 0;
     for (std::uint64_t i = 0; i < n; ++i) {
-      for (auto b : sim_frame) {
-        if (decoder.feed(b) == msp::DecodeEvent::Frame) {
+      std::size_t pos = 0;
+      while (pos < sim_frame.size()) {
+        msp::DecodeEvent e;
+        pos += decoder.feed(sim_frame.subspan(pos), e);
+        if (e == msp::DecodeEvent::Frame) {
           sum += msp::SimulatorRequest::decode(decoder.frame().payload)->baro_pa;
         }
       }
@@ -95,10 +106,13 @@ MspBenchResult benchMsp(std::uint64_t frames) {
   rc.channel_us = {1500, 1500, 1000, 1500, 1900, 1000, 1000, 1000};
   msp::Writer rw(payload);
   rc.encode(rw);
-  const auto rc_len = msp::encodeFrame({msp::Version::V1, msp::Direction::Request, msp::id::kSetRawRc, 0},
-                                       rw.written(), frame).value();
+  const auto rc_len =
+      msp::encodeFrame({msp::Version::V1, msp::Direction::Request, msp::id::kSetRawRc, 0},
+                       rw.written(), frame)
+          .value();
   const std::span<const std::uint8_t> rc_frame(frame.data(), rc_len);
-  r.set_raw_rc_decode_ns = timePerIteration(frames, [&](std::uint64_t n) { return feedFrames(decoder, rc_frame, n); });
+  r.set_raw_rc_decode_ns =
+      timePerIteration(frames, [&](std::uint64_t n) { return feedFrames(decoder, rc_frame, n); });
   return r;
 }
 

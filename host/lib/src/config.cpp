@@ -40,26 +40,30 @@ std::string formatNumber(double v) {
 
 // checks a value against its spec; returns an error text or empty
 std::string validate(const SettingSpec& spec, std::string_view value) {
-  const std::string range =
-      " (allowed " + formatNumber(spec.min) + " .. " + formatNumber(spec.max) +
-      (spec.unit.empty() ? "" : " " + std::string(spec.unit)) + ")";
+  const std::string range = " (allowed " + formatNumber(spec.min) + " .. " +
+                            formatNumber(spec.max) +
+                            (spec.unit.empty() ? "" : " " + std::string(spec.unit)) + ")";
   switch (spec.type) {
     case SettingType::Int: {
       long long v = 0;
       const auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
-      if (ec != std::errc() || p != value.data() + value.size()) return "'" + std::string(value) + "' is not an integer";
-      if (static_cast<double>(v) < spec.min || static_cast<double>(v) > spec.max) return std::string(value) + " is out of range" + range;
+      if (ec != std::errc() || p != value.data() + value.size())
+        return "'" + std::string(value) + "' is not an integer";
+      if (static_cast<double>(v) < spec.min || static_cast<double>(v) > spec.max)
+        return std::string(value) + " is out of range" + range;
       return {};
     }
     case SettingType::Double: {
       double v = 0;
       const auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
-      if (ec != std::errc() || p != value.data() + value.size() || !std::isfinite(v)) return "'" + std::string(value) + "' is not a number";
+      if (ec != std::errc() || p != value.data() + value.size() || !std::isfinite(v))
+        return "'" + std::string(value) + "' is not a number";
       if (v < spec.min || v > spec.max) return std::string(value) + " is out of range" + range;
       return {};
     }
     case SettingType::Bool:
-      if (value != "true" && value != "false") return "'" + std::string(value) + "' is not true or false";
+      if (value != "true" && value != "false")
+        return "'" + std::string(value) + "' is not true or false";
       return {};
     case SettingType::String:
       return {};
@@ -70,7 +74,8 @@ std::string validate(const SettingSpec& spec, std::string_view value) {
 }  // namespace
 
 Config::Config() {
-  for (const auto& s : settingsTable()) values_.emplace(std::string(s.key), std::string(s.default_value));
+  for (const auto& s : settingsTable())
+    values_.emplace(std::string(s.key), std::string(s.default_value));
 }
 
 void Config::set(std::string_view key, std::string_view value, const std::string& where) {
@@ -94,7 +99,8 @@ void Config::mergeIniText(std::string_view text, const std::string& source_name)
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const auto end = text.find('\n', pos);
-    const auto raw = text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
+    const auto raw =
+        text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
     pos = end == std::string_view::npos ? text.size() + 1 : end + 1;
     ++line_no;
     const std::string where = source_name + ":" + std::to_string(line_no);
@@ -110,12 +116,14 @@ void Config::mergeIniText(std::string_view text, const std::string& source_name)
     if (section.empty()) throw ConfigError(where + ": setting outside any [section]");
     const auto name = trim(line.substr(0, eq));
     auto value = trim(line.substr(eq + 1));
-    if (const auto hash = value.find(" #"); hash != std::string_view::npos) value = trim(value.substr(0, hash));
+    if (const auto hash = value.find(" #"); hash != std::string_view::npos)
+      value = trim(value.substr(0, hash));
     set(section + "." + std::string(name), value, where);
   }
 }
 
-Config Config::load(const std::vector<std::string>& files, const std::vector<std::string>& overrides) {
+Config Config::load(const std::vector<std::string>& files,
+                    const std::vector<std::string>& overrides) {
   Config c;
   for (const auto& f : files) {
     std::ifstream in(f);
@@ -127,18 +135,26 @@ Config Config::load(const std::vector<std::string>& files, const std::vector<std
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos) throw ConfigError("--set " + o + ": expected section.key=value");
-    c.set(trim(std::string_view(o).substr(0, eq)), trim(std::string_view(o).substr(eq + 1)), "--set " + o);
+    c.set(trim(std::string_view(o).substr(0, eq)), trim(std::string_view(o).substr(eq + 1)),
+          "--set " + o);
   }
   return c;
 }
 
-int Config::getInt(std::string_view key) const { return std::stoi(getString(key)); }
-double Config::getDouble(std::string_view key) const { return std::stod(getString(key)); }
-bool Config::getBool(std::string_view key) const { return getString(key) == "true"; }
+int Config::getInt(std::string_view key) const {
+  return std::stoi(getString(key));
+}
+double Config::getDouble(std::string_view key) const {
+  return std::stod(getString(key));
+}
+bool Config::getBool(std::string_view key) const {
+  return getString(key) == "true";
+}
 
 const std::string& Config::getString(std::string_view key) const {
   const auto it = values_.find(key);
-  if (it == values_.end()) throw std::logic_error("setting '" + std::string(key) + "' is not in the table");
+  if (it == values_.end())
+    throw std::logic_error("setting '" + std::string(key) + "' is not in the table");
   return it->second;
 }
 
@@ -157,7 +173,8 @@ std::string Config::toIni() const {
       out += " [" + formatNumber(s.min) + " .. " + formatNumber(s.max) +
              (s.unit.empty() ? "" : " " + std::string(s.unit)) + "]";
     }
-    out += "\n" + std::string(s.key.substr(dot + 1)) + " = " + values_.at(std::string(s.key)) + "\n";
+    out +=
+        "\n" + std::string(s.key.substr(dot + 1)) + " = " + values_.at(std::string(s.key)) + "\n";
   }
   return out;
 }

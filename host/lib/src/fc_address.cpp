@@ -30,7 +30,8 @@ FcAddress parseFcAddress(std::string_view text) {
   } else if (text.starts_with("serial:")) {
     a.kind = FcAddress::Kind::Serial;
     a.path = std::string(text.substr(7));
-    if (a.path.empty()) throw UsageError("--fc serial: needs a device path, e.g. serial:/dev/ttyACM0");
+    if (a.path.empty())
+      throw UsageError("--fc serial: needs a device path, e.g. serial:/dev/ttyACM0");
   } else if (text.starts_with("tcp:")) {
     a.kind = FcAddress::Kind::Tcp;
     const auto rest = text.substr(4);
@@ -61,8 +62,9 @@ std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const
     case FcAddress::Kind::Loopback:
       break;
   }
-  throw UsageError("--fc loopback is the in-process virtual FC and has no MSP port to open; "
-                   "give serial:PATH, tcp:HOST:PORT or betaflight-sitl");
+  throw UsageError(
+      "--fc loopback is the in-process virtual FC and has no MSP port to open; "
+      "give serial:PATH, tcp:HOST:PORT or betaflight-sitl");
 }
 
 }  // namespace host

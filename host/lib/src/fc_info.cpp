@@ -30,19 +30,21 @@ void assessHitl(FcInfo& info, const msp::FcVersion& version) {
   switch (info.family) {
     case msp::FcFamily::Inav:
       info.hitl_capable = version.major >= 6;
-      info.hitl_note = info.hitl_capable
-                           ? "INAV HITL (MSP_SIMULATOR): use --fc " + info.address
-                           : "INAV " + info.firmware_version + " predates MSP_SIMULATOR: update to INAV 6 or later";
+      info.hitl_note = info.hitl_capable ? "INAV HITL (MSP_SIMULATOR): use --fc " + info.address
+                                         : "INAV " + info.firmware_version +
+                                               " predates MSP_SIMULATOR: update to INAV 6 or later";
       return;
     case msp::FcFamily::Betaflight:
       info.hitl_capable = false;
-      info.hitl_note = info.target == "SITL"
-                           ? "Betaflight SITL: fly it with --fc betaflight-sitl (synthetic IMU over UDP)"
-                           : "Betaflight boards take no synthetic IMU: flash INAV for HITL, or use "
-                             "--fc betaflight-sitl or --fc loopback";
+      info.hitl_note =
+          info.target == "SITL"
+              ? "Betaflight SITL: fly it with --fc betaflight-sitl (synthetic IMU over UDP)"
+              : "Betaflight boards take no synthetic IMU: flash INAV for HITL, or use "
+                "--fc betaflight-sitl or --fc loopback";
       return;
     case msp::FcFamily::Unknown:
-      info.hitl_note = "unknown firmware '" + info.variant + "': neatpilot drives INAV (HITL) and Betaflight SITL";
+      info.hitl_note = "unknown firmware '" + info.variant +
+                       "': neatpilot drives INAV (HITL) and Betaflight SITL";
       return;
   }
 }
@@ -147,23 +149,24 @@ nlohmann::json toJson(const FcInfo& i) {
 std::string toText(const FcInfo& i) {
   std::ostringstream o;
   o << "address        " << i.address << "\n"
-    << "firmware       " << msp::familyName(i.family) << " " << i.firmware_version << " (" << i.variant
-    << ", MSP API " << i.api_version << ")\n"
+    << "firmware       " << msp::familyName(i.family) << " " << i.firmware_version << " ("
+    << i.variant << ", MSP API " << i.api_version << ")\n"
     << "board          " << i.board_id << " target " << i.target;
   if (!i.board_name.empty()) o << ", " << i.board_name;
   if (!i.manufacturer.empty()) o << " by " << i.manufacturer;
   o << "\n";
   if (!i.build.empty()) o << "build          " << i.build << "\n";
   o << "sensors        " << joined(i.sensors, "none") << "\n"
-    << "state          " << (i.armed ? "ARMED" : "disarmed") << (i.hitl_active ? ", HITL active" : "")
-    << ", cycle " << i.cycle_time_us << " us, load " << i.cpu_load_percent << " %\n"
+    << "state          " << (i.armed ? "ARMED" : "disarmed")
+    << (i.hitl_active ? ", HITL active" : "") << ", cycle " << i.cycle_time_us << " us, load "
+    << i.cpu_load_percent << " %\n"
     << "active modes   " << joined(i.active_modes, "none") << "\n"
     << "arming blocked " << joined(i.arming_disable_flags, "no (ready to arm)") << "\n"
     << "neatpilot      " << i.hitl_note << "\n";
   o.setf(std::ios::fixed);
   o.precision(2);
-  o << "round trip     median " << i.link.rtt_median_ms << " ms, min " << i.link.rtt_min_ms << " ms, max "
-    << i.link.rtt_max_ms << " ms over " << i.link.replies << " replies";
+  o << "round trip     median " << i.link.rtt_median_ms << " ms, min " << i.link.rtt_min_ms
+    << " ms, max " << i.link.rtt_max_ms << " ms over " << i.link.replies << " replies";
   if (i.link.timeouts) o << ", " << i.link.timeouts << " timeouts";
   o << "\n";
   return o.str();

@@ -25,6 +25,8 @@ constexpr std::array kSettings{
 
 }  // namespace
 
-std::span<const SettingSpec> settingsTable() { return kSettings; }
+std::span<const SettingSpec> settingsTable() {
+  return kSettings;
+}
 
 }  // namespace host

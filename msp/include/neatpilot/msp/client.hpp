@@ -117,7 +117,8 @@ class Client {
   Version versionFor(std::uint16_t cmd) const;
   void writeFrame(std::uint16_t cmd, std::span<const std::uint8_t> payload, std::uint8_t flags);
   /// Feeds received bytes until a reply for `cmd` completes or the deadline passes.
-  std::optional<Reply> awaitReply(std::uint16_t cmd, std::chrono::steady_clock::time_point deadline);
+  std::optional<Reply> awaitReply(std::uint16_t cmd,
+                                  std::chrono::steady_clock::time_point deadline);
   Reply checked(const Reply& reply) const;
   [[noreturn]] void throwBadPayload(std::uint16_t cmd, std::size_t size) const;
   void recordRtt(double ms);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "neatpilot/msp/frame.hpp"
 
@@ -34,6 +35,11 @@ class Decoder {
 
   /// Feeds one byte. Never allocates, never reads past its buffer.
   DecodeEvent feed(std::uint8_t byte);
+
+  /// Feeds bytes until one of them completes an event (stored in `event`) and returns how many
+  /// were consumed; all of them, with event None, when none did. Same results as feeding byte
+  /// by byte, but payload runs are copied and checksummed in bulk.
+  std::size_t feed(std::span<const std::uint8_t> bytes, DecodeEvent& event);
 
   /// The last complete frame; valid after feed() returned Frame, until the next feed().
   const FrameView& frame() const { return frame_; }

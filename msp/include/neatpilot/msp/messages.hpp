@@ -292,8 +292,8 @@ struct SimulatorRequest {
   static constexpr std::size_t kFullSize = 58;
   static constexpr std::size_t kMinSensorPayload = 14;  // shorter payloads only toggle HITL
 
-  std::uint16_t flags = 0;       // sim_flag bits; the high byte travels only with kExtendedFlags
-  bool has_sensor_data = true;   // false: a 2-byte enable/disable request
+  std::uint16_t flags = 0;        // sim_flag bits; the high byte travels only with kExtendedFlags
+  bool has_sensor_data = true;    // false: a 2-byte enable/disable request
   std::uint8_t gps_fix_type = 0;  // 0 none, 2 3D
   std::uint8_t gps_num_sat = 0;
   std::int32_t gps_lat_e7 = 0;  // deg * 1e7

@@ -12,7 +12,9 @@ using Quat = Eigen::Quaterniond;
 inline constexpr double kStandardGravity = 9.80665;  // m/s^2
 inline constexpr double kPi = 3.14159265358979323846;
 
-inline Vec3 bodyToWorld(const Quat& q_body_to_world, const Vec3& v_body) { return q_body_to_world * v_body; }
+inline Vec3 bodyToWorld(const Quat& q_body_to_world, const Vec3& v_body) {
+  return q_body_to_world * v_body;
+}
 inline Vec3 worldToBody(const Quat& q_body_to_world, const Vec3& v_world) {
   return q_body_to_world.conjugate() * v_world;
 }

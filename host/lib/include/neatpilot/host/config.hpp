@@ -37,7 +37,8 @@ class Config {
   /// Defaults only.
   Config();
   /// Throws ConfigError naming the file and line (or the --set argument) at fault.
-  static Config load(const std::vector<std::string>& files, const std::vector<std::string>& overrides);
+  static Config load(const std::vector<std::string>& files,
+                     const std::vector<std::string>& overrides);
 
   int getInt(std::string_view key) const;
   double getDouble(std::string_view key) const;
