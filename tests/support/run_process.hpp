@@ -15,4 +15,22 @@ struct ProcessResult {
 /// Runs `argv[0]` with the arguments; stdin is /dev/null. Gives up (kills it) after `timeout_s`.
 ProcessResult runProcess(const std::vector<std::string>& argv, double timeout_s = 60);
 
+/// A program left running while a test talks to it; stopped (SIGTERM, then SIGKILL) on
+/// destruction. Its stdout and stderr go to `log_path`.
+class BackgroundProcess {
+ public:
+  BackgroundProcess(const std::vector<std::string>& argv, const std::string& working_dir,
+                    const std::string& log_path);
+  ~BackgroundProcess();
+  BackgroundProcess(const BackgroundProcess&) = delete;
+  BackgroundProcess& operator=(const BackgroundProcess&) = delete;
+  bool running();
+
+ private:
+  int pid_ = -1;
+};
+
+/// Waits until something accepts TCP connections on 127.0.0.1:port.
+bool waitForTcpPort(int port, double timeout_s);
+
 }  // namespace nptest

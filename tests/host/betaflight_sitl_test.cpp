@@ -1,0 +1,65 @@
+// fc-info against a real Betaflight SITL. Runs when NEATPILOT_BETAFLIGHT_SITL names a SITL binary
+// (built from Betaflight's sources with `make TARGET=SITL`), and skips otherwise.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "run_process.hpp"
+
+namespace {
+
+class BetaflightSitl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* bin = std::getenv("NEATPILOT_BETAFLIGHT_SITL");
+    if (!bin || !*bin)
+      GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL to run";
+    ASSERT_TRUE(std::filesystem::exists(bin)) << bin;
+    // a fresh directory: SITL keeps its eeprom.bin in the working directory
+    dir_ =
+        std::filesystem::temp_directory_path() / ("neatpilot_sitl_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    ASSERT_FALSE(nptest::waitForTcpPort(5761, 0.1)) << "something already listens on 5761";
+    sitl_ = std::make_unique<nptest::BackgroundProcess>(
+        std::vector<std::string>{bin}, dir_.string(), (dir_ / "sitl.log").string());
+    ASSERT_TRUE(nptest::waitForTcpPort(5761, 15)) << "SITL did not open its MSP port";
+  }
+  void TearDown() override {
+    sitl_.reset();
+    if (!dir_.empty()) std::filesystem::remove_all(dir_);
+  }
+
+  std::filesystem::path dir_;
+  std::unique_ptr<nptest::BackgroundProcess> sitl_;
+};
+
+void expectFreshSitl(const nptest::ProcessResult& r) {
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["variant"], "BTFL");
+  EXPECT_EQ(j["target"], "SITL");
+  EXPECT_EQ(j["api_version"].get<std::string>().substr(0, 2), "1.");
+  EXPECT_FALSE(j["armed"].get<bool>());
+  // with no RC and no fdm a fresh SITL cannot arm, and every reason has a name
+  ASSERT_FALSE(j["arming_disable_flags"].empty());
+  for (const auto& f : j["arming_disable_flags"]) {
+    EXPECT_NE(f.get<std::string>().substr(0, 3), "BIT") << f;
+  }
+  EXPECT_EQ(j["link"]["timeouts"], 0);
+}
+
+TEST_F(BetaflightSitl, FcInfoV1) {
+  expectFreshSitl(
+      nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", "betaflight-sitl", "--json"}));
+  EXPECT_TRUE(sitl_->running());
+}
+
+TEST_F(BetaflightSitl, FcInfoV2) {
+  expectFreshSitl(nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", "tcp:127.0.0.1:5761",
+                                      "--set", "msp.version=2", "--json"}));
+}
+
+}  // namespace
