@@ -1,4 +1,12 @@
-# np_sim: airframe physics; frame and unit conventions shared with every backend.
-add_library(np_sim src/frames.cpp)
-target_include_directories(np_sim PUBLIC include)
-target_link_libraries(np_sim PUBLIC Eigen3::Eigen PRIVATE np_warnings)
+# np_sim: airframe physics on ODE, the IMU and wind models; frame and unit conventions.
+add_library(np_sim
+  src/compile_airframe.cpp
+  src/frames.cpp
+  src/imu_model.cpp
+  src/ode_world.cpp
+  src/randomization.cpp
+  src/rotors.cpp
+  src/simulator.cpp
+  src/wind.cpp)
+target_include_directories(np_sim PUBLIC include PRIVATE src)
+target_link_libraries(np_sim PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE Threads::Threads np_warnings)

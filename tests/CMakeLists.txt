@@ -22,7 +22,10 @@ if(NEATPILOT_TESTS)
            
             msp/capture_test.cpp msp/client_test.cpp msp/transport_test.cpp msp/fc_flags_test.cpp
     LIBS np_msp np_msp_serial util)
-  np_add_test(test_sim SOURCES sim/frames_test.cpp LIBS np_sim)
+  np_add_test(test_sim
+    SOURCES sim/frames_test.cpp sim/airframe_test.cpp sim/rotors_test.cpp sim/simulator_test.cpp
+            sim/noise_test.cpp
+    LIBS np_sim)
   np_add_test(test_hil SOURCES hil/inav_units_test.cpp LIBS np_hil)
   np_add_test(test_neat SOURCES neat/activation_test.cpp LIBS np_neat)
   np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp LIBS np_fwexport)

@@ -1,0 +1,84 @@
+// Deterministic random numbers: one seed decides a run, and every consumer draws from its own
+// stream derived from (seed, stream ids), so adding a consumer never shifts another's numbers.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+
+namespace sim {
+
+/// SplitMix64 step: the standard way to expand one 64-bit seed into well-mixed words.
+constexpr std::uint64_t splitMix64(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+/// A seed for one stream, e.g. deriveSeed(run_seed, {generation, genome_id, trial, kStreamImu}).
+constexpr std::uint64_t deriveSeed(std::uint64_t seed, std::initializer_list<std::uint64_t> ids) {
+  std::uint64_t state = seed;
+  std::uint64_t h = splitMix64(state);
+  for (std::uint64_t id : ids) {
+    state = h ^ (id + 0x632BE59BD9B4E019ull);
+    h = splitMix64(state);
+  }
+  return h;
+}
+
+/// xoshiro256++ (Blackman and Vigna): small state, fast, good statistics. Plain data, copyable.
+class Rng {
+ public:
+  Rng() { reseed(1); }
+  explicit Rng(std::uint64_t seed) { reseed(seed); }
+  void reseed(std::uint64_t seed) {
+    for (auto& w : s_) w = splitMix64(seed);
+    has_spare_ = false;
+  }
+  std::uint64_t next() {
+    const std::uint64_t result = rotl(s_[0] + s_[3], 23) + s_[0];
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+  /// Uniform in [0, 1).
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  /// Uniform in [lo, hi).
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  /// Standard normal (Marsaglia's polar method; the spare value is kept for the next call).
+  double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u, v, s;
+    do {
+      u = 2.0 * uniform() - 1.0;
+      v = 2.0 * uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double k = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * k;
+    has_spare_ = true;
+    return u * k;
+  }
+
+ private:
+  static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::uint64_t s_[4]{};
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+/// Stream ids inside one episode.
+inline constexpr std::uint64_t kStreamImu = 1;
+inline constexpr std::uint64_t kStreamWind = 2;
+inline constexpr std::uint64_t kStreamRandomize = 3;
+
+}  // namespace sim
