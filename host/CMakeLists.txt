@@ -7,7 +7,9 @@ add_library(np_host_lib
   lib/src/fc_address.cpp
   lib/src/fc_info.cpp
   lib/src/machine_info.cpp
-  lib/src/settings_table.cpp)
+  lib/src/settings_table.cpp
+  lib/src/sim_config.cpp
+  lib/src/bench_physics.cpp)
 target_include_directories(np_host_lib PUBLIC lib/include)
 target_link_libraries(np_host_lib
   PUBLIC np_neat np_sim np_hil np_msp np_msp_serial nlohmann_json::nlohmann_json spdlog::spdlog

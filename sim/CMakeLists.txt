@@ -5,6 +5,7 @@ add_library(np_sim
   src/imu_model.cpp
   src/ode_world.cpp
   src/randomization.cpp
+  src/rng.cpp
   src/rotors.cpp
   src/simulator.cpp
   src/wind.cpp)

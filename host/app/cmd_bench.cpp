@@ -4,7 +4,9 @@
 
 #include "cli_common.hpp"
 #include "neatpilot/host/bench_msp.hpp"
+#include "neatpilot/host/bench_physics.hpp"
 #include "neatpilot/host/machine_info.hpp"
+#include "neatpilot/host/sim_config.hpp"
 
 namespace cli {
 
@@ -23,12 +25,20 @@ int runBench(int argc, char** argv) {
     return 0;
   }
   const auto config = setUp(common);
-  auto frames = static_cast<std::uint64_t>(config.getInt("bench.msp_frames"));
-  if (quick) frames = std::max<std::uint64_t>(frames / 10, 1000);
-  spdlog::info("bench: MSP codec, {} frames per pass", frames);
+  const double scale = quick ? 0.1 : 1.0;
+  const auto frames = std::max<std::uint64_t>(
+      static_cast<std::uint64_t>(config.getInt("bench.msp_frames") * scale), 1000);
+  const double physics_seconds = std::max(1.0, config.getDouble("bench.physics_seconds") * scale);
+  const auto model = host::airframeModelFrom(config);
+  const auto env = host::environmentFrom(config);
+
   nlohmann::json out;
   out["machine"] = host::machineInfo();
+  out["airframe"] = model.spec.name;
+  spdlog::info("bench: MSP codec, {} frames per pass", frames);
   out.update(host::toJson(host::benchMsp(frames)));
+  spdlog::info("bench: physics, {} simulated s per thread at dt {} s", physics_seconds, model.dt_s);
+  out.update(host::toJson(host::benchPhysics(model, env, physics_seconds)));
   std::cout << out.dump(2) << "\n";
   return 0;
 }

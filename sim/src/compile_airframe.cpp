@@ -9,17 +9,21 @@ namespace {
 
 void requirePositive(double v, const char* what) {
   if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " must be positive (got " + std::to_string(v) + ")");
+    throw std::invalid_argument(std::string(what) + " must be positive (got " + std::to_string(v) +
+                                ")");
   }
 }
 
 void requireNonNegative(double v, const char* what) {
   if (!(v >= 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " must not be negative (got " + std::to_string(v) + ")");
+    throw std::invalid_argument(std::string(what) + " must not be negative (got " +
+                                std::to_string(v) + ")");
   }
 }
 
-double lagAlpha(double dt, double tau) { return tau <= 0.0 ? 1.0 : 1.0 - std::exp(-dt / tau); }
+double lagAlpha(double dt, double tau) {
+  return tau <= 0.0 ? 1.0 : 1.0 - std::exp(-dt / tau);
+}
 
 }  // namespace
 
@@ -43,7 +47,8 @@ AirframeModel compileAirframe(const AirframeSpec& s, double dt_s) {
   }
   const auto& i = s.inertia_kgm2;
   if (i.x() + i.y() < i.z() || i.y() + i.z() < i.x() || i.z() + i.x() < i.y()) {
-    throw std::invalid_argument("airframe inertia violates the triangle inequality (no rigid body has it)");
+    throw std::invalid_argument(
+        "airframe inertia violates the triangle inequality (no rigid body has it)");
   }
 
   AirframeModel m;
@@ -61,16 +66,19 @@ AirframeModel compileAirframe(const AirframeSpec& s, double dt_s) {
   m.weight_n = s.mass_kg * kStandardGravity;
   m.hover_rotor_speed_radps = std::sqrt(m.weight_n / (kMotorCount * s.thrust_coefficient));
   m.hover_command = m.hover_rotor_speed_radps / s.max_rotor_speed_radps;
-  m.max_thrust_n = kMotorCount * s.thrust_coefficient * s.max_rotor_speed_radps * s.max_rotor_speed_radps;
+  m.max_thrust_n =
+      kMotorCount * s.thrust_coefficient * s.max_rotor_speed_radps * s.max_rotor_speed_radps;
   m.thrust_to_weight = m.max_thrust_n / m.weight_n;
   if (m.hover_command >= 1.0) {
     throw std::invalid_argument("airframe '" + s.name + "' cannot hover: thrust to weight " +
                                 std::to_string(m.thrust_to_weight) + " is below 1");
   }
   if (s.battery.enabled) {
-    if (s.battery.cells < 1) throw std::invalid_argument("airframe.battery_cells must be at least 1");
+    if (s.battery.cells < 1)
+      throw std::invalid_argument("airframe.battery_cells must be at least 1");
     requirePositive(s.battery.capacity_ah, "airframe.battery_capacity_ah");
-    requireNonNegative(s.battery.internal_resistance_ohm, "airframe.battery_internal_resistance_ohm");
+    requireNonNegative(s.battery.internal_resistance_ohm,
+                       "airframe.battery_internal_resistance_ohm");
     requirePositive(s.battery.efficiency, "airframe.battery_efficiency");
   }
   m.nominal_voltage_v = s.battery.cells * s.battery.nominal_cell_v;

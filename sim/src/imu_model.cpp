@@ -6,7 +6,9 @@
 namespace sim {
 namespace {
 
-double quantize(double v, double lsb) { return lsb > 0.0 ? std::nearbyint(v / lsb) * lsb : v; }
+double quantize(double v, double lsb) {
+  return lsb > 0.0 ? std::nearbyint(v / lsb) * lsb : v;
+}
 
 Vec3 measure(const Vec3& truth, Vec3& bias, double sigma, double walk_sigma, double lsb,
              double range, Rng& rng) {
@@ -25,7 +27,8 @@ Vec3 measure(const Vec3& truth, Vec3& bias, double sigma, double walk_sigma, dou
 void initImu(const ImuSpec& spec, std::uint64_t seed, ImuState& state) {
   state.rng.reseed(seed);
   for (int i = 0; i < 3; ++i) {
-    state.gyro_bias[i] = spec.gyro_bias_sigma > 0.0 ? spec.gyro_bias_sigma * state.rng.normal() : 0.0;
+    state.gyro_bias[i] =
+        spec.gyro_bias_sigma > 0.0 ? spec.gyro_bias_sigma * state.rng.normal() : 0.0;
     state.acc_bias[i] = spec.acc_bias_sigma > 0.0 ? spec.acc_bias_sigma * state.rng.normal() : 0.0;
   }
   state.sample = ImuSample{};
@@ -36,12 +39,12 @@ void sampleImu(const ImuSpec& spec, double time_s, const Vec3& true_specific_for
   const double sqrt_rate = std::sqrt(spec.rate_hz);
   const double sqrt_period = 1.0 / sqrt_rate;
   state.sample.time_s = time_s;
-  state.sample.gyro_radps =
-      measure(true_rates, state.gyro_bias, spec.gyro_noise_density * sqrt_rate,
-              spec.gyro_random_walk * sqrt_period, spec.gyro_lsb_radps, spec.gyro_range_radps, state.rng);
-  state.sample.specific_force_mps2 =
-      measure(true_specific_force, state.acc_bias, spec.acc_noise_density * sqrt_rate,
-              spec.acc_random_walk * sqrt_period, spec.acc_lsb_mps2, spec.acc_range_mps2, state.rng);
+  state.sample.gyro_radps = measure(
+      true_rates, state.gyro_bias, spec.gyro_noise_density * sqrt_rate,
+      spec.gyro_random_walk * sqrt_period, spec.gyro_lsb_radps, spec.gyro_range_radps, state.rng);
+  state.sample.specific_force_mps2 = measure(
+      true_specific_force, state.acc_bias, spec.acc_noise_density * sqrt_rate,
+      spec.acc_random_walk * sqrt_period, spec.acc_lsb_mps2, spec.acc_range_mps2, state.rng);
 }
 
 }  // namespace sim

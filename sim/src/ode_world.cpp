@@ -19,16 +19,19 @@ void ensureOdeInitialised() {
 
 }  // namespace
 
-OdeWorld::OdeWorld(const AirframeModel& model, double ground_friction) : friction_(ground_friction) {
+OdeWorld::OdeWorld(const AirframeModel& model, double ground_friction)
+    : friction_(ground_friction) {
   ensureOdeInitialised();
   world_ = dWorldCreate();
   threading_ = dThreadingAllocateSelfThreadedImplementation();
-  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
+  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_),
+                                       threading_);
   dWorldSetGravity(world_, 0, 0, -kStandardGravity);
   body_ = dBodyCreate(world_);
   dMass mass;
   const auto& s = model.spec;
-  dMassSetParameters(&mass, s.mass_kg, 0, 0, 0, s.inertia_kgm2.x(), s.inertia_kgm2.y(), s.inertia_kgm2.z(), 0, 0, 0);
+  dMassSetParameters(&mass, s.mass_kg, 0, 0, 0, s.inertia_kgm2.x(), s.inertia_kgm2.y(),
+                     s.inertia_kgm2.z(), 0, 0, 0);
   dBodySetMass(body_, &mass);
   box_ = dCreateBox(nullptr, s.collision_box_m.x(), s.collision_box_m.y(), s.collision_box_m.z());
   dGeomSetBody(box_, body_);

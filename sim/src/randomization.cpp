@@ -6,8 +6,9 @@
 
 namespace sim {
 
-EpisodeVariation randomizeEpisode(const AirframeModel& nominal, const ImuSpec& imu, const WindSpec& wind,
-                                  const RandomizationSpec& r, std::uint64_t episode_seed) {
+EpisodeVariation randomizeEpisode(const AirframeModel& nominal, const ImuSpec& imu,
+                                  const WindSpec& wind, const RandomizationSpec& r,
+                                  std::uint64_t episode_seed) {
   if (!r.enabled) return {nominal, imu, wind};
   Rng rng(deriveSeed(episode_seed, {kStreamRandomize}));
   auto spread = [&](double fraction) { return 1.0 + rng.uniform(-fraction, fraction); };

@@ -27,7 +27,8 @@ BodyWrench rotorWrench(const AirframeModel& m, const std::array<double, kMotorCo
     const double omega_sq = omega * omega;
     const double thrust = m.spec.thrust_coefficient * omega_sq;
     // rotor drag opposes the in-plane airflow, in proportion to rotor speed
-    const Vec3 f = Vec3(0.0, 0.0, thrust) - (m.spec.rotor_drag_coefficient * std::abs(omega)) * v_in_plane;
+    const Vec3 f =
+        Vec3(0.0, 0.0, thrust) - (m.spec.rotor_drag_coefficient * std::abs(omega)) * v_in_plane;
     w.force_n += f;
     w.torque_nm += m.rotor_position_m[i].cross(f);
     // a rotor spinning counter-clockwise drives the body clockwise (-z), and vice versa

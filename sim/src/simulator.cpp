@@ -10,9 +10,16 @@
 namespace sim {
 namespace {
 
-bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+// far beyond any airframe: a wrench this large means the inputs have diverged
+constexpr double kMaxWrench = 1e7;
 
-Vec3 toVec3(const dReal* p) { return Vec3(p[0], p[1], p[2]); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+Vec3 toVec3(const dReal* p) {
+  return Vec3(p[0], p[1], p[2]);
+}
 
 bool inside(const BoundsSpec& b, const Vec3& p) {
   return (p.array() >= b.min_m.array()).all() && (p.array() <= b.max_m.array()).all();
@@ -53,7 +60,8 @@ void Simulator::reset(const InitialPose& pose, std::uint64_t seed) {
   state_.rotor_speed_radps = pose.rotor_speed_radps;
   const dBodyID b = world_->body();
   dBodySetPosition(b, pose.position_m.x(), pose.position_m.y(), pose.position_m.z());
-  const dQuaternion q{state_.attitude.w(), state_.attitude.x(), state_.attitude.y(), state_.attitude.z()};
+  const dQuaternion q{state_.attitude.w(), state_.attitude.x(), state_.attitude.y(),
+                      state_.attitude.z()};
   dBodySetQuaternion(b, q);
   dBodySetLinearVel(b, pose.velocity_mps.x(), pose.velocity_mps.y(), pose.velocity_mps.z());
   const Vec3 w_world = state_.attitude * pose.angular_velocity_radps;
@@ -63,8 +71,9 @@ void Simulator::reset(const InitialPose& pose, std::uint64_t seed) {
   initWind(env_.wind, deriveSeed(seed, {kStreamWind}), state_.wind);
   initImu(env_.imu, deriveSeed(seed, {kStreamImu}), state_.imu);
   state_.wind_mps = env_.wind.mean_mps + state_.wind.gust_mps;
-  state_.battery.voltage_v = model_.spec.battery.enabled ? packVoltage(model_.spec.battery, state_.battery)
-                                                         : model_.nominal_voltage_v;
+  state_.battery.voltage_v = model_.spec.battery.enabled
+                                 ? packVoltage(model_.spec.battery, state_.battery)
+                                 : model_.nominal_voltage_v;
   state_.events.out_of_bounds = !inside(env_.bounds, state_.position_m);
   // the first sample: what the IMU reads in the initial pose with no acceleration
   sampleImu(env_.imu, 0.0, worldToBody(state_.attitude, Vec3(0, 0, kStandardGravity)),
@@ -81,20 +90,28 @@ void Simulator::step(const MotorCommand& command) {
   // wind, then the rotors at this step's battery voltage
   s.wind_mps = stepWind(env_.wind, dt, s.wind);
   s.motor_command = command;
-  const double voltage_scale = model_.spec.battery.enabled ? s.battery.voltage_v / model_.nominal_voltage_v : 1.0;
+  const double voltage_scale =
+      model_.spec.battery.enabled ? s.battery.voltage_v / model_.nominal_voltage_v : 1.0;
   advanceRotors(model_, command, voltage_scale, s.rotor_speed_radps);
 
   // forces in the body frame, from the body's motion relative to the air
   const Vec3 air_velocity_body = worldToBody(s.attitude, s.velocity_mps - s.wind_mps);
   const BodyWrench rotors = rotorWrench(model_, s.rotor_speed_radps, air_velocity_body);
   const Vec3 force = rotors.force_n + bodyDrag(model_, air_velocity_body);
+  // ODE aborts the process on a non-finite quaternion, so nothing non-finite may reach it
+  if (!finite(force) || !finite(rotors.torque_nm) || force.norm() > kMaxWrench ||
+      rotors.torque_nm.norm() > kMaxWrench) {
+    s.diverged = true;
+    return;
+  }
   const dBodyID b = world_->body();
   dBodyAddRelForce(b, force.x(), force.y(), force.z());
   dBodyAddRelTorque(b, rotors.torque_nm.x(), rotors.torque_nm.y(), rotors.torque_nm.z());
 
   // ground contact only when the body is close enough to touch
   int contacts = 0;
-  if (env_.ground && s.position_m.z() < world_->bodyRadius() + 0.05) contacts = world_->collideWithGround();
+  if (env_.ground && s.position_m.z() < world_->bodyRadius() + 0.05)
+    contacts = world_->collideWithGround();
   world_->step(dt);
 
   // mirror ODE's state as the truth
@@ -103,7 +120,8 @@ void Simulator::step(const MotorCommand& command) {
   const dReal* q = dBodyGetQuaternion(b);
   const Quat attitude = Quat(q[0], q[1], q[2], q[3]).normalized();
   const Vec3 angular_world = toVec3(dBodyGetAngularVel(b));
-  if (!finite(position) || !finite(velocity) || !finite(angular_world) || !std::isfinite(attitude.w())) {
+  if (!finite(position) || !finite(velocity) || !finite(angular_world) ||
+      !std::isfinite(attitude.w())) {
     s.diverged = true;
     return;
   }
@@ -134,7 +152,8 @@ void Simulator::step(const MotorCommand& command) {
   if (model_.spec.battery.enabled) {
     const auto& bs = model_.spec.battery;
     s.battery.current_a = rotors.power_w / (bs.efficiency * std::max(s.battery.voltage_v, 1e-3));
-    s.battery.state_of_charge = std::max(0.0, s.battery.state_of_charge - s.battery.current_a * dt / (bs.capacity_ah * 3600.0));
+    s.battery.state_of_charge = std::max(
+        0.0, s.battery.state_of_charge - s.battery.current_a * dt / (bs.capacity_ah * 3600.0));
     s.battery.voltage_v = packVoltage(bs, s.battery);
   }
 

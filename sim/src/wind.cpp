@@ -16,7 +16,8 @@ Vec3 stepWind(const WindSpec& spec, double dt_s, WindState& state) {
   if (spec.gust_sigma_mps > 0.0) {
     const double decay = std::exp(-dt_s / spec.gust_tau_s);
     const double scale = spec.gust_sigma_mps * std::sqrt(1.0 - decay * decay);
-    for (int i = 0; i < 3; ++i) state.gust_mps[i] = decay * state.gust_mps[i] + scale * state.rng.normal();
+    for (int i = 0; i < 3; ++i)
+      state.gust_mps[i] = decay * state.gust_mps[i] + scale * state.rng.normal();
   }
   return spec.mean_mps + state.gust_mps;
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -25,17 +26,31 @@ TEST(Rng, StreamsAreRepeatableAndIndependent) {
   EXPECT_NE(sim::deriveSeed(1, {0}), sim::deriveSeed(2, {0}));
 }
 
-TEST(Rng, NormalHasUnitVariance) {
+TEST(Rng, NormalMatchesTheGaussianDistribution) {
   sim::Rng r(3);
-  double sum = 0, sq = 0;
-  const int n = 200000;
+  double sum = 0, sq = 0, fourth = 0;
+  const int n = 2000000;
+  // counts per bin of width 0.5 over [-4, 4], and beyond
+  std::array<int, 16> bins{};
+  int beyond_3_5 = 0;
   for (int i = 0; i < n; ++i) {
     const double x = r.normal();
     sum += x;
     sq += x * x;
+    fourth += x * x * x * x;
+    if (std::abs(x) < 4) ++bins[static_cast<std::size_t>((x + 4) / 0.5)];
+    if (std::abs(x) > 3.5) ++beyond_3_5;  // exercises the tail branch
   }
-  EXPECT_NEAR(sum / n, 0, 0.01);
-  EXPECT_NEAR(sq / n, 1, 0.01);
+  EXPECT_NEAR(sum / n, 0, 0.003);
+  EXPECT_NEAR(sq / n, 1, 0.003);
+  EXPECT_NEAR(fourth / n, 3, 0.03);  // kurtosis of a normal
+  const auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  for (std::size_t b = 0; b < bins.size(); ++b) {
+    const double lo = -4 + 0.5 * static_cast<double>(b);
+    const double expected = n * (cdf(lo + 0.5) - cdf(lo));
+    EXPECT_NEAR(bins[b], expected, 5 * std::sqrt(expected) + 5) << "bin from " << lo;
+  }
+  EXPECT_NEAR(beyond_3_5, n * 2 * (1 - cdf(3.5)), 5 * std::sqrt(n * 2 * (1 - cdf(3.5))));
 }
 
 TEST(Imu, WhiteNoiseSigmaFollowsDensityAndRate) {

@@ -30,6 +30,8 @@ inline sim::EnvironmentSpec quietEnvironment() {
   return e;
 }
 
-inline sim::MotorCommand allMotors(double c) { return {c, c, c, c}; }
+inline sim::MotorCommand allMotors(double c) {
+  return {c, c, c, c};
+}
 
 }  // namespace simtest

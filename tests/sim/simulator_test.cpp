@@ -176,9 +176,9 @@ std::vector<double> trajectory(const sim::AirframeModel& m, const sim::Environme
     const double wobble = 0.03 * std::sin(k * 0.01);
     s.step({m.hover_command + wobble, m.hover_command - wobble, m.hover_command, m.hover_command});
     const auto& st = s.state();
-    for (double v : {st.position_m.x(), st.position_m.y(), st.position_m.z(), st.attitude.w(),
-                     st.attitude.x(), st.imu.sample.gyro_radps.x(), st.imu.sample.specific_force_mps2.z(),
-                     st.wind_mps.x()}) {
+    for (double v :
+         {st.position_m.x(), st.position_m.y(), st.position_m.z(), st.attitude.w(), st.attitude.x(),
+          st.imu.sample.gyro_radps.x(), st.imu.sample.specific_force_mps2.z(), st.wind_mps.x()}) {
       out.push_back(v);
     }
   }

@@ -16,8 +16,8 @@ inline constexpr int kMotorCount = 4;
 using MotorCommand = std::array<double, kMotorCount>;
 
 struct BatterySpec {
-  bool enabled = false;               // off: the rotors see the nominal voltage throughout
-  int cells = 4;                      // lithium-polymer cells in series
+  bool enabled = false;  // off: the rotors see the nominal voltage throughout
+  int cells = 4;         // lithium-polymer cells in series
   double capacity_ah = 5.0;
   double internal_resistance_ohm = 0.02;  // whole pack
   double full_cell_v = 4.2;
@@ -33,15 +33,15 @@ struct AirframeSpec {
   double rotor_x_m = 0.15;              // rotor hub offsets from the centre of mass (Quad X)
   double rotor_y_m = 0.15;
   double rotor_z_m = 0.0;
-  bool props_out = false;                // false: Betaflight's default "props in" spin directions
-  double thrust_coefficient = 1e-5;      // N / (rad/s)^2
-  double torque_coefficient = 1.6e-7;    // N m / (rad/s)^2, yaw reaction
-  double max_rotor_speed_radps = 1000;   // at command 1 and nominal voltage
-  double motor_tau_up_s = 0.0125;        // first-order lag while speeding up
-  double motor_tau_down_s = 0.025;       // and while slowing down
-  double rotor_drag_coefficient = 0.0;   // N / (m/s) / (rad/s): in-plane drag per rotor
-  Vec3 body_drag_coefficient{0, 0, 0};   // N / (m/s)^2 per body axis, quadratic
-  Vec3 collision_box_m{0.3, 0.3, 0.1};   // full extents of the collision box
+  bool props_out = false;               // false: Betaflight's default "props in" spin directions
+  double thrust_coefficient = 1e-5;     // N / (rad/s)^2
+  double torque_coefficient = 1.6e-7;   // N m / (rad/s)^2, yaw reaction
+  double max_rotor_speed_radps = 1000;  // at command 1 and nominal voltage
+  double motor_tau_up_s = 0.0125;       // first-order lag while speeding up
+  double motor_tau_down_s = 0.025;      // and while slowing down
+  double rotor_drag_coefficient = 0.0;  // N / (m/s) / (rad/s): in-plane drag per rotor
+  Vec3 body_drag_coefficient{0, 0, 0};  // N / (m/s)^2 per body axis, quadratic
+  Vec3 collision_box_m{0.3, 0.3, 0.1};  // full extents of the collision box
   BatterySpec battery;
 };
 
@@ -50,8 +50,8 @@ struct AirframeModel {
   double dt_s = 0.001;
   Vec3 inertia_inverse;
   std::array<Vec3, kMotorCount> rotor_position_m;  // body FLU
-  std::array<double, kMotorCount> spin;            // +1 counter-clockwise seen from above, -1 clockwise
-  double lag_alpha_up = 1;                         // 1 - exp(-dt / tau)
+  std::array<double, kMotorCount> spin;  // +1 counter-clockwise seen from above, -1 clockwise
+  double lag_alpha_up = 1;               // 1 - exp(-dt / tau)
   double lag_alpha_down = 1;
   double weight_n = 0;
   double hover_rotor_speed_radps = 0;  // each rotor, level, still air, nominal voltage

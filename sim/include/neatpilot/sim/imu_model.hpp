@@ -9,7 +9,7 @@
 namespace sim {
 
 struct ImuSpec {
-  double rate_hz = 1000;  // must divide the physics rate
+  double rate_hz = 1000;          // must divide the physics rate
   double gyro_noise_density = 0;  // rad/s/sqrt(Hz)
   double gyro_random_walk = 0;    // rad/s^2/sqrt(Hz)
   double gyro_bias_sigma = 0;     // rad/s, turn-on bias

@@ -17,8 +17,8 @@ struct RandomizationSpec {
   double thrust_fraction = 0;   // thrust coefficient
   double torque_fraction = 0;   // torque coefficient
   double motor_tau_fraction = 0;
-  double imu_bias_scale = 0;    // turn-on bias sigmas scaled by 1 + U(0, s)
-  double wind_speed_mps = 0;    // extra mean wind, random horizontal direction, speed U(0, s)
+  double imu_bias_scale = 0;  // turn-on bias sigmas scaled by 1 + U(0, s)
+  double wind_speed_mps = 0;  // extra mean wind, random horizontal direction, speed U(0, s)
 };
 
 struct EpisodeVariation {

@@ -34,7 +34,6 @@ class Rng {
   explicit Rng(std::uint64_t seed) { reseed(seed); }
   void reseed(std::uint64_t seed) {
     for (auto& w : s_) w = splitMix64(seed);
-    has_spare_ = false;
   }
   std::uint64_t next() {
     const std::uint64_t result = rotl(s_[0] + s_[3], 23) + s_[0];
@@ -51,29 +50,15 @@ class Rng {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   /// Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  /// Standard normal (Marsaglia's polar method; the spare value is kept for the next call).
-  double normal() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double u, v, s;
-    do {
-      u = 2.0 * uniform() - 1.0;
-      v = 2.0 * uniform() - 1.0;
-      s = u * u + v * v;
-    } while (s >= 1.0 || s == 0.0);
-    const double k = std::sqrt(-2.0 * std::log(s) / s);
-    spare_ = v * k;
-    has_spare_ = true;
-    return u * k;
-  }
+  /// Uniform in (0, 1]: safe to take the log of.
+  double uniformPositive() { return static_cast<double>((next() >> 11) + 1) * 0x1.0p-53; }
+  /// Standard normal by the ziggurat method (Marsaglia and Tsang, in Doornik's 128-layer form):
+  /// nearly every draw costs one random word and a comparison.
+  double normal();
 
  private:
   static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4]{};
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 /// Stream ids inside one episode.

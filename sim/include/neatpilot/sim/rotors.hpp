@@ -7,8 +7,8 @@
 namespace sim {
 
 struct BodyWrench {
-  Vec3 force_n;      // body frame
-  Vec3 torque_nm;    // body frame, about the centre of mass
+  Vec3 force_n;        // body frame
+  Vec3 torque_nm;      // body frame, about the centre of mass
   double power_w = 0;  // shaft power of all rotors
 };
 
@@ -21,7 +21,8 @@ void advanceRotors(const AirframeModel& m, const MotorCommand& command, double v
 
 /// The wrench of the rotors at their current speeds; `air_velocity_body` is the body's velocity
 /// relative to the air, which drives rotor drag.
-BodyWrench rotorWrench(const AirframeModel& m, const std::array<double, kMotorCount>& rotor_speed_radps,
+BodyWrench rotorWrench(const AirframeModel& m,
+                       const std::array<double, kMotorCount>& rotor_speed_radps,
                        const Vec3& air_velocity_body);
 
 /// Quadratic body drag against the air-relative velocity, body frame.

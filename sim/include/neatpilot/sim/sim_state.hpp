@@ -22,11 +22,11 @@ inline constexpr double kTouchdownDebounceS = 0.02;
 
 /// Contact and boundary events, reported without stopping the simulation.
 struct ContactEvents {
-  bool on_ground = false;           // touching the ground after this step
+  bool on_ground = false;               // touching the ground after this step
   std::uint32_t ground_touchdowns = 0;  // contacts after at least kTouchdownDebounceS airborne
-  double airborne_s = 0;            // time since the last ground contact
-  double max_impact_speed_mps = 0;  // fastest vertical speed at a touchdown
-  bool out_of_bounds = false;       // outside the bounding box after this step
+  double airborne_s = 0;                // time since the last ground contact
+  double max_impact_speed_mps = 0;      // fastest vertical speed at a touchdown
+  bool out_of_bounds = false;           // outside the bounding box after this step
   std::uint32_t boundary_exits = 0;     // transitions out of the box
 };
 
@@ -35,7 +35,7 @@ struct SimState {
   double time_s = 0;
   Vec3 position_m{0, 0, 0};
   Vec3 velocity_mps{0, 0, 0};
-  Quat attitude = Quat::Identity();  // body to world
+  Quat attitude = Quat::Identity();      // body to world
   Vec3 angular_velocity_radps{0, 0, 0};  // body
   Vec3 acceleration_mps2{0, 0, 0};       // world, over the last step
   // actuators; written by the rotor stage

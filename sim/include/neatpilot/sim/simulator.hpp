@@ -30,7 +30,7 @@ struct InitialPose {
   Vec3 position_m{0, 0, 0};
   Quat attitude = Quat::Identity();
   Vec3 velocity_mps{0, 0, 0};
-  Vec3 angular_velocity_radps{0, 0, 0};  // body
+  Vec3 angular_velocity_radps{0, 0, 0};                 // body
   std::array<double, kMotorCount> rotor_speed_radps{};  // e.g. hover speed for an airborne start
 };
 
