@@ -26,7 +26,9 @@ if(NEATPILOT_TESTS)
     SOURCES sim/frames_test.cpp sim/airframe_test.cpp sim/rotors_test.cpp sim/simulator_test.cpp
             sim/noise_test.cpp
     LIBS np_sim)
-  np_add_test(test_hil SOURCES hil/inav_units_test.cpp LIBS np_hil)
+  np_add_test(test_hil
+    SOURCES hil/inav_units_test.cpp hil/flight_math_test.cpp hil/flight_core_test.cpp
+    LIBS np_hil)
   np_add_test(test_neat SOURCES neat/activation_test.cpp LIBS np_neat)
   np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp LIBS np_fwexport)
   np_add_test(test_host

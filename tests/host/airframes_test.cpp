@@ -44,9 +44,9 @@ TEST_P(ShippedAirframe, EachMotorHasBetaflightsMixerSign) {
   for (int i = 0; i < 4; ++i) {
     std::array<double, 4> speed{};
     speed.fill(model.hover_rotor_speed_radps);
-    const auto base = sim::rotorWrench(model, speed, sim::Vec3::Zero()).torque_nm;
+    const sim::Vec3 base = sim::rotorWrench(model, speed, sim::Vec3::Zero()).torque_nm;
     speed[static_cast<std::size_t>(i)] *= 1.02;
-    const auto d = sim::rotorWrench(model, speed, sim::Vec3::Zero()).torque_nm - base;
+    const sim::Vec3 d = sim::rotorWrench(model, speed, sim::Vec3::Zero()).torque_nm - base;
     for (int axis = 0; axis < 3; ++axis)
       EXPECT_GT(d[axis] * mixer[i][axis], 0) << GetParam() << " motor " << i + 1;
   }

@@ -1,0 +1,21 @@
+// Attitude estimator of the virtual FC: a Mahony complementary filter on gyro and accelerometer
+// (body FLU, SI), like Betaflight's imu.c without the magnetometer.
+#pragma once
+
+#include "neatpilot/sim/frames.hpp"
+
+namespace hil {
+
+class AttitudeEstimator {
+ public:
+  void reset(const sim::Quat& q = sim::Quat::Identity()) { q_ = q; }
+  /// Integrates the gyro and pulls toward the measured gravity direction with gain kp
+  /// (the accelerometer is trusted only within 0.1 g .. 1.9 g).
+  void update(const sim::Vec3& gyro_radps, const sim::Vec3& acc_mps2, double kp, double dt_s);
+  const sim::Quat& attitude() const { return q_; }
+
+ private:
+  sim::Quat q_ = sim::Quat::Identity();
+};
+
+}  // namespace hil

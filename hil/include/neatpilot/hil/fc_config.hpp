@@ -1,0 +1,68 @@
+// Virtual FC configuration (Betaflight units and defaults) and the runtime derived from it,
+// as Betaflight derives pidRuntime_t from pidProfile_t: coefficients computed once.
+#pragma once
+
+#include <array>
+
+namespace hil {
+
+enum class FlightMode { Angle, Acro };
+
+struct AxisPid {
+  double p, i, d, f;  // Betaflight's integer gains
+};
+
+/// Betaflight "actual" rates: centre sensitivity 10 * rc_rate deg/s, maximum 10 * super_rate.
+struct AxisRates {
+  double rc_rate = 7;
+  double super_rate = 67;
+  double expo = 0;  // 0..100
+};
+
+struct VirtualFcConfig {
+  double loop_hz = 1000;  // PID loop; in lockstep each loop is one MSP_SIMULATOR exchange
+  FlightMode mode = FlightMode::Angle;
+  // roll, pitch, yaw (Betaflight 4.5 defaults)
+  std::array<AxisPid, 3> pid{{{45, 80, 40, 120}, {47, 84, 46, 125}, {45, 80, 0, 120}}};
+  std::array<AxisRates, 3> rates{};
+  double angle_limit_deg = 60;
+  double level_p = 50;  // angle mode: 5 deg/s of rate per degree of error
+  double pidsum_limit = 500;
+  double pidsum_limit_yaw = 400;
+  double iterm_limit = 400;
+  double dterm_lpf_hz = 100;
+  double rc_smoothing_hz = 30;  // setpoint smoothing against RC steps
+  double motor_idle = 0.055;    // dshot_idle_value 550 = 5.5 %
+  bool airmode = false;
+  int mincheck_us = 1050;
+  int rx_min_us = 885;
+  int rx_max_us = 2115;
+  double small_angle_deg = 25;
+  double calibration_s = 0.2;        // gyro calibration after boot: arming blocked
+  double rx_loss_s = 0.15;           // no frame this long: RX loss
+  double invalid_hold_s = 0.3;       // invalid channels keep their last value this long
+  double failsafe_delay_s = 1.5;     // from RX loss to stage 2 (drop: disarm)
+  double failsafe_recovery_s = 0.5;  // valid RC needed this long before arming again
+  int arm_min_us = 1700;             // ARM range on AUX1
+  int arm_max_us = 2100;
+  double estimator_kp = 0.25;  // Mahony gain armed (Betaflight imu_dcm_kp 2500)
+  double estimator_kp_disarmed = 2.5;
+};
+
+struct AxisCoefficients {
+  double kp, ki, kd, kf;
+};
+
+struct VirtualFcRuntime {
+  VirtualFcConfig config;
+  double dt_s = 0.001;
+  std::array<AxisCoefficients, 3> pid{};
+  double dterm_alpha = 1;  // PT1 coefficient at the loop rate
+  double rc_smooth_alpha = 1;
+  double level_gain = 5;  // deg/s per degree
+};
+
+/// Throws std::invalid_argument on a config Betaflight would not accept.
+VirtualFcRuntime compileFcConfig(const VirtualFcConfig& config);
+
+}  // namespace hil

@@ -1,0 +1,92 @@
+// The virtual FC's flight core: RC input with validity and failsafe, arming with Betaflight's
+// preconditions, the attitude estimator, angle or acro setpoints, rate PID and the mixer. Pure:
+// no I/O, no clock of its own; the MSP shell (VirtualFc) feeds it and reads it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "neatpilot/hil/attitude_estimator.hpp"
+#include "neatpilot/hil/fc_config.hpp"
+#include "neatpilot/hil/flight_math.hpp"
+
+namespace hil {
+
+/// Arming-disable bits in Betaflight's numbering, so MSP_STATUS decodes with the usual names.
+namespace arming_block {
+inline constexpr std::uint32_t kFailsafe = 1u << 1;
+inline constexpr std::uint32_t kRxFailsafe = 1u << 2;
+inline constexpr std::uint32_t kThrottle = 1u << 7;
+inline constexpr std::uint32_t kAngle = 1u << 8;
+inline constexpr std::uint32_t kCalibrating = 1u << 12;
+inline constexpr std::uint32_t kArmSwitch = 1u << 29;
+inline constexpr std::uint8_t kFlagCount = 30;
+}  // namespace arming_block
+
+/// Channel functions in Betaflight's internal order.
+enum Channel : std::size_t { kRoll = 0, kPitch = 1, kYaw = 2, kThrottle = 3, kAux1 = 4 };
+inline constexpr std::size_t kChannels = 8;
+
+class FlightCore {
+ public:
+  explicit FlightCore(const VirtualFcRuntime& runtime);
+
+  /// Back to power-on: disarmed, calibrating, no RC.
+  void reset();
+  /// One MSP_SET_RAW_RC frame: channels in transmitter order (AETR: roll, pitch, throttle, yaw,
+  /// AUX1...). Channels not sent read 0, which is invalid.
+  void receiveRc(std::span<const std::uint16_t> raw_aetr, double now_s);
+  /// The latest IMU sample (body FLU, SI); held until the next one.
+  void setSensors(const sim::Vec3& gyro_radps, const sim::Vec3& acc_mps2);
+  /// One loop iteration at `now_s` (seconds since power-on).
+  void update(double now_s);
+  /// Forced disarm (MSP, leaving HITL); the arm switch must be cycled before arming again.
+  void disarm();
+
+  bool armed() const { return armed_; }
+  std::uint32_t armingDisableFlags() const { return arming_flags_; }
+  bool rxLost() const { return rx_lost_; }
+  bool failsafeActive() const { return failsafe_stage2_; }
+  const std::array<double, 4>& motors() const { return motors_; }
+  const MixerInput& mixerInput() const { return mixer_in_; }
+  const sim::Quat& attitude() const { return estimator_.attitude(); }
+  /// Channels after failsafe substitution, internal order, microseconds.
+  const std::array<double, kChannels>& channels() const { return channels_; }
+  const VirtualFcRuntime& runtime() const { return rt_; }
+
+ private:
+  void processRc(double now_s);
+  void updateArming(double now_s);
+  std::array<double, 3> setpointsDps();
+
+  const VirtualFcRuntime& rt_;
+  AttitudeEstimator estimator_;
+  // receiver
+  std::array<double, kChannels> received_{};  // last frame, internal order
+  std::array<double, kChannels> channels_{};  // what the loop uses
+  std::array<double, kChannels> last_valid_{};
+  std::array<double, kChannels>
+      invalid_since_{};  // per channel: when it became invalid (-1 = valid)
+  double last_frame_s_ = -1e9;
+  double rx_good_since_s_ = -1e9;
+  double rx_lost_since_s_ = 0;
+  bool rx_lost_ = true;
+  bool failsafe_stage2_ = false;
+  // arming
+  bool armed_ = false;
+  bool arm_switch_latched_ = false;
+  std::uint32_t arming_flags_ = 0;
+  // control
+  sim::Vec3 gyro_radps_{0, 0, 0};
+  sim::Vec3 acc_mps2_{0, 0, 9.80665};
+  std::array<double, 3> smoothed_deflection_{};
+  std::array<double, 3> previous_setpoint_{};
+  std::array<double, 3> iterm_{};
+  std::array<double, 3> dterm_gyro_{};  // low-passed gyro for the D term, deg/s
+  MixerInput mixer_in_{};
+  std::array<double, 4> motors_{};
+  double last_update_s_ = 0;
+};
+
+}  // namespace hil

@@ -1,0 +1,35 @@
+// The pure pieces of the virtual FC's control loop, each a function of its inputs (Betaflight's
+// rc.c, pid.c and mixer.c semantics, written for neatpilot).
+#pragma once
+
+#include <array>
+
+#include "neatpilot/hil/fc_config.hpp"
+
+namespace hil {
+
+/// Stick deflection in [-1, 1] from a channel in microseconds (centre 1500, 500 us each way).
+double stickDeflection(double channel_us);
+
+/// Betaflight "actual" rates curve: deg/s for a deflection in [-1, 1].
+double actualRate(const AxisRates& r, double deflection);
+
+/// Throttle in [0, 1] from the throttle channel: (rc - mincheck) / (2000 - mincheck).
+double throttleFromRc(double channel_us, int mincheck_us);
+
+/// PT1 low-pass coefficient for a cutoff at a loop period.
+double pt1Alpha(double cutoff_hz, double dt_s);
+
+/// Mixer inputs: roll, pitch, yaw PID sums over 1000 (Betaflight's PID_MIXER_SCALING), FLU axes.
+struct MixerInput {
+  double roll = 0, pitch = 0, yaw = 0;
+  double throttle = 0;  // 0..1
+};
+
+/// Quad X in Betaflight order (1 rear-right, 2 front-right, 3 rear-left, 4 front-left).
+/// The mix is normalised when its range exceeds 1; without airmode its authority shrinks from
+/// 1 at half throttle to 0.5 at zero; the throttle is then shifted so the mix fits in [0, 1].
+/// Returns normalised motor outputs: idle + (1 - idle) * (throttle + mix).
+std::array<double, 4> mixQuadX(const MixerInput& in, double idle, bool airmode);
+
+}  // namespace hil

@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include "neatpilot/hil/flight_math.hpp"
+
+namespace {
+
+using hil::MixerInput;
+
+TEST(Rates, BetaflightActualRatesDefaults) {
+  const hil::AxisRates r;  // rc_rate 7, super_rate 67, expo 0
+  EXPECT_DOUBLE_EQ(hil::actualRate(r, 0.0), 0.0);
+  EXPECT_NEAR(hil::actualRate(r, 1.0), 670.0, 1e-9);  // maximum rate
+  EXPECT_NEAR(hil::actualRate(r, 0.5), 185.0, 1e-9);  // as the reference computes it
+  EXPECT_NEAR(hil::actualRate(r, -0.5), -185.0, 1e-9);
+  // the centre sensitivity is 10 * rc_rate deg/s per unit deflection
+  EXPECT_NEAR(hil::actualRate(r, 1e-4) / 1e-4, 70.0, 0.1);
+}
+
+TEST(Rates, SticksAndThrottle) {
+  EXPECT_DOUBLE_EQ(hil::stickDeflection(1500), 0.0);
+  EXPECT_DOUBLE_EQ(hil::stickDeflection(2000), 1.0);
+  EXPECT_DOUBLE_EQ(hil::stickDeflection(900), -1.0);  // clamped
+  EXPECT_DOUBLE_EQ(hil::throttleFromRc(1000, 1050), 0.0);
+  EXPECT_DOUBLE_EQ(hil::throttleFromRc(2000, 1050), 1.0);
+  EXPECT_NEAR(hil::throttleFromRc(1525, 1050), 0.5, 1e-12);
+}
+
+TEST(Mixer, PureThrottleDrivesAllMotorsFromIdle) {
+  const auto out = hil::mixQuadX({0, 0, 0, 0.0}, 0.055, false);
+  for (double m : out) EXPECT_DOUBLE_EQ(m, 0.055);
+  const auto half = hil::mixQuadX({0, 0, 0, 0.5}, 0.055, false);
+  for (double m : half) EXPECT_DOUBLE_EQ(m, 0.055 + 0.945 * 0.5);
+}
+
+TEST(Mixer, AxesMatchBetaflightsQuadX) {
+  // roll right lowers the right motors (1, 2); nose down lowers the front motors (2, 4);
+  // a counter-clockwise yaw speeds the clockwise props (1, 4)
+  auto delta = [](MixerInput in) {
+    in.throttle = 0.5;
+    const auto base = hil::mixQuadX({0, 0, 0, 0.5}, 0, true);
+    const auto out = hil::mixQuadX(in, 0, true);
+    return std::array<double, 4>{out[0] - base[0], out[1] - base[1], out[2] - base[2],
+                                 out[3] - base[3]};
+  };
+  const auto roll = delta({0.1, 0, 0, 0});
+  EXPECT_LT(roll[0], 0);
+  EXPECT_LT(roll[1], 0);
+  EXPECT_GT(roll[2], 0);
+  EXPECT_GT(roll[3], 0);
+  const auto pitch = delta({0, 0.1, 0, 0});
+  EXPECT_GT(pitch[0], 0);
+  EXPECT_LT(pitch[1], 0);
+  EXPECT_GT(pitch[2], 0);
+  EXPECT_LT(pitch[3], 0);
+  const auto yaw = delta({0, 0, 0.1, 0});
+  EXPECT_GT(yaw[0], 0);
+  EXPECT_LT(yaw[1], 0);
+  EXPECT_LT(yaw[2], 0);
+  EXPECT_GT(yaw[3], 0);
+  EXPECT_NEAR(roll[2], 0.1, 1e-12);
+}
+
+TEST(Mixer, LargeMixIsNormalisedAndFits) {
+  const auto out = hil::mixQuadX({0.8, 0.8, 0, 0.5}, 0.0, true);
+  double lo = 1, hi = 0;
+  for (double m : out) {
+    lo = std::min(lo, m);
+    hi = std::max(hi, m);
+  }
+  EXPECT_NEAR(hi - lo, 1.0, 1e-12);  // range 3.2 scaled to 1
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 1.0);
+}
+
+TEST(Mixer, WithoutAirmodeAuthorityShrinksAtLowThrottle) {
+  const auto off = hil::mixQuadX({0.2, 0, 0, 0.0}, 0.0, false);
+  const auto on = hil::mixQuadX({0.2, 0, 0, 0.0}, 0.0, true);
+  EXPECT_NEAR(off[2] - off[0], 0.2, 1e-12);  // half of the 0.4 spread
+  EXPECT_NEAR(on[2] - on[0], 0.4, 1e-12);
+  // airmode raises the throttle so that the low side keeps its authority at zero stick
+  EXPECT_NEAR(on[0], 0.0, 1e-12);
+}
+
+TEST(Filters, Pt1Alpha) {
+  EXPECT_NEAR(hil::pt1Alpha(100, 0.001), 0.001 / (1 / (2 * 3.14159265358979 * 100) + 0.001), 1e-12);
+  EXPECT_DOUBLE_EQ(hil::pt1Alpha(0, 0.001), 1.0);
+}
+
+}  // namespace
