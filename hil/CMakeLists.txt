@@ -1,9 +1,14 @@
 # np_hil: the virtual FC, FC backends and the session loop; each backend owns its firmware units.
 add_library(np_hil
   src/attitude_estimator.cpp
+  src/baseline_pilot.cpp
   src/fc_config.cpp
   src/flight_core.cpp
   src/flight_math.cpp
-  src/inav_units.cpp)
+  src/inav_hitl_backend.cpp
+  src/inav_units.cpp
+  src/loopback_link.cpp
+  src/session.cpp
+  src/virtual_fc.cpp)
 target_include_directories(np_hil PUBLIC include)
 target_link_libraries(np_hil PUBLIC np_msp np_sim PRIVATE np_warnings)

@@ -28,12 +28,13 @@ if(NEATPILOT_TESTS)
     LIBS np_sim)
   np_add_test(test_hil
     SOURCES hil/inav_units_test.cpp hil/flight_math_test.cpp hil/flight_core_test.cpp
+            hil/loopback_flight_test.cpp
     LIBS np_hil)
   np_add_test(test_neat SOURCES neat/activation_test.cpp LIBS np_neat)
   np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp LIBS np_fwexport)
   np_add_test(test_host
     SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp host/betaflight_sitl_test.cpp
-            host/airframes_test.cpp
+            host/airframes_test.cpp host/loopback_hover_test.cpp
     LIBS np_host_lib np_msp_serial util)
   target_compile_definitions(test_host PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>")
   add_dependencies(test_host neatpilot)

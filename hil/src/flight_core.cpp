@@ -21,8 +21,16 @@ FlightCore::FlightCore(const VirtualFcRuntime& runtime) : rt_(runtime) {
   reset();
 }
 
+void FlightCore::setArmRange(int min_us, int max_us) {
+  arm_min_us_ = min_us;
+  arm_max_us_ = max_us;
+}
+
 void FlightCore::reset() {
   estimator_.reset();
+  arm_min_us_ = rt_.config.arm_min_us;
+  arm_max_us_ = rt_.config.arm_max_us;
+  msp_arming_disabled_ = false;
   received_.fill(0);
   channels_ = {1500, 1500, 1500, 1000, 1000, 1000, 1000, 1000};
   last_valid_ = channels_;
@@ -108,6 +116,7 @@ void FlightCore::updateArming(double now_s) {
   if (rx_lost_ || now_s - rx_good_since_s_ < c.failsafe_recovery_s)
     flags |= arming_block::kRxFailsafe;
   if (failsafe_stage2_) flags |= arming_block::kFailsafe;
+  if (msp_arming_disabled_) flags |= arming_block::kMsp;
   if (!armed_) {
     if (channels_[kThrottle] >= c.mincheck_us) flags |= arming_block::kThrottle;
     const sim::Vec3 up_body = estimator_.attitude().conjugate() * sim::Vec3::UnitZ();
@@ -115,7 +124,7 @@ void FlightCore::updateArming(double now_s) {
     if (tilt_deg > c.small_angle_deg) flags |= arming_block::kAngle;
   }
   const double aux1 = channels_[kAux1];
-  const bool switch_high = aux1 >= c.arm_min_us && aux1 <= c.arm_max_us;
+  const bool switch_high = aux1 >= arm_min_us_ && aux1 <= arm_max_us_;
   if (!armed_) {
     if (!switch_high) {
       arm_switch_latched_ = false;

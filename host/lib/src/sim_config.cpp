@@ -83,3 +83,39 @@ sim::AirframeModel airframeModelFrom(const Config& c) {
 }
 
 }  // namespace host
+
+namespace host {
+
+hil::VirtualFcConfig fcConfigFrom(const Config& c) {
+  hil::VirtualFcConfig f;
+  f.loop_hz = c.getDouble("fc.loop_hz");
+  const auto& mode = c.getString("fc.mode");
+  if (mode == "angle") {
+    f.mode = hil::FlightMode::Angle;
+  } else if (mode == "acro") {
+    f.mode = hil::FlightMode::Acro;
+  } else {
+    throw ConfigError("fc.mode: '" + mode + "' is neither angle nor acro");
+  }
+  const char* axes[3] = {"roll", "pitch", "yaw"};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::string k = std::string("fc.") + axes[a];
+    f.pid[a] = {c.getDouble(k + "_p"), c.getDouble(k + "_i"), c.getDouble(k + "_d"),
+                c.getDouble(k + "_f")};
+    f.rates[a] = {c.getDouble("fc.rc_rate"), c.getDouble("fc.super_rate"), 0.0};
+  }
+  f.angle_limit_deg = c.getDouble("fc.angle_limit_deg");
+  f.level_p = c.getDouble("fc.level_p");
+  f.dterm_lpf_hz = c.getDouble("fc.dterm_lpf_hz");
+  f.rc_smoothing_hz = c.getDouble("fc.rc_smoothing_hz");
+  f.motor_idle = c.getDouble("fc.motor_idle");
+  f.airmode = c.getBool("fc.airmode");
+  try {
+    (void)hil::compileFcConfig(f);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("[fc]: ") + e.what());
+  }
+  return f;
+}
+
+}  // namespace host

@@ -20,6 +20,7 @@ inline constexpr std::uint32_t kRxFailsafe = 1u << 2;
 inline constexpr std::uint32_t kThrottle = 1u << 7;
 inline constexpr std::uint32_t kAngle = 1u << 8;
 inline constexpr std::uint32_t kCalibrating = 1u << 12;
+inline constexpr std::uint32_t kMsp = 1u << 16;
 inline constexpr std::uint32_t kArmSwitch = 1u << 29;
 inline constexpr std::uint8_t kFlagCount = 30;
 }  // namespace arming_block
@@ -43,6 +44,12 @@ class FlightCore {
   void update(double now_s);
   /// Forced disarm (MSP, leaving HITL); the arm switch must be cycled before arming again.
   void disarm();
+  /// The AUX1 range that arms (MSP_SET_MODE_RANGE); starts as the config's.
+  void setArmRange(int min_us, int max_us);
+  int armMinUs() const { return arm_min_us_; }
+  int armMaxUs() const { return arm_max_us_; }
+  /// MSP_SET_ARMING_DISABLED: an external blocker (Betaflight's MSP flag, bit 16).
+  void setArmingDisabledByMsp(bool disabled) { msp_arming_disabled_ = disabled; }
 
   bool armed() const { return armed_; }
   std::uint32_t armingDisableFlags() const { return arming_flags_; }
@@ -51,6 +58,9 @@ class FlightCore {
   const std::array<double, 4>& motors() const { return motors_; }
   const MixerInput& mixerInput() const { return mixer_in_; }
   const sim::Quat& attitude() const { return estimator_.attitude(); }
+  /// The held sensor values (body FLU, SI).
+  const sim::Vec3& gyro() const { return gyro_radps_; }
+  const sim::Vec3& acc() const { return acc_mps2_; }
   /// Channels after failsafe substitution, internal order, microseconds.
   const std::array<double, kChannels>& channels() const { return channels_; }
   const VirtualFcRuntime& runtime() const { return rt_; }
@@ -76,6 +86,9 @@ class FlightCore {
   // arming
   bool armed_ = false;
   bool arm_switch_latched_ = false;
+  bool msp_arming_disabled_ = false;
+  int arm_min_us_ = 1700;
+  int arm_max_us_ = 2100;
   std::uint32_t arming_flags_ = 0;
   // control
   sim::Vec3 gyro_radps_{0, 0, 0};

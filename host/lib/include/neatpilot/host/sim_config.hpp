@@ -1,6 +1,7 @@
-// Configuration -> the physics module's plain specs.
+// Configuration -> the physics module's and the virtual FC's plain specs.
 #pragma once
 
+#include "neatpilot/hil/fc_config.hpp"
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/sim/airframe.hpp"
 #include "neatpilot/sim/randomization.hpp"
@@ -13,5 +14,7 @@ sim::EnvironmentSpec environmentFrom(const Config& c);
 sim::RandomizationSpec randomizationFrom(const Config& c);
 /// Compiles the configured airframe; a spec the physics rejects becomes a ConfigError.
 sim::AirframeModel airframeModelFrom(const Config& c);
+/// The virtual FC's tune ([fc]); a tune it rejects becomes a ConfigError.
+hil::VirtualFcConfig fcConfigFrom(const Config& c);
 
 }  // namespace host

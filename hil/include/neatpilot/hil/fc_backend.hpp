@@ -1,0 +1,48 @@
+// One interface for every way of reaching a flight controller. The session loop calls it once
+// per FC period with the synthetic sensors and gets the motor outputs back.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "neatpilot/msp/client.hpp"
+#include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/imu_model.hpp"
+
+namespace hil {
+
+/// What the FC is given each period (all SI, world ENU / body FLU).
+struct FcSensors {
+  sim::ImuSample imu;
+  sim::Quat attitude = sim::Quat::Identity();  // truth, for firmware that takes it
+  double altitude_m = 0;
+  double battery_v = 16.8;
+};
+
+struct FcOutput {
+  sim::MotorCommand motors{};  // normalised 0..1
+  bool armed = false;
+};
+
+class FcBackend {
+ public:
+  virtual ~FcBackend() = default;
+  virtual std::string describe() const = 0;
+  /// True when the FC advances exactly one period per exchange (loopback); false when it runs
+  /// on its own clock and the session must pace itself (hardware, SITL).
+  virtual bool lockstep() const = 0;
+  /// The FC period the backend expects exchanges at.
+  virtual double periodS() const = 0;
+  /// Connects, checks the FC can do what is needed, enables HITL. Throws with a clear reason.
+  virtual void start() = 0;
+  virtual FcOutput exchange(const FcSensors& sensors) = 0;
+  /// Sticks in transmitter order (AETR), microseconds, AUX1 at index 4.
+  virtual void sendRc(std::span<const std::uint16_t> aetr) = 0;
+  /// Disarms and leaves HITL. Safe on every exit path: never throws, may be called twice.
+  virtual void stop() noexcept = 0;
+  virtual msp::ClientStats linkStats() const = 0;
+};
+
+}  // namespace hil

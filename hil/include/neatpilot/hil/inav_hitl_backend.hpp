@@ -1,0 +1,55 @@
+// INAV's HITL over MSP: MSP_SIMULATOR carries the synthetic IMU and baro each period,
+// MSP_SET_RAW_RC the sticks, MSP_MOTOR brings the motor outputs back (the MSP_SIMULATOR reply
+// holds mixer inputs, not motors). The same code drives a USB board, INAV SITL over TCP, and
+// neatpilot's virtual FC (on a pty, over TCP, or in process in lockstep).
+#pragma once
+
+#include <memory>
+
+#include "neatpilot/hil/fc_backend.hpp"
+#include "neatpilot/msp/client.hpp"
+
+namespace hil {
+
+struct InavHitlOptions {
+  bool lockstep = false;
+  double period_s = 0.01;  // 100 Hz: about what an F4 board's serial task serves
+  msp::ClientOptions client{};
+  int motor_min_us = 1000;  // MSP_MOTOR value of a stopped motor and of full power
+  int motor_max_us = 2000;
+  bool provision = false;  // set a missing ARM range over MSP instead of refusing
+};
+
+/// The FC could be reached but cannot fly this way; the message says what to change.
+class FcNotReady : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class InavHitlBackend final : public FcBackend {
+ public:
+  InavHitlBackend(msp::Transport& transport, InavHitlOptions options);
+  ~InavHitlBackend() override;
+
+  std::string describe() const override;
+  bool lockstep() const override { return options_.lockstep; }
+  double periodS() const override { return options_.period_s; }
+  void start() override;
+  FcOutput exchange(const FcSensors& sensors) override;
+  void sendRc(std::span<const std::uint16_t> aetr) override;
+  void stop() noexcept override;
+  msp::ClientStats linkStats() const override { return client_.stats(); }
+  const std::string& firmware() const { return firmware_; }
+
+ private:
+  void checkArmRange();
+
+  msp::Transport& transport_;
+  InavHitlOptions options_;
+  msp::Client client_;
+  std::string firmware_;
+  bool hitl_on_ = false;
+  bool stopped_ = false;
+};
+
+}  // namespace hil

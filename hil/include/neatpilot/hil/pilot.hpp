@@ -1,0 +1,31 @@
+// A pilot: reads the IMU (and, for the baseline, ground truth) and moves four sticks.
+#pragma once
+
+#include "neatpilot/sim/imu_model.hpp"
+#include "neatpilot/sim/sim_state.hpp"
+
+namespace hil {
+
+struct PilotInput {
+  double time_s = 0;
+  const sim::ImuSample* imu = nullptr;
+  const sim::SimState* truth = nullptr;  // only hand-written reference pilots may read this
+  sim::Vec3 target_m{0, 0, 1};
+};
+
+/// Stick positions in microseconds (1000..2000, centre 1500).
+struct Sticks {
+  double roll_us = 1500;
+  double pitch_us = 1500;
+  double yaw_us = 1500;
+  double throttle_us = 1000;
+};
+
+class Pilot {
+ public:
+  virtual ~Pilot() = default;
+  virtual void reset() {}
+  virtual Sticks act(const PilotInput& in) = 0;
+};
+
+}  // namespace hil

@@ -1,0 +1,79 @@
+// The session loop: fixed-step physics, the FC and the pilot at their own rates (integer
+// multiples of dt), in lockstep with the loopback or paced by a clock against hardware and SITL.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "neatpilot/hil/fc_backend.hpp"
+#include "neatpilot/hil/pilot.hpp"
+#include "neatpilot/sim/simulator.hpp"
+
+namespace hil {
+
+struct SessionSpec {
+  double duration_s = 45;
+  double pilot_hz = 100;
+  double telemetry_hz = 100;
+  double arm_at_s = 0.8;  // AUX1 goes high here; the throttle stays low until the FC has armed
+  sim::Vec3 target_m{0, 0, 1};
+  // episode events: thresholds the paper leaves open
+  double hover_radius_m = 0.3;
+  double deflection_limit_deg = 45;  // tilt
+  double alignment_limit_deg = 30;   // heading away from the start heading
+};
+
+/// One telemetry row (SI, world ENU / body FLU, degrees for angles).
+struct TelemetryRow {
+  double time_s;
+  sim::Vec3 position_m, velocity_mps;
+  double roll_deg, pitch_deg, yaw_deg;
+  sim::Vec3 rates_radps;
+  sim::Vec3 imu_acc_mps2, imu_gyro_radps;
+  Sticks sticks;
+  bool aux1_high;
+  sim::MotorCommand motors;
+  bool armed;
+};
+
+class TelemetrySink {
+ public:
+  virtual ~TelemetrySink() = default;
+  virtual void record(const TelemetryRow& row) = 0;
+};
+
+struct EpisodeEvents {
+  std::uint32_t ground_touchdowns = 0;
+  std::uint32_t boundary_exits = 0;
+  std::uint32_t deflection_events = 0;  // crossings of the tilt limit
+  std::uint32_t alignment_events = 0;   // crossings of the heading limit
+  double time_near_target_s = 0;        // within hover_radius_m
+  double max_tilt_deg = 0;
+  double final_distance_m = 0;
+  double mean_distance_after_takeoff_m = 0;  // from arm_at_s + 5 s on
+  double max_distance_after_takeoff_m = 0;
+};
+
+enum class SessionEnd { Completed, Diverged, LinkLost, Interrupted };
+const char* sessionEndName(SessionEnd e);
+
+struct SessionResult {
+  SessionEnd end = SessionEnd::Completed;
+  std::string reason;  // for LinkLost: the transport's message
+  double flown_s = 0;  // simulated seconds
+  double wall_s = 0;
+  bool was_armed = false;
+  EpisodeEvents events;
+  std::uint64_t fc_exchanges = 0;
+  double exchange_hz = 0;          // achieved against a real-time FC
+  double exchange_latency_ms = 0;  // mean
+  double exchange_jitter_ms = 0;   // standard deviation of the exchange period
+};
+
+/// Flies one episode. `stop` (may be null) ends it early as Interrupted, e.g. on Ctrl-C. The
+/// backend must be started; the session never stops it (the caller does, on every path).
+SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const SessionSpec& spec,
+                         TelemetrySink* telemetry, const std::atomic<bool>* stop);
+
+}  // namespace hil

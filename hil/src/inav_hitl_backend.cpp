@@ -1,0 +1,129 @@
+#include "neatpilot/hil/inav_hitl_backend.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "neatpilot/hil/inav_units.hpp"
+#include "neatpilot/hil/virtual_fc.hpp"
+#include "neatpilot/msp/messages.hpp"
+
+namespace hil {
+namespace {
+
+constexpr std::uint16_t kHitlFlags = msp::sim_flag::kEnable | msp::sim_flag::kUseImu |
+                                     msp::sim_flag::kExtBatteryVoltage |
+                                     msp::sim_flag::kExtendedFlags;
+
+}  // namespace
+
+InavHitlBackend::InavHitlBackend(msp::Transport& transport, InavHitlOptions options)
+    : transport_(transport), options_(options), client_(transport, options.client) {}
+
+InavHitlBackend::~InavHitlBackend() {
+  stop();
+}
+
+std::string InavHitlBackend::describe() const {
+  return "INAV HITL on " + transport_.describe();
+}
+
+void InavHitlBackend::checkArmRange() {
+  const auto ids = client_.get<msp::BoxIds>();
+  const auto ranges = client_.get<msp::ModeRanges>();
+  for (const auto& r : ranges.ranges) {
+    if (r.permanent_id == 0 && r.aux_index == 0 && r.enabled() &&
+        msp::modeRangeUsFromStep(r.start_step) <= 1800 &&
+        msp::modeRangeUsFromStep(r.end_step) >= 1900) {
+      return;  // ARM on AUX1 covering the 2000 us neatpilot sends
+    }
+  }
+  if (std::find(ids.ids.begin(), ids.ids.end(), 0) == ids.ids.end()) {
+    throw FcNotReady(transport_.describe() + ": the FC has no ARM mode at all");
+  }
+  if (!options_.provision) {
+    throw FcNotReady(transport_.describe() +
+                     ": no ARM mode range on AUX1; set one in the configurator (ARM on AUX1, "
+                     "1700..2100 us) or run again with --provision");
+  }
+  msp::SetModeRange arm;
+  arm.slot = 0;
+  arm.range = {0, 0, msp::modeRangeStepFromUs(1700), msp::modeRangeStepFromUs(2100)};
+  client_.set(arm);
+}
+
+void InavHitlBackend::start() {
+  stopped_ = false;
+  firmware_ = client_.get<msp::FcVariant>().code;
+  const auto version = client_.get<msp::FcVersion>();
+  if (firmware_ == "INAV") {
+    if (version.major < 6) {
+      throw FcNotReady(transport_.describe() + ": INAV " + version.toString() +
+                       " has no MSP_SIMULATOR; HITL needs INAV 6 or later");
+    }
+  } else if (firmware_ == "BTFL") {
+    throw FcNotReady(transport_.describe() +
+                     ": a Betaflight board takes no synthetic IMU, so it cannot fly in the loop; "
+                     "flash INAV for HITL, or use --fc betaflight-sitl or --fc loopback");
+  } else if (firmware_ != kVirtualFcVariant) {
+    throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
+                     "' is not INAV; neatpilot's HITL needs INAV 6 or later");
+  }
+  checkArmRange();
+  client_.set(msp::SimulatorRequest::toggle(true));
+  hitl_on_ = true;
+}
+
+FcOutput InavHitlBackend::exchange(const FcSensors& s) {
+  msp::SimulatorRequest req;
+  req.flags = kHitlFlags;
+  req.attitude_decideg = inavAttitudeDecideg(s.attitude);
+  req.acc_millig = inavAccMilliG(s.imu.specific_force_mps2);
+  req.gyro_dps_x16 = inavGyroDpsX16(s.imu.gyro_radps);
+  req.baro_pa = isaPressurePa(s.altitude_m);
+  req.mag = {16000, 0, 0};  // a level compass pointing north: all zero would read as a failure
+  req.vbat_decivolt =
+      static_cast<std::uint8_t>(std::clamp(std::lround(s.battery_v * 10), 0L, 255L));
+  std::array<std::uint8_t, 64> payload{};
+  msp::Writer w(payload);
+  req.encode(w);
+  const auto reply = client_.request(msp::id::kInavSimulator, w.written());
+  FcOutput out;
+  if (reply.direction == msp::Direction::Response) {
+    if (const auto r = msp::SimulatorReply::decode(reply.payload)) out.armed = r->armed();
+  }
+  const auto motors = client_.get<msp::Motor>();
+  const double span = options_.motor_max_us - options_.motor_min_us;
+  for (std::size_t i = 0; i < out.motors.size() && i < motors.count; ++i) {
+    out.motors[i] = std::clamp((motors.value[i] - options_.motor_min_us) / span, 0.0, 1.0);
+  }
+  if (!out.armed) out.motors.fill(0.0);
+  return out;
+}
+
+void InavHitlBackend::sendRc(std::span<const std::uint16_t> aetr) {
+  msp::SetRawRc rc;
+  rc.count = static_cast<std::uint8_t>(std::min(aetr.size(), msp::SetRawRc::kMaxChannels));
+  std::copy_n(aetr.begin(), rc.count, rc.channel_us.begin());
+  client_.set(rc);
+}
+
+void InavHitlBackend::stop() noexcept {
+  if (stopped_) return;
+  stopped_ = true;
+  // disarm with the switch first, then leave HITL (which disarms too); each may fail if the
+  // link is gone, and neither failure may hide the other
+  try {
+    const std::array<std::uint16_t, 8> safe{1500, 1500, 1000, 1500, 1000, 1000, 1000, 1000};
+    sendRc(safe);
+  } catch (...) {
+  }
+  if (hitl_on_) {
+    try {
+      client_.set(msp::SimulatorRequest::toggle(false));
+      hitl_on_ = false;
+    } catch (...) {
+    }
+  }
+}
+
+}  // namespace hil

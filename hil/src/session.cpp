@@ -1,0 +1,177 @@
+#include "neatpilot/hil/session.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+namespace hil {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+int decimation(double rate_hz, double dt_s, const char* what) {
+  const double ratio = 1.0 / (rate_hz * dt_s);
+  const int n = static_cast<int>(std::lround(ratio));
+  if (n < 1 || std::abs(ratio - n) > 1e-6) {
+    throw std::invalid_argument(std::string(what) +
+                                " must be an integer fraction of the physics rate");
+  }
+  return n;
+}
+
+std::uint16_t us(double v) {
+  return static_cast<std::uint16_t>(std::lround(std::clamp(v, 1000.0, 2000.0)));
+}
+
+}  // namespace
+
+const char* sessionEndName(SessionEnd e) {
+  switch (e) {
+    case SessionEnd::Completed:
+      return "completed";
+    case SessionEnd::Diverged:
+      return "diverged";
+    case SessionEnd::LinkLost:
+      return "link lost";
+    case SessionEnd::Interrupted:
+      return "interrupted";
+  }
+  return "?";
+}
+
+SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const SessionSpec& spec,
+                         TelemetrySink* telemetry, const std::atomic<bool>* stop) {
+  using clock = std::chrono::steady_clock;
+  const double dt = sim.model().dt_s;
+  const int fc_every = decimation(1.0 / fc.periodS(), dt, "the FC period");
+  const int pilot_every = decimation(spec.pilot_hz, dt, "the pilot rate");
+  const int telemetry_every = decimation(spec.telemetry_hz, dt, "the telemetry rate");
+  const auto steps = static_cast<std::uint64_t>(std::llround(spec.duration_s / dt));
+  const double settle_s = spec.arm_at_s + 5.0;
+
+  SessionResult result;
+  pilot.reset();
+  FcOutput out{};
+  Sticks sticks{};
+  bool aux1 = false;
+  bool tilted = false, misaligned = false;
+  double distance_sum = 0;
+  std::uint64_t distance_samples = 0;
+  const auto wall_start = clock::now();
+  auto last_exchange = wall_start;
+  double period_sum = 0, period_sq = 0, latency_sum = 0;
+
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    if (stop && stop->load(std::memory_order_relaxed)) {
+      result.end = SessionEnd::Interrupted;
+      result.reason = "stopped by the user";
+      break;
+    }
+    const auto& s = sim.state();
+    const double t = static_cast<double>(k) * dt;
+    if (!fc.lockstep()) {
+      // real time: the simulated clock may not run ahead of the wall clock
+      const auto due = wall_start + std::chrono::duration_cast<clock::duration>(
+                                        std::chrono::duration<double>(t));
+      std::this_thread::sleep_until(due);
+    }
+    try {
+      if (k % static_cast<std::uint64_t>(pilot_every) == 0) {
+        PilotInput in{t, &s.imu.sample, &s, spec.target_m};
+        sticks = pilot.act(in);
+        aux1 = t >= spec.arm_at_s;
+        // arming needs the throttle low: the pilot gets it once the FC says it is armed
+        const double throttle = out.armed ? sticks.throttle_us : 1000.0;
+        const std::array<std::uint16_t, 8> aetr{us(sticks.roll_us),
+                                                us(sticks.pitch_us),
+                                                us(throttle),
+                                                us(sticks.yaw_us),
+                                                static_cast<std::uint16_t>(aux1 ? 2000 : 1000),
+                                                1000,
+                                                1000,
+                                                1000};
+        fc.sendRc(aetr);
+      }
+      if (k % static_cast<std::uint64_t>(fc_every) == 0) {
+        FcSensors sensors{s.imu.sample, s.attitude, s.position_m.z(), s.battery.voltage_v};
+        const auto before = clock::now();
+        out = fc.exchange(sensors);
+        const auto after = clock::now();
+        ++result.fc_exchanges;
+        if (!fc.lockstep()) {
+          const double period = std::chrono::duration<double>(before - last_exchange).count();
+          if (result.fc_exchanges > 1) {
+            period_sum += period;
+            period_sq += period * period;
+          }
+          latency_sum += std::chrono::duration<double, std::milli>(after - before).count();
+          last_exchange = before;
+        }
+        result.was_armed = result.was_armed || out.armed;
+      }
+    } catch (const msp::TransportError& e) {
+      result.end = SessionEnd::LinkLost;
+      result.reason = e.what();
+      break;
+    } catch (const msp::ClientError& e) {
+      result.end = SessionEnd::LinkLost;
+      result.reason = e.what();
+      break;
+    }
+
+    sim.step(out.motors);
+    const auto& n = sim.state();
+    result.flown_s = n.time_s;
+    if (n.diverged) {
+      result.end = SessionEnd::Diverged;
+      result.reason = "the physics diverged";
+      break;
+    }
+
+    // episode events
+    const auto e = sim::eulerFromQuat(n.attitude);
+    const double tilt =
+        std::acos(std::clamp((n.attitude * sim::Vec3::UnitZ()).z(), -1.0, 1.0)) * kRadToDeg;
+    result.events.max_tilt_deg = std::max(result.events.max_tilt_deg, tilt);
+    const bool now_tilted = tilt > spec.deflection_limit_deg;
+    if (now_tilted && !tilted) ++result.events.deflection_events;
+    tilted = now_tilted;
+    const bool now_misaligned = std::abs(e.yaw_rad) * kRadToDeg > spec.alignment_limit_deg;
+    if (now_misaligned && !misaligned) ++result.events.alignment_events;
+    misaligned = now_misaligned;
+    const double distance = (n.position_m - spec.target_m).norm();
+    if (distance <= spec.hover_radius_m) result.events.time_near_target_s += dt;
+    if (n.time_s >= settle_s) {
+      distance_sum += distance;
+      ++distance_samples;
+      result.events.max_distance_after_takeoff_m =
+          std::max(result.events.max_distance_after_takeoff_m, distance);
+    }
+    result.events.final_distance_m = distance;
+
+    if (telemetry && k % static_cast<std::uint64_t>(telemetry_every) == 0) {
+      telemetry->record({n.time_s, n.position_m, n.velocity_mps, e.roll_rad * kRadToDeg,
+                         e.pitch_rad * kRadToDeg, e.yaw_rad * kRadToDeg, n.angular_velocity_radps,
+                         n.imu.sample.specific_force_mps2, n.imu.sample.gyro_radps, sticks, aux1,
+                         out.motors, out.armed});
+    }
+  }
+  const auto& fin = sim.state();
+  result.events.ground_touchdowns = fin.events.ground_touchdowns;
+  result.events.boundary_exits = fin.events.boundary_exits;
+  result.events.mean_distance_after_takeoff_m =
+      distance_samples ? distance_sum / static_cast<double>(distance_samples) : 0;
+  result.wall_s = std::chrono::duration<double>(clock::now() - wall_start).count();
+  if (!fc.lockstep() && result.fc_exchanges > 1) {
+    const double n = static_cast<double>(result.fc_exchanges - 1);
+    const double mean = period_sum / n;
+    result.exchange_hz = mean > 0 ? 1.0 / mean : 0;
+    result.exchange_jitter_ms = std::sqrt(std::max(0.0, period_sq / n - mean * mean)) * 1e3;
+    result.exchange_latency_ms = latency_sum / static_cast<double>(result.fc_exchanges);
+  }
+  return result;
+}
+
+}  // namespace hil

@@ -1,0 +1,302 @@
+#include "neatpilot/hil/virtual_fc.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "neatpilot/hil/inav_units.hpp"
+#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/fc_flags.hpp"
+
+namespace hil {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr std::uint8_t kBoxArm = 0, kBoxAngle = 1, kBoxFailsafe = 27;  // permanent box ids
+constexpr std::array<std::uint8_t, 3> kBoxIds{kBoxArm, kBoxAngle, kBoxFailsafe};
+constexpr std::size_t kModeRangeSlots = 20;
+
+// Betaflight blockers onto INAV's armingFlags bits, for MSP2_INAV_STATUS
+constexpr std::pair<std::uint32_t, std::uint32_t> kInavBlockers[] = {
+    {arming_block::kFailsafe, 1u << 7},     // FAILSAFE_SYSTEM
+    {arming_block::kAngle, 1u << 8},        // NOT_LEVEL
+    {arming_block::kCalibrating, 1u << 9},  // SENSORS_CALIBRATING
+    {arming_block::kArmSwitch, 1u << 14},   // ARM_SWITCH
+    {arming_block::kRxFailsafe, 1u << 18},  // RC_LINK
+    {arming_block::kThrottle, 1u << 19},    // THROTTLE
+    {arming_block::kMsp, 1u << 26},         // INVALID_SETTING: the nearest INAV has
+};
+
+std::uint16_t motorUs(double normalised) {
+  return static_cast<std::uint16_t>(
+      std::lround(1000.0 + 1000.0 * std::clamp(normalised, 0.0, 1.0)));
+}
+
+}  // namespace
+
+VirtualFc::VirtualFc(const VirtualFcRuntime& runtime, bool lockstep)
+    : rt_(runtime), lockstep_(lockstep), core_(runtime), decoder_(msp::kFcMaxRequestPayload) {}
+
+void VirtualFc::reboot() {
+  core_.reset();
+  now_s_ = 0;
+  hitl_ = false;
+  baro_pa_ = 101325;
+  motor_test_us_.fill(1000);
+  decoder_.reset();
+}
+
+void VirtualFc::runLoop(double now_s) {
+  now_s_ = now_s;
+  core_.update(now_s);
+  ++stats_.loops;
+}
+
+std::array<double, 4> VirtualFc::motorOutputs() const {
+  if (core_.armed()) return core_.motors();
+  std::array<double, 4> test{};
+  for (std::size_t i = 0; i < 4; ++i) test[i] = (motor_test_us_[i] - 1000.0) / 1000.0;
+  return test;
+}
+
+void VirtualFc::receive(std::span<const std::uint8_t> bytes, msp::Transport& reply_to) {
+  std::size_t pos = 0;
+  while (pos < bytes.size()) {
+    msp::DecodeEvent event;
+    pos += decoder_.feed(bytes.subspan(pos), event);
+    if (event != msp::DecodeEvent::Frame) continue;
+    const msp::FrameView request = decoder_.frame();
+    if (request.direction != msp::Direction::Request) continue;
+    ++stats_.requests;
+    msp::Writer w(payload_);
+    const MspResult result = handle(request, w);
+    reply(request, result, w.written(), reply_to);
+    if (reboot_pending_) {
+      reboot_pending_ = false;
+      reboot();
+    }
+  }
+}
+
+void VirtualFc::reply(const msp::FrameView& request, MspResult result,
+                      std::span<const std::uint8_t> payload, msp::Transport& reply_to) {
+  if (result == MspResult::NoReply) return;
+  if (request.version == msp::Version::V2 && (request.flags & msp::kFlagDontReply)) return;
+  const bool ok = result == MspResult::Ack;
+  if (!ok) ++stats_.error_replies;
+  const auto body = ok ? payload : std::span<const std::uint8_t>{};
+  const msp::FrameHeader h{msp::replyVersionFor(request.version, body.size()),
+                           ok ? msp::Direction::Response : msp::Direction::Error, request.cmd, 0};
+  if (const auto n = msp::encodeFrame(h, body, frame_)) {
+    reply_to.write(std::span<const std::uint8_t>(frame_.data(), *n));
+  }
+}
+
+msp::StatusFields VirtualFc::statusFields() const {
+  msp::StatusFields s;
+  s.cycle_time_us = static_cast<std::uint16_t>(std::lround(rt_.dt_s * 1e6));
+  s.sensors = (1u << 0) | (1u << 1) | (1u << 5);  // acc, baro, gyro
+  std::uint32_t modes = 0;
+  if (core_.armed()) modes |= 1u << 0;
+  if (rt_.config.mode == FlightMode::Angle) modes |= 1u << 1;
+  if (core_.failsafeActive()) modes |= 1u << 2;
+  s.mode_flags = modes;
+  s.has_arming_flags = true;
+  s.cpu_load_percent = 0;
+  s.pid_profile_count = 1;
+  s.arming_disable_flag_count = arming_block::kFlagCount;
+  s.arming_disable_flags = core_.armingDisableFlags();
+  s.rate_profile_count = 1;
+  s.battery_profile_count = 1;
+  return s;
+}
+
+std::uint32_t VirtualFc::inavArmingFlags() const {
+  std::uint32_t flags = 0;
+  if (core_.armed()) flags |= msp::kInavArmed | (1u << 3);  // ARMED, WAS_EVER_ARMED
+  if (hitl_) flags |= msp::kInavSimulatorModeHitl;
+  for (const auto& [bf, inav] : kInavBlockers) {
+    if (core_.armingDisableFlags() & bf) flags |= inav;
+  }
+  return flags;
+}
+
+MspResult VirtualFc::handle(const msp::FrameView& req, msp::Writer& w) {
+  using namespace msp;
+  switch (req.cmd) {
+    case id::kApiVersion:
+      ApiVersion{0, 1, 46}.encode(w);
+      return MspResult::Ack;
+    case id::kFcVariant:
+      FcVariant{kVirtualFcVariant}.encode(w);
+      return MspResult::Ack;
+    case id::kFcVersion:
+      FcVersion{0, 1, 0, ""}.encode(w);
+      return MspResult::Ack;
+    case id::kBoardInfo: {
+      BoardInfo b;
+      b.board_id = kVirtualFcVariant;
+      b.target_name = kVirtualFcTarget;
+      b.has_details = true;
+      b.board_name = "neatpilot virtual FC";
+      b.manufacturer_id = "NPLT";
+      b.gyro_rate_hz = static_cast<std::uint16_t>(std::lround(rt_.config.loop_hz));
+      b.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kBuildInfo:
+      BuildInfo{__DATE__, __TIME__, "npvfc01"}.encode(w);
+      return MspResult::Ack;
+    case id::kStatus:
+      Status{statusFields()}.encode(w);
+      return MspResult::Ack;
+    case id::kStatusEx:
+      StatusEx{statusFields()}.encode(w);
+      return MspResult::Ack;
+    case id::kInavStatus: {
+      InavStatus s;
+      s.cycle_time_us = static_cast<std::uint16_t>(std::lround(rt_.dt_s * 1e6));
+      s.sensors = (1u << 0) | (1u << 1);
+      s.arming_flags = inavArmingFlags();
+      s.box_mode_bytes = {
+          static_cast<std::uint8_t>(statusFields().mode_flags & 0xFF), 0, 0, 0, 0, 0, 0, 0};
+      s.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kBoxIds:
+      BoxIds{{kBoxIds.begin(), kBoxIds.end()}}.encode(w);
+      return MspResult::Ack;
+    case id::kBoxNames:
+      BoxNames{{"ARM", "ANGLE", "FAILSAFE"}}.encode(w);
+      return MspResult::Ack;
+    case id::kModeRanges: {
+      ModeRanges m;
+      m.ranges.resize(kModeRangeSlots);
+      m.ranges[0] = {kBoxArm, 0, modeRangeStepFromUs(core_.armMinUs()),
+                     modeRangeStepFromUs(core_.armMaxUs())};
+      m.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kSetModeRange: {
+      const auto m = SetModeRange::decode(req.payload);
+      if (!m || m->slot >= kModeRangeSlots) return MspResult::Error;
+      // only ARM on AUX1 drives this FC; other ranges are accepted and have no effect
+      if (m->range.permanent_id == kBoxArm && m->range.aux_index == 0 && m->range.enabled()) {
+        core_.setArmRange(modeRangeUsFromStep(m->range.start_step),
+                          modeRangeUsFromStep(m->range.end_step));
+      }
+      return MspResult::Ack;
+    }
+    case id::kRxMap:
+      RxMap{{0, 1, 3, 2, 4, 5, 6, 7}, 8}.encode(w);  // AETR
+      return MspResult::Ack;
+    case id::kRc: {
+      Rc rc;
+      rc.count = static_cast<std::uint8_t>(kChannels);
+      for (std::size_t i = 0; i < kChannels; ++i)
+        rc.channel_us[i] = static_cast<std::uint16_t>(std::lround(core_.channels()[i]));
+      rc.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kSetRawRc: {
+      const auto rc = SetRawRc::decode(req.payload);
+      if (!rc) return MspResult::Error;
+      core_.receiveRc(std::span<const std::uint16_t>(rc->channel_us.data(), rc->count), now_s_);
+      return MspResult::Ack;
+    }
+    case id::kMotor: {
+      Motor m;
+      m.count = 8;
+      const auto out = motorOutputs();
+      for (std::size_t i = 0; i < 4; ++i)
+        m.value[i] = core_.armed() ? motorUs(out[i]) : motor_test_us_[i];
+      m.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kSetMotor: {
+      const auto m = SetMotor::decode(req.payload);
+      if (!m) return MspResult::Error;
+      if (core_.armed()) return MspResult::Error;  // motor test only while disarmed
+      for (std::size_t i = 0; i < 4; ++i)
+        motor_test_us_[i] = std::clamp<std::uint16_t>(m->value[i], 1000, 2000);
+      return MspResult::Ack;
+    }
+    case id::kRawImu: {
+      // Betaflight 4.5 units: acc 2048 LSB per g, gyro 16.384 LSB per deg/s
+      RawImu imu;
+      for (int i = 0; i < 3; ++i) {
+        const auto axis = static_cast<std::size_t>(i);
+        imu.acc[axis] = saturateI16(core_.acc()[i] / sim::kStandardGravity * 2048.0);
+        imu.gyro[axis] = saturateI16(core_.gyro()[i] / kDegToRad * 16.384);
+      }
+      imu.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kAttitude: {
+      const auto a = inavAttitudeDecideg(core_.attitude());
+      Attitude{a[0], a[1], static_cast<std::int16_t>(a[2] / 10)}.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kAltitude: {
+      const double altitude_m = (1.0 - std::pow(baro_pa_ / 101325.0, 1.0 / 5.25588)) / 2.25577e-5;
+      Altitude{static_cast<std::int32_t>(std::lround(altitude_m * 100)), 0, false, 0}.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kSetArmingDisabled: {
+      const auto m = SetArmingDisabled::decode(req.payload);
+      if (!m) return MspResult::Error;
+      core_.setArmingDisabledByMsp(m->disable);
+      if (m->disable && core_.armed()) core_.disarm();
+      return MspResult::Ack;
+    }
+    case id::kReboot: {
+      const auto m = Reboot::decode(req.payload);
+      if (m && m->has_mode && m->mode != 0) return MspResult::Error;  // no bootloader here
+      w.u8(0);
+      reboot_pending_ = true;  // after the reply, as a real board does
+      return MspResult::Ack;
+    }
+    case id::kEepromWrite:
+    case id::kAccCalibration:
+      return MspResult::Ack;
+    case id::kInavSimulator:
+      return handleSimulator(req.payload, w);
+    default:
+      return MspResult::Unknown;
+  }
+}
+
+// INAV's HITL: ENABLE turns HITL on (and sensor data, when present, replaces the sensors); a
+// request without ENABLE leaves HITL and disarms.
+MspResult VirtualFc::handleSimulator(msp::Payload payload, msp::Writer& w) {
+  const auto req = msp::SimulatorRequest::decode(payload);
+  if (!req) return MspResult::Error;
+  ++stats_.simulator_frames;
+  if (!(req->flags & msp::sim_flag::kEnable)) {
+    if (hitl_) core_.disarm();
+    hitl_ = false;
+  } else {
+    hitl_ = true;
+    if (req->has_sensor_data) {
+      const sim::Vec3 acc = sim::Vec3(req->acc_millig[0], req->acc_millig[1], req->acc_millig[2]) *
+                            (sim::kStandardGravity / 1000.0);
+      const sim::Vec3 gyro =
+          sim::Vec3(req->gyro_dps_x16[0], req->gyro_dps_x16[1], req->gyro_dps_x16[2]) *
+          (kDegToRad / 16.0);
+      core_.setSensors(gyro, acc);
+      baro_pa_ = req->baro_pa;
+      if (lockstep_) runLoop(now_s_ + rt_.dt_s);
+    }
+  }
+  msp::SimulatorReply r;
+  const auto& mix = core_.mixerInput();
+  r.stabilized = {saturateI16(mix.roll * 1000), saturateI16(mix.pitch * 1000),
+                  saturateI16(mix.yaw * 1000),
+                  saturateI16(core_.armed() ? mix.throttle * 1000 - 500 : -500)};
+  r.status = static_cast<std::uint8_t>((stats_.simulator_frames & 0x07) |
+                                       (core_.armed() ? msp::SimulatorReply::kStatusArmed : 0));
+  r.attitude_decideg = inavAttitudeDecideg(core_.attitude());
+  r.encode(w);
+  return MspResult::Ack;
+}
+
+}  // namespace hil

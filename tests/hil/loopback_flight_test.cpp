@@ -1,0 +1,70 @@
+// Whole closed loop in process: physics -> MSP_SIMULATOR frames -> virtual FC -> MSP_MOTOR ->
+// physics, with the baseline pilot on MSP_SET_RAW_RC.
+#include <gtest/gtest.h>
+
+#include "../sim/sim_fixtures.hpp"
+#include "neatpilot/hil/baseline_pilot.hpp"
+#include "neatpilot/hil/inav_hitl_backend.hpp"
+#include "neatpilot/hil/loopback_link.hpp"
+#include "neatpilot/hil/session.hpp"
+#include "neatpilot/hil/virtual_fc.hpp"
+
+namespace {
+
+struct Loopback {
+  explicit Loopback(const sim::AirframeModel& m, const sim::EnvironmentSpec& e)
+      : model(m),
+        env(e),
+        fc_rt(hil::compileFcConfig({})),
+        fc(fc_rt, true),
+        link(fc),
+        backend(link, options()),
+        sim(model, env),
+        pilot(fc_rt.config, model) {}
+  hil::InavHitlOptions options() {
+    hil::InavHitlOptions o;
+    o.lockstep = true;
+    o.period_s = fc_rt.dt_s;
+    return o;
+  }
+  hil::SessionResult fly(double seconds, sim::Vec3 target, std::uint64_t seed = 1) {
+    sim::InitialPose ground;
+    ground.position_m = {0, 0, model.spec.collision_box_m.z() / 2};
+    sim.reset(ground, seed);
+    fc.reboot();
+    backend.start();
+    hil::SessionSpec spec;
+    spec.duration_s = seconds;
+    spec.target_m = target;
+    auto r = hil::runSession(sim, backend, pilot, spec, nullptr, nullptr);
+    backend.stop();
+    return r;
+  }
+  const sim::AirframeModel& model;
+  const sim::EnvironmentSpec& env;
+  hil::VirtualFcRuntime fc_rt;
+  hil::VirtualFc fc;
+  hil::LoopbackLink link;
+  hil::InavHitlBackend backend;
+  sim::Simulator sim;
+  hil::BaselinePilot pilot;
+};
+
+TEST(LoopbackFlight, BaselineHoversTheX500) {
+  const auto model = sim::compileAirframe(simtest::x500Spec(), 0.001);
+  const auto env = simtest::quietEnvironment();
+  Loopback lb(model, env);
+  const auto r = lb.fly(45, {0, 0, 1.5});
+  EXPECT_EQ(r.end, hil::SessionEnd::Completed) << r.reason;
+  EXPECT_TRUE(r.was_armed);
+  EXPECT_LT(r.events.max_distance_after_takeoff_m, 0.3);
+  EXPECT_LT(r.events.mean_distance_after_takeoff_m, 0.1);
+  std::printf("mean %.4f max %.4f near %.1f s tilt %.1f deg exchanges %llu\n",
+              r.events.mean_distance_after_takeoff_m, r.events.max_distance_after_takeoff_m,
+              r.events.time_near_target_s, r.events.max_tilt_deg,
+              static_cast<unsigned long long>(r.fc_exchanges));
+  EXPECT_FALSE(lb.fc.hitlActive());  // stop() left HITL
+  EXPECT_FALSE(lb.fc.core().armed());
+}
+
+}  // namespace
