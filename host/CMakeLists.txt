@@ -5,10 +5,12 @@ add_library(np_host_lib
   lib/src/bench_msp.cpp
   lib/src/config.cpp
   lib/src/fc_address.cpp
+  lib/src/fc_connection.cpp
   lib/src/fc_info.cpp
   lib/src/machine_info.cpp
   lib/src/settings_table.cpp
   lib/src/sim_config.cpp
+  lib/src/telemetry_csv.cpp
   lib/src/bench_physics.cpp)
 target_include_directories(np_host_lib PUBLIC lib/include)
 target_link_libraries(np_host_lib
@@ -22,6 +24,9 @@ add_executable(neatpilot
   app/cmd_bench.cpp
   app/cmd_dump_config.cpp
   app/cmd_fc_info.cpp
+  app/cmd_fly.cpp
+  app/cmd_vfc.cpp
+  app/interrupt.cpp
   app/cmd_ports.cpp)
 target_link_libraries(neatpilot PRIVATE np_host_lib np_fwexport Boost::program_options np_warnings)
 set_target_properties(neatpilot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -3,6 +3,7 @@ add_library(np_msp
   src/client.cpp
   src/decoder.cpp
   src/encoder.cpp
+  src/fd_transport.cpp
   src/fc_flags.cpp
   src/ids.cpp
   src/memory_transport.cpp

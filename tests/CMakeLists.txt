@@ -35,6 +35,7 @@ if(NEATPILOT_TESTS)
   np_add_test(test_host
     SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp host/betaflight_sitl_test.cpp
             host/airframes_test.cpp host/loopback_hover_test.cpp
+            host/fly_test.cpp
     LIBS np_host_lib np_msp_serial util)
   target_compile_definitions(test_host PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>")
   add_dependencies(test_host neatpilot)

@@ -35,5 +35,7 @@ int runPorts(int argc, char** argv);
 int runFcInfo(int argc, char** argv);
 int runBench(int argc, char** argv);
 int runDumpConfig(int argc, char** argv);
+int runFly(int argc, char** argv);
+int runVfc(int argc, char** argv);
 
 }  // namespace cli

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "cli_common.hpp"
+#include "neatpilot/hil/inav_hitl_backend.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/msp/client.hpp"
 #include "neatpilot/msp/transport.hpp"
@@ -20,6 +21,9 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"fc-info", cli::runFcInfo,
      "identify an FC over MSP: firmware, board, sensors, arming blockers"},
+    {"fly", cli::runFly, "fly one pilot against one FC backend; prints the flight summary"},
+    {"vfc", cli::runVfc,
+     "run the virtual FC as an MSP device: --pty prints its path, --tcp PORT listens"},
     {"ports", cli::runPorts, "list serial ports, optionally probe each for an MSP FC"},
     {"bench", cli::runBench, "measure throughput and print JSON"},
     {"dump-config", cli::runDumpConfig,
@@ -58,6 +62,9 @@ int main(int argc, char** argv) {
       std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
       return 2;
     } catch (const msp::TransportError& e) {
+      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      return 1;
+    } catch (const hil::FcNotReady& e) {
       std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
       return 1;
     } catch (const msp::ClientError& e) {

@@ -89,6 +89,7 @@ std::string unknownBit(std::uint32_t bit) {
 FcFamily familyFromVariant(std::string_view variant) {
   if (variant == "BTFL") return FcFamily::Betaflight;
   if (variant == "INAV") return FcFamily::Inav;
+  if (variant == "NPVF") return FcFamily::NeatpilotVirtual;
   return FcFamily::Unknown;
 }
 
@@ -98,6 +99,8 @@ std::string_view familyName(FcFamily family) {
       return "Betaflight";
     case FcFamily::Inav:
       return "INAV";
+    case FcFamily::NeatpilotVirtual:
+      return "neatpilot virtual FC";
     case FcFamily::Unknown:
       break;
   }

@@ -102,7 +102,9 @@ SerialTransport::SerialTransport(const std::string& path, int baud) : path_(path
 }
 
 SerialTransport::~SerialTransport() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  ::ioctl(fd_, TIOCNXCL);  // the exclusive mode outlives this fd on a tty others keep open
+  ::close(fd_);
 }
 
 void SerialTransport::write(std::span<const std::uint8_t> bytes) {

@@ -15,6 +15,7 @@
 
 #include "neatpilot/msp/decoder.hpp"
 #include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/fd_transport.hpp"
 #include "neatpilot/msp/tcp_transport.hpp"
 
 namespace nptest {
@@ -121,7 +122,7 @@ std::unique_ptr<ReplayServer> ReplayServer::pty() {
   s->address_ = std::string("serial:") + ::ptsname(master);
   ReplayServer* self = s.get();
   s->thread_ = std::thread([self] {
-    FdTransport conn(self->pty_master_fd_, "pty-master");
+    msp::FdTransport conn(::dup(self->pty_master_fd_), "pty-master");
     // a pty master reads EIO while no slave is open: keep serving until stopped
     while (!self->stop_) {
       self->fc_->serve(conn, self->stop_);
@@ -136,27 +137,6 @@ ReplayServer::~ReplayServer() {
   if (thread_.joinable()) thread_.join();
   if (listen_fd_ >= 0) ::close(listen_fd_);
   if (pty_master_fd_ >= 0) ::close(pty_master_fd_);
-}
-
-void FdTransport::write(std::span<const std::uint8_t> bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      throw msp::TransportError(msp::TransportErrorKind::Disconnected, name_ + ": write failed");
-    done += static_cast<std::size_t>(n);
-  }
-}
-
-std::size_t FdTransport::read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) {
-  pollfd p{fd_, POLLIN, 0};
-  const int rc = ::poll(&p, 1, static_cast<int>(timeout.count() / 1000));
-  if (rc <= 0) return 0;
-  const ssize_t n = ::read(fd_, out.data(), out.size());
-  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
-  if (n <= 0) throw msp::TransportError(msp::TransportErrorKind::Disconnected, name_ + ": closed");
-  return static_cast<std::size_t>(n);
 }
 
 }  // namespace nptest

@@ -52,17 +52,4 @@ class ReplayServer {
   std::thread thread_;
 };
 
-/// Transport over a raw file descriptor (a pty master); owns the fd.
-class FdTransport final : public msp::Transport {
- public:
-  explicit FdTransport(int fd, std::string name) : fd_(fd), name_(std::move(name)) {}
-  void write(std::span<const std::uint8_t> bytes) override;
-  std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override;
-  std::string describe() const override { return name_; }
-
- private:
-  int fd_;
-  std::string name_;
-};
-
 }  // namespace nptest

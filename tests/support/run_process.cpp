@@ -93,6 +93,23 @@ BackgroundProcess::~BackgroundProcess() {
   ::waitpid(pid_, nullptr, 0);
 }
 
+int BackgroundProcess::waitExit(double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (true) {
+    int status = 0;
+    if (pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    if (std::chrono::steady_clock::now() > deadline) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void BackgroundProcess::signal(int sig) {
+  if (pid_ > 0) ::kill(pid_, sig);
+}
+
 bool BackgroundProcess::running() {
   return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0;
 }

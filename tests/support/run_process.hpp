@@ -25,6 +25,10 @@ class BackgroundProcess {
   BackgroundProcess(const BackgroundProcess&) = delete;
   BackgroundProcess& operator=(const BackgroundProcess&) = delete;
   bool running();
+  /// Waits up to `timeout_s` for the program to end; its exit code (128 + signal when killed),
+  /// or -1 if it is still running.
+  int waitExit(double timeout_s);
+  void signal(int sig);
 
  private:
   int pid_ = -1;

@@ -42,6 +42,11 @@ void assessHitl(FcInfo& info, const msp::FcVersion& version) {
               : "Betaflight boards take no synthetic IMU: flash INAV for HITL, or use "
                 "--fc betaflight-sitl or --fc loopback";
       return;
+    case msp::FcFamily::NeatpilotVirtual:
+      info.hitl_capable = true;
+      info.hitl_note =
+          "neatpilot's virtual FC, which takes HITL as INAV does: use --fc " + info.address;
+      return;
     case msp::FcFamily::Unknown:
       info.hitl_note = "unknown firmware '" + info.variant +
                        "': neatpilot drives INAV (HITL) and Betaflight SITL";
@@ -96,6 +101,12 @@ FcInfo queryFcInfo(msp::Client& client) {
       info.active_modes = modeNames(box_names, bits);
     }
   } else if (const auto s = tryGet<msp::Status>(client)) {
+    if (info.family == msp::FcFamily::NeatpilotVirtual) {
+      // it speaks INAV's HITL too: its INAV status says whether HITL is on
+      if (const auto inav = tryGet<msp::InavStatus>(client)) {
+        info.hitl_active = (inav->arming_flags & msp::kInavSimulatorModeHitl) != 0;
+      }
+    }
     info.cycle_time_us = s->cycle_time_us;
     info.cpu_load_percent = s->cpu_load_percent;
     info.sensors = msp::sensorNames(info.family, s->sensors);

@@ -118,4 +118,26 @@ hil::VirtualFcConfig fcConfigFrom(const Config& c) {
   return f;
 }
 
+hil::SessionSpec sessionSpecFrom(const Config& c) {
+  hil::SessionSpec s;
+  s.duration_s = c.getDouble("scenario.duration_s");
+  s.pilot_hz = c.getDouble("scenario.pilot_hz");
+  s.telemetry_hz = c.getDouble("scenario.telemetry_hz");
+  s.arm_at_s = c.getDouble("scenario.arm_at_s");
+  s.target_m = {c.getDouble("scenario.target_x_m"), c.getDouble("scenario.target_y_m"),
+                c.getDouble("scenario.target_z_m")};
+  s.hover_radius_m = c.getDouble("scenario.hover_radius_m");
+  s.deflection_limit_deg = c.getDouble("scenario.deflection_limit_deg");
+  s.alignment_limit_deg = c.getDouble("scenario.alignment_limit_deg");
+  return s;
+}
+
+sim::InitialPose startPoseFrom(const Config& c, const sim::AirframeModel& model) {
+  const double z = c.getDouble("scenario.start_z_m");
+  if (z > 0) return sim::hoverPose(model, {0, 0, z});
+  sim::InitialPose ground;
+  ground.position_m = {0, 0, model.spec.collision_box_m.z() / 2};
+  return ground;
+}
+
 }  // namespace host

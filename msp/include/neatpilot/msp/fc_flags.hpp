@@ -8,9 +8,9 @@
 
 namespace msp {
 
-enum class FcFamily : std::uint8_t { Unknown, Betaflight, Inav };
+enum class FcFamily : std::uint8_t { Unknown, Betaflight, Inav, NeatpilotVirtual };
 
-/// From MSP_FC_VARIANT: "BTFL" is Betaflight, "INAV" is INAV.
+/// From MSP_FC_VARIANT: "BTFL" is Betaflight, "INAV" is INAV, "NPVF" neatpilot's virtual FC.
 FcFamily familyFromVariant(std::string_view variant);
 std::string_view familyName(FcFamily family);
 

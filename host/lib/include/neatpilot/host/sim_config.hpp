@@ -2,6 +2,7 @@
 #pragma once
 
 #include "neatpilot/hil/fc_config.hpp"
+#include "neatpilot/hil/session.hpp"
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/sim/airframe.hpp"
 #include "neatpilot/sim/randomization.hpp"
@@ -16,5 +17,9 @@ sim::RandomizationSpec randomizationFrom(const Config& c);
 sim::AirframeModel airframeModelFrom(const Config& c);
 /// The virtual FC's tune ([fc]); a tune it rejects becomes a ConfigError.
 hil::VirtualFcConfig fcConfigFrom(const Config& c);
+/// The episode ([scenario]).
+hil::SessionSpec sessionSpecFrom(const Config& c);
+/// Where an episode starts: on the ground, or hovering at scenario.start_z_m.
+sim::InitialPose startPoseFrom(const Config& c, const sim::AirframeModel& model);
 
 }  // namespace host

@@ -1,0 +1,147 @@
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "interrupt.hpp"
+#include "neatpilot/hil/baseline_pilot.hpp"
+#include "neatpilot/host/fc_connection.hpp"
+#include "neatpilot/host/sim_config.hpp"
+#include "neatpilot/host/telemetry_csv.hpp"
+
+namespace cli {
+namespace {
+
+// stops the backend (disarm, leave HITL) however the command ends
+struct StopOnExit {
+  hil::FcBackend& backend;
+  ~StopOnExit() { backend.stop(); }
+};
+
+nlohmann::json summary(const hil::SessionResult& r, const std::string& fc,
+                       const std::string& airframe, const msp::ClientStats& link) {
+  const auto& e = r.events;
+  return {{"fc", fc},
+          {"pilot", "baseline"},
+          {"airframe", airframe},
+          {"end", hil::sessionEndName(r.end)},
+          {"reason", r.reason},
+          {"flown_s", r.flown_s},
+          {"wall_s", r.wall_s},
+          {"x_realtime", r.wall_s > 0 ? r.flown_s / r.wall_s : 0.0},
+          {"armed", r.was_armed},
+          {"events",
+           {{"ground_touchdowns", e.ground_touchdowns},
+            {"boundary_exits", e.boundary_exits},
+            {"deflection_events", e.deflection_events},
+            {"alignment_events", e.alignment_events},
+            {"time_near_target_s", e.time_near_target_s},
+            {"max_tilt_deg", e.max_tilt_deg},
+            {"mean_distance_after_takeoff_m", e.mean_distance_after_takeoff_m},
+            {"max_distance_after_takeoff_m", e.max_distance_after_takeoff_m},
+            {"final_distance_m", e.final_distance_m}}},
+          {"link",
+           {{"exchanges", r.fc_exchanges},
+            {"exchange_hz", r.exchange_hz},
+            {"latency_ms", r.exchange_latency_ms},
+            {"jitter_ms", r.exchange_jitter_ms},
+            {"requests", link.requests},
+            {"timeouts", link.timeouts},
+            {"error_replies", link.error_replies}}}};
+}
+
+}  // namespace
+
+int runFly(int argc, char** argv) {
+  CommonOptions common;
+  std::string fc = "loopback", pilot_name = "baseline", telemetry_path;
+  double duration = 0;
+  std::uint64_t seed = 1;
+  bool provision = false, props_off = false;
+  po::options_description desc("fly options");
+  addCommonOptions(desc, common);
+  desc.add_options()("fc", po::value(&fc)->default_value("loopback"),
+                     "loopback, serial:PATH or tcp:HOST:PORT (INAV HITL)")(
+      "pilot", po::value(&pilot_name)->default_value("baseline"),
+      "baseline (genome:FILE arrives with training)")(
+      "duration", po::value(&duration), "seconds to fly (default scenario.duration_s)")(
+      "seed", po::value(&seed)->default_value(1), "seed of the episode's randomness")(
+      "telemetry", po::value(&telemetry_path), "write telemetry rows to this CSV file")(
+      "provision", po::bool_switch(&provision), "set a missing ARM range on the FC over MSP")(
+      "props-off", po::bool_switch(&props_off),
+      "confirm the propellers are off: needed to arm a real FC");
+  parse(argc, argv, desc);
+  if (common.help) {
+    printHelp(
+        "usage: neatpilot fly [--fc BACKEND] [--pilot baseline] [--duration S] [--telemetry FILE] "
+        "[--json]",
+        desc);
+    return 0;
+  }
+  auto config = setUp(common);
+  if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
+  if (pilot_name != "baseline") {
+    throw host::UsageError("--pilot " + pilot_name +
+                           ": only the baseline pilot exists in this build; "
+                           "genome: and exported: pilots arrive with training and export");
+  }
+  const auto model = host::airframeModelFrom(config);
+  const auto env = host::environmentFrom(config);
+  const auto spec = host::sessionSpecFrom(config);
+  const auto fc_config = host::fcConfigFrom(config);
+  const auto address = host::parseFcAddress(fc);
+  auto conn = host::openFc(address, config, provision);
+  auto& backend = *conn->backend;
+
+  sim::Simulator sim(model, env);
+  sim.reset(host::startPoseFrom(config, model), seed);
+  if (conn->vfc) conn->vfc->reboot();
+  const auto& interrupted = interruptFlag();
+  StopOnExit guard{backend};
+  backend.start();
+  if (backend.firmware() != hil::kVirtualFcVariant && !props_off) {
+    throw host::UsageError(backend.describe() +
+                           " is a real flight controller: remove the propellers, then "
+                           "run again with --props-off");
+  }
+  std::unique_ptr<host::TelemetryCsv> telemetry;
+  if (!telemetry_path.empty()) telemetry = std::make_unique<host::TelemetryCsv>(telemetry_path);
+  hil::BaselinePilot pilot(fc_config, model);
+  spdlog::info("fly: {} with the baseline pilot on {}, {} s", model.spec.name, backend.describe(),
+               spec.duration_s);
+  const auto result = hil::runSession(sim, backend, pilot, spec, telemetry.get(), &interrupted);
+  backend.stop();
+
+  const auto j = summary(result, backend.describe(), model.spec.name, backend.linkStats());
+  if (common.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    const auto& e = result.events;
+    std::cout << "flight     " << j["end"].get<std::string>() << " after " << result.flown_s
+              << " s (" << j["x_realtime"].get<double>() << "x real time)"
+              << (result.was_armed ? "" : ", never armed") << "\n"
+              << "hover      mean " << e.mean_distance_after_takeoff_m << " m, max "
+              << e.max_distance_after_takeoff_m << " m from the target after takeoff; "
+              << e.time_near_target_s << " s within " << spec.hover_radius_m << " m\n"
+              << "events     " << e.ground_touchdowns << " touchdowns, " << e.boundary_exits
+              << " boundary exits, " << e.deflection_events << " deflections, "
+              << e.alignment_events << " alignment, max tilt " << e.max_tilt_deg << " deg\n";
+    if (!backend.lockstep()) {
+      std::cout << "link       " << result.exchange_hz << " Hz exchanges, "
+                << result.exchange_latency_ms << " ms latency, " << result.exchange_jitter_ms
+                << " ms jitter\n";
+    }
+    if (telemetry)
+      std::cout << "telemetry  " << telemetry_path << " (" << telemetry->rows() << " rows)\n";
+  }
+  if (result.end == hil::SessionEnd::LinkLost) {
+    std::cerr << "neatpilot fly: " << result.reason << (telemetry ? " (telemetry kept)" : "")
+              << "\n";
+    return 1;
+  }
+  if (result.end == hil::SessionEnd::Interrupted) return 130;
+  return 0;
+}
+
+}  // namespace cli

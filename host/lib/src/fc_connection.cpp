@@ -1,0 +1,38 @@
+#include "neatpilot/host/fc_connection.hpp"
+
+#include "neatpilot/host/sim_config.hpp"
+
+namespace host {
+
+std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config,
+                                     bool provision) {
+  auto c = std::make_unique<FcConnection>();
+  hil::InavHitlOptions o;
+  o.provision = provision;
+  o.client.timeout = std::chrono::milliseconds(config.getInt("msp.timeout_ms"));
+  o.client.retries = config.getInt("msp.retries");
+  o.client.version = config.getInt("msp.version") == 2 ? msp::Version::V2 : msp::Version::V1;
+  switch (address.kind) {
+    case FcAddress::Kind::Loopback:
+      c->vfc_runtime = hil::compileFcConfig(fcConfigFrom(config));
+      c->vfc = std::make_unique<hil::VirtualFc>(c->vfc_runtime, true);
+      c->transport = std::make_unique<hil::LoopbackLink>(*c->vfc);
+      o.lockstep = true;
+      o.period_s = c->vfc_runtime.dt_s;
+      break;
+    case FcAddress::Kind::Serial:
+    case FcAddress::Kind::Tcp:
+      c->transport = openMspTransport(address, config);
+      o.lockstep = false;
+      o.period_s = config.getDouble("hitl.period_ms") / 1000.0;
+      break;
+    case FcAddress::Kind::BetaflightSitl:
+      throw UsageError(
+          "--fc betaflight-sitl: flying against Betaflight SITL (UDP simulator ports) is not "
+          "in this build yet; fc-info works against it, flights use loopback or INAV HITL");
+  }
+  c->backend = std::make_unique<hil::InavHitlBackend>(*c->transport, o);
+  return c;
+}
+
+}  // namespace host

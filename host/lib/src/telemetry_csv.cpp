@@ -1,0 +1,32 @@
+#include "neatpilot/host/telemetry_csv.hpp"
+
+#include <stdexcept>
+
+namespace host {
+
+TelemetryCsv::TelemetryCsv(const std::string& path) : out_(path), path_(path) {
+  if (!out_) throw std::runtime_error(path + ": cannot create the telemetry file");
+  out_ << "time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_deg,pitch_deg,yaw_deg,p_radps,q_radps,r_"
+          "radps,"
+          "imu_ax_mps2,imu_ay_mps2,imu_az_mps2,imu_gx_radps,imu_gy_radps,imu_gz_radps,"
+          "roll_us,pitch_us,yaw_us,throttle_us,aux1_high,m1,m2,m3,m4,armed\n";
+}
+
+void TelemetryCsv::record(const hil::TelemetryRow& r) {
+  const auto v = [&](const sim::Vec3& x) { out_ << x.x() << ',' << x.y() << ',' << x.z() << ','; };
+  out_ << r.time_s << ',';
+  v(r.position_m);
+  v(r.velocity_mps);
+  out_ << r.roll_deg << ',' << r.pitch_deg << ',' << r.yaw_deg << ',';
+  v(r.rates_radps);
+  v(r.imu_acc_mps2);
+  v(r.imu_gyro_radps);
+  out_ << r.sticks.roll_us << ',' << r.sticks.pitch_us << ',' << r.sticks.yaw_us << ','
+       << r.sticks.throttle_us << ',' << (r.aux1_high ? 1 : 0) << ',' << r.motors[0] << ','
+       << r.motors[1] << ',' << r.motors[2] << ',' << r.motors[3] << ',' << (r.armed ? 1 : 0)
+       << '\n';
+  // a tenth of a second at most is lost when the flight is cut short
+  if (++rows_ % 10 == 0) out_.flush();
+}
+
+}  // namespace host

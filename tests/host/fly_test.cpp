@@ -1,0 +1,159 @@
+// `neatpilot fly` as a user runs it: over the loopback, and over the real serial path to a
+// `neatpilot vfc --pty` running as a second process.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "replay_fc.hpp"
+#include "run_process.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+std::string tempPath(const std::string& name) {
+  return (fs::temp_directory_path() / ("neatpilot_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+// a virtual FC in its own process on a fresh pty
+class VfcProcess {
+ public:
+  VfcProcess() : log_(tempPath("vfc.log")) {
+    proc_ = std::make_unique<nptest::BackgroundProcess>(
+        std::vector<std::string>{NEATPILOT_EXE, "vfc", "--pty"}, fs::temp_directory_path().string(),
+        log_);
+    for (int i = 0; i < 200 && path_.empty(); ++i) {
+      std::this_thread::sleep_for(10ms);
+      std::ifstream in(log_);
+      for (std::string line; std::getline(in, line);) {
+        if (line.rfind("/dev/pts/", 0) == 0) path_ = line;
+      }
+    }
+  }
+  const std::string& path() const { return path_; }
+  nptest::BackgroundProcess& process() { return *proc_; }
+
+ private:
+  std::string log_;
+  std::string path_;
+  std::unique_ptr<nptest::BackgroundProcess> proc_;
+};
+
+std::vector<std::vector<double>> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json fcInfo(const std::string& pty) {
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", "serial:" + pty, "--json"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json{};
+}
+
+TEST(Fly, LoopbackHoverWithTelemetry) {
+  const auto csv = tempPath("loopback.csv");
+  const auto r =
+      nptest::runProcess({NEATPILOT_EXE, "fly", "--json", "--telemetry", csv, "--duration", "20"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["end"], "completed");
+  EXPECT_TRUE(j["armed"].get<bool>());
+  EXPECT_LT(j["events"]["max_distance_after_takeoff_m"].get<double>(), 0.3);
+  const auto rows = readCsv(csv);
+  EXPECT_EQ(rows.size(), 2000u);
+  EXPECT_NEAR(rows.back()[3], 1.5, 0.3);  // z near the target at the end
+  fs::remove(csv);
+}
+
+TEST(Fly, SerialPtyToASecondProcessArmsHoversAndDisarms) {
+  VfcProcess vfc;
+  ASSERT_FALSE(vfc.path().empty()) << "vfc printed no pty path";
+  const auto csv = tempPath("pty.csv");
+  // 500 Hz exchanges: at 100 Hz a 1 kHz FC on a held gyro lets the x500's yaw loop grow unstable
+  // within about 20 s (see the README); a pty has the bandwidth a USB board lacks
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(), "--json",
+                                     "--telemetry", csv, "--set", "hitl.period_ms=2"},
+                                    120);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["end"], "completed");
+  EXPECT_DOUBLE_EQ(j["flown_s"].get<double>(), 45.0);
+  EXPECT_TRUE(j["armed"].get<bool>());
+  EXPECT_LT(j["events"]["max_distance_after_takeoff_m"].get<double>(), 0.3);
+  EXPECT_GT(j["link"]["exchange_hz"].get<double>(), 450.0);
+  EXPECT_EQ(j["link"]["timeouts"], 0);
+  // afterwards the FC is disarmed and out of HITL
+  const auto info = fcInfo(vfc.path());
+  EXPECT_FALSE(info["armed"].get<bool>());
+  EXPECT_FALSE(info["hitl_active"].get<bool>());
+  fs::remove(csv);
+}
+
+TEST(Fly, KillingTheFcEndsTheFlightWithinHalfASecondAndKeepsTelemetry) {
+  VfcProcess vfc;
+  ASSERT_FALSE(vfc.path().empty());
+  const auto csv = tempPath("killed.csv");
+  const auto log = tempPath("killed.log");
+  nptest::BackgroundProcess fly(
+      {NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(), "--telemetry", csv},
+      fs::temp_directory_path().string(), log);
+  std::this_thread::sleep_for(3s);
+  const auto killed_at = std::chrono::steady_clock::now();
+  vfc.process().signal(SIGKILL);
+  const int code = fly.waitExit(5);
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+  EXPECT_EQ(code, 1);
+  EXPECT_LT(took, 0.5);
+  std::ifstream in(log);
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(out.find("telemetry kept"), std::string::npos) << out;
+  const auto rows = readCsv(csv);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_GT(rows.back()[0], 2.5);  // rows up to the moment the FC vanished
+  EXPECT_LT(rows.back()[0], 4.0);
+  fs::remove(csv);
+  fs::remove(log);
+}
+
+TEST(Fly, CtrlCDisarmsAndLeavesHitlBeforeExiting) {
+  VfcProcess vfc;
+  ASSERT_FALSE(vfc.path().empty());
+  const auto log = tempPath("ctrlc.log");
+  nptest::BackgroundProcess fly({NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path()},
+                                fs::temp_directory_path().string(), log);
+  std::this_thread::sleep_for(3s);  // armed and climbing by now
+  fly.signal(SIGINT);
+  EXPECT_EQ(fly.waitExit(5), 130);
+  const auto info = fcInfo(vfc.path());
+  EXPECT_FALSE(info["armed"].get<bool>());
+  EXPECT_FALSE(info["hitl_active"].get<bool>());
+  fs::remove(log);
+}
+
+TEST(Fly, ABetaflightBoardIsRefusedWithTheAlternatives) {
+  auto bf = nptest::ReplayServer::pty();  // the replayed Betaflight answers like a board would
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", bf->address()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("takes no synthetic IMU"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("betaflight-sitl"), std::string::npos) << r.err;
+  EXPECT_EQ(bf->fc().noise_bytes, 0u);  // nothing but MSP reached it
+}
+
+}  // namespace
