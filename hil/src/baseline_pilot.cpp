@@ -28,7 +28,7 @@ double BaselinePilot::stickForAngle(int axis, double angle_deg) const {
   const double want = std::clamp(angle_deg / fc_.angle_limit_deg, -1.0, 1.0);
   const double full = actualRate(r, 1.0);
   double lo = -1, hi = 1;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 24; ++i) {  // 2^-24 of full stick: far below a microsecond
     const double mid = 0.5 * (lo + hi);
     (actualRate(r, mid) / full < want ? lo : hi) = mid;
   }

@@ -24,6 +24,7 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   rt.dterm_alpha = pt1Alpha(c.dterm_lpf_hz, rt.dt_s);
   rt.rc_smooth_alpha = pt1Alpha(c.rc_smoothing_hz, rt.dt_s);
   rt.level_gain = c.level_p / 10.0;
+  for (std::size_t a = 0; a < 3; ++a) rt.full_rate_dps[a] = actualRate(c.rates[a], 1.0);
   return rt;
 }
 

@@ -155,9 +155,8 @@ std::array<double, 3> FlightCore::setpointsDps() {
     const auto e = sim::eulerFromQuat(estimator_.attitude());
     const double current[2] = {e.roll_rad * kRadToDeg, e.pitch_rad * kRadToDeg};
     for (std::size_t a = 0; a < 2; ++a) {
-      const double full = actualRate(c.rates[a], 1.0);
-      const double target =
-          c.angle_limit_deg * actualRate(c.rates[a], smoothed_deflection_[a]) / full;
+      const double target = c.angle_limit_deg * actualRate(c.rates[a], smoothed_deflection_[a]) /
+                            rt_.full_rate_dps[a];
       sp[a] = (target - current[a]) * rt_.level_gain;
     }
   } else {

@@ -50,6 +50,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   const int telemetry_every = decimation(spec.telemetry_hz, dt, "the telemetry rate");
   const auto steps = static_cast<std::uint64_t>(std::llround(spec.duration_s / dt));
   const double settle_s = spec.arm_at_s + 5.0;
+  const double cos_alignment = std::cos(spec.alignment_limit_deg / kRadToDeg);
 
   SessionResult result;
   pilot.reset();
@@ -96,19 +97,21 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       }
       if (k % static_cast<std::uint64_t>(fc_every) == 0) {
         FcSensors sensors{s.imu.sample, s.attitude, s.position_m.z(), s.battery.voltage_v};
-        const auto before = clock::now();
-        out = fc.exchange(sensors);
-        const auto after = clock::now();
-        ++result.fc_exchanges;
-        if (!fc.lockstep()) {
+        if (fc.lockstep()) {
+          out = fc.exchange(sensors);  // no clock reads: in lockstep time is the step count
+        } else {
+          const auto before = clock::now();
+          out = fc.exchange(sensors);
+          const auto after = clock::now();
           const double period = std::chrono::duration<double>(before - last_exchange).count();
-          if (result.fc_exchanges > 1) {
+          if (result.fc_exchanges > 0) {
             period_sum += period;
             period_sq += period * period;
           }
           latency_sum += std::chrono::duration<double, std::milli>(after - before).count();
           last_exchange = before;
         }
+        ++result.fc_exchanges;
         result.was_armed = result.was_armed || out.armed;
       }
     } catch (const msp::TransportError& e) {
@@ -130,15 +133,16 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       break;
     }
 
-    // episode events
-    const auto e = sim::eulerFromQuat(n.attitude);
+    // episode events; the heading test compares the nose's horizontal direction with the
+    // start heading (east), which needs no atan2 per step
     const double tilt =
         std::acos(std::clamp((n.attitude * sim::Vec3::UnitZ()).z(), -1.0, 1.0)) * kRadToDeg;
     result.events.max_tilt_deg = std::max(result.events.max_tilt_deg, tilt);
     const bool now_tilted = tilt > spec.deflection_limit_deg;
     if (now_tilted && !tilted) ++result.events.deflection_events;
     tilted = now_tilted;
-    const bool now_misaligned = std::abs(e.yaw_rad) * kRadToDeg > spec.alignment_limit_deg;
+    const sim::Vec3 nose = n.attitude * sim::Vec3::UnitX();
+    const bool now_misaligned = nose.x() < cos_alignment * std::hypot(nose.x(), nose.y());
     if (now_misaligned && !misaligned) ++result.events.alignment_events;
     misaligned = now_misaligned;
     const double distance = (n.position_m - spec.target_m).norm();
@@ -152,6 +156,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
     result.events.final_distance_m = distance;
 
     if (telemetry && k % static_cast<std::uint64_t>(telemetry_every) == 0) {
+      const auto e = sim::eulerFromQuat(n.attitude);
       telemetry->record({n.time_s, n.position_m, n.velocity_mps, e.roll_rad * kRadToDeg,
                          e.pitch_rad * kRadToDeg, e.yaw_rad * kRadToDeg, n.angular_velocity_radps,
                          n.imu.sample.specific_force_mps2, n.imu.sample.gyro_radps, sticks, aux1,

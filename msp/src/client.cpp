@@ -27,8 +27,8 @@ void Client::writeFrame(std::uint16_t cmd, std::span<const std::uint8_t> payload
   stats_.bytes_sent += *n;
 }
 
-std::optional<Reply> Client::awaitReply(std::uint16_t cmd,
-                                        std::chrono::steady_clock::time_point deadline) {
+std::optional<Reply> Client::awaitReply(std::uint16_t cmd, std::chrono::milliseconds timeout) {
+  std::optional<std::chrono::steady_clock::time_point> deadline;
   for (;;) {
     while (rx_pos_ < rx_len_) {
       DecodeEvent event;
@@ -43,12 +43,16 @@ std::optional<Reply> Client::awaitReply(std::uint16_t cmd,
       }
       return Reply{f.direction, f.cmd, f.payload};
     }
-    const auto now = std::chrono::steady_clock::now();
-    if (now >= deadline) return std::nullopt;
-    const auto wait = std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
+    std::chrono::microseconds wait{0};
+    if (deadline) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= *deadline) return std::nullopt;
+      wait = std::chrono::duration_cast<std::chrono::microseconds>(*deadline - now);
+    }
     rx_len_ = transport_.read(rx_, wait);
     rx_pos_ = 0;
     stats_.bytes_received += rx_len_;
+    if (rx_len_ == 0 && !deadline) deadline = std::chrono::steady_clock::now() + timeout;
   }
 }
 
@@ -56,12 +60,15 @@ Reply Client::request(std::uint16_t cmd, std::span<const std::uint8_t> payload) 
   ++stats_.requests;
   for (int attempt = 0; attempt <= options_.retries; ++attempt) {
     if (attempt > 0) ++stats_.retries;
-    const auto start = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point start{};
+    if (options_.measure_rtt) start = std::chrono::steady_clock::now();
     writeFrame(cmd, payload, 0);
-    if (auto reply = awaitReply(cmd, start + options_.timeout)) {
-      const std::chrono::duration<double, std::milli> rtt =
-          std::chrono::steady_clock::now() - start;
-      recordRtt(rtt.count());
+    if (auto reply = awaitReply(cmd, options_.timeout)) {
+      if (options_.measure_rtt) {
+        const std::chrono::duration<double, std::milli> rtt =
+            std::chrono::steady_clock::now() - start;
+        recordRtt(rtt.count());
+      }
       ++stats_.replies;
       if (reply->direction == Direction::Error) ++stats_.error_replies;
       return *reply;

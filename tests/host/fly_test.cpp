@@ -85,18 +85,15 @@ TEST(Fly, SerialPtyToASecondProcessArmsHoversAndDisarms) {
   VfcProcess vfc;
   ASSERT_FALSE(vfc.path().empty()) << "vfc printed no pty path";
   const auto csv = tempPath("pty.csv");
-  // 500 Hz exchanges: at 100 Hz a 1 kHz FC on a held gyro lets the x500's yaw loop grow unstable
-  // within about 20 s (see the README); a pty has the bandwidth a USB board lacks
-  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(), "--json",
-                                     "--telemetry", csv, "--set", "hitl.period_ms=2"},
-                                    120);
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(), "--json", "--telemetry", csv}, 120);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["end"], "completed");
   EXPECT_DOUBLE_EQ(j["flown_s"].get<double>(), 45.0);
   EXPECT_TRUE(j["armed"].get<bool>());
   EXPECT_LT(j["events"]["max_distance_after_takeoff_m"].get<double>(), 0.3);
-  EXPECT_GT(j["link"]["exchange_hz"].get<double>(), 450.0);
+  EXPECT_GT(j["link"]["exchange_hz"].get<double>(), 90.0);  // hitl.period_ms 10: 100 Hz
   EXPECT_EQ(j["link"]["timeouts"], 0);
   // afterwards the FC is disarmed and out of HITL
   const auto info = fcInfo(vfc.path());

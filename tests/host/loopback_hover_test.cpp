@@ -57,3 +57,31 @@ INSTANTIATE_TEST_SUITE_P(Airframes, BaselineHover,
                          ::testing::Values("x500", "fpv_5inch", "crazyflie2"));
 
 }  // namespace
+
+namespace {
+
+// a slow heading oscillation once took a minute to grow: long flights must hold too
+TEST(BaselineHoverLong, FiveMinutesStayWithinThirtyCentimetres) {
+  const auto config = host::Config::load({}, {"scenario.duration_s=300"});
+  const auto model = host::airframeModelFrom(config);
+  const auto env = host::environmentFrom(config);
+  const auto fc_rt = hil::compileFcConfig(host::fcConfigFrom(config));
+  hil::VirtualFc fc(fc_rt, true);
+  hil::LoopbackLink link(fc);
+  hil::InavHitlOptions o;
+  o.lockstep = true;
+  o.period_s = fc_rt.dt_s;
+  hil::InavHitlBackend backend(link, o);
+  sim::Simulator sim(model, env);
+  sim.reset(host::startPoseFrom(config, model), 3);
+  hil::BaselinePilot pilot(fc_rt.config, model);
+  fc.reboot();
+  backend.start();
+  const auto r = hil::runSession(sim, backend, pilot, host::sessionSpecFrom(config), nullptr, nullptr);
+  backend.stop();
+  EXPECT_EQ(r.end, hil::SessionEnd::Completed);
+  EXPECT_LT(r.events.max_distance_after_takeoff_m, 0.3);
+  EXPECT_EQ(r.events.alignment_events, 0u);
+}
+
+}  // namespace

@@ -19,6 +19,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
       c->transport = std::make_unique<hil::LoopbackLink>(*c->vfc);
       o.lockstep = true;
       o.period_s = c->vfc_runtime.dt_s;
+      o.client.measure_rtt = false;
       break;
     case FcAddress::Kind::Serial:
     case FcAddress::Kind::Tcp:

@@ -17,7 +17,9 @@ struct BaselineGains {
   double altitude_d = 2.6;
   double altitude_i = 1.0;  // (m/s^2) per m s
   double max_tilt_deg = 25;
-  double heading_p = 1.0;  // stick deflection per rad
+  // stick deflection per rad; at 1.0 the heading hold and the FC's yaw loop build a slow
+  // oscillation that grows over a minute (seen in 300 s flights)
+  double heading_p = 0.3;
 };
 
 class BaselinePilot final : public Pilot {

@@ -59,7 +59,8 @@ struct VirtualFcRuntime {
   std::array<AxisCoefficients, 3> pid{};
   double dterm_alpha = 1;  // PT1 coefficient at the loop rate
   double rc_smooth_alpha = 1;
-  double level_gain = 5;  // deg/s per degree
+  std::array<double, 3> full_rate_dps{};  // each axis's rate at full stick
+  double level_gain = 5;                  // deg/s per degree
 };
 
 /// Throws std::invalid_argument on a config Betaflight would not accept.

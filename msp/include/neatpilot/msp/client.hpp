@@ -36,6 +36,7 @@ struct ClientOptions {
   std::chrono::milliseconds timeout{250};  // per attempt
   int retries = 2;                         // extra attempts after the first
   Version version = Version::V1;           // framing for ids that fit v1; v2 ids always use v2
+  bool measure_rtt = true;                 // off for the in-process loopback: no clock reads
 };
 
 struct ClientStats {
@@ -116,9 +117,9 @@ class Client {
  private:
   Version versionFor(std::uint16_t cmd) const;
   void writeFrame(std::uint16_t cmd, std::span<const std::uint8_t> payload, std::uint8_t flags);
-  /// Feeds received bytes until a reply for `cmd` completes or the deadline passes.
-  std::optional<Reply> awaitReply(std::uint16_t cmd,
-                                  std::chrono::steady_clock::time_point deadline);
+  /// Feeds received bytes until a reply for `cmd` completes or `timeout` passes (the clock is
+  /// read only once nothing is waiting to be read).
+  std::optional<Reply> awaitReply(std::uint16_t cmd, std::chrono::milliseconds timeout);
   Reply checked(const Reply& reply) const;
   [[noreturn]] void throwBadPayload(std::uint16_t cmd, std::size_t size) const;
   void recordRtt(double ms);
