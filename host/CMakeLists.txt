@@ -2,6 +2,7 @@ add_subdirectory(neat)
 
 # np_host_lib: configuration, FC addressing, the commands' logic; only host/ logs and parses CLI
 add_library(np_host_lib
+  lib/src/bench_closed_loop.cpp
   lib/src/bench_msp.cpp
   lib/src/config.cpp
   lib/src/fc_address.cpp

@@ -30,6 +30,8 @@ if(NEATPILOT_TESTS)
     SOURCES hil/inav_units_test.cpp hil/flight_math_test.cpp hil/flight_core_test.cpp
             hil/loopback_flight_test.cpp
     LIBS np_hil)
+  # its own binary: it replaces the global operator new
+  np_add_test(test_allocation SOURCES hil/allocation_test.cpp LIBS np_hil)
   np_add_test(test_neat SOURCES neat/activation_test.cpp LIBS np_neat)
   np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp LIBS np_fwexport)
   np_add_test(test_host

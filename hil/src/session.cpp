@@ -51,6 +51,8 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   const auto steps = static_cast<std::uint64_t>(std::llround(spec.duration_s / dt));
   const double settle_s = spec.arm_at_s + 5.0;
   const double cos_alignment = std::cos(spec.alignment_limit_deg / kRadToDeg);
+  const double cos_deflection = std::cos(spec.deflection_limit_deg / kRadToDeg);
+  double min_up_z = 1.0;
 
   SessionResult result;
   pilot.reset();
@@ -135,14 +137,16 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
 
     // episode events; the heading test compares the nose's horizontal direction with the
     // start heading (east), which needs no atan2 per step
-    const double tilt =
-        std::acos(std::clamp((n.attitude * sim::Vec3::UnitZ()).z(), -1.0, 1.0)) * kRadToDeg;
-    result.events.max_tilt_deg = std::max(result.events.max_tilt_deg, tilt);
-    const bool now_tilted = tilt > spec.deflection_limit_deg;
+    // compared as cosines: no acos or hypot per step
+    const double up_z = (n.attitude * sim::Vec3::UnitZ()).z();
+    min_up_z = std::min(min_up_z, up_z);
+    const bool now_tilted = up_z < cos_deflection;
     if (now_tilted && !tilted) ++result.events.deflection_events;
     tilted = now_tilted;
     const sim::Vec3 nose = n.attitude * sim::Vec3::UnitX();
-    const bool now_misaligned = nose.x() < cos_alignment * std::hypot(nose.x(), nose.y());
+    const double horizontal_sq = nose.x() * nose.x() + nose.y() * nose.y();
+    const bool now_misaligned =
+        nose.x() < 0 || nose.x() * nose.x() < cos_alignment * cos_alignment * horizontal_sq;
     if (now_misaligned && !misaligned) ++result.events.alignment_events;
     misaligned = now_misaligned;
     const double distance = (n.position_m - spec.target_m).norm();
@@ -164,6 +168,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
     }
   }
   const auto& fin = sim.state();
+  result.events.max_tilt_deg = std::acos(std::clamp(min_up_z, -1.0, 1.0)) * kRadToDeg;
   result.events.ground_touchdowns = fin.events.ground_touchdowns;
   result.events.boundary_exits = fin.events.boundary_exits;
   result.events.mean_distance_after_takeoff_m =

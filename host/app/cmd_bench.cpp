@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "neatpilot/host/bench_closed_loop.hpp"
 #include "neatpilot/host/bench_msp.hpp"
 #include "neatpilot/host/bench_physics.hpp"
 #include "neatpilot/host/machine_info.hpp"
@@ -24,7 +25,7 @@ int runBench(int argc, char** argv) {
         desc);
     return 0;
   }
-  const auto config = setUp(common);
+  auto config = setUp(common);
   const double scale = quick ? 0.1 : 1.0;
   const auto frames = std::max<std::uint64_t>(
       static_cast<std::uint64_t>(config.getInt("bench.msp_frames") * scale), 1000);
@@ -39,6 +40,15 @@ int runBench(int argc, char** argv) {
   out.update(host::toJson(host::benchMsp(frames)));
   spdlog::info("bench: physics, {} simulated s per thread at dt {} s", physics_seconds, model.dt_s);
   out.update(host::toJson(host::benchPhysics(model, env, physics_seconds)));
+  const double loop_seconds = std::max(45.0, config.getDouble("bench.closed_loop_seconds") * scale);
+  spdlog::info("bench: closed loop over the loopback, {} simulated s", loop_seconds);
+  out.update(host::toJson(host::benchClosedLoop(config, loop_seconds)));
+  // the same flights with the FC loop at 500 Hz (INAV's loops run at 500 Hz to 1 kHz)
+  auto half_rate = config;
+  half_rate.set("fc.loop_hz", "500", "bench");
+  const auto fc500 = host::benchClosedLoop(half_rate, loop_seconds);
+  out["closed_loop_x_realtime_fc500hz"] = fc500.x_realtime;
+  out["closed_loop_step_ns_fc500hz"] = fc500.step_ns;
   std::cout << out.dump(2) << "\n";
   return 0;
 }

@@ -77,7 +77,8 @@ TEST(BaselineHoverLong, FiveMinutesStayWithinThirtyCentimetres) {
   hil::BaselinePilot pilot(fc_rt.config, model);
   fc.reboot();
   backend.start();
-  const auto r = hil::runSession(sim, backend, pilot, host::sessionSpecFrom(config), nullptr, nullptr);
+  const auto r =
+      hil::runSession(sim, backend, pilot, host::sessionSpecFrom(config), nullptr, nullptr);
   backend.stop();
   EXPECT_EQ(r.end, hil::SessionEnd::Completed);
   EXPECT_LT(r.events.max_distance_after_takeoff_m, 0.3);
