@@ -2,6 +2,7 @@
 add_library(np_hil
   src/attitude_estimator.cpp
   src/baseline_pilot.cpp
+  src/betaflight_sitl_backend.cpp
   src/fc_config.cpp
   src/flight_core.cpp
   src/flight_math.cpp

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "neatpilot/hil/inav_units.hpp"
-#include "neatpilot/hil/virtual_fc.hpp"
 #include "neatpilot/msp/messages.hpp"
 
 namespace hil {
@@ -64,7 +63,7 @@ void InavHitlBackend::start() {
     throw FcNotReady(transport_.describe() +
                      ": a Betaflight board takes no synthetic IMU, so it cannot fly in the loop; "
                      "flash INAV for HITL, or use --fc betaflight-sitl or --fc loopback");
-  } else if (firmware_ != kVirtualFcVariant) {
+  } else if (firmware_ != kVirtualFcVariantName) {
     throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
                      "' is not INAV; neatpilot's HITL needs INAV 6 or later");
   }

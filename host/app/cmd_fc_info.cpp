@@ -8,14 +8,6 @@
 
 namespace cli {
 
-msp::ClientOptions clientOptions(const host::Config& config) {
-  msp::ClientOptions o;
-  o.timeout = std::chrono::milliseconds(config.getInt("msp.timeout_ms"));
-  o.retries = config.getInt("msp.retries");
-  o.version = config.getInt("msp.version") == 2 ? msp::Version::V2 : msp::Version::V1;
-  return o;
-}
-
 int runFcInfo(int argc, char** argv) {
   CommonOptions common;
   std::string fc;
@@ -36,7 +28,7 @@ int runFcInfo(int argc, char** argv) {
         "--fc is required, e.g. --fc serial:/dev/ttyACM0 or --fc tcp:127.0.0.1:5761");
   const auto address = host::parseFcAddress(fc);
   auto transport = host::openMspTransport(address, config);
-  msp::Client client(*transport, clientOptions(config));
+  msp::Client client(*transport, host::clientOptionsFrom(config));
   host::FcInfo info;
   try {
     info = host::queryFcInfo(client);

@@ -62,7 +62,7 @@ int runFly(int argc, char** argv) {
   po::options_description desc("fly options");
   addCommonOptions(desc, common);
   desc.add_options()("fc", po::value(&fc)->default_value("loopback"),
-                     "loopback, serial:PATH or tcp:HOST:PORT (INAV HITL)")(
+                     "loopback, serial:PATH or tcp:HOST:PORT (INAV HITL), betaflight-sitl[:HOST]")(
       "pilot", po::value(&pilot_name)->default_value("baseline"),
       "baseline (genome:FILE arrives with training)")(
       "duration", po::value(&duration), "seconds to fly (default scenario.duration_s)")(
@@ -91,6 +91,11 @@ int runFly(int argc, char** argv) {
   const auto spec = host::sessionSpecFrom(config);
   const auto fc_config = host::fcConfigFrom(config);
   const auto address = host::parseFcAddress(fc);
+  if (address.kind == host::FcAddress::Kind::BetaflightSitl) {
+    spdlog::warn(
+        "fly: the betaflight-sitl backend is experimental: its packet timing against SITL's "
+        "clock is not reliable yet (it can lose the link or never arm)");
+  }
   auto conn = host::openFc(address, config, provision);
   auto& backend = *conn->backend;
 
@@ -100,7 +105,7 @@ int runFly(int argc, char** argv) {
   const auto& interrupted = interruptFlag();
   StopOnExit guard{backend};
   backend.start();
-  if (backend.firmware() != hil::kVirtualFcVariant && !props_off) {
+  if (backend.mayDriveRealMotors() && !props_off) {
     throw host::UsageError(backend.describe() +
                            " is a real flight controller: remove the propellers, then "
                            "run again with --props-off");

@@ -1,5 +1,7 @@
 #include "neatpilot/msp/serial_transport.hpp"
 
+#include "fd_io.hpp"
+
 #include <fcntl.h>
 #include <libserialport.h>
 #include <poll.h>
@@ -112,46 +114,11 @@ void SerialTransport::write(std::span<const std::uint8_t> bytes) {
   if (bytes.size() < 3 || bytes[0] != '$' || (bytes[1] != 'M' && bytes[1] != 'X')) {
     throw std::logic_error("refusing to write non-MSP bytes to " + describe());
   }
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
-    if (n > 0) {
-      done += static_cast<std::size_t>(n);
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && errno == EAGAIN) {
-      pollfd p{fd_, POLLOUT, 0};
-      if (::poll(&p, 1, 1000) <= 0)
-        throw TransportError(TransportErrorKind::Io, describe() + ": write timed out");
-      continue;
-    }
-    throw TransportError(
-        TransportErrorKind::Disconnected,
-        describe() + ": write failed: " + std::strerror(errno) + " (device unplugged?)");
-  }
+  detail::writeAll(fd_, bytes, describe(), " (device unplugged?)");
 }
 
 std::size_t SerialTransport::read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) {
-  pollfd p{fd_, POLLIN, 0};
-  const int ms = timeout.count() <= 0 ? 0 : static_cast<int>((timeout.count() + 999) / 1000);
-  const int rc = ::poll(&p, 1, ms);
-  if (rc < 0) {
-    if (errno == EINTR) return 0;
-    throw TransportError(TransportErrorKind::Io,
-                         describe() + ": poll failed: " + std::strerror(errno));
-  }
-  if (rc == 0) return 0;
-  if (p.revents & (POLLHUP | POLLERR | POLLNVAL) && !(p.revents & POLLIN)) {
-    throw TransportError(TransportErrorKind::Disconnected, describe() + ": device disappeared");
-  }
-  const ssize_t n = ::read(fd_, out.data(), out.size());
-  if (n > 0) return static_cast<std::size_t>(n);
-  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
-  // readable but nothing to read: the other side hung up (USB unplug, pty master closed)
-  throw TransportError(TransportErrorKind::Disconnected,
-                       describe() + ": device disappeared" +
-                           (n < 0 ? std::string(": ") + std::strerror(errno) : ""));
+  return detail::readSome(fd_, out, timeout, describe());
 }
 
 std::vector<SerialPortInfo> listSerialPorts() {

@@ -1,5 +1,5 @@
-// fc-info against a real Betaflight SITL. Runs when NEATPILOT_BETAFLIGHT_SITL names a SITL binary
-// (built from Betaflight's sources with `make TARGET=SITL`), and skips otherwise.
+// fc-info against a real Betaflight SITL. Runs when NEATPILOT_BETAFLIGHT_SITL names a
+// SITL binary (built from Betaflight's sources with `make TARGET=SITL`), and skips otherwise.
 #include <gtest/gtest.h>
 
 #include <cstdlib>

@@ -52,6 +52,14 @@ FcAddress parseFcAddress(std::string_view text) {
   return a;
 }
 
+msp::ClientOptions clientOptionsFrom(const Config& config) {
+  msp::ClientOptions o;
+  o.timeout = std::chrono::milliseconds(config.getInt("msp.timeout_ms"));
+  o.retries = config.getInt("msp.retries");
+  o.version = config.getInt("msp.version") == 2 ? msp::Version::V2 : msp::Version::V1;
+  return o;
+}
+
 std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const Config& config) {
   switch (address.kind) {
     case FcAddress::Kind::Serial:

@@ -9,9 +9,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
   auto c = std::make_unique<FcConnection>();
   hil::InavHitlOptions o;
   o.provision = provision;
-  o.client.timeout = std::chrono::milliseconds(config.getInt("msp.timeout_ms"));
-  o.client.retries = config.getInt("msp.retries");
-  o.client.version = config.getInt("msp.version") == 2 ? msp::Version::V2 : msp::Version::V1;
+  o.client = clientOptionsFrom(config);
   switch (address.kind) {
     case FcAddress::Kind::Loopback:
       c->vfc_runtime = hil::compileFcConfig(fcConfigFrom(config));
@@ -27,10 +25,13 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
       o.lockstep = false;
       o.period_s = config.getDouble("hitl.period_ms") / 1000.0;
       break;
-    case FcAddress::Kind::BetaflightSitl:
-      throw UsageError(
-          "--fc betaflight-sitl: flying against Betaflight SITL (UDP simulator ports) is not "
-          "in this build yet; fc-info works against it, flights use loopback or INAV HITL");
+    case FcAddress::Kind::BetaflightSitl: {
+      hil::BetaflightSitlOptions b;
+      b.host = address.host;
+      b.client = o.client;
+      c->backend = std::make_unique<hil::BetaflightSitlBackend>(b);
+      return c;
+    }
   }
   c->backend = std::make_unique<hil::InavHitlBackend>(*c->transport, o);
   return c;

@@ -43,6 +43,9 @@ class FcBackend {
   /// Disarms and leaves HITL. Safe on every exit path: never throws, may be called twice.
   virtual void stop() noexcept = 0;
   virtual msp::ClientStats linkStats() const = 0;
+  /// After start(): true when arming may spin real motors (a board on the bench), so the user
+  /// must confirm the propellers are off.
+  virtual bool mayDriveRealMotors() const = 0;
 };
 
 }  // namespace hil

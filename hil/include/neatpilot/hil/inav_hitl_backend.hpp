@@ -21,6 +21,9 @@ struct InavHitlOptions {
 };
 
 /// The FC could be reached but cannot fly this way; the message says what to change.
+/// FC_VARIANT of neatpilot's own virtual FC (see virtual_fc.hpp).
+inline constexpr const char* kVirtualFcVariantName = "NPVF";
+
 class FcNotReady : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -40,6 +43,8 @@ class InavHitlBackend final : public FcBackend {
   void stop() noexcept override;
   msp::ClientStats linkStats() const override { return client_.stats(); }
   const std::string& firmware() const { return firmware_; }
+  /// An INAV board skips its motor outputs in HITL, but a wrong setting would not: ask anyway.
+  bool mayDriveRealMotors() const override { return firmware_ != kVirtualFcVariantName; }
 
  private:
   void checkArmRange();

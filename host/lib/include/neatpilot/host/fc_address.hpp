@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "neatpilot/host/config.hpp"
+#include "neatpilot/msp/client.hpp"
 #include "neatpilot/msp/transport.hpp"
 
 namespace host {
@@ -32,6 +33,9 @@ FcAddress parseFcAddress(std::string_view text);
 
 /// Betaflight SITL serves MSP on UART1 = TCP 5761.
 inline constexpr std::uint16_t kBetaflightSitlMspPort = 5761;
+
+/// The [msp] settings as client options.
+msp::ClientOptions clientOptionsFrom(const Config& config);
 
 /// Opens the MSP byte stream of a serial, TCP or SITL backend (the loopback has none).
 std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const Config& config);

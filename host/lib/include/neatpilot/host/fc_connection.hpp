@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "neatpilot/hil/betaflight_sitl_backend.hpp"
 #include "neatpilot/hil/fc_backend.hpp"
 #include "neatpilot/hil/inav_hitl_backend.hpp"
 #include "neatpilot/hil/loopback_link.hpp"
@@ -17,7 +18,7 @@ struct FcConnection {
   hil::VirtualFcRuntime vfc_runtime;  // loopback only
   std::unique_ptr<hil::VirtualFc> vfc;
   std::unique_ptr<msp::Transport> transport;
-  std::unique_ptr<hil::InavHitlBackend> backend;
+  std::unique_ptr<hil::FcBackend> backend;
 };
 
 /// Throws UsageError for backends this build cannot drive yet, TransportError when the port or

@@ -1,0 +1,69 @@
+// Betaflight SITL as a real-firmware peer: the firmware built for Linux, fed over its UDP
+// simulator ports (fdm in on 9003, motors out on 9002, RC in on 9004) with MSP over TCP 5761 for
+// status and set-up. SITL's clock follows the timestamps we send and it answers each fdm packet
+// with one motor packet, so an exchange is one fdm out, one motor packet back.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "neatpilot/hil/fc_backend.hpp"
+#include "neatpilot/msp/client.hpp"
+
+namespace hil {
+
+struct BetaflightSitlOptions {
+  std::string host = "127.0.0.1";
+  std::uint16_t msp_port = 5761;
+  std::uint16_t fdm_port = 9003;
+  std::uint16_t rc_port = 9004;
+  std::uint16_t motor_port = 9002;  // SITL sends here; we listen
+  double period_s = 0.002;  // a whole number of physics steps; SITL wants fdm less than 20 ms apart
+  double ready_timeout_s = 30;  // boot grace and calibration before arming is possible
+  msp::ClientOptions client{};
+};
+
+/// The fdm packet's frames, as the master Gazebo bridge expects them (sitl.c, sitl_gyro.h):
+/// gyro (wx, -wy, wz) of FLU body rates; acceleration the negated FLU specific force; the
+/// attitude quaternion (FLU body to ENU world) conjugated by Rx(180 deg), as the plugin sends it.
+struct SitlImu {
+  std::array<double, 3> gyro;
+  std::array<double, 3> acc;
+  std::array<double, 4> quat;  // w, x, y, z
+};
+SitlImu toSitlFrames(const sim::ImuSample& imu, const sim::Quat& attitude_enu);
+
+class BetaflightSitlBackend final : public FcBackend {
+ public:
+  explicit BetaflightSitlBackend(BetaflightSitlOptions options);
+  ~BetaflightSitlBackend() override;
+
+  std::string describe() const override;
+  bool lockstep() const override { return false; }
+  double periodS() const override { return options_.period_s; }
+  /// Connects MSP, sets ARM and ANGLE on AUX1 (1700..2100 us) as a fresh eeprom lacks them,
+  /// and feeds SITL a resting quad until nothing blocks arming.
+  void start() override;
+  FcOutput exchange(const FcSensors& sensors) override;
+  void sendRc(std::span<const std::uint16_t> aetr) override;
+  void stop() noexcept override;
+  msp::ClientStats linkStats() const override;
+  bool mayDriveRealMotors() const override { return false; }
+
+ private:
+  void sendFdm(const FcSensors& sensors);
+  bool receiveMotors(FcOutput& out, int timeout_ms);
+
+  BetaflightSitlOptions options_;
+  std::unique_ptr<msp::Transport> msp_link_;
+  std::unique_ptr<msp::Client> client_;
+  int fdm_socket_ = -1;
+  int rc_socket_ = -1;
+  int motor_socket_ = -1;
+  double sim_time_s_ = 0;
+  bool started_ = false;
+  std::array<std::uint16_t, 16> rc_{};
+};
+
+}  // namespace hil

@@ -1,0 +1,219 @@
+#include "neatpilot/hil/betaflight_sitl_backend.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "neatpilot/hil/inav_hitl_backend.hpp"
+#include "neatpilot/msp/messages.hpp"
+#include "neatpilot/msp/tcp_transport.hpp"
+
+namespace hil {
+namespace {
+
+// packed as SITL reads them: native endian, no padding between doubles
+struct FdmPacket {
+  double timestamp;
+  double gyro_rpy[3];
+  double acc_xyz[3];
+  double quat_wxyz[4];
+  double velocity_xyz[3];
+  double position_xyz[3];
+  double pressure;
+};
+static_assert(sizeof(FdmPacket) == 144);
+
+struct RcPacket {
+  double timestamp;
+  std::uint16_t channels[16];
+};
+static_assert(sizeof(RcPacket) == 40);
+
+struct MotorPacket {
+  float motor_speed[4];
+};
+
+int udpSocket(std::uint16_t bind_port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0)
+    throw msp::TransportError(msp::TransportErrorKind::Io,
+                              "betaflight-sitl: cannot create a UDP socket");
+  if (bind_port) {
+    const int one = 1;
+    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(bind_port);
+    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+      ::close(fd);
+      throw msp::TransportError(msp::TransportErrorKind::Busy,
+                                "betaflight-sitl: UDP port " + std::to_string(bind_port) +
+                                    " is taken (another simulator attached to SITL?)");
+    }
+  }
+  return fd;
+}
+
+void sendTo(int fd, const std::string& host, std::uint16_t port, const void* data, std::size_t n) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  ::inet_pton(AF_INET, host.c_str(), &a.sin_addr);
+  ::sendto(fd, data, n, 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
+}
+
+}  // namespace
+
+SitlImu toSitlFrames(const sim::ImuSample& imu, const sim::Quat& q_enu) {
+  SitlImu out;
+  const auto& w = imu.gyro_radps;
+  const auto& f = imu.specific_force_mps2;
+  out.gyro = {w.x(), -w.y(), w.z()};
+  out.acc = {-f.x(), -f.y(), -f.z()};
+  // the Gazebo plugin's form: the FLU-body to ENU-world quaternion conjugated by Rx(180 deg);
+  // SITL undoes that and turns ENU into its NWU world itself
+  out.quat = {q_enu.w(), q_enu.x(), -q_enu.y(), -q_enu.z()};
+  return out;
+}
+
+BetaflightSitlBackend::BetaflightSitlBackend(BetaflightSitlOptions options)
+    : options_(std::move(options)) {
+  rc_.fill(1000);
+  rc_[0] = rc_[1] = rc_[3] = 1500;
+}
+
+BetaflightSitlBackend::~BetaflightSitlBackend() {
+  stop();
+  for (int fd : {fdm_socket_, rc_socket_, motor_socket_}) {
+    if (fd >= 0) ::close(fd);
+  }
+}
+
+std::string BetaflightSitlBackend::describe() const {
+  return "Betaflight SITL at " + options_.host;
+}
+
+msp::ClientStats BetaflightSitlBackend::linkStats() const {
+  return client_ ? client_->stats() : msp::ClientStats{};
+}
+
+void BetaflightSitlBackend::sendFdm(const FcSensors& s) {
+  const SitlImu imu = toSitlFrames(s.imu, s.attitude);
+  FdmPacket p{};
+  p.timestamp = sim_time_s_;
+  std::memcpy(p.gyro_rpy, imu.gyro.data(), sizeof p.gyro_rpy);
+  std::memcpy(p.acc_xyz, imu.acc.data(), sizeof p.acc_xyz);
+  std::memcpy(p.quat_wxyz, imu.quat.data(), sizeof p.quat_wxyz);
+  // the virtual GPS reads lon, lat, alt: a fixed spot, the altitude from the physics
+  p.position_xyz[0] = 8.5417;
+  p.position_xyz[1] = 47.3769;
+  p.position_xyz[2] = s.altitude_m;
+  p.pressure = 101325.0 * std::pow(1.0 - 2.25577e-5 * s.altitude_m, 5.25588);
+  sendTo(fdm_socket_, options_.host, options_.fdm_port, &p, sizeof p);
+}
+
+bool BetaflightSitlBackend::receiveMotors(FcOutput& out, int timeout_ms) {
+  pollfd pfd{motor_socket_, POLLIN, 0};
+  if (::poll(&pfd, 1, timeout_ms) <= 0) return false;
+  MotorPacket m{};
+  const ssize_t n = ::recv(motor_socket_, &m, sizeof m, 0);
+  if (n != static_cast<ssize_t>(sizeof m)) return false;
+  for (int i = 0; i < 4; ++i)
+    out.motors[static_cast<std::size_t>(i)] =
+        std::clamp(static_cast<double>(m.motor_speed[i]), 0.0, 1.0);
+  // drain stale packets so the next exchange reads the answer to its own fdm
+  while (::recv(motor_socket_, &m, sizeof m, MSG_DONTWAIT) == static_cast<ssize_t>(sizeof m)) {
+  }
+  return true;
+}
+
+void BetaflightSitlBackend::start() {
+  fdm_socket_ = udpSocket(0);
+  rc_socket_ = udpSocket(0);
+  motor_socket_ = udpSocket(options_.motor_port);
+  msp_link_ = std::make_unique<msp::TcpTransport>(options_.host, options_.msp_port);
+  client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
+  const auto variant = client_->get<msp::FcVariant>();
+  const auto board = client_->get<msp::BoardInfo>();
+  if (variant.code != "BTFL" || board.target_name != "SITL") {
+    throw FcNotReady(msp_link_->describe() + ": expected Betaflight SITL, found " + variant.code +
+                     " " + board.target_name);
+  }
+  // a fresh eeprom has no modes: ARM and ANGLE both on AUX1 1700..2100 us
+  for (const std::uint8_t slot :
+       {std::uint8_t{0}, std::uint8_t{1}}) {  // slot 0 ARM (id 0), slot 1 ANGLE (id 1)
+    msp::SetModeRange m;
+    m.slot = slot;
+    m.range = {slot, 0, msp::modeRangeStepFromUs(1700), msp::modeRangeStepFromUs(2100)};
+    m.has_link = true;
+    client_->set(m);
+  }
+  // feed a quad at rest with AUX1 low until nothing blocks arming (boot grace, calibration)
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.ready_timeout_s);
+  FcSensors rest;
+  rest.imu.specific_force_mps2 = {0, 0, sim::kStandardGravity};
+  std::uint32_t flags = ~0u;
+  int tick = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    sim_time_s_ += 0.02;
+    sendFdm(rest);
+    sendRc(std::span<const std::uint16_t>(rc_.data(), 8));
+    FcOutput ignored;
+    receiveMotors(ignored, 5);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // 50 Hz keeps SITL's clock at 1x
+    if (++tick % 10 == 0) {
+      const auto s = client_->get<msp::Status>();
+      flags =
+          s.arming_disable_flags & ~(1u << (s.arming_disable_flag_count - 1));  // ARM_SWITCH aside
+      if (flags == 0 && tick > 50) break;
+    }
+  }
+  if (flags != 0) {
+    throw FcNotReady("Betaflight SITL still blocks arming after " +
+                     std::to_string(options_.ready_timeout_s) + " s (flags 0x" +
+                     std::to_string(flags) + "); see fc-info --fc betaflight-sitl");
+  }
+  started_ = true;
+}
+
+FcOutput BetaflightSitlBackend::exchange(const FcSensors& s) {
+  sim_time_s_ += options_.period_s;
+  sendFdm(s);
+  FcOutput out;
+  if (!receiveMotors(out, 100)) {
+    throw msp::TransportError(msp::TransportErrorKind::Disconnected,
+                              "betaflight-sitl: no motor packet within 100 ms");
+  }
+  const double mean = (out.motors[0] + out.motors[1] + out.motors[2] + out.motors[3]) / 4;
+  out.armed = mean > 0.01;  // armed SITL idles its motors; disarmed it sends zeros
+  return out;
+}
+
+void BetaflightSitlBackend::sendRc(std::span<const std::uint16_t> aetr) {
+  for (std::size_t i = 0; i < rc_.size(); ++i) rc_[i] = i < aetr.size() ? aetr[i] : 1000;
+  RcPacket p{};
+  p.timestamp = sim_time_s_;
+  std::memcpy(p.channels, rc_.data(), sizeof p.channels);
+  sendTo(rc_socket_, options_.host, options_.rc_port, &p, sizeof p);
+}
+
+void BetaflightSitlBackend::stop() noexcept {
+  if (!started_) return;
+  started_ = false;
+  try {
+    const std::array<std::uint16_t, 8> safe{1500, 1500, 1000, 1500, 1000, 1000, 1000, 1000};
+    for (int i = 0; i < 5; ++i) sendRc(safe);  // UDP may drop one
+  } catch (...) {
+  }
+}
+
+}  // namespace hil
