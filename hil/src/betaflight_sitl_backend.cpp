@@ -108,7 +108,7 @@ msp::ClientStats BetaflightSitlBackend::linkStats() const {
 void BetaflightSitlBackend::sendFdm(const FcSensors& s) {
   const SitlImu imu = toSitlFrames(s.imu, s.attitude);
   FdmPacket p{};
-  p.timestamp = sim_time_s_;
+  p.timestamp = elapsed();
   std::memcpy(p.gyro_rpy, imu.gyro.data(), sizeof p.gyro_rpy);
   std::memcpy(p.acc_xyz, imu.acc.data(), sizeof p.acc_xyz);
   std::memcpy(p.quat_wxyz, imu.quat.data(), sizeof p.quat_wxyz);
@@ -139,6 +139,8 @@ void BetaflightSitlBackend::start() {
   fdm_socket_ = udpSocket(0);
   rc_socket_ = udpSocket(0);
   motor_socket_ = udpSocket(options_.motor_port);
+  epoch_ = std::chrono::steady_clock::now();
+  last_motor_packet_ = epoch_;
   msp_link_ = std::make_unique<msp::TcpTransport>(options_.host, options_.msp_port);
   client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
   const auto variant = client_->get<msp::FcVariant>();
@@ -164,7 +166,6 @@ void BetaflightSitlBackend::start() {
   std::uint32_t flags = ~0u;
   int tick = 0;
   while (std::chrono::steady_clock::now() < deadline) {
-    sim_time_s_ += 0.02;
     sendFdm(rest);
     sendRc(std::span<const std::uint16_t>(rc_.data(), 8));
     FcOutput ignored;
@@ -185,23 +186,34 @@ void BetaflightSitlBackend::start() {
   started_ = true;
 }
 
+double BetaflightSitlBackend::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
+}
+
 FcOutput BetaflightSitlBackend::exchange(const FcSensors& s) {
-  sim_time_s_ += options_.period_s;
   sendFdm(s);
   FcOutput out;
-  if (!receiveMotors(out, 100)) {
-    throw msp::TransportError(msp::TransportErrorKind::Disconnected,
-                              "betaflight-sitl: no motor packet within 100 ms");
+  if (receiveMotors(out, 10)) {
+    const double mean = (out.motors[0] + out.motors[1] + out.motors[2] + out.motors[3]) / 4;
+    out.armed = mean > 0.01;  // armed SITL idles its motors; disarmed it sends zeros
+    last_output_ = out;
+    last_motor_packet_ = std::chrono::steady_clock::now();
+    return out;
   }
-  const double mean = (out.motors[0] + out.motors[1] + out.motors[2] + out.motors[3]) / 4;
-  out.armed = mean > 0.01;  // armed SITL idles its motors; disarmed it sends zeros
-  return out;
+  // SITL sends one motor packet per PID loop that follows an fdm packet, so two fdm packets in
+  // one loop get one answer: hold the last outputs, and give up only after half a second
+  ++missed_motor_packets_;
+  if (std::chrono::steady_clock::now() - last_motor_packet_ > std::chrono::milliseconds(500)) {
+    throw msp::TransportError(msp::TransportErrorKind::Disconnected,
+                              "betaflight-sitl: no motor packet for 500 ms (SITL stopped?)");
+  }
+  return last_output_;
 }
 
 void BetaflightSitlBackend::sendRc(std::span<const std::uint16_t> aetr) {
   for (std::size_t i = 0; i < rc_.size(); ++i) rc_[i] = i < aetr.size() ? aetr[i] : 1000;
   RcPacket p{};
-  p.timestamp = sim_time_s_;
+  p.timestamp = elapsed();
   std::memcpy(p.channels, rc_.data(), sizeof p.channels);
   sendTo(rc_socket_, options_.host, options_.rc_port, &p, sizeof p);
 }

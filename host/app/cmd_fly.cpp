@@ -91,11 +91,6 @@ int runFly(int argc, char** argv) {
   const auto spec = host::sessionSpecFrom(config);
   const auto fc_config = host::fcConfigFrom(config);
   const auto address = host::parseFcAddress(fc);
-  if (address.kind == host::FcAddress::Kind::BetaflightSitl) {
-    spdlog::warn(
-        "fly: the betaflight-sitl backend is experimental: its packet timing against SITL's "
-        "clock is not reliable yet (it can lose the link or never arm)");
-  }
   auto conn = host::openFc(address, config, provision);
   auto& backend = *conn->backend;
 

@@ -1,5 +1,6 @@
-// fc-info against a real Betaflight SITL. Runs when NEATPILOT_BETAFLIGHT_SITL names a
-// SITL binary (built from Betaflight's sources with `make TARGET=SITL`), and skips otherwise.
+// fc-info and a 45 s baseline hover against a real Betaflight SITL. Runs when
+// NEATPILOT_BETAFLIGHT_SITL names a SITL binary (built from Betaflight's sources with `make
+// TARGET=SITL`), and skips otherwise.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -60,6 +61,20 @@ TEST_F(BetaflightSitl, FcInfoV1) {
 TEST_F(BetaflightSitl, FcInfoV2) {
   expectFreshSitl(nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", "tcp:127.0.0.1:5761",
                                       "--set", "msp.version=2", "--json"}));
+}
+
+TEST_F(BetaflightSitl, ArmsAndHoversWithTheBaselinePilot) {
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--json", "--log-level", "warn"}, 180);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["end"], "completed");
+  EXPECT_DOUBLE_EQ(j["flown_s"].get<double>(), 45.0);
+  EXPECT_TRUE(j["armed"].get<bool>());
+  EXPECT_EQ(j["events"]["ground_touchdowns"], 0);
+  EXPECT_LT(j["events"]["max_distance_after_takeoff_m"].get<double>(), 0.3);
+  EXPECT_GT(j["link"]["exchange_hz"].get<double>(), 450.0);
+  EXPECT_TRUE(sitl_->running());
 }
 
 }  // namespace

@@ -1,9 +1,14 @@
 // Betaflight SITL as a real-firmware peer: the firmware built for Linux, fed over its UDP
 // simulator ports (fdm in on 9003, motors out on 9002, RC in on 9004) with MSP over TCP 5761 for
-// status and set-up. SITL's clock follows the timestamps we send and it answers each fdm packet
-// with one motor packet, so an exchange is one fdm out, one motor packet back.
+// status and set-up. SITL answers each fdm packet with one motor packet, so an exchange is one
+// fdm out, one motor packet back.
+//
+// SITL derives its clock rate from each packet alone (timestamp step over the real gap since the
+// previous packet), so packets stamped with simulated time but sent in a catch-up burst make its
+// clock leap; this backend stamps them with the real clock, which keeps SITL at 1x.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -50,6 +55,8 @@ class BetaflightSitlBackend final : public FcBackend {
   void stop() noexcept override;
   msp::ClientStats linkStats() const override;
   bool mayDriveRealMotors() const override { return false; }
+  /// Exchanges that got no motor packet in time and reused the previous outputs.
+  std::uint64_t missedMotorPackets() const { return missed_motor_packets_; }
 
  private:
   void sendFdm(const FcSensors& sensors);
@@ -61,7 +68,11 @@ class BetaflightSitlBackend final : public FcBackend {
   int fdm_socket_ = -1;
   int rc_socket_ = -1;
   int motor_socket_ = -1;
-  double sim_time_s_ = 0;
+  double elapsed() const;  // real seconds since start(): the fdm and RC timestamps
+  std::chrono::steady_clock::time_point epoch_{};
+  std::chrono::steady_clock::time_point last_motor_packet_{};
+  FcOutput last_output_{};
+  std::uint64_t missed_motor_packets_ = 0;
   bool started_ = false;
   std::array<std::uint16_t, 16> rc_{};
 };
