@@ -1,7 +1,9 @@
 #include "neatpilot/hil/inav_hitl_backend.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/msp/messages.hpp"
@@ -50,6 +52,44 @@ void InavHitlBackend::checkArmRange() {
   client_.set(arm);
 }
 
+void InavHitlBackend::checkReceiver() {
+  std::array<std::uint8_t, 32> buf{};
+  msp::Writer w(buf);
+  msp::CommonSetting{"receiver_type"}.encode(w);
+  const auto reply = client_.request(msp::id::kCommonSetting, w.written());
+  if (reply.direction != msp::Direction::Response || reply.payload.size() != 1) {
+    throw FcNotReady(transport_.describe() +
+                     ": cannot read receiver_type (MSP2_COMMON_SETTING refused)");
+  }
+  if (reply.payload[0] == msp::kInavReceiverMsp) return;
+  if (!options_.provision) {
+    throw FcNotReady(
+        transport_.describe() + ": receiver_type is " + std::to_string(reply.payload[0]) +
+        ", so the FC ignores MSP sticks; in the CLI: set receiver_type = MSP, save (or run "
+        "again with --provision)");
+  }
+  client_.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});
+  client_.request(msp::id::kEepromWrite);
+  client_.request(msp::id::kReboot);
+  throw FcNotReady(transport_.describe() +
+                   ": receiver_type set to MSP and saved; the FC reboots to apply "
+                   "it: run again once it is back");
+}
+
+// HITL enabled before INAV's boot gyro calibration ends keeps it calibrating for ever
+void InavHitlBackend::waitForCalibration() {
+  constexpr std::uint32_t kCalibrating = 1u << 9;  // SENSORS_CALIBRATING
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double>(options_.calibration_timeout_s);
+  while (client_.get<msp::InavStatus>().arming_flags & kCalibrating) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      throw FcNotReady(transport_.describe() +
+                       ": the FC is still calibrating its sensors; keep it still and level");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
 void InavHitlBackend::start() {
   stopped_ = false;
   firmware_ = client_.get<msp::FcVariant>().code;
@@ -67,7 +107,9 @@ void InavHitlBackend::start() {
     throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
                      "' is not INAV; neatpilot's HITL needs INAV 6 or later");
   }
+  checkReceiver();
   checkArmRange();
+  if (firmware_ == "INAV") waitForCalibration();
   client_.set(msp::SimulatorRequest::toggle(true));
   hitl_on_ = true;
 }

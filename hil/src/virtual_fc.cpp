@@ -41,7 +41,7 @@ void VirtualFc::reboot() {
   now_s_ = 0;
   hitl_ = false;
   baro_pa_ = 101325;
-  motor_test_us_.fill(1000);
+  motor_test_us_.fill(1000);  // settings such as receiver_type survive a reboot, as saved ones do
   decoder_.reset();
 }
 
@@ -200,7 +200,23 @@ MspResult VirtualFc::handle(const msp::FrameView& req, msp::Writer& w) {
     case id::kSetRawRc: {
       const auto rc = SetRawRc::decode(req.payload);
       if (!rc) return MspResult::Error;
-      core_.receiveRc(std::span<const std::uint16_t>(rc->channel_us.data(), rc->count), now_s_);
+      // with another receiver configured, MSP RC is accepted and ignored, as INAV does
+      if (receiver_type_ == kInavReceiverMsp) {
+        core_.receiveRc(std::span<const std::uint16_t>(rc->channel_us.data(), rc->count), now_s_);
+      }
+      return MspResult::Ack;
+    }
+    case id::kCommonSetting: {
+      const auto m = CommonSetting::decode(req.payload);
+      if (!m || m->name != "receiver_type") return MspResult::Error;  // the one setting it has
+      w.u8(receiver_type_);
+      return MspResult::Ack;
+    }
+    case id::kCommonSetSetting: {
+      const auto m = SetCommonSetting::decode(req.payload);
+      if (!m || m->name != "receiver_type" || m->value.size() != 1 || m->value[0] > 3)
+        return MspResult::Error;
+      receiver_type_ = m->value[0];
       return MspResult::Ack;
     }
     case id::kMotor: {

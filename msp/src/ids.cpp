@@ -6,7 +6,7 @@
 namespace msp::id {
 namespace {
 
-constexpr std::array<std::pair<std::uint16_t, std::string_view>, 25> kNames{{
+constexpr std::array<std::pair<std::uint16_t, std::string_view>, 27> kNames{{
     {kApiVersion, "MSP_API_VERSION"},
     {kFcVariant, "MSP_FC_VARIANT"},
     {kFcVersion, "MSP_FC_VERSION"},
@@ -30,6 +30,8 @@ constexpr std::array<std::pair<std::uint16_t, std::string_view>, 25> kNames{{
     {kAccCalibration, "MSP_ACC_CALIBRATION"},
     {kSetMotor, "MSP_SET_MOTOR"},
     {kEepromWrite, "MSP_EEPROM_WRITE"},
+    {kCommonSetting, "MSP2_COMMON_SETTING"},
+    {kCommonSetSetting, "MSP2_COMMON_SET_SETTING"},
     {kInavStatus, "MSP2_INAV_STATUS"},
     {kInavSimulator, "MSP_SIMULATOR"},
 }};

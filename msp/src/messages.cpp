@@ -454,6 +454,44 @@ std::optional<SetArmingDisabled> SetArmingDisabled::decode(Payload p) {
   return finish(r, std::move(m));
 }
 
+// ---- INAV settings ----
+
+namespace {
+// a NUL-terminated name at the start of the payload; nullopt without the NUL
+std::optional<std::string> nameUntilNul(Payload p, std::size_t& after) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p[i] == 0) {
+      after = i + 1;
+      return std::string(p.begin(), p.begin() + static_cast<long>(i));
+    }
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+void CommonSetting::encode(Writer& w) const {
+  w.text(name, name.size());
+  w.u8(0);
+}
+std::optional<CommonSetting> CommonSetting::decode(Payload p) {
+  std::size_t after = 0;
+  auto n = nameUntilNul(p, after);
+  if (!n || n->empty()) return std::nullopt;
+  return CommonSetting{*n};
+}
+
+void SetCommonSetting::encode(Writer& w) const {
+  w.text(name, name.size());
+  w.u8(0);
+  w.bytes(value);
+}
+std::optional<SetCommonSetting> SetCommonSetting::decode(Payload p) {
+  std::size_t after = 0;
+  auto n = nameUntilNul(p, after);
+  if (!n || n->empty() || after >= p.size()) return std::nullopt;
+  return SetCommonSetting{*n, {p.begin() + static_cast<long>(after), p.end()}};
+}
+
 // ---- INAV HITL ----
 
 SimulatorRequest SimulatorRequest::toggle(bool enable) {

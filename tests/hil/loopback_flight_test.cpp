@@ -68,3 +68,44 @@ TEST(LoopbackFlight, BaselineHoversTheX500) {
 }
 
 }  // namespace
+
+namespace {
+
+// the checks INAV HITL makes before flying, against the virtual FC (same code as for a board)
+TEST(HitlChecks, ReceiverMustBeMspAndProvisioningSetsIt) {
+  const auto rt = hil::compileFcConfig({});
+  hil::VirtualFc fc(rt, true);
+  fc.reboot();
+  hil::LoopbackLink link(fc);
+  msp::Client setup(link);
+  setup.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverSerial}});
+
+  hil::InavHitlOptions o;
+  o.lockstep = true;
+  o.period_s = rt.dt_s;
+  hil::InavHitlBackend refuse(link, o);
+  try {
+    refuse.start();
+    FAIL() << "a serial receiver must be refused";
+  } catch (const hil::FcNotReady& e) {
+    EXPECT_NE(std::string(e.what()).find("set receiver_type = MSP"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fc.hitlActive());
+
+  o.provision = true;
+  hil::InavHitlBackend provision(link, o);
+  EXPECT_THROW(provision.start(), hil::FcNotReady);  // set, saved, rebooting: run again
+  std::array<std::uint8_t, 32> buf{};
+  msp::Writer w(buf);
+  msp::CommonSetting{"receiver_type"}.encode(w);
+  const auto reply = setup.request(msp::id::kCommonSetting, w.written());
+  ASSERT_EQ(reply.payload.size(), 1u);
+  EXPECT_EQ(reply.payload[0], msp::kInavReceiverMsp);
+  hil::InavHitlBackend ok(link, o);
+  EXPECT_NO_THROW(ok.start());
+  EXPECT_TRUE(fc.hitlActive());
+  ok.stop();
+  EXPECT_FALSE(fc.hitlActive());
+}
+
+}  // namespace

@@ -144,6 +144,22 @@ TEST(Fly, CtrlCDisarmsAndLeavesHitlBeforeExiting) {
   fs::remove(log);
 }
 
+TEST(Fly, OverTcpToTheVirtualFc) {
+  const std::string port = std::to_string(20000 + ::getpid() % 20000);
+  const auto log = tempPath("vfc_tcp.log");
+  nptest::BackgroundProcess vfc({NEATPILOT_EXE, "vfc", "--tcp", port},
+                                fs::temp_directory_path().string(), log);
+  ASSERT_TRUE(nptest::waitForTcpPort(std::stoi(port), 5));
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:" + port, "--duration", "8", "--json"}, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["end"], "completed");
+  EXPECT_TRUE(j["armed"].get<bool>());
+  EXPECT_GT(j["link"]["exchange_hz"].get<double>(), 90.0);
+  fs::remove(log);
+}
+
 TEST(Fly, ABetaflightBoardIsRefusedWithTheAlternatives) {
   auto bf = nptest::ReplayServer::pty();  // the replayed Betaflight answers like a board would
   const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", bf->address()});

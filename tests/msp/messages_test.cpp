@@ -208,6 +208,15 @@ TEST(Messages, SetMotorRebootArmingDisabled) {
   EXPECT_TRUE(roundTrip(msp::SetArmingDisabled{false, true, true}, 2).runaway_takeoff_disable);
 }
 
+TEST(Messages, InavSettingsByName) {
+  const auto r = roundTrip(msp::CommonSetting{"receiver_type"}, 14);
+  EXPECT_EQ(r.name, "receiver_type");
+  EXPECT_FALSE(msp::CommonSetting::decode(std::vector<std::uint8_t>{'a', 'b'}));  // no NUL
+  const auto s = roundTrip(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}}, 15);
+  EXPECT_EQ(s.value, (std::vector<std::uint8_t>{2}));
+  EXPECT_FALSE(msp::SetCommonSetting::decode(std::vector<std::uint8_t>{'a', 0}));  // no value
+}
+
 TEST(Messages, SimulatorRequestFullFrameIs58Bytes) {
   msp::SimulatorRequest s;
   s.flags = msp::sim_flag::kEnable | msp::sim_flag::kUseImu | msp::sim_flag::kExtBatteryVoltage |

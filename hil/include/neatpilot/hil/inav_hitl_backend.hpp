@@ -17,7 +17,8 @@ struct InavHitlOptions {
   msp::ClientOptions client{};
   int motor_min_us = 1000;  // MSP_MOTOR value of a stopped motor and of full power
   int motor_max_us = 2000;
-  bool provision = false;  // set a missing ARM range over MSP instead of refusing
+  bool provision = false;  // set a missing ARM range or receiver type over MSP instead of refusing
+  double calibration_timeout_s = 15;  // how long to wait for INAV\'s boot calibration
 };
 
 /// The FC could be reached but cannot fly this way; the message says what to change.
@@ -48,6 +49,8 @@ class InavHitlBackend final : public FcBackend {
 
  private:
   void checkArmRange();
+  void checkReceiver();
+  void waitForCalibration();
 
   msp::Transport& transport_;
   InavHitlOptions options_;

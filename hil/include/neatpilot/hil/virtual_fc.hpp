@@ -70,6 +70,8 @@ class VirtualFc {
   bool hitl_ = false;
   bool reboot_pending_ = false;
   double baro_pa_ = 101325;
+  std::uint8_t receiver_type_ =
+      msp::kInavReceiverMsp;  // INAV's receiver_type; RC over MSP only if MSP
   std::array<std::uint16_t, 4> motor_test_us_{1000, 1000, 1000, 1000};
   VirtualFcStats stats_{};
   std::array<std::uint8_t, 512> payload_{};

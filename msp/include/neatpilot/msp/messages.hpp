@@ -272,6 +272,27 @@ struct SetArmingDisabled {
   static std::optional<SetArmingDisabled> decode(Payload p);
 };
 
+/// INAV's settings by name: the request is the name with a terminating NUL; the reply is the
+/// value's raw bytes (one byte for enums such as receiver_type).
+struct CommonSetting {
+  static constexpr std::uint16_t kId = id::kCommonSetting;
+  std::string name;
+  void encode(Writer& w) const;
+  static std::optional<CommonSetting> decode(Payload p);
+};
+
+struct SetCommonSetting {
+  static constexpr std::uint16_t kId = id::kCommonSetSetting;
+  std::string name;
+  std::vector<std::uint8_t> value;  // raw bytes, as the setting's type lays them out
+  void encode(Writer& w) const;
+  static std::optional<SetCommonSetting> decode(Payload p);
+};
+
+/// INAV's receiver_type values.
+inline constexpr std::uint8_t kInavReceiverSerial = 1;
+inline constexpr std::uint8_t kInavReceiverMsp = 2;
+
 /// INAV HITL (MSP_SIMULATOR, MSP v2 0x201F), request format version 2.
 namespace sim_flag {
 inline constexpr std::uint16_t kEnable = 1 << 0;
