@@ -11,7 +11,6 @@
 #include <cstring>
 #include <thread>
 
-#include "neatpilot/hil/inav_hitl_backend.hpp"
 #include "neatpilot/msp/messages.hpp"
 #include "neatpilot/msp/tcp_transport.hpp"
 

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "neatpilot/hil/inav_units.hpp"
+#include "neatpilot/hil/virtual_fc.hpp"
 #include "neatpilot/msp/messages.hpp"
 
 namespace hil {
@@ -103,7 +104,7 @@ void InavHitlBackend::start() {
     throw FcNotReady(transport_.describe() +
                      ": a Betaflight board takes no synthetic IMU, so it cannot fly in the loop; "
                      "flash INAV for HITL, or use --fc betaflight-sitl or --fc loopback");
-  } else if (firmware_ != kVirtualFcVariantName) {
+  } else if (firmware_ != kVirtualFcVariant) {
     throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
                      "' is not INAV; neatpilot's HITL needs INAV 6 or later");
   }
@@ -146,6 +147,10 @@ void InavHitlBackend::sendRc(std::span<const std::uint16_t> aetr) {
   rc.count = static_cast<std::uint8_t>(std::min(aetr.size(), msp::SetRawRc::kMaxChannels));
   std::copy_n(aetr.begin(), rc.count, rc.channel_us.begin());
   client_.set(rc);
+}
+
+bool InavHitlBackend::mayDriveRealMotors() const {
+  return firmware_ != kVirtualFcVariant;
 }
 
 void InavHitlBackend::stop() noexcept {

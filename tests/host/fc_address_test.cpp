@@ -30,6 +30,7 @@ TEST(FcAddress, RejectsMalformedNames) {
   EXPECT_THROW(host::parseFcAddress("tcp:localhost:http"), host::UsageError);
   try {
     host::parseFcAddress("usb0");
+    FAIL() << "an unknown backend must be refused";
   } catch (const host::UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("serial:/dev/ttyACM0"), std::string::npos);
   }

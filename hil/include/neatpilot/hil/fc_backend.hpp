@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <string>
 
 #include "neatpilot/msp/client.hpp"
@@ -12,6 +13,12 @@
 #include "neatpilot/sim/imu_model.hpp"
 
 namespace hil {
+
+/// The FC could be reached but cannot fly this way; the message says what to change.
+class FcNotReady : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// What the FC is given each period (all SI, world ENU / body FLU).
 struct FcSensors {

@@ -21,15 +21,6 @@ struct InavHitlOptions {
   double calibration_timeout_s = 15;  // how long to wait for INAV\'s boot calibration
 };
 
-/// The FC could be reached but cannot fly this way; the message says what to change.
-/// FC_VARIANT of neatpilot's own virtual FC (see virtual_fc.hpp).
-inline constexpr const char* kVirtualFcVariantName = "NPVF";
-
-class FcNotReady : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 class InavHitlBackend final : public FcBackend {
  public:
   InavHitlBackend(msp::Transport& transport, InavHitlOptions options);
@@ -45,7 +36,7 @@ class InavHitlBackend final : public FcBackend {
   msp::ClientStats linkStats() const override { return client_.stats(); }
   const std::string& firmware() const { return firmware_; }
   /// An INAV board skips its motor outputs in HITL, but a wrong setting would not: ask anyway.
-  bool mayDriveRealMotors() const override { return firmware_ != kVirtualFcVariantName; }
+  bool mayDriveRealMotors() const override;
 
  private:
   void checkArmRange();

@@ -12,14 +12,13 @@
 #include <span>
 
 #include "neatpilot/hil/flight_core.hpp"
-#include "neatpilot/hil/inav_hitl_backend.hpp"
 #include "neatpilot/msp/decoder.hpp"
 #include "neatpilot/msp/messages.hpp"
 #include "neatpilot/msp/transport.hpp"
 
 namespace hil {
 
-inline constexpr const char* kVirtualFcVariant = kVirtualFcVariantName;
+inline constexpr const char* kVirtualFcVariant = "NPVF";
 inline constexpr const char* kVirtualFcTarget = "NEATPILOT_VFC";
 
 /// What a handler did with a request (Betaflight's mspResult_e).
