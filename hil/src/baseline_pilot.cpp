@@ -22,17 +22,11 @@ void BaselinePilot::reset() {
   last_time_s_ = 0;
 }
 
-// angle mode: target = limit * rate(x) / rate(1); the curve is monotonic, so bisect for x
+// angle mode: target = limit * rate(x) / rate(1), so x is where the curve gives that fraction
 double BaselinePilot::stickForAngle(int axis, double angle_deg) const {
   const auto& r = fc_.rates[static_cast<std::size_t>(axis)];
   const double want = std::clamp(angle_deg / fc_.angle_limit_deg, -1.0, 1.0);
-  const double full = actualRate(r, 1.0);
-  double lo = -1, hi = 1;
-  for (int i = 0; i < 24; ++i) {  // 2^-24 of full stick: far below a microsecond
-    const double mid = 0.5 * (lo + hi);
-    (actualRate(r, mid) / full < want ? lo : hi) = mid;
-  }
-  return 1500.0 + 500.0 * 0.5 * (lo + hi);
+  return 1500.0 + 500.0 * deflectionForRate(r, want * actualRate(r, 1.0));
 }
 
 Sticks BaselinePilot::act(const PilotInput& in) {

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +15,7 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
     throw std::invalid_argument("fc.motor_idle must be within 0 .. 0.5");
   if (c.arm_min_us >= c.arm_max_us)
     throw std::invalid_argument("fc.arm_min_us must be below fc.arm_max_us");
+  if (!(c.attitude_hz >= 1)) throw std::invalid_argument("fc.attitude_hz must be at least 1");
   VirtualFcRuntime rt;
   rt.config = c;
   rt.dt_s = 1.0 / c.loop_hz;
@@ -24,6 +27,8 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   rt.dterm_alpha = pt1Alpha(c.dterm_lpf_hz, rt.dt_s);
   rt.rc_smooth_alpha = pt1Alpha(c.rc_smoothing_hz, rt.dt_s);
   rt.level_gain = c.level_p / 10.0;
+  rt.attitude_every = std::max(1, static_cast<int>(std::lround(c.loop_hz / c.attitude_hz)));
+  rt.level_alpha = c.level_lpf_hz > 0 ? pt3Alpha(c.level_lpf_hz, rt.dt_s) : 1.0;
   for (std::size_t a = 0; a < 3; ++a) rt.full_rate_dps[a] = actualRate(c.rates[a], 1.0);
   return rt;
 }

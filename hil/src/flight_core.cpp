@@ -43,7 +43,16 @@ void FlightCore::reset() {
   armed_ = false;
   arm_switch_latched_ = false;
   arming_flags_ = arming_block::kCalibrating | arming_block::kRxFailsafe;
-  smoothed_deflection_.fill(0);
+  gyro_sum_.setZero();
+  acc_sum_.setZero();
+  sensor_samples_ = 0;
+  attitude_updates_ = 0;
+  attitude_deg_.fill(0);
+  tilt_deg_ = 0;
+  curve_input_.fill(0);
+  curve_dps_.fill(0);
+  smoothed_setpoint_dps_.fill(0);
+  level_pt3_ = {};
   previous_setpoint_.fill(0);
   iterm_.fill(0);
   dterm_gyro_.fill(0);
@@ -119,9 +128,7 @@ void FlightCore::updateArming(double now_s) {
   if (msp_arming_disabled_) flags |= arming_block::kMsp;
   if (!armed_) {
     if (channels_[kThrottle] >= c.mincheck_us) flags |= arming_block::kThrottle;
-    const sim::Vec3 up_body = estimator_.attitude().conjugate() * sim::Vec3::UnitZ();
-    const double tilt_deg = std::acos(std::clamp(up_body.z(), -1.0, 1.0)) * kRadToDeg;
-    if (tilt_deg > c.small_angle_deg) flags |= arming_block::kAngle;
+    if (tilt_deg_ > c.small_angle_deg) flags |= arming_block::kAngle;
   }
   const double aux1 = channels_[kAux1];
   const bool switch_high = aux1 >= arm_min_us_ && aux1 <= arm_max_us_;
@@ -142,28 +149,51 @@ void FlightCore::updateArming(double now_s) {
   arming_flags_ = flags;
 }
 
+void FlightCore::updateAttitude() {
+  const auto& c = rt_.config;
+  const double n = std::max(1, sensor_samples_);
+  estimator_.update(gyro_sum_ / n, acc_sum_ / n, armed_ ? c.estimator_kp : c.estimator_kp_disarmed,
+                    rt_.dt_s * rt_.attitude_every);
+  gyro_sum_.setZero();
+  acc_sum_.setZero();
+  sensor_samples_ = 0;
+  ++attitude_updates_;
+  const auto e = sim::eulerFromQuat(estimator_.attitude());
+  attitude_deg_ = {e.roll_rad * kRadToDeg, e.pitch_rad * kRadToDeg};
+  const sim::Vec3 up_body = estimator_.attitude().conjugate() * sim::Vec3::UnitZ();
+  tilt_deg_ = std::acos(std::clamp(up_body.z(), -1.0, 1.0)) * kRadToDeg;
+}
+
 std::array<double, 3> FlightCore::setpointsDps() {
   const auto& c = rt_.config;
-  std::array<double, 3> sp{};
-  const double raw[3] = {stickDeflection(channels_[kRoll]), stickDeflection(channels_[kPitch]),
-                         stickDeflection(channels_[kYaw])};
+  // as Betaflight: the rate curve on each new stick value, then the setpoint smoothed; the
+  // curve is evaluated again only when its input changes
+  const double deflection[3] = {stickDeflection(channels_[kRoll]),
+                                stickDeflection(channels_[kPitch]),
+                                stickDeflection(channels_[kYaw])};
   for (std::size_t a = 0; a < 3; ++a) {
-    smoothed_deflection_[a] += rt_.rc_smooth_alpha * (raw[a] - smoothed_deflection_[a]);
+    if (deflection[a] != curve_input_[a]) {
+      curve_input_[a] = deflection[a];
+      curve_dps_[a] = actualRate(c.rates[a], deflection[a]);
+    }
+    smoothed_setpoint_dps_[a] += rt_.rc_smooth_alpha * (curve_dps_[a] - smoothed_setpoint_dps_[a]);
   }
+  std::array<double, 3> sp{};
   if (c.mode == FlightMode::Angle) {
-    // self-level: the stick commands an angle; the angle error commands a rate
-    const auto e = sim::eulerFromQuat(estimator_.attitude());
-    const double current[2] = {e.roll_rad * kRadToDeg, e.pitch_rad * kRadToDeg};
+    // self-level: the stick commands an angle (the acro curve normalised, as Betaflight 4.5);
+    // the angle error commands a rate
     for (std::size_t a = 0; a < 2; ++a) {
-      const double target = c.angle_limit_deg * actualRate(c.rates[a], smoothed_deflection_[a]) /
-                            rt_.full_rate_dps[a];
-      sp[a] = (target - current[a]) * rt_.level_gain;
+      const double target = c.angle_limit_deg * smoothed_setpoint_dps_[a] / rt_.full_rate_dps[a];
+      // the PT3 smooths the attitude's steps (it updates slower than the loop) and RC steps
+      double rate = (target - attitude_deg_[a]) * rt_.level_gain;
+      for (double& stage : level_pt3_[a]) rate = stage += rt_.level_alpha * (rate - stage);
+      sp[a] = rate;
     }
   } else {
-    for (std::size_t a = 0; a < 2; ++a) sp[a] = actualRate(c.rates[a], smoothed_deflection_[a]);
+    for (std::size_t a = 0; a < 2; ++a) sp[a] = smoothed_setpoint_dps_[a];
   }
   // yaw stick right turns the nose right: clockwise, negative about FLU z
-  sp[2] = -actualRate(c.rates[2], smoothed_deflection_[2]);
+  sp[2] = -smoothed_setpoint_dps_[2];
   return sp;
 }
 
@@ -172,7 +202,9 @@ void FlightCore::update(double now_s) {
   const double dt = rt_.dt_s;
   last_update_s_ = now_s;
   processRc(now_s);
-  estimator_.update(gyro_radps_, acc_mps2_, armed_ ? c.estimator_kp : c.estimator_kp_disarmed, dt);
+  gyro_sum_ += gyro_radps_;
+  acc_sum_ += acc_mps2_;
+  if (++sensor_samples_ >= rt_.attitude_every) updateAttitude();
   updateArming(now_s);
 
   const auto sp = setpointsDps();

@@ -27,9 +27,33 @@ double actualRate(const AxisRates& r, double x) {
   return x * centre + std::max(0.0, max_rate - centre) * ax * curve;
 }
 
+double deflectionForRate(const AxisRates& r, double rate_dps) {
+  const double full = actualRate(r, 1.0);
+  const double want = std::clamp(rate_dps, -full, full);
+  const double centre = 10.0 * r.rc_rate;
+  const double d = std::max(0.0, 10.0 * r.super_rate - centre);
+  if (r.expo == 0) {
+    // |rate| = C x + D x^2 for x = |deflection|; the root in the form that does not cancel
+    const double a = std::abs(want);
+    const double x =
+        d > 0 ? 2.0 * a / (centre + std::sqrt(centre * centre + 4.0 * d * a)) : a / centre;
+    return std::copysign(std::min(x, 1.0), want);
+  }
+  double lo = -1, hi = 1;  // the curve is monotonic
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (actualRate(r, mid) < want ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 double throttleFromRc(double channel_us, int mincheck_us) {
   const double rc = std::clamp(channel_us, static_cast<double>(mincheck_us), 2000.0);
   return (rc - mincheck_us) / (2000.0 - mincheck_us);
+}
+
+double pt3Alpha(double cutoff_hz, double dt_s) {
+  return pt1Alpha(cutoff_hz / std::sqrt(std::cbrt(2.0) - 1.0), dt_s);
 }
 
 double pt1Alpha(double cutoff_hz, double dt_s) {

@@ -59,6 +59,7 @@ void VirtualFc::reboot() {
   core_.setArmRange(arm_min_us_, arm_max_us_);
   now_s_ = 0;
   hitl_ = false;
+  attitude_decideg_of_ = ~std::uint64_t{0};
   baro_pa_ = 101325;
   motor_test_us_.fill(1000);  // settings such as receiver_type survive a reboot, as saved ones do
   decoder_.reset();
@@ -278,7 +279,7 @@ MspResult VirtualFc::handle(const msp::FrameView& req, msp::Writer& w) {
       return MspResult::Ack;
     }
     case id::kAttitude: {
-      const auto a = inavAttitudeDecideg(core_.attitude());
+      const auto& a = attitudeDecideg();
       Attitude{a[0], a[1], static_cast<std::int16_t>(a[2] / 10)}.encode(w);
       return MspResult::Ack;
     }
@@ -360,6 +361,14 @@ void VirtualFc::applyOnboardSticks() {
 
 // INAV's HITL: ENABLE turns HITL on (and sensor data, when present, replaces the sensors); a
 // request without ENABLE leaves HITL and disarms.
+const std::array<std::int16_t, 3>& VirtualFc::attitudeDecideg() {
+  if (attitude_decideg_of_ != core_.attitudeUpdates()) {
+    attitude_decideg_ = inavAttitudeDecideg(core_.attitude());
+    attitude_decideg_of_ = core_.attitudeUpdates();
+  }
+  return attitude_decideg_;
+}
+
 MspResult VirtualFc::handleSimulator(msp::Payload payload, msp::Writer& w) {
   const auto req = msp::SimulatorRequest::decode(payload);
   if (!req) return MspResult::Error;
@@ -388,7 +397,7 @@ MspResult VirtualFc::handleSimulator(msp::Payload payload, msp::Writer& w) {
                   saturateI16(core_.armed() ? mix.throttle * 1000 - 500 : -500)};
   r.status = static_cast<std::uint8_t>((stats_.simulator_frames & 0x07) |
                                        (core_.armed() ? msp::SimulatorReply::kStatusArmed : 0));
-  r.attitude_decideg = inavAttitudeDecideg(core_.attitude());
+  r.attitude_decideg = attitudeDecideg();
   r.encode(w);
   return MspResult::Ack;
 }

@@ -167,6 +167,19 @@ TEST_F(Core, RatePidOpposesUnwantedRotation) {
   EXPECT_NEAR(rt.pid[0].kp, 0.032029 * 45, 1e-12);
 }
 
+TEST_F(Core, AttitudeUpdatesAtItsOwnRateFromTheMeanGyro) {
+  ASSERT_EQ(rt.attitude_every, 2);  // 500 Hz at a 1 kHz loop
+  // the gyro alternates 2 and 0 rad/s about z: the estimate must integrate the mean, 1 rad/s,
+  // not whichever sample falls on the update
+  for (int i = 0; i < 1000; ++i) {
+    t += rt.dt_s;
+    core.setSensors(sim::Vec3(0, 0, i % 2 == 0 ? 2.0 : 0.0), sim::Vec3(0, 0, 9.80665));
+    core.update(t);
+  }
+  EXPECT_EQ(core.attitudeUpdates(), 500u);
+  EXPECT_NEAR(sim::eulerFromQuat(core.attitude()).yaw_rad, 1.0, 1e-6);
+}
+
 TEST(Estimator, ConvergesToTheMeasuredTiltAndIntegratesTheGyro) {
   hil::AttitudeEstimator est;
   const double a = 0.3;

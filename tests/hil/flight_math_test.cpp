@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <complex>
+
 #include "neatpilot/hil/flight_math.hpp"
 
 namespace {
@@ -14,6 +17,31 @@ TEST(Rates, BetaflightActualRatesDefaults) {
   EXPECT_NEAR(hil::actualRate(r, -0.5), -185.0, 1e-9);
   // the centre sensitivity is 10 * rc_rate deg/s per unit deflection
   EXPECT_NEAR(hil::actualRate(r, 1e-4) / 1e-4, 70.0, 0.1);
+}
+
+TEST(Rates, DeflectionForRateInvertsTheCurve) {
+  for (const double expo : {0.0, 40.0}) {
+    hil::AxisRates r;
+    r.expo = expo;
+    for (double x = -1.0; x <= 1.0; x += 0.05) {
+      EXPECT_NEAR(hil::deflectionForRate(r, hil::actualRate(r, x)), x, 1e-9) << expo;
+    }
+    EXPECT_NEAR(hil::deflectionForRate(r, 5000), 1.0, 1e-9);  // beyond full stick: clamped
+    EXPECT_NEAR(hil::deflectionForRate(r, -5000), -1.0, 1e-9);
+  }
+  hil::AxisRates linear;  // super rate at the centre rate: a straight line
+  linear.super_rate = linear.rc_rate;
+  EXPECT_NEAR(hil::deflectionForRate(linear, 35.0), 0.5, 1e-12);
+}
+
+TEST(Filters, Pt3IsThreeDecibelsDownAtItsCutoff) {
+  // far above the cutoff the discrete stages behave as the analogue ones the factor is for
+  const double dt = 1e-5, cutoff = 50;
+  const double a = hil::pt3Alpha(cutoff, dt);
+  // one stage y += a (x - y) is H(z) = a / (1 - (1 - a) z^-1); three of them in a row
+  const std::complex<double> z = std::polar(1.0, 2.0 * M_PI * cutoff * dt);
+  const double stage = std::abs(a / (1.0 - (1.0 - a) / z));
+  EXPECT_NEAR(stage * stage * stage, std::sqrt(0.5), 0.01);
 }
 
 TEST(Rates, SticksAndThrottle) {

@@ -72,8 +72,13 @@ constexpr std::array kSettings{
     SettingSpec{"fc.airmode", T::Bool, "false", 0, 0, "",
                 "keep full mixer authority at zero throttle"},
     SettingSpec{"fc.angle_limit_deg", T::Double, "60", 5, 85, "deg", "angle mode: full stick tilt"},
+    SettingSpec{"fc.attitude_hz", T::Double, "500", 1, 32000, "Hz",
+                "attitude estimate updates (Betaflight in angle mode: acc rate / imu_process_denom "
+                "2); at most once per loop"},
     SettingSpec{"fc.dterm_lpf_hz", T::Double, "100", 0, 1000, "Hz",
                 "D-term low-pass cutoff (0 = off)"},
+    SettingSpec{"fc.level_lpf_hz", T::Double, "50", 0, 1000, "Hz",
+                "PT3 low-pass on angle mode's rate output (0 = off; Betaflight: 50)"},
     SettingSpec{"fc.level_p", T::Double, "50", 0, 200, "",
                 "angle mode gain: level_p / 10 deg/s per degree"},
     SettingSpec{"fc.loop_hz", T::Double, "1000", 10, 32000, "Hz",

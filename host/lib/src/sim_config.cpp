@@ -107,6 +107,8 @@ hil::VirtualFcConfig fcConfigFrom(const Config& c) {
   f.angle_limit_deg = c.getDouble("fc.angle_limit_deg");
   f.level_p = c.getDouble("fc.level_p");
   f.dterm_lpf_hz = c.getDouble("fc.dterm_lpf_hz");
+  f.attitude_hz = c.getDouble("fc.attitude_hz");
+  f.level_lpf_hz = c.getDouble("fc.level_lpf_hz");
   f.rc_smoothing_hz = c.getDouble("fc.rc_smoothing_hz");
   f.motor_idle = c.getDouble("fc.motor_idle");
   f.airmode = c.getBool("fc.airmode");

@@ -45,6 +45,11 @@ struct VirtualFcConfig {
   double failsafe_recovery_s = 0.5;  // valid RC needed this long before arming again
   int arm_min_us = 1700;             // ARM range on AUX1
   int arm_max_us = 2100;
+  // the attitude estimate and angle mode's attitude, from the gyro and accelerometer averaged
+  // since the last update: Betaflight's ATTITUDE task runs at the accelerometer rate over
+  // imu_process_denom (2) in angle mode, about 500 Hz
+  double attitude_hz = 500;
+  double level_lpf_hz = 50;    // PT3 on angle mode's rate output (Betaflight's ATTITUDE_CUTOFF_HZ)
   double estimator_kp = 0.25;  // Mahony gain armed (Betaflight imu_dcm_kp 2500)
   double estimator_kp_disarmed = 2.5;
 };
@@ -61,6 +66,8 @@ struct VirtualFcRuntime {
   double rc_smooth_alpha = 1;
   std::array<double, 3> full_rate_dps{};  // each axis's rate at full stick
   double level_gain = 5;                  // deg/s per degree
+  int attitude_every = 2;                 // loops per attitude update
+  double level_alpha = 1;                 // each PT3 stage on angle mode's rate output
 };
 
 /// Throws std::invalid_argument on a config Betaflight would not accept.

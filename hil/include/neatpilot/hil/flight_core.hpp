@@ -58,6 +58,9 @@ class FlightCore {
   const std::array<double, 4>& motors() const { return motors_; }
   const MixerInput& mixerInput() const { return mixer_in_; }
   const sim::Quat& attitude() const { return estimator_.attitude(); }
+  /// Counts attitude updates (at fc.attitude_hz): what derives from attitude() changes only
+  /// when this does.
+  std::uint64_t attitudeUpdates() const { return attitude_updates_; }
   /// The held sensor values (body FLU, SI).
   const sim::Vec3& gyro() const { return gyro_radps_; }
   const sim::Vec3& acc() const { return acc_mps2_; }
@@ -68,6 +71,7 @@ class FlightCore {
  private:
   void processRc(double now_s);
   void updateArming(double now_s);
+  void updateAttitude();
   std::array<double, 3> setpointsDps();
 
   const VirtualFcRuntime& rt_;
@@ -93,7 +97,18 @@ class FlightCore {
   // control
   sim::Vec3 gyro_radps_{0, 0, 0};
   sim::Vec3 acc_mps2_{0, 0, 9.80665};
-  std::array<double, 3> smoothed_deflection_{};
+  // attitude task: sensor sums since its last run, and what angle mode and arming read
+  sim::Vec3 gyro_sum_{0, 0, 0};
+  sim::Vec3 acc_sum_{0, 0, 0};
+  int sensor_samples_ = 0;
+  std::uint64_t attitude_updates_ = 0;
+  std::array<double, 2> attitude_deg_{};  // roll, pitch
+  double tilt_deg_ = 0;
+  // setpoints: the rate curve at the RC's rate (cached on its input), smoothed at the loop's
+  std::array<double, 3> curve_input_{};
+  std::array<double, 3> curve_dps_{};
+  std::array<double, 3> smoothed_setpoint_dps_{};
+  std::array<std::array<double, 3>, 2> level_pt3_{};  // roll, pitch: the three stages
   std::array<double, 3> previous_setpoint_{};
   std::array<double, 3> iterm_{};
   std::array<double, 3> dterm_gyro_{};  // low-passed gyro for the D term, deg/s

@@ -13,12 +13,19 @@ double stickDeflection(double channel_us);
 
 /// Betaflight "actual" rates curve: deg/s for a deflection in [-1, 1].
 double actualRate(const AxisRates& r, double deflection);
+/// The deflection in [-1, 1] that gives `rate_dps` (clamped to the curve's range): closed form
+/// without expo, bisection with it.
+double deflectionForRate(const AxisRates& r, double rate_dps);
 
 /// Throttle in [0, 1] from the throttle channel: (rc - mincheck) / (2000 - mincheck).
 double throttleFromRc(double channel_us, int mincheck_us);
 
 /// PT1 low-pass coefficient for a cutoff at a loop period.
 double pt1Alpha(double cutoff_hz, double dt_s);
+/// Coefficient of each of a PT3's three PT1 stages, their cutoff raised (by 1 / sqrt(2^(1/3) - 1))
+/// so that the cascade is 3 dB down at `cutoff_hz` (for loop rates far above it), as
+/// Betaflight's pt3FilterGain does.
+double pt3Alpha(double cutoff_hz, double dt_s);
 
 /// Mixer inputs: roll, pitch, yaw PID sums over 1000 (Betaflight's PID_MIXER_SCALING), FLU axes.
 struct MixerInput {

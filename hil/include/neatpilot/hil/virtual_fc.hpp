@@ -90,6 +90,10 @@ class VirtualFc {
   std::array<std::uint16_t, 4> motor_test_us_{1000, 1000, 1000, 1000};
   VirtualFcStats stats_{};
   std::array<std::uint8_t, 512> payload_{};
+  // the estimate in INAV's units, converted once per attitude update
+  const std::array<std::int16_t, 3>& attitudeDecideg();
+  std::array<std::int16_t, 3> attitude_decideg_{};
+  std::uint64_t attitude_decideg_of_ = ~std::uint64_t{0};
   std::array<std::uint8_t, 600> frame_{};
 };
 
