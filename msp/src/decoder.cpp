@@ -163,8 +163,47 @@ DecodeEvent Decoder::feed(std::uint8_t b) {
   return DecodeEvent::None;
 }
 
+std::size_t Decoder::takeWholeFrame(std::span<const std::uint8_t> b) {
+  constexpr std::size_t kV1Overhead = 6, kV2Overhead = 9;
+  if (b.size() < kV1Overhead || b[0] != '$' || !isDirection(b[2])) return 0;
+  if (b[1] == 'X') {
+    if (b.size() < kV2Overhead) return 0;
+    const std::size_t len = b[6] | (static_cast<std::size_t>(b[7]) << 8);
+    if (len > max_payload_ || b.size() < kV2Overhead + len) return 0;
+    if (crc8DvbS2(0, b.subspan(3, 5 + len)) != b[8 + len]) return 0;
+    direction_ = static_cast<Direction>(b[2]);
+    flags_ = b[3];
+    cmd_ = static_cast<std::uint16_t>(b[4] | (b[5] << 8));
+    expected_ = received_ = len;
+    std::memcpy(buffer_.data(), b.data() + 8, len);
+    finishV2();
+    return kV2Overhead + len;
+  }
+  if (b[1] != 'M') return 0;
+  const std::size_t len = b[3];
+  // jumbo and v2-in-v1 frames take the byte path, which checks what they need
+  if (len == 0xFF || b[4] == kV2OverV1Cmd || len > max_payload_ || b.size() < kV1Overhead + len)
+    return 0;
+  if (xorChecksum(static_cast<std::uint8_t>(b[3] ^ b[4]), b.subspan(5, len)) != b[5 + len])
+    return 0;
+  direction_ = static_cast<Direction>(b[2]);
+  cmd_ = b[4];
+  jumbo_ = false;
+  expected_ = received_ = len;
+  std::memcpy(buffer_.data(), b.data() + 5, len);
+  finishV1();
+  return kV1Overhead + len;
+}
+
 std::size_t Decoder::feed(std::span<const std::uint8_t> bytes, DecodeEvent& event) {
   std::size_t i = 0;
+  if (state_ == State::Idle) {
+    // the common case on a quiet link: the bytes hold one whole frame
+    if (const std::size_t n = takeWholeFrame(bytes)) {
+      event = DecodeEvent::Frame;
+      return n;
+    }
+  }
   while (i < bytes.size()) {
     const bool v1 = state_ == State::V1Payload;
     if (v1 || state_ == State::V2Payload) {

@@ -72,6 +72,9 @@ class Decoder {
   };
 
   DecodeEvent fail(DecodeEvent why);
+  /// From Idle: when `bytes` starts with a whole, valid, plain v1 or v2 frame within the
+  /// limit, takes it in one go and returns its length; else 0 and the byte path decides.
+  std::size_t takeWholeFrame(std::span<const std::uint8_t> bytes);
   DecodeEvent finishV1();
   DecodeEvent finishV2();
 
