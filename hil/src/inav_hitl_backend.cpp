@@ -153,7 +153,7 @@ FcOutput InavHitlBackend::exchange(const FcSensors& s) {
   req.attitude_decideg = inavAttitudeDecideg(s.attitude);
   req.acc_millig = inavAccMilliG(s.imu.specific_force_mps2);
   req.gyro_dps_x16 = inavGyroDpsX16(s.imu.gyro_radps);
-  req.baro_pa = isaPressurePa(s.altitude_m);
+  req.baro_pa = pressure_.pressurePa(s.altitude_m);
   req.mag = {16000, 0, 0};  // a level compass pointing north: all zero would read as a failure
   if (options_.send_gps) inavGpsFields(s.position_m, s.velocity_mps, req);
   req.vbat_decivolt =

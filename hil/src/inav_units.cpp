@@ -36,6 +36,19 @@ std::uint32_t isaPressurePa(double altitude_m) {
   return static_cast<std::uint32_t>(std::nearbyint(std::max(p, 0.0)));
 }
 
+std::uint32_t IsaPressureTracker::pressurePa(double altitude_m) {
+  constexpr double kLapse = 2.25577e-5, kExponent = 5.25588;
+  if (anchor_pa_ < 0 || std::abs(altitude_m - anchor_m_) > 0.5) {
+    const double base = 1.0 - kLapse * altitude_m;
+    if (base <= 0) return 0;
+    anchor_m_ = altitude_m;
+    anchor_pa_ = 101325.0 * std::pow(base, kExponent);
+    slope_pa_per_m_ = -kExponent * kLapse * anchor_pa_ / base;
+  }
+  const double p = anchor_pa_ + slope_pa_per_m_ * (altitude_m - anchor_m_);
+  return static_cast<std::uint32_t>(std::nearbyint(std::max(p, 0.0)));
+}
+
 namespace {
 constexpr double kEarthRadiusM = 6371000.0;
 constexpr double kMetresPerE7Degree = kEarthRadiusM * sim::kPi / 180.0 * 1e-7;
@@ -50,7 +63,8 @@ void inavGpsFields(const sim::Vec3& p, const sim::Vec3& v, msp::SimulatorRequest
   req.gps_alt_cm = static_cast<std::int32_t>(std::lround(p.z() * 100));
   req.gps_vel_ned_cmps = {saturateI16(v.y() * 100), saturateI16(v.x() * 100),
                           saturateI16(-v.z() * 100)};
-  req.gps_ground_speed_cmps = saturateI16(std::hypot(v.x(), v.y()) * 100);
+  // speeds are far from overflowing a square: sqrt, not the slower hypot
+  req.gps_ground_speed_cmps = saturateI16(std::sqrt(v.x() * v.x() + v.y() * v.y()) * 100);
   const double course = std::atan2(v.x(), v.y()) * 1800.0 / sim::kPi;  // clockwise from north
   req.gps_ground_course_decideg =
       static_cast<std::int16_t>(static_cast<int>(std::lround(course + 3600)) % 3600);

@@ -39,6 +39,14 @@ TEST(InavUnits, AttitudeConventions) {
 TEST(InavUnits, IsaPressure) {
   EXPECT_EQ(hil::isaPressurePa(0), 101325u);
   EXPECT_NEAR(static_cast<double>(hil::isaPressurePa(1000)), 89875.0, 5.0);
+  // the tracker follows a climb and a descent within rounding of the exact curve
+  hil::IsaPressureTracker tracker;
+  for (int i = 0; i <= 20000; ++i) {
+    const double h = i <= 10000 ? i * 1e-3 : 20.0 - i * 1e-3;
+    const auto exact = static_cast<double>(hil::isaPressurePa(h));
+    ASSERT_NEAR(static_cast<double>(tracker.pressurePa(h)), exact, 1.0) << h;
+  }
+  EXPECT_EQ(tracker.pressurePa(-50), hil::isaPressurePa(-50));  // a jump re-anchors
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "neatpilot/hil/fc_backend.hpp"
+#include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/msp/client.hpp"
 
 namespace hil {
@@ -56,6 +57,7 @@ class InavHitlBackend final : public FcBackend {
   int mode_poll_every_ = 1, since_mode_poll_ = 0;
   bool angle_active_ = false, failsafe_active_ = false;
   bool stopped_ = false;
+  IsaPressureTracker pressure_;
 };
 
 }  // namespace hil

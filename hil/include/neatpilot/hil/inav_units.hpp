@@ -24,6 +24,17 @@ std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::Quat& q_body_to_world
 /// International Standard Atmosphere pressure at an altitude above mean sea level.
 std::uint32_t isaPressurePa(double altitude_m);
 
+/// isaPressurePa for a stream of nearby altitudes, without a pow per sample: the curve is
+/// linearised around the last exact point and taken again 0.5 m away from it, where the
+/// linearisation is off by under 0.2 mPa (against 1 Pa steps).
+class IsaPressureTracker {
+ public:
+  std::uint32_t pressurePa(double altitude_m);
+
+ private:
+  double anchor_m_ = 0, anchor_pa_ = -1, slope_pa_per_m_ = 0;
+};
+
 /// A GPS fix from the ENU position and velocity relative to home, home at 0 N 0 E: latitude
 /// and longitude in 1e-7 degrees (about 1.1 cm), altitude in cm, NED velocity in cm/s.
 void inavGpsFields(const sim::Vec3& position_enu_m, const sim::Vec3& velocity_enu_mps,
