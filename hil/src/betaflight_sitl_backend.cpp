@@ -11,6 +11,7 @@
 #include <cstring>
 #include <thread>
 
+#include "neatpilot/msp/fc_flags.hpp"
 #include "neatpilot/msp/messages.hpp"
 #include "neatpilot/msp/tcp_transport.hpp"
 
@@ -107,7 +108,7 @@ msp::ClientStats BetaflightSitlBackend::linkStats() const {
 void BetaflightSitlBackend::sendFdm(const FcSensors& s) {
   const SitlImu imu = toSitlFrames(s.imu, s.attitude);
   FdmPacket p{};
-  p.timestamp = elapsed();
+  p.timestamp = stamp();
   std::memcpy(p.gyro_rpy, imu.gyro.data(), sizeof p.gyro_rpy);
   std::memcpy(p.acc_xyz, imu.acc.data(), sizeof p.acc_xyz);
   std::memcpy(p.quat_wxyz, imu.quat.data(), sizeof p.quat_wxyz);
@@ -138,8 +139,9 @@ void BetaflightSitlBackend::start() {
   fdm_socket_ = udpSocket(0);
   rc_socket_ = udpSocket(0);
   motor_socket_ = udpSocket(options_.motor_port);
-  epoch_ = std::chrono::steady_clock::now();
-  last_motor_packet_ = epoch_;
+  stamp_wall_ = std::chrono::steady_clock::now();
+  stamp_scale_ = 1.0;
+  last_motor_packet_ = stamp_wall_;
   msp_link_ = std::make_unique<msp::TcpTransport>(options_.host, options_.msp_port);
   client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
   const auto variant = client_->get<msp::FcVariant>();
@@ -183,20 +185,28 @@ void BetaflightSitlBackend::start() {
                      std::to_string(flags) + "); see fc-info --fc betaflight-sitl");
   }
   started_ = true;
+  stamp();
+  stamp_scale_ = options_.speed;
 }
 
-double BetaflightSitlBackend::elapsed() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
+double BetaflightSitlBackend::stamp() {
+  const auto now = std::chrono::steady_clock::now();
+  stamp_s_ += std::chrono::duration<double>(now - stamp_wall_).count() * stamp_scale_;
+  stamp_wall_ = now;
+  return stamp_s_;
 }
 
 FcOutput BetaflightSitlBackend::exchange(const FcSensors& s) {
   sendFdm(s);
   FcOutput out;
+  // strict ping-pong: the next fdm packet goes out only after SITL answered this one, as two
+  // packets that reach SITL back to back make it estimate a huge clock rate (see the header)
   if (receiveMotors(out, 10)) {
     const double mean = (out.motors[0] + out.motors[1] + out.motors[2] + out.motors[3]) / 4;
     out.armed = mean > 0.01;  // armed SITL idles its motors; disarmed it sends zeros
     // start() put ANGLE on the AUX1 range that arms, so an armed SITL is in angle mode
     out.mode = out.armed ? FcMode::Angle : FcMode::Disarmed;
+    if (last_output_.armed && !out.armed) reportDisarm();
     last_output_ = out;
     last_motor_packet_ = std::chrono::steady_clock::now();
     return out;
@@ -211,10 +221,24 @@ FcOutput BetaflightSitlBackend::exchange(const FcSensors& s) {
   return last_output_;
 }
 
+void BetaflightSitlBackend::reportDisarm() {
+  // the flight goes on (the quad falls); fly reports why SITL let go
+  try {
+    const auto st = client_->get<msp::Status>();
+    std::string why;
+    for (const auto& n :
+         msp::betaflightArmingDisableNames(st.arming_disable_flags, st.arming_disable_flag_count))
+      why += (why.empty() ? "" : " ") + n;
+    disarm_reason_ = why.empty() ? "no arming-disable flag set" : why;
+  } catch (const std::exception& e) {
+    disarm_reason_ = std::string("status unavailable: ") + e.what();
+  }
+}
+
 void BetaflightSitlBackend::sendRc(std::span<const std::uint16_t> aetr) {
   for (std::size_t i = 0; i < rc_.size(); ++i) rc_[i] = i < aetr.size() ? aetr[i] : 1000;
   RcPacket p{};
-  p.timestamp = elapsed();
+  p.timestamp = stamp();
   std::memcpy(p.channels, rc_.data(), sizeof p.channels);
   sendTo(rc_socket_, options_.host, options_.rc_port, &p, sizeof p);
 }

@@ -37,6 +37,29 @@ std::array<std::uint16_t, 8> rcFrame(const Sticks& sticks, double throttle, bool
           1000};
 }
 
+// True on steps 0, n, 2n, ...: a countdown, as a division per step shows in the closed loop
+class Decimator {
+ public:
+  explicit Decimator(int every) : every_(every) {}
+  bool tick() {
+    if (--left_ > 0) return false;
+    left_ = every_;
+    return true;
+  }
+
+ private:
+  int every_;
+  int left_ = 1;
+};
+
+// Real time: the simulated clock may not run ahead of the wall clock times the backend's speed.
+// Called only before a step that talks to the FC, as the steps between need no pacing.
+void sleepUntilDue(std::chrono::steady_clock::time_point wall_start, double t_s, double speed) {
+  using clock = std::chrono::steady_clock;
+  std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<clock::duration>(
+                                                 std::chrono::duration<double>(t_s / speed)));
+}
+
 // Feeds the FC the start pose's sensors, the airframe held still, until it arms. Returns false
 // when it has not armed within max_arming_s.
 bool holdUntilArmed(const sim::Simulator& sim, FcBackend& fc, const SessionSpec& spec, int fc_every,
@@ -52,14 +75,13 @@ bool holdUntilArmed(const sim::Simulator& sim, FcBackend& fc, const SessionSpec&
   for (std::uint64_t k = 0; k < steps; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) return false;
     const double t = static_cast<double>(k) * dt;
-    if (!fc.lockstep()) {
-      std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<clock::duration>(
-                                                     std::chrono::duration<double>(t)));
-    }
-    if (k % static_cast<std::uint64_t>(pilot_every) == 0) {
+    const bool pilot_due = k % static_cast<std::uint64_t>(pilot_every) == 0;
+    const bool fc_due = k % static_cast<std::uint64_t>(fc_every) == 0;
+    if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
+    if (pilot_due) {
       fc.sendRc(rcFrame(Sticks{}, 1000.0, t >= spec.arm_at_s));
     }
-    if (k % static_cast<std::uint64_t>(fc_every) == 0) {
+    if (fc_due) {
       out = fc.exchange(sensors);
       ++result.fc_exchanges;
       if (out.armed) return true;
@@ -134,6 +156,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   }
   const auto wall_start = clock::now();
   auto last_exchange = wall_start;
+  Decimator pilot_clock(pilot_every), fc_clock(fc_every), telemetry_clock(telemetry_every);
 
   for (std::uint64_t k = 0; k < steps; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) {
@@ -143,14 +166,12 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
     }
     const auto& s = sim.state();
     const double t = static_cast<double>(k) * dt;
-    if (!fc.lockstep()) {
-      // real time: the simulated clock may not run ahead of the wall clock
-      const auto due = wall_start + std::chrono::duration_cast<clock::duration>(
-                                        std::chrono::duration<double>(t));
-      std::this_thread::sleep_until(due);
-    }
+    const bool pilot_due = pilot_clock.tick();
+    const bool fc_due = fc_clock.tick();
+    const bool telemetry_due = telemetry_clock.tick();
+    if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
     try {
-      if (k % static_cast<std::uint64_t>(pilot_every) == 0) {
+      if (pilot_due) {
         PilotInput in{t, &s.imu.sample, &s, spec.target_m};
         sticks = pilot.act(in);
         aux1 = spec.hold_until_armed || t >= spec.arm_at_s;
@@ -158,7 +179,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
         const double throttle = out.armed ? sticks.throttle_us : 1000.0;
         fc.sendRc(rcFrame(sticks, throttle, aux1));
       }
-      if (k % static_cast<std::uint64_t>(fc_every) == 0) {
+      if (fc_due) {
         FcSensors sensors{s.imu.sample,        s.attitude,   s.position_m.z(),
                           s.battery.voltage_v, s.position_m, s.velocity_mps};
         if (fc.lockstep()) {
@@ -226,7 +247,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
 
     const bool crashed = n.events.ground_touchdowns > 0 || n.events.boundary_exits > 0;
     const bool ends = spec.end_on_crash && crashed;
-    if (telemetry && (ends || k % static_cast<std::uint64_t>(telemetry_every) == 0)) {
+    if (telemetry && (ends || telemetry_due)) {
       const auto e = sim::eulerFromQuat(n.attitude);
       telemetry->record({n.time_s, n.position_m, n.velocity_mps, e.roll_rad * kRadToDeg,
                          e.pitch_rad * kRadToDeg, e.yaw_rad * kRadToDeg, n.angular_velocity_radps,

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "run_process.hpp"
@@ -74,6 +75,31 @@ TEST_F(BetaflightSitl, ArmsAndHoversWithTheBaselinePilot) {
   EXPECT_EQ(j["events"]["ground_touchdowns"], 0);
   EXPECT_LT(j["events"]["max_distance_after_takeoff_m"].get<double>(), 0.3);
   EXPECT_GT(j["link"]["exchange_hz"].get<double>(), 450.0);
+  EXPECT_TRUE(sitl_->running());
+}
+
+// SITL's clock follows the fdm timestamps: at sitl.speed=2 the flight takes half the wall time
+// and hovers as well as at 1x. SITL re-estimates its clock rate from every packet, and on a
+// busy 2-core machine about one 45 s flight in six at 2x ended in an RX failsafe inside SITL
+// (README, Betaflight SITL); a short flight gets a second attempt for that reason only.
+TEST_F(BetaflightSitl, HoversFasterThanRealTime) {
+  nlohmann::json j;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const auto r =
+        nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--json", "--duration",
+                            "20", "--set", "sitl.speed=2", "--log-level", "warn"},
+                           120);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    if (!j.contains("fc_disarm_reason")) break;
+    std::cerr << "SITL disarmed in flight (" << j["fc_disarm_reason"] << "), flying again\n";
+  }
+  EXPECT_EQ(j["end"], "completed");
+  EXPECT_FALSE(j.contains("fc_disarm_reason"));
+  EXPECT_DOUBLE_EQ(j["flown_s"].get<double>(), 20.0);
+  EXPECT_GT(j["x_realtime"].get<double>(), 1.8);  // the pace asked for, not a speed goal
+  EXPECT_EQ(j["events"]["ground_touchdowns"], 0);
+  EXPECT_LT(j["events"]["max_distance_after_takeoff_m"].get<double>(), 0.3);
   EXPECT_TRUE(sitl_->running());
 }
 

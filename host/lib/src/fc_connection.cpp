@@ -30,6 +30,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
       hil::BetaflightSitlOptions b;
       b.host = address.host;
       b.client = o.client;
+      b.speed = config.getDouble("sitl.speed");
       c->backend = std::make_unique<hil::BetaflightSitlBackend>(b);
       return c;
     }

@@ -279,6 +279,9 @@ constexpr std::array kSettings{
     SettingSpec{"sim.dt_s", T::Double, "0.001", 1e-5, 0.01, "s", "physics step"},
     SettingSpec{"sim.ground_friction", T::Double, "0.8", 0, 5, "",
                 "Coulomb friction of the ground contact"},
+    SettingSpec{"sitl.speed", T::Double, "1", 0.1, 50, "x real time",
+                "Betaflight SITL: its clock follows our timestamps, so it can fly faster than real "
+                "time when both processes keep up (see fly's x_realtime)"},
     SettingSpec{"train.checkpoint_every", T::Int, "1", 1, 100000, "generations",
                 "write the population to checkpoint.json this often"},
     SettingSpec{"train.end_on_crash", T::Bool, "true", 0, 0, "",

@@ -5,7 +5,12 @@
 //
 // SITL derives its clock rate from each packet alone (timestamp step over the real gap since the
 // previous packet), so packets stamped with simulated time but sent in a catch-up burst make its
-// clock leap; this backend stamps them with the real clock, which keeps SITL at 1x.
+// clock leap. This backend stamps them with the real clock times `speed`: SITL then runs at
+// `speed` times real time, evenly, and the session paces the physics to the same rate. When the
+// host cannot keep up, SITL's clock still runs at `speed` and the flight's x_realtime falls short
+// of it; fly warns. Exchanges are strict ping-pong (the next fdm packet only after SITL answered
+// the last) because two packets that reach SITL back to back give a near-zero gap and a clock
+// rate spike; a stall of the host or of SITL longer than 150 ms / speed trips SITL's RX loss.
 #pragma once
 
 #include <chrono>
@@ -26,6 +31,7 @@ struct BetaflightSitlOptions {
   std::uint16_t motor_port = 9002;  // SITL sends here; we listen
   double period_s = 0.002;  // a whole number of physics steps; SITL wants fdm less than 20 ms apart
   double ready_timeout_s = 30;  // boot grace and calibration before arming is possible
+  double speed = 1.0;           // simulated seconds per wall second once start() has returned
   msp::ClientOptions client{};
 };
 
@@ -47,6 +53,7 @@ class BetaflightSitlBackend final : public FcBackend {
   std::string describe() const override;
   bool lockstep() const override { return false; }
   double periodS() const override { return options_.period_s; }
+  double speed() const override { return options_.speed; }
   /// Connects MSP, sets ARM and ANGLE on AUX1 (1700..2100 us) as a fresh eeprom lacks them,
   /// and feeds SITL a resting quad until nothing blocks arming.
   void start() override;
@@ -57,9 +64,12 @@ class BetaflightSitlBackend final : public FcBackend {
   bool mayDriveRealMotors() const override { return false; }
   /// Exchanges that got no motor packet in time and reused the previous outputs.
   std::uint64_t missedMotorPackets() const { return missed_motor_packets_; }
+  /// SITL's arming-disable flags read when it disarmed while flying.
+  std::string disarmReason() const override { return disarm_reason_; }
 
  private:
   void sendFdm(const FcSensors& sensors);
+  void reportDisarm();
   bool receiveMotors(FcOutput& out, int timeout_ms);
 
   BetaflightSitlOptions options_;
@@ -68,12 +78,17 @@ class BetaflightSitlBackend final : public FcBackend {
   int fdm_socket_ = -1;
   int rc_socket_ = -1;
   int motor_socket_ = -1;
-  double elapsed() const;  // real seconds since start(): the fdm and RC timestamps
-  std::chrono::steady_clock::time_point epoch_{};
+  // the fdm and RC timestamps: real seconds since start(), times 1 during start() and times
+  // options_.speed after it
+  double stamp();
+  double stamp_s_ = 0;
+  double stamp_scale_ = 1.0;
+  std::chrono::steady_clock::time_point stamp_wall_{};
   std::chrono::steady_clock::time_point last_motor_packet_{};
   FcOutput last_output_{};
   std::uint64_t missed_motor_packets_ = 0;
   bool started_ = false;
+  std::string disarm_reason_;
   std::array<std::uint16_t, 16> rc_{};
 };
 

@@ -62,8 +62,11 @@ class FcBackend {
   /// True when the FC advances exactly one period per exchange (loopback); false when it runs
   /// on its own clock and the session must pace itself (hardware, SITL).
   virtual bool lockstep() const = 0;
-  /// The FC period the backend expects exchanges at.
+  /// The FC period the backend expects exchanges at, in simulated seconds.
   virtual double periodS() const = 0;
+  /// For a backend that is not lockstep: simulated seconds per wall second the session must
+  /// keep to. 1 for hardware; a SITL whose clock follows our timestamps can run faster.
+  virtual double speed() const { return 1.0; }
   /// Connects, checks the FC can do what is needed, enables HITL. Throws with a clear reason.
   virtual void start() = 0;
   virtual FcOutput exchange(const FcSensors& sensors) = 0;
@@ -72,6 +75,8 @@ class FcBackend {
   /// Disarms and leaves HITL. Safe on every exit path: never throws, may be called twice.
   virtual void stop() noexcept = 0;
   virtual msp::ClientStats linkStats() const = 0;
+  /// When the FC disarmed by itself during the flight: why, as far as it says; else empty.
+  virtual std::string disarmReason() const { return {}; }
   /// After start(): true when arming may spin real motors (a board on the bench), so the user
   /// must confirm the propellers are off.
   virtual bool mayDriveRealMotors() const = 0;
