@@ -72,11 +72,12 @@ bool holdUntilArmed(const sim::Simulator& sim, FcBackend& fc, const SessionSpec&
   const auto steps = static_cast<std::uint64_t>(std::llround(spec.max_arming_s / dt));
   const auto wall_start = clock::now();
   FcOutput out{};
+  Decimator pilot_clock(pilot_every), fc_clock(fc_every);
   for (std::uint64_t k = 0; k < steps; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) return false;
     const double t = static_cast<double>(k) * dt;
-    const bool pilot_due = k % static_cast<std::uint64_t>(pilot_every) == 0;
-    const bool fc_due = k % static_cast<std::uint64_t>(fc_every) == 0;
+    const bool pilot_due = pilot_clock.tick();
+    const bool fc_due = fc_clock.tick();
     if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
     if (pilot_due) {
       fc.sendRc(rcFrame(Sticks{}, 1000.0, t >= spec.arm_at_s));

@@ -141,17 +141,16 @@ int runFly(int argc, char** argv) {
                backend.describe(), spec.duration_s);
   const auto result = hil::runSession(sim, backend, *pilot, spec, telemetry.get(), &interrupted);
   backend.stop();
-  const double x_realtime = result.wall_s > 0 ? result.flown_s / result.wall_s : 0.0;
-  if (!backend.lockstep() && result.flown_s > 1 && x_realtime < 0.95 * backend.speed()) {
-    spdlog::warn(
-        "fly: the host kept {:.2f}x real time of the {:.2f}x asked, so the FC's clock ran "
-        "ahead of the physics; lower sitl.speed",
-        x_realtime, backend.speed());
-  }
-
   const auto fitness = host::hoverFitness(result, spec, host::fitnessSpecFrom(config));
   auto j = summary(result, backend.describe(), model.spec.name, backend.linkStats());
   j["pilot"] = pilot_name;
+  if (const double x = j["x_realtime"].get<double>();
+      !backend.lockstep() && result.flown_s > 1 && x < 0.95 * backend.speed()) {
+    spdlog::warn(
+        "fly: the host kept {:.2f}x real time of the {:.2f}x asked, so the FC's clock ran "
+        "ahead of the physics; lower sitl.speed",
+        x, backend.speed());
+  }
   if (const auto why = backend.disarmReason(); !why.empty()) {
     j["fc_disarm_reason"] = why;
     spdlog::warn("fly: {} disarmed in flight: {}", backend.describe(), why);

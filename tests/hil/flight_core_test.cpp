@@ -167,6 +167,35 @@ TEST_F(Core, RatePidOpposesUnwantedRotation) {
   EXPECT_NEAR(rt.pid[0].kp, 0.032029 * 45, 1e-12);
 }
 
+TEST_F(Core, AngleModeRateOutputGoesThroughThePt3) {
+  // the same roll stick step with and without the level filter: without it the step's first
+  // loop already moves the setpoint, and the feedforward kicks; through the PT3 it barely moves
+  hil::VirtualFcConfig unfiltered_config;
+  unfiltered_config.level_lpf_hz = 0;
+  const auto unfiltered_rt = hil::compileFcConfig(unfiltered_config);
+  FlightCore unfiltered(unfiltered_rt);
+  double roll[2] = {0, 0};
+  FlightCore* cores[2] = {&core, &unfiltered};
+  for (int c = 0; c < 2; ++c) {
+    double now = 0;
+    auto run_core = [&](int loops, const std::array<std::uint16_t, 8>& rc) {
+      for (int i = 0; i < loops; ++i) {
+        now += rt.dt_s;
+        if (i % 20 == 0) cores[c]->receiveRc(rc, now);
+        cores[c]->update(now);
+      }
+    };
+    run_core(1000, sticks(1000, 1000));
+    run_core(50, sticks(1000, 1800));
+    ASSERT_TRUE(cores[c]->armed());
+    run_core(500, sticks(1500, 1800));
+    run_core(1, sticks(1500, 1800, 1800));  // the loop that sees the step
+    roll[c] = cores[c]->mixerInput().roll;
+  }
+  EXPECT_GT(roll[0], 0.0);
+  EXPECT_LT(roll[0], 0.1 * roll[1]);
+}
+
 TEST_F(Core, AttitudeUpdatesAtItsOwnRateFromTheMeanGyro) {
   ASSERT_EQ(rt.attitude_every, 2);  // 500 Hz at a 1 kHz loop
   // the gyro alternates 2 and 0 rad/s about z: the estimate must integrate the mean, 1 rad/s,
