@@ -5,6 +5,7 @@
 
 #include "neatpilot/hil/fc_config.hpp"
 #include "neatpilot/hil/flight_math.hpp"
+#include "neatpilot/sim/frames.hpp"
 
 namespace hil {
 
@@ -28,6 +29,7 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   rt.rc_smooth_alpha = pt1Alpha(c.rc_smoothing_hz, rt.dt_s);
   rt.level_gain = c.level_p / 10.0;
   rt.attitude_every = std::max(1, static_cast<int>(std::lround(c.loop_hz / c.attitude_hz)));
+  rt.small_angle_cos = std::cos(c.small_angle_deg * sim::kPi / 180.0);
   rt.level_alpha = c.level_lpf_hz > 0 ? pt3Alpha(c.level_lpf_hz, rt.dt_s) : 1.0;
   for (std::size_t a = 0; a < 3; ++a) rt.full_rate_dps[a] = actualRate(c.rates[a], 1.0);
   return rt;

@@ -47,8 +47,9 @@ void FlightCore::reset() {
   acc_sum_.setZero();
   sensor_samples_ = 0;
   attitude_updates_ = 0;
+  attitude_euler_ = {};
   attitude_deg_.fill(0);
-  tilt_deg_ = 0;
+  up_z_ = 1;
   curve_input_.fill(0);
   curve_dps_.fill(0);
   smoothed_setpoint_dps_.fill(0);
@@ -128,7 +129,7 @@ void FlightCore::updateArming(double now_s) {
   if (msp_arming_disabled_) flags |= arming_block::kMsp;
   if (!armed_) {
     if (channels_[kThrottle] >= c.mincheck_us) flags |= arming_block::kThrottle;
-    if (tilt_deg_ > c.small_angle_deg) flags |= arming_block::kAngle;
+    if (up_z_ < rt_.small_angle_cos) flags |= arming_block::kAngle;
   }
   const double aux1 = channels_[kAux1];
   const bool switch_high = aux1 >= arm_min_us_ && aux1 <= arm_max_us_;
@@ -158,10 +159,10 @@ void FlightCore::updateAttitude() {
   acc_sum_.setZero();
   sensor_samples_ = 0;
   ++attitude_updates_;
-  const auto e = sim::eulerFromQuat(estimator_.attitude());
-  attitude_deg_ = {e.roll_rad * kRadToDeg, e.pitch_rad * kRadToDeg};
-  const sim::Vec3 up_body = estimator_.attitude().conjugate() * sim::Vec3::UnitZ();
-  tilt_deg_ = std::acos(std::clamp(up_body.z(), -1.0, 1.0)) * kRadToDeg;
+  attitude_euler_ = sim::eulerFromQuat(estimator_.attitude());
+  attitude_deg_ = {attitude_euler_.roll_rad * kRadToDeg, attitude_euler_.pitch_rad * kRadToDeg};
+  // tilt compared as a cosine: no acos per update
+  up_z_ = (estimator_.attitude() * sim::Vec3::UnitZ()).z();
 }
 
 std::array<double, 3> FlightCore::setpointsDps() {

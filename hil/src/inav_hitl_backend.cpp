@@ -150,7 +150,8 @@ void InavHitlBackend::pollMode() {
 FcOutput InavHitlBackend::exchange(const FcSensors& s) {
   msp::SimulatorRequest req;
   req.flags = kHitlFlags;
-  req.attitude_decideg = inavAttitudeDecideg(s.attitude);
+  // the attitude block stays zero: under USE_IMU INAV estimates attitude from acc and gyro and
+  // skips it, so converting the truth every frame would cost three arc functions for nothing
   req.acc_millig = inavAccMilliG(s.imu.specific_force_mps2);
   req.gyro_dps_x16 = inavGyroDpsX16(s.imu.gyro_radps);
   req.baro_pa = pressure_.pressurePa(s.altitude_m);

@@ -24,7 +24,10 @@ std::array<std::int16_t, 3> inavGyroDpsX16(const sim::Vec3& w) {
 }
 
 std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::Quat& q) {
-  const auto e = sim::eulerFromQuat(q);
+  return inavAttitudeDecideg(sim::eulerFromQuat(q));
+}
+
+std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::EulerZyx& e) {
   const double k = 1800.0 / sim::kPi;
   const double heading = sim::headingFromEnuYaw(e.yaw_rad) * k;
   return {saturateI16(e.roll_rad * k), saturateI16(e.pitch_rad * k),

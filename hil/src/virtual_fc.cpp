@@ -363,7 +363,7 @@ void VirtualFc::applyOnboardSticks() {
 // request without ENABLE leaves HITL and disarms.
 const std::array<std::int16_t, 3>& VirtualFc::attitudeDecideg() {
   if (attitude_decideg_of_ != core_.attitudeUpdates()) {
-    attitude_decideg_ = inavAttitudeDecideg(core_.attitude());
+    attitude_decideg_ = inavAttitudeDecideg(core_.attitudeEuler());
     attitude_decideg_of_ = core_.attitudeUpdates();
   }
   return attitude_decideg_;

@@ -97,6 +97,8 @@ int runFly(int argc, char** argv) {
           "--fc loopback");
     }
     onboard = host::loadExportedPilot(pilot_name.substr(9), host::sessionSpecFrom(config).target_m);
+    // position inputs on board come from the FC's GPS fix, so the frames must carry one
+    if (!onboard->extras().empty()) config.set("hitl.gps", "true", "the on-board pilot's inputs");
   } else if (pilot_name != "baseline") {
     throw host::UsageError("--pilot " + pilot_name + ": use baseline, genome:FILE or exported:DIR");
   }

@@ -10,11 +10,19 @@ double quantize(double v, double lsb) {
   return lsb > 0.0 ? std::nearbyint(v / lsb) * lsb : v;
 }
 
-Vec3 measure(const Vec3& truth, Vec3& bias, double sigma, double walk_sigma, double lsb,
-             double range, Rng& rng) {
+int samplesPerWalkStep(const ImuSpec& spec) {
+  return std::max(1, static_cast<int>(std::lround(spec.rate_hz * kBiasWalkPeriodS)));
+}
+
+void walk(Vec3& bias, double sigma, Rng& rng) {
+  if (sigma <= 0.0) return;
+  for (int i = 0; i < 3; ++i) bias[i] += sigma * rng.normal();
+}
+
+Vec3 measure(const Vec3& truth, const Vec3& bias, double sigma, double lsb, double range,
+             Rng& rng) {
   Vec3 out;
   for (int i = 0; i < 3; ++i) {
-    if (walk_sigma > 0.0) bias[i] += walk_sigma * rng.normal();
     double v = truth[i] + bias[i];
     if (sigma > 0.0) v += sigma * rng.normal();
     out[i] = std::clamp(quantize(v, lsb), -range, range);
@@ -31,20 +39,27 @@ void initImu(const ImuSpec& spec, std::uint64_t seed, ImuState& state) {
         spec.gyro_bias_sigma > 0.0 ? spec.gyro_bias_sigma * state.rng.normal() : 0.0;
     state.acc_bias[i] = spec.acc_bias_sigma > 0.0 ? spec.acc_bias_sigma * state.rng.normal() : 0.0;
   }
+  state.samples_to_walk = samplesPerWalkStep(spec);
   state.sample = ImuSample{};
 }
 
 void sampleImu(const ImuSpec& spec, double time_s, const Vec3& true_specific_force,
                const Vec3& true_rates, ImuState& state) {
+  if (--state.samples_to_walk <= 0) {
+    const int every = samplesPerWalkStep(spec);
+    state.samples_to_walk = every;
+    const double sqrt_step_s = std::sqrt(every / spec.rate_hz);
+    walk(state.gyro_bias, spec.gyro_random_walk * sqrt_step_s, state.rng);
+    walk(state.acc_bias, spec.acc_random_walk * sqrt_step_s, state.rng);
+  }
   const double sqrt_rate = std::sqrt(spec.rate_hz);
-  const double sqrt_period = 1.0 / sqrt_rate;
   state.sample.time_s = time_s;
-  state.sample.gyro_radps = measure(
-      true_rates, state.gyro_bias, spec.gyro_noise_density * sqrt_rate,
-      spec.gyro_random_walk * sqrt_period, spec.gyro_lsb_radps, spec.gyro_range_radps, state.rng);
-  state.sample.specific_force_mps2 = measure(
-      true_specific_force, state.acc_bias, spec.acc_noise_density * sqrt_rate,
-      spec.acc_random_walk * sqrt_period, spec.acc_lsb_mps2, spec.acc_range_mps2, state.rng);
+  state.sample.gyro_radps =
+      measure(true_rates, state.gyro_bias, spec.gyro_noise_density * sqrt_rate, spec.gyro_lsb_radps,
+              spec.gyro_range_radps, state.rng);
+  state.sample.specific_force_mps2 =
+      measure(true_specific_force, state.acc_bias, spec.acc_noise_density * sqrt_rate,
+              spec.acc_lsb_mps2, spec.acc_range_mps2, state.rng);
 }
 
 }  // namespace sim

@@ -72,6 +72,35 @@ TEST(Imu, WhiteNoiseSigmaFollowsDensityAndRate) {
   EXPECT_NEAR(std::sqrt(asq / n), 0.004 * std::sqrt(1000.0), 0.003);       // 0.126 m/s^2
 }
 
+// the biases walk in 10 ms steps; after T seconds their spread over many IMUs must be
+// random_walk * sqrt(T), the same as a walk stepped every sample, and they must hold between steps
+TEST(Imu, BiasRandomWalkSpreadsWithTheSquareRootOfTime) {
+  sim::ImuSpec spec;
+  spec.rate_hz = 1000;
+  spec.gyro_random_walk = 0.002;
+  spec.acc_random_walk = 0.05;
+  const int imus = 2000, samples = 2000;  // 2 s each
+  double gyro_sq = 0, acc_sq = 0;
+  int changes = 0;
+  for (int k = 0; k < imus; ++k) {
+    sim::ImuState st;
+    sim::initImu(spec, 100 + static_cast<std::uint64_t>(k), st);
+    double last = 0;
+    for (int i = 0; i < samples; ++i) {
+      sim::sampleImu(spec, i * 1e-3, Vec3::Zero(), Vec3::Zero(), st);
+      if (k == 0 && st.gyro_bias.x() != last) ++changes;
+      last = st.gyro_bias.x();
+    }
+    gyro_sq += st.gyro_bias.y() * st.gyro_bias.y();
+    acc_sq += st.acc_bias.z() * st.acc_bias.z();
+  }
+  const double t = samples / spec.rate_hz;
+  // a sample variance of 2000 draws is within 10 % of the true one far beyond 3 sigma
+  EXPECT_NEAR(std::sqrt(gyro_sq / imus), 0.002 * std::sqrt(t), 0.1 * 0.002 * std::sqrt(t));
+  EXPECT_NEAR(std::sqrt(acc_sq / imus), 0.05 * std::sqrt(t), 0.1 * 0.05 * std::sqrt(t));
+  EXPECT_EQ(changes, static_cast<int>(t / sim::kBiasWalkPeriodS));
+}
+
 TEST(Imu, BiasQuantisationAndRange) {
   sim::ImuSpec spec;
   spec.gyro_bias_sigma = 0.01;

@@ -10,6 +10,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
   hil::InavHitlOptions o;
   o.provision = provision;
   o.client = clientOptionsFrom(config);
+  o.send_gps = config.getBool("hitl.gps");
   switch (address.kind) {
     case FcAddress::Kind::Loopback:
       c->vfc_runtime = hil::compileFcConfig(fcConfigFrom(config));
@@ -18,7 +19,6 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
       o.lockstep = true;
       o.period_s = c->vfc_runtime.dt_s;
       o.client.measure_rtt = false;
-      o.send_gps = true;  // on-board pilots with position inputs read it; the FC ignores it else
       break;
     case FcAddress::Kind::Serial:
     case FcAddress::Kind::Tcp:

@@ -132,6 +132,9 @@ constexpr std::array kSettings{
                 "Ft5: times the mean over the episode of max(0, 1 - distance / proximity scale)"},
     SettingSpec{"fitness.survival_reward", T::Double, "200", 0, 1e6, "",
                 "Ft2: for completing the episode without crashing or leaving the box"},
+    SettingSpec{"hitl.gps", T::Bool, "false", 0, 0, "",
+                "a GPS fix from truth in every MSP_SIMULATOR frame (INAV's GPS modes need it; "
+                "on by itself for an on-board pilot with position inputs)"},
     SettingSpec{"hitl.period_ms", T::Double, "10", 1, 100, "ms",
                 "exchange period with a real-time FC (USB INAV, the vfc device): 10 ms = 100 Hz"},
     SettingSpec{"imu.acc_bias_sigma", T::Double, "0.196", 0, 10, "m/s^2",

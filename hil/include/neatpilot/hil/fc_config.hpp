@@ -68,6 +68,7 @@ struct VirtualFcRuntime {
   double level_gain = 5;                  // deg/s per degree
   int attitude_every = 2;                 // loops per attitude update
   double level_alpha = 1;                 // each PT3 stage on angle mode's rate output
+  double small_angle_cos = 0;             // cos(small_angle_deg): the arming tilt test
 };
 
 /// Throws std::invalid_argument on a config Betaflight would not accept.

@@ -10,6 +10,7 @@
 #include "neatpilot/hil/attitude_estimator.hpp"
 #include "neatpilot/hil/fc_config.hpp"
 #include "neatpilot/hil/flight_math.hpp"
+#include "neatpilot/sim/frames.hpp"
 
 namespace hil {
 
@@ -61,6 +62,8 @@ class FlightCore {
   /// Counts attitude updates (at fc.attitude_hz): what derives from attitude() changes only
   /// when this does.
   std::uint64_t attitudeUpdates() const { return attitude_updates_; }
+  /// attitude() as Euler angles, converted once per attitude update.
+  const sim::EulerZyx& attitudeEuler() const { return attitude_euler_; }
   /// The held sensor values (body FLU, SI).
   const sim::Vec3& gyro() const { return gyro_radps_; }
   const sim::Vec3& acc() const { return acc_mps2_; }
@@ -102,8 +105,9 @@ class FlightCore {
   sim::Vec3 acc_sum_{0, 0, 0};
   int sensor_samples_ = 0;
   std::uint64_t attitude_updates_ = 0;
+  sim::EulerZyx attitude_euler_{};
   std::array<double, 2> attitude_deg_{};  // roll, pitch
-  double tilt_deg_ = 0;
+  double up_z_ = 1;                       // the world's up axis seen in the body: cos(tilt)
   // setpoints: the rate curve at the RC's rate (cached on its input), smoothed at the loop's
   std::array<double, 3> curve_input_{};
   std::array<double, 3> curve_dps_{};

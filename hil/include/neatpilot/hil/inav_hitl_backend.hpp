@@ -20,7 +20,7 @@ struct InavHitlOptions {
   int motor_max_us = 2000;
   bool provision = false;  // set a missing ARM range or receiver type over MSP instead of refusing
   double calibration_timeout_s = 15;  // how long to wait for INAV\'s boot calibration
-  bool send_gps = false;  // a GPS fix from truth in every frame (the virtual FC's on-board pilots)
+  bool send_gps = false;  // a GPS fix from truth in every frame (INAV's GPS modes, on-board pilots)
 };
 
 class InavHitlBackend final : public FcBackend {

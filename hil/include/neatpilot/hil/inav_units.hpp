@@ -20,6 +20,7 @@ std::int16_t saturateI16(double v);
 std::array<std::int16_t, 3> inavAccMilliG(const sim::Vec3& specific_force_body_mps2);
 std::array<std::int16_t, 3> inavGyroDpsX16(const sim::Vec3& rates_body_radps);
 std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::Quat& q_body_to_world);
+std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::EulerZyx& body_to_world);
 
 /// International Standard Atmosphere pressure at an altitude above mean sea level.
 std::uint32_t isaPressurePa(double altitude_m);

@@ -28,10 +28,15 @@ struct ImuSample {
   Vec3 gyro_radps{0, 0, 0};           // body FLU
 };
 
+/// The biases walk in steps of this period rather than every sample: a random walk's spread
+/// depends only on the time elapsed, and its drift over hours does not care about 10 ms steps.
+inline constexpr double kBiasWalkPeriodS = 0.01;
+
 /// Per-episode IMU state: biases and the noise stream.
 struct ImuState {
   Vec3 gyro_bias{0, 0, 0};
   Vec3 acc_bias{0, 0, 0};
+  int samples_to_walk = 0;  // until the biases take their next step
   Rng rng;
   ImuSample sample;
 };
