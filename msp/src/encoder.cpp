@@ -1,5 +1,6 @@
 #include "neatpilot/msp/encoder.hpp"
 
+#include <array>
 #include <cstring>
 
 #include "neatpilot/msp/crc.hpp"
@@ -43,27 +44,25 @@ std::optional<std::size_t> encodedSize(const FrameHeader& header, std::size_t pa
   return std::nullopt;
 }
 
-std::optional<std::size_t> encodeFrame(const FrameHeader& header,
-                                       std::span<const std::uint8_t> payload,
-                                       std::span<std::uint8_t> out) {
+// The checksums run over the header values and the caller's payload, not over the bytes just
+// written to `out`: reading a frame back right after writing it stalls on store forwarding.
+std::size_t encodeFrameBytes(const FrameHeader& header, std::span<const std::uint8_t> payload,
+                             std::span<std::uint8_t> out) {
   const auto size = encodedSize(header, payload.size());
-  if (!size || *size > out.size()) return std::nullopt;
+  if (!size || *size > out.size()) return 0;
   const std::size_t n = payload.size();
   std::uint8_t* p = out.data();
   *p++ = '$';
   if (header.version == Version::V2) {
     *p++ = 'X';
     *p++ = static_cast<std::uint8_t>(header.direction);
-    std::uint8_t* crc_start = p;
-    *p++ = header.flags;
-    *p++ = lo(header.cmd);
-    *p++ = hi(header.cmd);
-    *p++ = lo(n);
-    *p++ = hi(n);
+    const std::array<std::uint8_t, 5> head{header.flags, lo(header.cmd), hi(header.cmd), lo(n),
+                                           hi(n)};
+    std::memcpy(p, head.data(), head.size());
+    p += head.size();
     if (n) std::memcpy(p, payload.data(), n);
     p += n;
-    *p = crc8DvbS2(
-        0, std::span<const std::uint8_t>(crc_start, static_cast<std::size_t>(p - crc_start)));
+    *p = crc8DvbS2(crc8DvbS2(0, head), payload);
     return *size;
   }
 
@@ -72,35 +71,34 @@ std::optional<std::size_t> encodeFrame(const FrameHeader& header,
   const bool envelope = header.version == Version::V2OverV1;
   const std::size_t v1_len = envelope ? n + kV2EnvelopeExtra : n;
   const bool jumbo = v1_len > kV1MaxPayload || header.version == Version::V1Jumbo;
-  std::uint8_t* xor_start = p;
+  const std::uint8_t v1_cmd = envelope ? kV2OverV1Cmd : lo(header.cmd);
+  std::uint8_t check = 0;
   if (jumbo) {
-    *p++ = 0xFF;
-    *p++ = envelope ? kV2OverV1Cmd : lo(header.cmd);
-    *p++ = lo(v1_len);
-    *p++ = hi(v1_len);
+    const std::array<std::uint8_t, 4> head{0xFF, v1_cmd, lo(v1_len), hi(v1_len)};
+    std::memcpy(p, head.data(), head.size());
+    p += head.size();
+    check = xorChecksum(0, head);
   } else {
-    *p++ = lo(v1_len);
-    *p++ = envelope ? kV2OverV1Cmd : lo(header.cmd);
+    const std::array<std::uint8_t, 2> head{lo(v1_len), v1_cmd};
+    std::memcpy(p, head.data(), head.size());
+    p += head.size();
+    check = xorChecksum(0, head);
   }
   if (envelope) {
-    std::uint8_t* crc_start = p;
-    *p++ = header.flags;
-    *p++ = lo(header.cmd);
-    *p++ = hi(header.cmd);
-    *p++ = lo(n);
-    *p++ = hi(n);
+    const std::array<std::uint8_t, 5> inner{header.flags, lo(header.cmd), hi(header.cmd), lo(n),
+                                            hi(n)};
+    std::memcpy(p, inner.data(), inner.size());
+    p += inner.size();
     if (n) std::memcpy(p, payload.data(), n);
     p += n;
-    const auto inner =
-        std::span<const std::uint8_t>(crc_start, static_cast<std::size_t>(p - crc_start));
-    *p = crc8DvbS2(0, inner);
-    ++p;
+    const std::uint8_t crc = crc8DvbS2(crc8DvbS2(0, inner), payload);
+    *p++ = crc;
+    check = static_cast<std::uint8_t>(check ^ xorChecksum(0, inner) ^ crc);
   } else {
     if (n) std::memcpy(p, payload.data(), n);
     p += n;
   }
-  *p = xorChecksum(
-      0, std::span<const std::uint8_t>(xor_start, static_cast<std::size_t>(p - xor_start)));
+  *p = static_cast<std::uint8_t>(check ^ xorChecksum(0, payload));
   return *size;
 }
 
