@@ -11,8 +11,13 @@ void AttitudeEstimator::update(const sim::Vec3& gyro, const sim::Vec3& acc, doub
     const sim::Vec3 predicted_up = q_.conjugate() * sim::Vec3::UnitZ();
     w += kp * measured_up.cross(predicted_up);
   }
-  const double angle = w.norm() * dt;
-  if (angle > 0) q_ = (q_ * sim::Quat(Eigen::AngleAxisd(angle, w / w.norm()))).normalized();
+  // first-order integration of q' = q (0, w) / 2 and a normalisation, as Betaflight's imu.c: at
+  // the attitude rate the rotation per update is milliradians, far inside its accuracy
+  const sim::Vec3 h = 0.5 * dt * w;
+  const sim::Vec3 dv = q_.w() * h + q_.vec().cross(h);
+  q_.w() -= q_.vec().dot(h);
+  q_.vec() += dv;
+  q_.normalize();
 }
 
 }  // namespace hil

@@ -222,12 +222,15 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
     // episode events; the heading test compares the nose's horizontal direction with the
     // start heading (east), which needs no atan2 per step
     // compared as cosines: no acos or hypot per step
-    const double up_z = (n.attitude * sim::Vec3::UnitZ()).z();
+    // the body's up and nose axes in the world: the rotation matrix's third and first columns
+    const double qw = n.attitude.w(), qx = n.attitude.x(), qy = n.attitude.y(), qz = n.attitude.z();
+    const double up_z = 1.0 - 2.0 * (qx * qx + qy * qy);
     min_up_z = std::min(min_up_z, up_z);
     const bool now_tilted = up_z < cos_deflection;
     if (now_tilted && !tilted) ++result.events.deflection_events;
     tilted = now_tilted;
-    const sim::Vec3 nose = n.attitude * sim::Vec3::UnitX();
+    const sim::Vec3 nose(1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy + qw * qz),
+                         2.0 * (qx * qz - qw * qy));
     const double horizontal_sq = nose.x() * nose.x() + nose.y() * nose.y();
     const bool now_misaligned =
         nose.x() < 0 || nose.x() * nose.x() < cos_alignment * cos_alignment * horizontal_sq;

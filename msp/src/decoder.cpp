@@ -14,6 +14,21 @@ bool isDirection(std::uint8_t b) {
   return b == '<' || b == '>' || b == '!';
 }
 
+// A frame's payload in 16-byte pieces: GCC expands a bounded memcpy of unknown length into
+// `rep movsq`, whose start-up costs more than copying a whole 60-byte payload.
+void copyPayload(std::uint8_t* dst, const std::uint8_t* src, std::size_t n) {
+  if (n >= 16) {
+    std::size_t i = 0;
+    for (; i + 16 <= n; i += 16) std::memcpy(dst + i, src + i, 16);
+    if (i < n) std::memcpy(dst + n - 16, src + n - 16, 16);
+  } else if (n >= 8) {
+    std::memcpy(dst, src, 8);
+    std::memcpy(dst + n - 8, src + n - 8, 8);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
+  }
+}
+
 }  // namespace
 
 Decoder::Decoder(std::size_t max_payload) : max_payload_(std::min(max_payload, kMaxPayload)) {}
@@ -175,7 +190,7 @@ std::size_t Decoder::takeWholeFrame(std::span<const std::uint8_t> b) {
     flags_ = b[3];
     cmd_ = static_cast<std::uint16_t>(b[4] | (b[5] << 8));
     expected_ = received_ = len;
-    std::memcpy(buffer_.data(), b.data() + 8, len);
+    copyPayload(buffer_.data(), b.data() + 8, len);
     finishV2();
     return kV2Overhead + len;
   }
@@ -190,7 +205,7 @@ std::size_t Decoder::takeWholeFrame(std::span<const std::uint8_t> b) {
   cmd_ = b[4];
   jumbo_ = false;
   expected_ = received_ = len;
-  std::memcpy(buffer_.data(), b.data() + 5, len);
+  copyPayload(buffer_.data(), b.data() + 5, len);
   finishV1();
   return kV1Overhead + len;
 }

@@ -252,13 +252,17 @@ std::optional<RawImu> RawImu::decode(Payload p) {
 void Motor::encode(Writer& w) const {
   for (std::size_t i = 0; i < count && i < kMaxMotors; ++i) w.u16(value[i]);
 }
+// The closed loop's decoders fill the optional in place: a struct built field by field on the
+// stack and then copied out whole stalls on store forwarding.
 std::optional<Motor> Motor::decode(Payload p) {
-  if (p.size() % 2 != 0) return std::nullopt;
+  std::optional<Motor> out;
+  if (p.size() % 2 != 0) return out;
   Reader r(p);
-  Motor m;
+  Motor& m = out.emplace();
   m.count = static_cast<std::uint8_t>(std::min(p.size() / 2, kMaxMotors));
   for (std::size_t i = 0; i < m.count; ++i) m.value[i] = r.u16();
-  return finish(r, std::move(m));
+  if (!r.ok()) out.reset();
+  return out;
 }
 
 void Rc::encode(Writer& w) const {
@@ -529,13 +533,17 @@ void SimulatorRequest::encode(Writer& w) const {
 
 // Mirrors INAV's sequential read: the flags decide which trailing fields are present.
 std::optional<SimulatorRequest> SimulatorRequest::decode(Payload p) {
+  std::optional<SimulatorRequest> out;
   Reader r(p);
-  if (r.u8() != kFormatVersion) return std::nullopt;
-  SimulatorRequest s;
+  if (r.u8() != kFormatVersion) return out;
+  SimulatorRequest& s = out.emplace();
   s.flags = r.u8();
-  if (!r.ok()) return std::nullopt;
+  if (!r.ok()) {
+    out.reset();
+    return out;
+  }
   s.has_sensor_data = p.size() >= kMinSensorPayload;
-  if (!s.has_sensor_data) return s;
+  if (!s.has_sensor_data) return out;
   s.gps_fix_type = r.u8();
   s.gps_num_sat = r.u8();
   s.gps_lat_e7 = r.i32();
@@ -558,7 +566,8 @@ std::optional<SimulatorRequest> SimulatorRequest::decode(Payload p) {
   if (s.flags & sim_flag::kExtendedFlags) {
     s.flags = static_cast<std::uint16_t>(s.flags | (r.u8() << 8));
   }
-  return finish(r, std::move(s));
+  if (!r.ok()) out.reset();
+  return out;
 }
 
 void SimulatorReply::encode(Writer& w) const {
@@ -569,15 +578,19 @@ void SimulatorReply::encode(Writer& w) const {
   w.u8(255);  // no OSD data
 }
 std::optional<SimulatorReply> SimulatorReply::decode(Payload p) {
+  std::optional<SimulatorReply> out;
   Reader r(p);
-  SimulatorReply s;
+  SimulatorReply& s = out.emplace();
   readArray(r, s.stabilized);
   s.status = r.u8();
   s.debug_value = r.i32();
   readArray(r, s.attitude_decideg);
-  if (!r.ok()) return std::nullopt;
+  if (!r.ok()) {
+    out.reset();
+    return out;
+  }
   s.osd_bytes = r.remaining();
-  return s;
+  return out;
 }
 
 }  // namespace msp

@@ -50,6 +50,7 @@ struct SimState {
   // divergence is data, not an exception: the state froze at the last finite step
   bool diverged = false;
   std::uint64_t steps = 0;
+  int steps_to_imu_sample = 0;  // counted down, not a modulo of steps: no division per step
 };
 
 }  // namespace sim
