@@ -159,7 +159,7 @@ void FlightCore::updateAttitude() {
   acc_sum_.setZero();
   sensor_samples_ = 0;
   ++attitude_updates_;
-  attitude_euler_ = sim::eulerFromQuat(estimator_.attitude());
+  attitude_euler_ = eulerFromQuatApprox(estimator_.attitude());
   attitude_deg_ = {attitude_euler_.roll_rad * kRadToDeg, attitude_euler_.pitch_rad * kRadToDeg};
   // tilt compared as a cosine: no acos per update
   up_z_ = (estimator_.attitude() * sim::Vec3::UnitZ()).z();

@@ -62,6 +62,36 @@ double pt1Alpha(double cutoff_hz, double dt_s) {
   return dt_s / (rc + dt_s);
 }
 
+double atan2Approx(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double hi = std::max(ax, ay);
+  if (hi == 0) return 0;
+  const double t = std::min(ax, ay) / hi;
+  const double t2 = t * t;
+  // least-squares fit of atan(t) / t in t^2 over [0, 1] (Chebyshev nodes), worst error 2.7e-7
+  double r = 0.006838977040496578;
+  r = r * t2 - 0.0337151465933228;
+  r = r * t2 + 0.07979906292751039;
+  r = r * t2 - 0.1324687672142261;
+  r = r * t2 + 0.19813049947841133;
+  r = r * t2 - 0.33318285764887234;
+  r = r * t2 + 0.9999966299495802;
+  r *= t;
+  constexpr double kPi = 3.14159265358979323846;
+  if (ay > ax) r = kPi / 2 - r;
+  if (x < 0) r = kPi - r;
+  return std::signbit(y) ? -r : r;
+}
+
+sim::EulerZyx eulerFromQuatApprox(const sim::Quat& q) {
+  const sim::Quat n = q.normalized();
+  const double w = n.w(), x = n.x(), y = n.y(), z = n.z();
+  const double s = std::clamp(2.0 * (w * y - z * x), -1.0, 1.0);
+  return {atan2Approx(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y)),
+          atan2Approx(s, std::sqrt(1.0 - s * s)),
+          atan2Approx(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))};
+}
+
 std::array<double, 4> mixQuadX(const MixerInput& in, double idle, bool airmode) {
   std::array<double, 4> mix{};
   double lo = 1e9, hi = -1e9;

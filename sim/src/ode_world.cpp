@@ -61,12 +61,14 @@ int OdeWorld::collideWithGround() {
     const dJointID j = dJointCreateContact(world_, contacts_, &c);
     dJointAttach(j, body_, nullptr);
   }
+  contacts_pending_ = contacts_pending_ || n > 0;
   return n;
 }
 
 void OdeWorld::step(double dt_s) {
   dWorldStep(world_, dt_s);
-  dJointGroupEmpty(contacts_);
+  if (contacts_pending_) dJointGroupEmpty(contacts_);
+  contacts_pending_ = false;
 }
 
 }  // namespace sim

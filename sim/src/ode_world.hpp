@@ -36,6 +36,7 @@ class OdeWorld {
   dGeomID box_ = nullptr;
   dGeomID ground_ = nullptr;
   dJointGroupID contacts_ = nullptr;
+  bool contacts_pending_ = false;  // joints in contacts_ to empty after the step
   dThreadingImplementationID threading_ = nullptr;
   double friction_ = 0.8;
   double body_radius_m_ = 0;

@@ -100,8 +100,9 @@ void Simulator::step(const MotorCommand& command) {
   const BodyWrench rotors = rotorWrench(model_, s.rotor_speed_radps, air_velocity_body);
   const Vec3 force = rotors.force_n + bodyDrag(model_, air_velocity_body);
   // ODE aborts the process on a non-finite quaternion, so nothing non-finite may reach it
-  if (!finite(force) || !finite(rotors.torque_nm) || force.norm() > kMaxWrench ||
-      rotors.torque_nm.norm() > kMaxWrench) {
+  if (!finite(force) || !finite(rotors.torque_nm) ||
+      force.squaredNorm() > kMaxWrench * kMaxWrench ||
+      rotors.torque_nm.squaredNorm() > kMaxWrench * kMaxWrench) {
     s.diverged = true;
     return;
   }

@@ -4,6 +4,7 @@
 #include <complex>
 
 #include "neatpilot/hil/flight_math.hpp"
+#include "neatpilot/sim/rng.hpp"
 
 namespace {
 
@@ -32,6 +33,35 @@ TEST(Rates, DeflectionForRateInvertsTheCurve) {
   hil::AxisRates linear;  // super rate at the centre rate: a straight line
   linear.super_rate = linear.rc_rate;
   EXPECT_NEAR(hil::deflectionForRate(linear, 35.0), 0.5, 1e-12);
+}
+
+TEST(Attitude, Atan2ApproxMatchesTheLibraryInEveryQuadrant) {
+  double worst = 0;
+  for (int i = -3600; i <= 3600; ++i) {
+    const double a = i * 3.14159265358979323846 / 3600;
+    for (const double r : {1e-3, 1.0, 250.0}) {
+      const double y = r * std::sin(a), x = r * std::cos(a);
+      worst = std::max(worst, std::abs(hil::atan2Approx(y, x) - std::atan2(y, x)));
+    }
+  }
+  EXPECT_LT(worst, 3e-7);
+  EXPECT_EQ(hil::atan2Approx(0, 0), 0);
+  EXPECT_NEAR(hil::atan2Approx(-0.0, -1), -3.14159265358979323846, 1e-9);
+  // the FC's Euler angles agree with the exact conversion over the whole sphere
+  sim::Rng rng(7);
+  for (int k = 0; k < 2000; ++k) {
+    const sim::Quat q =
+        sim::Quat(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized();
+    const auto fast = hil::eulerFromQuatApprox(q);
+    const auto exact = sim::eulerFromQuat(q);
+    // angles within pi of each other, compared on the circle
+    auto near = [](double a, double b) {
+      return std::abs(std::remainder(a - b, 2 * 3.14159265358979323846));
+    };
+    EXPECT_LT(near(fast.roll_rad, exact.roll_rad), 1e-6);
+    EXPECT_LT(near(fast.pitch_rad, exact.pitch_rad), 1e-6);
+    EXPECT_LT(near(fast.yaw_rad, exact.yaw_rad), 1e-6);
+  }
 }
 
 TEST(Filters, Pt3IsThreeDecibelsDownAtItsCutoff) {

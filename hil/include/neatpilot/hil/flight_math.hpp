@@ -5,6 +5,7 @@
 #include <array>
 
 #include "neatpilot/hil/fc_config.hpp"
+#include "neatpilot/sim/frames.hpp"
 
 namespace hil {
 
@@ -26,6 +27,12 @@ double pt1Alpha(double cutoff_hz, double dt_s);
 /// so that the cascade is 3 dB down at `cutoff_hz` (for loop rates far above it), as
 /// Betaflight's pt3FilterGain does.
 double pt3Alpha(double cutoff_hz, double dt_s);
+
+/// atan2 from a polynomial on the first octant, as flight firmware computes its attitude angles
+/// (Betaflight's atan2_approx): within 3e-7 rad of std::atan2 at a fraction of its cost.
+double atan2Approx(double y, double x);
+/// The FC's Euler angles of its estimate, by atan2Approx (truth uses sim::eulerFromQuat).
+sim::EulerZyx eulerFromQuatApprox(const sim::Quat& q_body_to_world);
 
 /// Mixer inputs: roll, pitch, yaw PID sums over 1000 (Betaflight's PID_MIXER_SCALING), FLU axes.
 struct MixerInput {
