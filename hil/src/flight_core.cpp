@@ -223,8 +223,8 @@ void FlightCore::update(double now_s) {
     }
     const double previous = dterm_gyro_[a];
     dterm_gyro_[a] += rt_.dterm_alpha * (gyro_dps - dterm_gyro_[a]);
-    const double d = -k.kd * (dterm_gyro_[a] - previous) / dt;  // on measurement
-    const double f = k.kf * (sp[a] - previous_setpoint_[a]) / dt;
+    const double d = -k.kd * (dterm_gyro_[a] - previous) * c.loop_hz;  // on measurement
+    const double f = k.kf * (sp[a] - previous_setpoint_[a]) * c.loop_hz;
     previous_setpoint_[a] = sp[a];
     const double limit = a == 2 ? c.pidsum_limit_yaw : c.pidsum_limit;
     sums[a] = std::clamp(k.kp * error + iterm_[a] + d + f, -limit, limit);

@@ -157,8 +157,9 @@ FcOutput InavHitlBackend::exchange(const FcSensors& s) {
   req.baro_pa = pressure_.pressurePa(s.altitude_m);
   req.mag = {16000, 0, 0};  // a level compass pointing north: all zero would read as a failure
   if (options_.send_gps) inavGpsFields(s.position_m, s.velocity_mps, req);
-  req.vbat_decivolt =
-      static_cast<std::uint8_t>(std::clamp(std::lround(s.battery_v * 10), 0L, 255L));
+  // rounded half up by truncation (no libm call per frame); NaN and negatives read 0
+  const double decivolt = s.battery_v * 10;
+  req.vbat_decivolt = decivolt > 0 ? static_cast<std::uint8_t>(std::min(decivolt + 0.5, 255.0)) : 0;
   std::array<std::uint8_t, 64> payload{};
   msp::Writer w(payload);
   req.encode(w);

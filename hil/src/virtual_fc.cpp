@@ -26,9 +26,10 @@ constexpr std::pair<std::uint32_t, std::uint32_t> kInavBlockers[] = {
     {arming_block::kMsp, 1u << 26},         // INVALID_SETTING: the nearest INAV has
 };
 
+// rounded half up by truncation: the value is positive, and four lround calls per MSP_MOTOR
+// reply showed in the closed loop's profile
 std::uint16_t motorUs(double normalised) {
-  return static_cast<std::uint16_t>(
-      std::lround(1000.0 + 1000.0 * std::clamp(normalised, 0.0, 1.0)));
+  return static_cast<std::uint16_t>(1000.5 + 1000.0 * std::clamp(normalised, 0.0, 1.0));
 }
 
 }  // namespace

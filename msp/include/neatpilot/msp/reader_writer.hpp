@@ -1,6 +1,7 @@
 // Bounded little-endian payload reader and writer over caller-owned spans.
 #pragma once
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -16,9 +17,9 @@ class Reader {
  public:
   explicit Reader(std::span<const std::uint8_t> data) : data_(data) {}
 
-  std::uint8_t u8() { return static_cast<std::uint8_t>(take(1)); }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(take(2)); }
-  std::uint32_t u32() { return static_cast<std::uint32_t>(take(4)); }
+  std::uint8_t u8() { return take<std::uint8_t>(); }
+  std::uint16_t u16() { return take<std::uint16_t>(); }
+  std::uint32_t u32() { return take<std::uint32_t>(); }
   std::int8_t i8() { return static_cast<std::int8_t>(u8()); }
   std::int16_t i16() { return static_cast<std::int16_t>(u16()); }
   std::int32_t i32() { return static_cast<std::int32_t>(u32()); }
@@ -55,15 +56,22 @@ class Reader {
   bool ok() const { return ok_; }
 
  private:
-  std::uint64_t take(std::size_t n) {
-    if (n > remaining()) {
+  // one load of the field on a little-endian host, byte by byte on any other
+  template <class T>
+  T take() {
+    if (sizeof(T) > remaining()) {
       ok_ = false;
       pos_ = data_.size();
       return 0;
     }
-    std::uint64_t v = 0;
-    for (std::size_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(data_[pos_ + i]) << (8 * i);
-    pos_ += n;
+    T v = 0;
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(&v, data_.data() + pos_, sizeof(T));
+    } else {
+      for (std::size_t i = 0; i < sizeof(T); ++i)
+        v = static_cast<T>(v | static_cast<T>(data_[pos_ + i]) << (8 * i));
+    }
+    pos_ += sizeof(T);
     return v;
   }
 
@@ -77,9 +85,9 @@ class Writer {
  public:
   explicit Writer(std::span<std::uint8_t> out) : out_(out) {}
 
-  void u8(std::uint8_t v) { put(v, 1); }
-  void u16(std::uint16_t v) { put(v, 2); }
-  void u32(std::uint32_t v) { put(v, 4); }
+  void u8(std::uint8_t v) { put(v); }
+  void u16(std::uint16_t v) { put(v); }
+  void u32(std::uint32_t v) { put(v); }
   void i8(std::int8_t v) { u8(static_cast<std::uint8_t>(v)); }
   void i16(std::int16_t v) { u16(static_cast<std::uint16_t>(v)); }
   void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
@@ -107,13 +115,20 @@ class Writer {
   std::span<const std::uint8_t> written() const { return {out_.data(), pos_}; }
 
  private:
-  void put(std::uint64_t v, std::size_t n) {
-    if (n > out_.size() - pos_) {
+  // one store of the field on a little-endian host, byte by byte on any other
+  template <class T>
+  void put(T v) {
+    if (sizeof(T) > out_.size() - pos_) {
       ok_ = false;
       return;
     }
-    for (std::size_t i = 0; i < n; ++i) out_[pos_ + i] = static_cast<std::uint8_t>(v >> (8 * i));
-    pos_ += n;
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(out_.data() + pos_, &v, sizeof(T));
+    } else {
+      for (std::size_t i = 0; i < sizeof(T); ++i)
+        out_[pos_ + i] = static_cast<std::uint8_t>(v >> (8 * i));
+    }
+    pos_ += sizeof(T);
   }
 
   std::span<std::uint8_t> out_;
