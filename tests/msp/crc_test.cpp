@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <string_view>
 
 #include "neatpilot/msp/crc.hpp"
@@ -27,6 +28,27 @@ TEST(Crc8DvbS2, TableAgreesWithTheBitwiseDefinition) {
       ASSERT_EQ(
           msp::crc8DvbS2(static_cast<std::uint8_t>(crc), static_cast<std::uint8_t>(b)),
           msp::crc8DvbS2Bitwise(static_cast<std::uint8_t>(crc), static_cast<std::uint8_t>(b)));
+    }
+  }
+}
+
+// the span form folds blocks and tails through the shifted tables; every length and start value
+// must give what the definition gives byte by byte
+TEST(Crc8DvbS2, SpanAgreesWithTheBitwiseDefinitionAtEveryLength) {
+  std::array<std::uint8_t, 200> data{};
+  std::uint32_t x = 12345;
+  for (auto& d : data) {
+    x = x * 1664525u + 1013904223u;
+    d = static_cast<std::uint8_t>(x >> 24);
+  }
+  for (std::size_t n = 0; n <= data.size(); ++n) {
+    for (const int start : {0, 0x5A, 0xFF}) {
+      std::uint8_t expected = static_cast<std::uint8_t>(start);
+      for (std::size_t i = 0; i < n; ++i) expected = msp::crc8DvbS2Bitwise(expected, data[i]);
+      ASSERT_EQ(msp::crc8DvbS2(static_cast<std::uint8_t>(start),
+                               std::span<const std::uint8_t>(data.data(), n)),
+                expected)
+          << "length " << n;
     }
   }
 }
