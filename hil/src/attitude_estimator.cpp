@@ -7,8 +7,11 @@ void AttitudeEstimator::update(const sim::Vec3& gyro, const sim::Vec3& acc, doub
   const double g = acc.norm();
   if (g > 0.1 * sim::kStandardGravity && g < 1.9 * sim::kStandardGravity) {
     // the accelerometer measures "up" in body axes; the estimate predicts it from q
-    const sim::Vec3 measured_up = acc / g;
-    const sim::Vec3 predicted_up = q_.conjugate() * sim::Vec3::UnitZ();
+    const sim::Vec3 measured_up = acc * (1.0 / g);
+    // world up in the body: the rotation matrix's third row
+    const double qw = q_.w(), qx = q_.x(), qy = q_.y(), qz = q_.z();
+    const sim::Vec3 predicted_up(2.0 * (qx * qz - qw * qy), 2.0 * (qy * qz + qw * qx),
+                                 1.0 - 2.0 * (qx * qx + qy * qy));
     w += kp * measured_up.cross(predicted_up);
   }
   // first-order integration of q' = q (0, w) / 2 and a normalisation, as Betaflight's imu.c: at
