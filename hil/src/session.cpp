@@ -219,10 +219,9 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       break;
     }
 
-    // episode events; the heading test compares the nose's horizontal direction with the
-    // start heading (east), which needs no atan2 per step
-    // compared as cosines: no acos or hypot per step
-    // the body's up and nose axes in the world: the rotation matrix's third and first columns
+    // episode events, from the body's up and nose axes in the world (the rotation matrix's third
+    // and first columns): tilt and heading are compared as cosines, the heading with the start
+    // heading (east), so no acos, atan2 or hypot per step
     const double qw = n.attitude.w(), qx = n.attitude.x(), qy = n.attitude.y(), qz = n.attitude.z();
     const double up_z = 1.0 - 2.0 * (qx * qx + qy * qy);
     min_up_z = std::min(min_up_z, up_z);

@@ -29,7 +29,7 @@ Quat quatFromEuler(const EulerZyx& e) {
 
 double headingFromEnuYaw(double yaw_rad) {
   double h = kPi / 2.0 - yaw_rad;
-  // a yaw from atan2 lands within one turn: add it instead of calling fmod
+  // a yaw from atan2 is within a turn of the range: add one turn instead of calling fmod
   if (h < 0 && h >= -2.0 * kPi) return h + 2.0 * kPi < 2.0 * kPi ? h + 2.0 * kPi : 0.0;
   if (h >= 0 && h < 2.0 * kPi) return h;
   h = std::fmod(h, 2.0 * kPi);

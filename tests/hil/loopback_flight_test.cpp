@@ -5,9 +5,12 @@
 #include "../sim/sim_fixtures.hpp"
 #include "neatpilot/hil/baseline_pilot.hpp"
 #include "neatpilot/hil/inav_hitl_backend.hpp"
+#include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/hil/loopback_link.hpp"
 #include "neatpilot/hil/session.hpp"
 #include "neatpilot/hil/virtual_fc.hpp"
+#include "neatpilot/msp/decoder.hpp"
+#include "neatpilot/msp/messages.hpp"
 
 namespace {
 
@@ -65,6 +68,71 @@ TEST(LoopbackFlight, BaselineHoversTheX500) {
               static_cast<unsigned long long>(r.fc_exchanges));
   EXPECT_FALSE(lb.fc.hitlActive());  // stop() left HITL
   EXPECT_FALSE(lb.fc.core().armed());
+}
+
+// passes the host's bytes on and keeps the last MSP_SIMULATOR request with sensor data in them
+class SimulatorTap final : public msp::Transport {
+ public:
+  explicit SimulatorTap(msp::Transport& inner) : inner_(inner) {}
+  void write(std::span<const std::uint8_t> bytes) override {
+    std::size_t pos = 0;
+    while (pos < bytes.size()) {
+      msp::DecodeEvent e;
+      pos += decoder_.feed(bytes.subspan(pos), e);
+      if (e != msp::DecodeEvent::Frame || decoder_.frame().cmd != msp::id::kInavSimulator) continue;
+      const auto req = msp::SimulatorRequest::decode(decoder_.frame().payload);
+      if (req && req->has_sensor_data) last = *req;
+    }
+    inner_.write(bytes);
+  }
+  std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override {
+    return inner_.read(out, timeout);
+  }
+  std::string describe() const override { return "tap"; }
+  std::optional<msp::SimulatorRequest> last;
+
+ private:
+  msp::Transport& inner_;
+  msp::Decoder decoder_{msp::kMaxPayload};
+};
+
+// a GPS fix goes out only when asked for (hitl.gps); the truth attitude never does, since INAV
+// skips the block under USE_IMU
+TEST(LoopbackFlight, FramesCarryAGpsFixOnlyWhenAsked) {
+  const auto rt = hil::compileFcConfig({});
+  hil::VirtualFc fc(rt, true);
+  hil::LoopbackLink link(fc);
+  SimulatorTap tap(link);
+  hil::FcSensors sensors;
+  sensors.imu.specific_force_mps2 = {0, 0, sim::kStandardGravity};
+  sensors.attitude = sim::quatFromEuler({0.2, -0.1, 1.0});
+  sensors.position_m = {3, -4, 1.5};
+  sensors.velocity_mps = {0.5, 0, 0};
+  for (const bool gps : {false, true}) {
+    hil::InavHitlOptions o;
+    o.lockstep = true;
+    o.period_s = rt.dt_s;
+    o.send_gps = gps;
+    hil::InavHitlBackend backend(tap, o);
+    fc.reboot();
+    backend.start();
+    tap.last.reset();
+    backend.exchange(sensors);
+    ASSERT_TRUE(tap.last.has_value());
+    const auto& req = *tap.last;
+    EXPECT_EQ((req.flags & msp::sim_flag::kHasNewGpsData) != 0, gps);
+    EXPECT_TRUE(req.flags & msp::sim_flag::kUseImu);
+    EXPECT_EQ(req.attitude_decideg, (std::array<std::int16_t, 3>{0, 0, 0}));
+    if (gps) {
+      EXPECT_GE(req.gps_fix_type, 2);
+      EXPECT_LT((hil::enuFromInavGps(req) - sensors.position_m).norm(), 0.02);
+    } else {
+      EXPECT_EQ(req.gps_fix_type, 0);
+      EXPECT_EQ(req.gps_lat_e7, 0);
+      EXPECT_EQ(req.gps_lon_e7, 0);
+    }
+    backend.stop();
+  }
 }
 
 }  // namespace
