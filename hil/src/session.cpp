@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "neatpilot/sim/decimator.hpp"
+
 namespace hil {
 namespace {
 
@@ -37,20 +39,7 @@ std::array<std::uint16_t, 8> rcFrame(const Sticks& sticks, double throttle, bool
           1000};
 }
 
-// True on steps 0, n, 2n, ...: a countdown, as a division per step shows in the closed loop
-class Decimator {
- public:
-  explicit Decimator(int every) : every_(every) {}
-  bool tick() {
-    if (--left_ > 0) return false;
-    left_ = every_;
-    return true;
-  }
-
- private:
-  int every_;
-  int left_ = 1;
-};
+using sim::Decimator;  // true on steps 0, n, 2n, ...
 
 // Real time: the simulated clock may not run ahead of the wall clock times the backend's speed.
 // Called only before a step that talks to the FC, as the steps between need no pacing.

@@ -39,16 +39,15 @@ void initImu(const ImuSpec& spec, std::uint64_t seed, ImuState& state) {
         spec.gyro_bias_sigma > 0.0 ? spec.gyro_bias_sigma * state.rng.normal() : 0.0;
     state.acc_bias[i] = spec.acc_bias_sigma > 0.0 ? spec.acc_bias_sigma * state.rng.normal() : 0.0;
   }
-  state.samples_to_walk = samplesPerWalkStep(spec);
+  const int every = samplesPerWalkStep(spec);
+  state.walk_clock = Decimator(every, every);
   state.sample = ImuSample{};
 }
 
 void sampleImu(const ImuSpec& spec, double time_s, const Vec3& true_specific_force,
                const Vec3& true_rates, ImuState& state) {
-  if (--state.samples_to_walk <= 0) {
-    const int every = samplesPerWalkStep(spec);
-    state.samples_to_walk = every;
-    const double sqrt_step_s = std::sqrt(every / spec.rate_hz);
+  if (state.walk_clock.tick()) {
+    const double sqrt_step_s = std::sqrt(state.walk_clock.every() / spec.rate_hz);
     walk(state.gyro_bias, spec.gyro_random_walk * sqrt_step_s, state.rng);
     walk(state.acc_bias, spec.acc_random_walk * sqrt_step_s, state.rng);
   }

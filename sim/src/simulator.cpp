@@ -75,7 +75,7 @@ void Simulator::reset(const InitialPose& pose, std::uint64_t seed) {
                                  ? packVoltage(model_.spec.battery, state_.battery)
                                  : model_.nominal_voltage_v;
   state_.events.out_of_bounds = !inside(env_.bounds, state_.position_m);
-  state_.steps_to_imu_sample = imu_decimation_;
+  state_.imu_clock = Decimator(imu_decimation_, imu_decimation_);
   // the first sample: what the IMU reads in the initial pose with no acceleration
   sampleImu(env_.imu, 0.0, worldToBody(state_.attitude, Vec3(0, 0, kStandardGravity)),
             state_.angular_velocity_radps, state_.imu);
@@ -160,8 +160,7 @@ void Simulator::step(const MotorCommand& command) {
   }
 
   // IMU at its own rate: specific force and body rates of this step
-  if (--s.steps_to_imu_sample == 0) {
-    s.steps_to_imu_sample = imu_decimation_;
+  if (s.imu_clock.tick()) {
     const Vec3 specific_force = specificForceBody(attitude, s.acceleration_mps2);
     sampleImu(env_.imu, s.time_s, specific_force, s.angular_velocity_radps, s.imu);
   }

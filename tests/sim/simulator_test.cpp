@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <thread>
 #include <vector>
 
+#include "neatpilot/sim/decimator.hpp"
 #include "neatpilot/sim/simulator.hpp"
 #include "sim_fixtures.hpp"
 
@@ -226,6 +228,22 @@ TEST(Determinism, TwoSimulatorsOnTwoThreadsMatchASingleThread) {
   b.join();
   EXPECT_EQ(t7, reference7);
   EXPECT_EQ(t8, reference8);
+}
+
+}  // namespace
+
+namespace {
+
+// the clocks behind the session's rates and the IMU's: first on tick `first`, then every n-th
+TEST(Decimator, FiresOnItsFirstTickThenEveryNth) {
+  sim::Decimator from_start(3), later(4, 4);
+  std::string a, b;
+  for (int i = 0; i < 9; ++i) {
+    a += from_start.tick() ? 'x' : '.';
+    b += later.tick() ? 'x' : '.';
+  }
+  EXPECT_EQ(a, "x..x..x..");
+  EXPECT_EQ(b, "...x...x.");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // Noise figures follow the kalibr convention: per-sample sigma = density * sqrt(rate).
 #pragma once
 
+#include "neatpilot/sim/decimator.hpp"
 #include "neatpilot/sim/frames.hpp"
 #include "neatpilot/sim/rng.hpp"
 
@@ -36,7 +37,7 @@ inline constexpr double kBiasWalkPeriodS = 0.01;
 struct ImuState {
   Vec3 gyro_bias{0, 0, 0};
   Vec3 acc_bias{0, 0, 0};
-  int samples_to_walk = 0;  // until the biases take their next step
+  Decimator walk_clock;  // true on the samples at which the biases take a step
   Rng rng;
   ImuSample sample;
 };

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/decimator.hpp"
 #include "neatpilot/sim/imu_model.hpp"
 #include "neatpilot/sim/wind.hpp"
 
@@ -50,7 +51,7 @@ struct SimState {
   // divergence is data, not an exception: the state froze at the last finite step
   bool diverged = false;
   std::uint64_t steps = 0;
-  int steps_to_imu_sample = 0;  // counted down, not a modulo of steps: no division per step
+  Decimator imu_clock;  // true on the steps that take an IMU sample
 };
 
 }  // namespace sim
