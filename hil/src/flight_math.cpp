@@ -77,9 +77,8 @@ double atan2Approx(double y, double x) {
   r = r * t2 - 0.33318285764887234;
   r = r * t2 + 0.9999966299495802;
   r *= t;
-  constexpr double kPi = 3.14159265358979323846;
-  if (ay > ax) r = kPi / 2 - r;
-  if (x < 0) r = kPi - r;
+  if (ay > ax) r = sim::kPi / 2 - r;
+  if (x < 0) r = sim::kPi - r;
   return std::signbit(y) ? -r : r;
 }
 
