@@ -14,6 +14,9 @@ add_library(np_host_lib
   lib/src/sim_config.cpp
   lib/src/telemetry_csv.cpp
   lib/src/xor_experiment.cpp
+  lib/src/episode.cpp
+  lib/src/evaluation.cpp
+  lib/src/generation_scoring.cpp
   lib/src/episode_runner.cpp
   lib/src/export_pilot.cpp
   lib/src/genome_pilot.cpp
@@ -35,7 +38,9 @@ add_executable(neatpilot
   app/cmd_dump_config.cpp
   app/cmd_fc_info.cpp
   app/cmd_export.cpp
+  app/cmd_evaluate.cpp
   app/cmd_fly.cpp
+  app/pilot_choice.cpp
   app/cmd_train.cpp
   app/cmd_vfc.cpp
   app/interrupt.cpp

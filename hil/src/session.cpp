@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <thread>
 
@@ -92,6 +93,8 @@ const char* sessionEndName(SessionEnd e) {
       return "diverged";
     case SessionEnd::NotArmed:
       return "not armed";
+    case SessionEnd::FcDisarmed:
+      return "fc disarmed";
     case SessionEnd::LinkLost:
       return "link lost";
     case SessionEnd::Interrupted:
@@ -187,6 +190,14 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
           last_exchange = before;
         }
         ++result.fc_exchanges;
+        if (result.was_armed && !out.armed) {
+          // the FC let go by itself: the rest of the flight would be a fall, not the pilot's
+          const std::string why = fc.disarmReason();
+          result.end = SessionEnd::FcDisarmed;
+          result.reason = why.empty() ? "the FC disarmed during the flight" : why;
+          result.flown_s = s.time_s;
+          break;
+        }
         result.was_armed = result.was_armed || out.armed;
       }
     } catch (const msp::TransportError& e) {
@@ -252,6 +263,12 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
           n.events.ground_touchdowns > 0 ? "touched the ground" : "left the bounding box";
       break;
     }
+  }
+  if (result.end == SessionEnd::Completed && !result.was_armed) {
+    result.end = SessionEnd::NotArmed;
+    char why[96];
+    std::snprintf(why, sizeof why, "the FC never armed (AUX1 high from %.1f s on)", spec.arm_at_s);
+    result.reason = why;
   }
   const auto& fin = sim.state();
   result.events.max_tilt_deg = std::acos(std::clamp(min_up_z, -1.0, 1.0)) * kRadToDeg;

@@ -340,6 +340,9 @@ void VirtualFc::runOnboard(const msp::SimulatorRequest& req) {
       for (int a = 0; a < 3; ++a) in[k++] = fix ? cm(body[a]) : 0;
     } else if (e == OnboardInput::Velocity) {
       for (int a = 0; a < 3; ++a) in[k++] = cm(velocity[a]);
+    } else if (e == OnboardInput::VelocityBody) {
+      const sim::Vec3 body = core_.attitude().conjugate() * velocity;
+      for (int a = 0; a < 3; ++a) in[k++] = cm(body[a]);
     } else {
       in[k++] = cm(position.z());
     }

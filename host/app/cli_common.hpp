@@ -39,5 +39,6 @@ int runFly(int argc, char** argv);
 int runTrain(int argc, char** argv);
 int runExport(int argc, char** argv);
 int runVfc(int argc, char** argv);
+int runEvaluate(int argc, char** argv);
 
 }  // namespace cli

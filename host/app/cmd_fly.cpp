@@ -7,23 +7,15 @@
 
 #include "cli_common.hpp"
 #include "interrupt.hpp"
-#include "neatpilot/hil/baseline_pilot.hpp"
-#include "neatpilot/host/export_pilot.hpp"
+#include "neatpilot/host/episode.hpp"
 #include "neatpilot/host/fc_connection.hpp"
-#include "neatpilot/host/genome_pilot.hpp"
 #include "neatpilot/host/hover_fitness.hpp"
-#include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/host/sim_config.hpp"
 #include "neatpilot/host/telemetry_csv.hpp"
+#include "pilot_choice.hpp"
 
 namespace cli {
 namespace {
-
-// stops the backend (disarm, leave HITL) however the command ends
-struct StopOnExit {
-  hil::FcBackend& backend;
-  ~StopOnExit() { backend.stop(); }
-};
 
 nlohmann::json summary(const hil::SessionResult& r, const std::string& fc,
                        const std::string& airframe, const msp::ClientStats& link) {
@@ -86,64 +78,25 @@ int runFly(int argc, char** argv) {
   }
   auto config = setUp(common);
   if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
-  std::optional<host::PilotFile> evolved;
-  std::unique_ptr<host::ExportedOnboardPilot> onboard;
-  if (pilot_name.rfind("genome:", 0) == 0) {
-    evolved = host::readPilotFile(pilot_name.substr(7));
-  } else if (pilot_name.rfind("exported:", 0) == 0) {
-    if (fc != "loopback") {
-      throw host::UsageError(
-          "--pilot exported: flies on board the in-process virtual FC: use "
-          "--fc loopback");
-    }
-    onboard = host::loadExportedPilot(pilot_name.substr(9), host::sessionSpecFrom(config).target_m);
-    // position inputs on board come from the FC's GPS fix, so the frames must carry one
-    if (!onboard->extras().empty()) config.set("hitl.gps", "true", "the on-board pilot's inputs");
-  } else if (pilot_name != "baseline") {
-    throw host::UsageError("--pilot " + pilot_name + ": use baseline, genome:FILE or exported:DIR");
-  }
-  const auto model = host::airframeModelFrom(config);
-  const auto env = host::environmentFrom(config);
-  const auto spec = host::sessionSpecFrom(config);
-  const auto fc_config = host::fcConfigFrom(config);
+  auto choice = choosePilot(pilot_name, fc, config);
+  const auto conditions = host::episodeConditionsFrom(config);
+  const auto& spec = conditions.session;
   const auto address = host::parseFcAddress(fc);
   auto conn = host::openFc(address, config, provision);
-  auto& backend = *conn->backend;
-
-  sim::Simulator sim(model, env);
-  sim.reset(host::startPoseFrom(config, model), seed);
-  if (conn->vfc) {
-    conn->vfc->reboot();
-    // the exported network flies on board at the pilot rate; the host only arms
-    if (onboard) {
-      conn->vfc->setOnboardPilot(
-          onboard.get(),
-          static_cast<int>(std::lround(conn->vfc_runtime.config.loop_hz / spec.pilot_hz)));
-    }
-  }
-  const auto& interrupted = interruptFlag();
-  StopOnExit guard{backend};
-  backend.start();
-  if (backend.mayDriveRealMotors() && !props_off) {
-    throw host::UsageError(backend.describe() +
-                           " is a real flight controller: remove the propellers, then "
-                           "run again with --props-off");
-  }
+  host::EpisodeFlier flier(conditions, *conn);
+  flier.setOnboardPilot(choice.onboard.get(), choice.onboard_every);
+  auto& backend = flier.backend();
   std::unique_ptr<host::TelemetryCsv> telemetry;
   if (!telemetry_path.empty()) telemetry = std::make_unique<host::TelemetryCsv>(telemetry_path);
-  std::unique_ptr<hil::Pilot> pilot;
-  if (onboard) {
-    pilot = std::make_unique<hil::CentredSticksPilot>();
-  } else if (evolved) {
-    pilot = std::make_unique<host::GenomePilot>(evolved->genome, evolved->io);
-  } else {
-    pilot = std::make_unique<hil::BaselinePilot>(fc_config, model);
-  }
-  spdlog::info("fly: {} with the {} pilot on {}, {} s", model.spec.name, pilot_name,
+  auto pilot = choice.make();
+  spdlog::info("fly: {} with the {} pilot on {}, {} s", conditions.model.spec.name, pilot_name,
                backend.describe(), spec.duration_s);
-  const auto result = hil::runSession(sim, backend, *pilot, spec, telemetry.get(), &interrupted);
-  backend.stop();
-  const auto fitness = host::hoverFitness(result, spec, host::fitnessSpecFrom(config));
+  const auto outcome =
+      flier.fly(*pilot, seed, telemetry.get(), &interruptFlag(),
+                props_off ? nullptr : "remove the propellers, then run again with --props-off");
+  const auto& result = outcome.session;
+  const auto& fitness = outcome.fitness;
+  const auto& model = flier.lastModel();
   auto j = summary(result, backend.describe(), model.spec.name, backend.linkStats());
   j["pilot"] = pilot_name;
   if (const double x = j["x_realtime"].get<double>();
@@ -153,10 +106,7 @@ int runFly(int argc, char** argv) {
         "ahead of the physics; lower sitl.speed",
         x, backend.speed());
   }
-  if (const auto why = backend.disarmReason(); !why.empty()) {
-    j["fc_disarm_reason"] = why;
-    spdlog::warn("fly: {} disarmed in flight: {}", backend.describe(), why);
-  }
+  if (result.end == hil::SessionEnd::FcDisarmed) j["fc_disarm_reason"] = result.reason;
   nlohmann::json terms;
   for (std::size_t k = 0; k < host::kFitnessTerms; ++k) {
     terms[std::string(host::kFitnessTermNames[k])] = fitness.terms[k];
@@ -196,6 +146,11 @@ int runFly(int argc, char** argv) {
   if (result.end == hil::SessionEnd::NotArmed) {
     std::cerr << "neatpilot fly: " << backend.describe() << ": " << result.reason
               << " (run fc-info to see what blocks arming)\n";
+    return 1;
+  }
+  if (result.end == hil::SessionEnd::FcDisarmed) {
+    std::cerr << "neatpilot fly: " << backend.describe() << " disarmed during the flight after "
+              << result.flown_s << " s: " << result.reason << "\n";
     return 1;
   }
   if (result.end == hil::SessionEnd::Interrupted) return 130;

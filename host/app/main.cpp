@@ -25,6 +25,8 @@ constexpr Subcommand kSubcommands[] = {
     {"fc-info", cli::runFcInfo,
      "identify an FC over MSP: firmware, board, sensors, arming blockers"},
     {"export", cli::runExport, "generate fixed-point C for an evolved pilot and verify it"},
+    {"evaluate", cli::runEvaluate,
+     "fly one pilot over many fresh episodes (and sweeps); prints a robustness table"},
     {"fly", cli::runFly, "fly one pilot against one FC backend; prints the flight summary"},
     {"vfc", cli::runVfc,
      "run the virtual FC as an MSP device: --pty prints its path, --tcp PORT listens"},

@@ -1,5 +1,6 @@
 #include "neatpilot/sim/randomization.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "neatpilot/sim/rng.hpp"
@@ -15,6 +16,14 @@ EpisodeVariation randomizeEpisode(const AirframeModel& nominal, const ImuSpec& i
   AirframeSpec s = nominal.spec;
   s.mass_kg *= spread(r.mass_fraction);
   for (int i = 0; i < 3; ++i) s.inertia_kgm2[i] *= spread(r.inertia_fraction);
+  // a flat frame has Izz close to Ixx + Iyy; spreading each moment alone can break the triangle
+  // inequality that every rigid body keeps, so the largest moment is capped at the other two
+  int largest = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (s.inertia_kgm2[i] > s.inertia_kgm2[largest]) largest = i;
+  }
+  const double others = s.inertia_kgm2[(largest + 1) % 3] + s.inertia_kgm2[(largest + 2) % 3];
+  s.inertia_kgm2[largest] = std::min(s.inertia_kgm2[largest], others);
   s.thrust_coefficient *= spread(r.thrust_fraction);
   s.torque_coefficient *= spread(r.torque_fraction);
   const double tau = spread(r.motor_tau_fraction);

@@ -199,3 +199,20 @@ TEST(Randomization, OffLeavesTheModelAloneOnSpreadsIt) {
 }
 
 }  // namespace
+
+TEST(Randomization, SpreadInertiaStaysARigidBody) {
+  // the x500's Izz is within 8 % of Ixx + Iyy: a 5 % spread per moment would break the triangle
+  // inequality in some episodes, and compiling such an airframe throws
+  const auto nominal = sim::compileAirframe(simtest::x500Spec(), 0.001);
+  sim::RandomizationSpec r;
+  r.enabled = true;
+  r.inertia_fraction = 0.1;
+  int capped = 0;
+  for (std::uint64_t seed = 0; seed < 500; ++seed) {
+    const auto v = sim::randomizeEpisode(nominal, {}, {}, r, seed);  // throws if not rigid
+    const auto& i = v.model.spec.inertia_kgm2;
+    EXPECT_LE(i.z(), i.x() + i.y() + 1e-15);
+    capped += i.z() == i.x() + i.y();
+  }
+  EXPECT_GT(capped, 0) << "no draw reached the cap: the test would not see it broken";
+}

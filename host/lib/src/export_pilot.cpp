@@ -43,6 +43,9 @@ class RecordingPilot final : public hil::Pilot {
         for (int a = 0; a < 3; ++a) raw.push_back(centi(b[a]));
       } else if (e == ExtraInput::Velocity) {
         for (int a = 0; a < 3; ++a) raw.push_back(centi(s.velocity_mps[a]));
+      } else if (e == ExtraInput::VelocityBody) {
+        const sim::Vec3 b = s.attitude.conjugate() * s.velocity_mps;
+        for (int a = 0; a < 3; ++a) raw.push_back(centi(b[a]));
       } else {
         raw.push_back(centi(s.position_m.z()));
       }
@@ -164,9 +167,10 @@ std::unique_ptr<ExportedOnboardPilot> loadExportedPilot(const std::string& dir,
   const auto p = readPilotFile((fs::path(dir) / "pilot.json").string());
   std::vector<hil::OnboardInput> extras;
   for (const auto e : p.io.extras) {
-    extras.push_back(e == ExtraInput::TargetBody ? hil::OnboardInput::TargetBody
-                     : e == ExtraInput::Velocity ? hil::OnboardInput::Velocity
-                                                 : hil::OnboardInput::Altitude);
+    extras.push_back(e == ExtraInput::TargetBody     ? hil::OnboardInput::TargetBody
+                     : e == ExtraInput::Velocity     ? hil::OnboardInput::Velocity
+                     : e == ExtraInput::VelocityBody ? hil::OnboardInput::VelocityBody
+                                                     : hil::OnboardInput::Altitude);
   }
   auto build = fwexport::HostBuild::compile(dir, kPrefix);
   if (build.inputs() != p.io.inputCount()) {

@@ -13,12 +13,15 @@ const char* extraInputName(ExtraInput e) {
       return "velocity";
     case ExtraInput::Altitude:
       return "altitude";
+    case ExtraInput::VelocityBody:
+      return "velocity_body";
   }
   return "?";
 }
 
 std::optional<ExtraInput> extraInputFromName(std::string_view name) {
-  for (const auto e : {ExtraInput::TargetBody, ExtraInput::Velocity, ExtraInput::Altitude}) {
+  for (const auto e : {ExtraInput::TargetBody, ExtraInput::Velocity, ExtraInput::Altitude,
+                       ExtraInput::VelocityBody}) {
     if (name == extraInputName(e)) return e;
   }
   return std::nullopt;
@@ -42,6 +45,9 @@ std::vector<std::string> PilotIo::inputNames() const {
         break;
       case ExtraInput::Altitude:
         names.push_back("altitude");
+        break;
+      case ExtraInput::VelocityBody:
+        names.insert(names.end(), {"velocity_body_x", "velocity_body_y", "velocity_body_z"});
         break;
     }
   }
@@ -68,7 +74,7 @@ PilotIo pilotIoFrom(const Config& c) {
     const auto found = extraInputFromName(name);
     if (!found) {
       throw ConfigError("pilot.extra_inputs: '" + name +
-                        "' is not an input; use target_body, velocity, altitude");
+                        "' is not an input; use target_body, velocity, velocity_body, altitude");
     }
     const ExtraInput e = *found;
     if (std::find(io.extras.begin(), io.extras.end(), e) != io.extras.end()) {
@@ -111,6 +117,11 @@ hil::Sticks GenomePilot::act(const hil::PilotInput& in) {
       case ExtraInput::Altitude:
         inputs_[k++] = s.position_m.z();
         break;
+      case ExtraInput::VelocityBody: {
+        const sim::Vec3 body = s.attitude.conjugate() * s.velocity_mps;
+        for (int a = 0; a < 3; ++a) inputs_[k++] = body[a];
+        break;
+      }
     }
   }
   std::array<double, kPilotOutputs> out{};

@@ -32,19 +32,25 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
 void writePilotFile(const std::string& path, const PilotFile& p) {
   nlohmann::json extras = nlohmann::json::array();
   for (const auto e : p.io.extras) extras.push_back(extraInputName(e));
-  const nlohmann::json j{{"format", kFormat},
-                         {"version", kVersion},
-                         {"generation", p.generation},
-                         {"episode_seed", std::to_string(p.episode_seed)},
-                         {"inputs", p.io.inputNames()},
-                         {"outputs", {"throttle", "yaw", "pitch", "roll"}},
-                         {"io",
-                          {{"acc_scale", p.io.acc_scale},
-                           {"gyro_scale", p.io.gyro_scale},
-                           {"rc_min_us", p.io.rc_min_us},
-                           {"rc_max_us", p.io.rc_max_us},
-                           {"extra_inputs", extras}}},
-                         {"genome", neat::genomeToJson(p.genome)}};
+  nlohmann::json j{{"format", kFormat},
+                   {"version", kVersion},
+                   {"generation", p.generation},
+                   {"episode_seed", std::to_string(p.episode_seed)},
+                   {"inputs", p.io.inputNames()},
+                   {"outputs", {"throttle", "yaw", "pitch", "roll"}},
+                   {"io",
+                    {{"acc_scale", p.io.acc_scale},
+                     {"gyro_scale", p.io.gyro_scale},
+                     {"rc_min_us", p.io.rc_min_us},
+                     {"rc_max_us", p.io.rc_max_us},
+                     {"extra_inputs", extras}}},
+                   {"genome", neat::genomeToJson(p.genome)}};
+  if (p.validation.episodes > 0) {
+    j["validation"] = {{"episodes", p.validation.episodes},
+                       {"hovered", p.validation.hovered},
+                       {"completed", p.validation.completed},
+                       {"fitness", p.validation.fitness}};
+  }
   writeFileAtomically(path, j.dump(1) + "\n");
 }
 
@@ -79,6 +85,18 @@ PilotFile readPilotFile(const std::string& path) {
       const auto found = extraInputFromName(name);
       if (!found) fail("io.extra_inputs: unknown input '" + name + "'");
       p.io.extras.push_back(*found);
+    }
+    if (j.contains("validation")) {
+      const auto& v = j.at("validation");
+      p.validation.episodes = v.at("episodes").get<int>();
+      p.validation.hovered = v.at("hovered").get<int>();
+      p.validation.completed = v.at("completed").get<int>();
+      p.validation.fitness = v.at("fitness").get<double>();
+      if (p.validation.episodes < 1 || p.validation.hovered < 0 ||
+          p.validation.hovered > p.validation.episodes || p.validation.completed < 0 ||
+          p.validation.completed > p.validation.episodes) {
+        fail("validation: counts out of range");
+      }
     }
   } catch (const nlohmann::json::exception& e) {
     fail(std::string("bad or missing field (") + e.what() + ")");

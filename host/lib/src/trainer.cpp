@@ -6,12 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
 
-#include "neatpilot/host/episode_runner.hpp"
 #include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/generation_scoring.hpp"
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/host/telemetry_csv.hpp"
 #include "neatpilot/neat/genome_json.hpp"
@@ -27,7 +28,8 @@ constexpr int kCheckpointVersion = 1;
 constexpr const char* kGenerationsHeader =
     "generation,best_fitness,mean_fitness,median_fitness,completed,hovering,crashes,"
     "boundary_exits,deflection_events,alignment_events,mean_complexity,best_complexity,species,"
-    "compatibility_threshold,evaluations";
+    "compatibility_threshold,evaluations,validation_fitness,validation_hovered,"
+    "validation_completed";
 constexpr const char* kTimingHeader = "generation,wall_s,episodes_per_s";
 
 std::string readText(const fs::path& p) {
@@ -82,8 +84,14 @@ void writeCheckpoint(const fs::path& p, const neat::Population& pop, const Champ
                      std::int64_t evaluations) {
   nlohmann::json champion = nullptr;
   if (champ.present) {
+    const auto& v = champ.pilot.validation;
     champion = {{"generation", champ.pilot.generation},
                 {"episode_seed", std::to_string(champ.pilot.episode_seed)},
+                {"validation",
+                 {{"episodes", v.episodes},
+                  {"hovered", v.hovered},
+                  {"completed", v.completed},
+                  {"fitness", v.fitness}}},
                 {"genome", neat::genomeToJson(champ.pilot.genome)}};
   }
   const nlohmann::json j{{"format", kCheckpointFormat},
@@ -122,46 +130,20 @@ Checkpoint readCheckpoint(const fs::path& p, const PilotIo& io) {
     try {
       c.champion.pilot.generation = ch.at("generation").get<int>();
       c.champion.pilot.episode_seed = std::stoull(ch.at("episode_seed").get<std::string>());
+      auto& v = c.champion.pilot.validation;
+      const auto& jv = ch.at("validation");
+      v.episodes = jv.at("episodes").get<int>();
+      v.hovered = jv.at("hovered").get<int>();
+      v.completed = jv.at("completed").get<int>();
+      v.fitness = jv.at("fitness").get<double>();
     } catch (const std::exception&) {
-      fail("champion.generation or champion.episode_seed is bad");
+      fail("champion.generation, episode_seed or validation is bad");
     }
     if (!ch.contains("genome")) fail("champion.genome is missing");
     c.champion.pilot.genome = neat::genomeFromJson(ch["genome"], where + ": champion.genome");
     c.champion.pilot.io = io;
   }
   return c;
-}
-
-// every genome of a generation, flown on `runners.size()` threads; results by genome index, so
-// the thread count cannot change them
-std::vector<Evaluation> evaluateAll(std::vector<std::unique_ptr<EpisodeRunner>>& runners,
-                                    const std::vector<neat::Genome>& genomes, int generation,
-                                    const std::atomic<bool>* stop) {
-  std::vector<Evaluation> out(genomes.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::vector<std::exception_ptr> errors(runners.size());
-  auto work = [&](std::size_t w) {
-    try {
-      for (;;) {
-        if (failed.load() || (stop && stop->load())) return;
-        const std::size_t i = next.fetch_add(1);
-        if (i >= genomes.size()) return;
-        out[i] = runners[w]->evaluate(genomes[i], generation, stop);
-      }
-    } catch (...) {
-      errors[w] = std::current_exception();
-      failed.store(true);
-    }
-  };
-  std::vector<std::thread> threads;
-  for (std::size_t w = 1; w < runners.size(); ++w) threads.emplace_back(work, w);
-  work(0);
-  for (auto& t : threads) t.join();
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
-  return out;
 }
 
 }  // namespace
@@ -207,6 +189,12 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     writeFileAtomically(generations_csv.string(), std::string(kGenerationsHeader) + "\n");
     writeFileAtomically(timing_csv.string(), std::string(kTimingHeader) + "\n");
     pop = std::make_unique<neat::Population>(setup.neat, setup.seed);
+    std::string seeds = "index,seed\n";
+    const auto held_out = validationEpisodeSeeds(setup);
+    for (std::size_t i = 0; i < held_out.size(); ++i) {
+      seeds += std::to_string(i) + "," + std::to_string(held_out[i]) + "\n";
+    }
+    writeFileAtomically((dir / "validation_seeds.csv").string(), seeds);
     writeCheckpoint(checkpoint_path, *pop, champion, evaluations);
   }
 
@@ -215,55 +203,85 @@ TrainResult train(const Config& given, const TrainOptions& o) {
 
   TrainResult result;
   const int every = config.getInt("train.checkpoint_every");
+  const auto validation_seeds = validationEpisodeSeeds(setup);
   double wall_sum = 0;
   int timed = 0;
   while (pop->generation() < total) {
     const int gen = pop->generation();
     const auto gen_start = clock_type::now();
     auto& genomes = pop->genomes();
-    const auto evals = evaluateAll(runners, genomes, gen, o.stop);
-    if (o.stop && o.stop->load()) {
+    const auto scores = scoreGeneration(runners, setup, genomes, gen, o.stop);
+    if (scores.interrupted) {
       result.interrupted = true;
       break;
     }
     GenerationReport r;
     r.generations_total = total;
-    for (std::size_t i = 0; i < genomes.size(); ++i) {
-      genomes[i].fitness = evals[i].fitness;
-      genomes[i].evaluated = true;
-      r.completed += evals[i].completed;
-      r.hovering += evals[i].hovered;
-      r.crashes += evals[i].crashed;
-      r.boundary_exits += evals[i].left_box;
-      r.deflection_events += evals[i].deflection_events;
-      r.alignment_events += evals[i].alignment_events;
-      evaluations += evals[i].trials;
+    for (std::size_t g = 0; g < genomes.size(); ++g) {
+      genomes[g].fitness = scores.fitness[g];
+      genomes[g].evaluated = true;
     }
+    r.completed = scores.completed;
+    r.hovering = scores.hovering;
+    r.crashes = scores.crashes;
+    r.boundary_exits = scores.boundary_exits;
+    r.deflection_events = scores.deflection_events;
+    r.alignment_events = scores.alignment_events;
+    evaluations += scores.episodes;
+
+    // held-out validation of the generation's best: the champion is the best there
+    std::string validation_columns = ",,";
+    ValidationResult validated;
+    if (!validation_seeds.empty()) {
+      validated = validateBest(runners, setup, genomes, validation_seeds, o.stop);
+      if (validated.interrupted) {
+        result.interrupted = true;
+        break;
+      }
+      evaluations += validated.episodes;
+      const auto& v = validated.score;
+      validation_columns =
+          num(v.fitness) + "," + std::to_string(v.hovered) + "," + std::to_string(v.completed);
+    }
+    const auto& best_validated = validated.best;
+    const auto& best_score = validated.score;
     r.stats = pop->speciate();
     r.evaluations = evaluations;
-    const auto& best = genomes[r.stats.best_index];
-    if (!champion.present || best.fitness > champion.pilot.genome.fitness) {
-      champion.present = true;
-      champion.pilot = {best, setup.io, gen, episodeSeed(setup.seed, gen, best.id, 0)};
-      writePilotFile(champion_path.string(), champion.pilot);
+    if (best_validated) {
+      const auto& best = genomes[*best_validated];
+      if (!champion.present || best_score.better(champion.pilot.validation)) {
+        champion.present = true;
+        champion.pilot = {best, setup.io, gen, trainingEpisodeSeed(setup.seed, gen, 0), best_score};
+        writePilotFile(champion_path.string(), champion.pilot);
+      }
+    } else {
+      const auto& best = genomes[r.stats.best_index];
+      if (!champion.present || best.fitness > champion.pilot.genome.fitness) {
+        champion.present = true;
+        champion.pilot = {best, setup.io, gen, trainingEpisodeSeed(setup.seed, gen, 0), {}};
+        writePilotFile(champion_path.string(), champion.pilot);
+      }
     }
     r.champion_fitness = champion.pilot.genome.fitness;
+    r.champion_validation = champion.pilot.validation;
+    r.validation_best = best_score;
     r.wall_s = std::chrono::duration<double>(clock_type::now() - gen_start).count();
     wall_sum += r.wall_s;
     ++timed;
     r.eta_s = wall_sum / timed * (total - gen - 1);
-    const auto& s = r.stats;
+    const auto& st = r.stats;
     appendLine(generations_csv,
-               std::to_string(gen) + "," + num(s.best_fitness) + "," + num(s.mean_fitness) + "," +
-                   num(s.median_fitness) + "," + std::to_string(r.completed) + "," +
+               std::to_string(gen) + "," + num(st.best_fitness) + "," + num(st.mean_fitness) + "," +
+                   num(st.median_fitness) + "," + std::to_string(r.completed) + "," +
                    std::to_string(r.hovering) + "," + std::to_string(r.crashes) + "," +
                    std::to_string(r.boundary_exits) + "," + std::to_string(r.deflection_events) +
-                   "," + std::to_string(r.alignment_events) + "," + num(s.mean_complexity) + "," +
-                   std::to_string(s.best_complexity) + "," + std::to_string(s.species) + "," +
-                   num(s.compatibility_threshold) + "," + std::to_string(evaluations));
+                   "," + std::to_string(r.alignment_events) + "," + num(st.mean_complexity) + "," +
+                   std::to_string(st.best_complexity) + "," + std::to_string(st.species) + "," +
+                   num(st.compatibility_threshold) + "," + std::to_string(evaluations) + "," +
+                   validation_columns);
     appendLine(timing_csv,
                std::to_string(gen) + "," + num(r.wall_s) + "," +
-                   num(r.wall_s > 0 ? static_cast<double>(genomes.size()) / r.wall_s : 0.0));
+                   num(r.wall_s > 0 ? static_cast<double>(scores.episodes) / r.wall_s : 0.0));
     result.last_hovering = r.hovering;
     if (o.on_generation) o.on_generation(r);
     pop->reproduce();
@@ -277,10 +295,12 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   if (champion.present) {
     result.champion_generation = champion.pilot.generation;
     result.champion_fitness = champion.pilot.genome.fitness;
+    result.champion_validation = champion.pilot.validation;
   }
   if (!result.interrupted && champion.present) {
     // the champion's own episode again, recorded
     TelemetryCsv telemetry((dir / "champion_telemetry.csv").string());
+    // (the first of its generation's training episodes)
     const auto replay = runners.front()->fly(champion.pilot.genome, champion.pilot.episode_seed,
                                              &telemetry, o.stop);
     result.champion_breakdown = replay.fitness;
@@ -293,6 +313,12 @@ TrainResult train(const Config& given, const TrainOptions& o) {
         {"evaluations", evaluations},
         {"champion_generation", result.champion_generation},
         {"champion_fitness", result.champion_fitness},
+        {"champion_validation",
+         {{"episodes", champion.pilot.validation.episodes},
+          {"hovered", champion.pilot.validation.hovered},
+          {"completed", champion.pilot.validation.completed},
+          {"fitness", champion.pilot.validation.fitness}}},
+        {"replay_seed", std::to_string(champion.pilot.episode_seed)},
         {"replay_fitness", replay.fitness.total},
         {"replay_end", hil::sessionEndName(replay.session.end)},
         {"replay_flown_s", replay.session.flown_s},

@@ -1,5 +1,6 @@
 #include "neatpilot/host/training_setup.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "neatpilot/host/sim_config.hpp"
@@ -58,26 +59,67 @@ neat::NeatParams neatParamsFrom(const Config& c, int inputs) {
 TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
   TrainingSetup s;
   s.config = c;
-  s.model = airframeModelFrom(c);
-  s.environment = environmentFrom(c);
-  s.session = sessionSpecFrom(c);
-  s.session.end_on_crash = c.getBool("train.end_on_crash");
-  s.start = startPoseFrom(c, s.model);
-  s.fitness = fitnessSpecFrom(c);
+  s.conditions = episodeConditionsFrom(c);
+  s.conditions.session.end_on_crash = c.getBool("train.end_on_crash");
   s.io = pilotIoFrom(c);
   s.neat = neatParamsFrom(c, s.io.inputCount());
   s.fc = parseFcAddress(fc);
   s.trials = c.getInt("train.trials");
+  const std::string aggregate = c.getString("train.aggregate");
+  if (aggregate == "mean") {
+    s.aggregate.kind = Aggregate::Mean;
+  } else if (aggregate == "min") {
+    s.aggregate.kind = Aggregate::Min;
+  } else if (aggregate == "quantile") {
+    s.aggregate.kind = Aggregate::Quantile;
+  } else {
+    throw ConfigError("train.aggregate: '" + aggregate + "' is not one of mean, min, quantile");
+  }
+  s.aggregate.quantile = c.getDouble("train.aggregate_quantile");
+  s.validation_episodes = c.getInt("train.validation_episodes");
+  s.validation_top = c.getInt("train.validation_top");
+  if (s.validation_episodes > 0 && s.validation_top < 1) {
+    throw ConfigError("train.validation_top must be at least 1 when train.validation_episodes > 0");
+  }
   s.seed = static_cast<std::uint64_t>(c.getInt("train.seed"));
   (void)fcConfigFrom(c);  // reject a bad [fc] tune before any episode
   return s;
 }
 
-std::uint64_t episodeSeed(std::uint64_t run_seed, int generation, std::int64_t genome_id,
-                          int trial) {
-  return sim::deriveSeed(
-      run_seed, {static_cast<std::uint64_t>(generation), static_cast<std::uint64_t>(genome_id),
-                 static_cast<std::uint64_t>(trial)});
+double aggregateFitness(std::span<const double> episodes, const AggregateSpec& a) {
+  if (episodes.empty()) return 0;
+  if (a.kind == Aggregate::Mean) {
+    double sum = 0;
+    for (const double v : episodes) sum += v;
+    return sum / static_cast<double>(episodes.size());
+  }
+  std::vector<double> sorted(episodes.begin(), episodes.end());
+  std::sort(sorted.begin(), sorted.end());
+  if (a.kind == Aggregate::Min) return sorted.front();
+  const double pos = std::clamp(a.quantile, 0.0, 1.0) * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+namespace {
+// the first word of a seed path says which set of episodes it belongs to
+constexpr std::uint64_t kTrainingEpisodes = 1, kValidationEpisodes = 2;
+}  // namespace
+
+std::uint64_t trainingEpisodeSeed(std::uint64_t run_seed, int generation, int trial) {
+  return sim::deriveSeed(run_seed, {kTrainingEpisodes, static_cast<std::uint64_t>(generation),
+                                    static_cast<std::uint64_t>(trial)});
+}
+
+std::uint64_t validationEpisodeSeed(std::uint64_t run_seed, int index) {
+  return sim::deriveSeed(run_seed, {kValidationEpisodes, static_cast<std::uint64_t>(index)});
+}
+
+std::vector<std::uint64_t> validationEpisodeSeeds(const TrainingSetup& s) {
+  std::vector<std::uint64_t> seeds;
+  for (int v = 0; v < s.validation_episodes; ++v) seeds.push_back(validationEpisodeSeed(s.seed, v));
+  return seeds;
 }
 
 }  // namespace host

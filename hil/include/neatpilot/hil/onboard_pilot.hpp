@@ -12,9 +12,10 @@ namespace hil {
 
 /// Inputs after the six IMU axes, from the frame's GPS fix and the FC's attitude estimate.
 enum class OnboardInput : std::uint8_t {
-  TargetBody,  // target minus position, body axes, 3 values in cm
-  Velocity,    // world ENU, 3 values in cm/s
-  Altitude,    // 1 value in cm
+  TargetBody,    // target minus position, body axes, 3 values in cm
+  Velocity,      // world ENU, 3 values in cm/s
+  Altitude,      // 1 value in cm
+  VelocityBody,  // body axes, 3 values in cm/s
 };
 
 class OnboardPilot {

@@ -66,12 +66,14 @@ struct EpisodeEvents {
   double max_distance_after_takeoff_m = 0;
 };
 
-enum class SessionEnd { Completed, Crashed, Diverged, NotArmed, LinkLost, Interrupted };
+// NotArmed: the FC never armed (a held start that timed out, or a flight whose FC never said
+// armed); FcDisarmed: it armed, then let go by itself during the flight (failsafe, a latch).
+enum class SessionEnd { Completed, Crashed, Diverged, NotArmed, FcDisarmed, LinkLost, Interrupted };
 const char* sessionEndName(SessionEnd e);
 
 struct SessionResult {
   SessionEnd end = SessionEnd::Completed;
-  std::string reason;  // for LinkLost: the transport's message
+  std::string reason;  // LinkLost: the transport's message; FcDisarmed: the FC's flags
   double flown_s = 0;  // simulated seconds (after arming for a held start)
   double wall_s = 0;
   bool was_armed = false;

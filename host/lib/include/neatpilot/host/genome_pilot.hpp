@@ -17,10 +17,12 @@
 namespace host {
 
 /// Inputs a waypoint task may add. They read ground truth, standing in for the GPS or baro
-/// estimate a real FC would pass on.
-enum class ExtraInput { TargetBody, Velocity, Altitude };
+/// estimate a real FC would pass on. target_body and velocity_body turn with the quad, so a
+/// network that reads them flies the same whatever its heading (a gyro bias turns it slowly).
+enum class ExtraInput { TargetBody, Velocity, Altitude, VelocityBody };
 
-/// "target_body", "velocity", "altitude": the names in pilot.extra_inputs and pilot files.
+/// "target_body", "velocity", "altitude", "velocity_body": the names in pilot.extra_inputs and
+/// pilot files.
 const char* extraInputName(ExtraInput e);
 std::optional<ExtraInput> extraInputFromName(std::string_view name);
 

@@ -10,11 +10,22 @@
 
 namespace host {
 
+/// How a champion did on the run's held-out validation episodes (none when episodes is 0).
+struct ValidationScore {
+  int episodes = 0;
+  int hovered = 0, completed = 0;
+  double fitness = 0;  // aggregated as training aggregates (train.aggregate)
+  bool better(const ValidationScore& o) const {
+    return fitness > o.fitness || (fitness == o.fitness && hovered > o.hovered);
+  }
+};
+
 struct PilotFile {
-  neat::Genome genome;
+  neat::Genome genome;  // genome.fitness: its training fitness
   PilotIo io;
   int generation = 0;
-  std::uint64_t episode_seed = 0;  // the evaluation that gave genome.fitness
+  std::uint64_t episode_seed = 0;  // its generation's first training episode
+  ValidationScore validation;
 };
 
 /// Written atomically (a temporary file renamed over the old one).

@@ -15,6 +15,7 @@
 
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/host/hover_fitness.hpp"
+#include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/neat/population.hpp"
 
 namespace host {
@@ -24,9 +25,11 @@ struct GenerationReport {
   int generations_total = 0;
   int completed = 0, hovering = 0, crashes = 0, boundary_exits = 0;
   int deflection_events = 0, alignment_events = 0;
-  std::int64_t evaluations = 0;  // episodes flown so far in the run
-  double champion_fitness = 0;   // best so far
-  double wall_s = 0;             // this generation
+  std::int64_t evaluations = 0;         // episodes flown so far in the run
+  double champion_fitness = 0;          // best so far (its training fitness)
+  ValidationScore champion_validation;  // with validation on: the champion's there
+  ValidationScore validation_best;      // this generation's best on validation
+  double wall_s = 0;                    // this generation
   double eta_s = 0;
 };
 
@@ -45,6 +48,7 @@ struct TrainResult {
   int champion_generation = -1;
   double champion_fitness = 0;
   FitnessBreakdown champion_breakdown;  // of the final replay
+  ValidationScore champion_validation;
   int last_hovering = 0;
   std::int64_t evaluations = 0;
   double wall_s = 0;

@@ -1,31 +1,44 @@
 // What every episode of a training run shares, built once from the configuration and read by
-// all workers: airframe model, surroundings, scenario, fitness weights, pilot I/O, NEAT params.
+// all workers: the episode conditions, fitness weights, pilot I/O, NEAT params, and how a
+// genome's episodes become one fitness.
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <vector>
 
-#include "neatpilot/hil/session.hpp"
 #include "neatpilot/host/config.hpp"
+#include "neatpilot/host/episode.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
-#include "neatpilot/host/hover_fitness.hpp"
 #include "neatpilot/neat/params.hpp"
-#include "neatpilot/sim/airframe.hpp"
-#include "neatpilot/sim/simulator.hpp"
 
 namespace host {
 
+/// How a genome's K episode fitnesses become one: their mean, their minimum, or a quantile
+/// (linear interpolation between order statistics).
+enum class Aggregate { Mean, Min, Quantile };
+
+struct AggregateSpec {
+  Aggregate kind = Aggregate::Mean;
+  double quantile = 0.25;
+};
+
+double aggregateFitness(std::span<const double> episodes, const AggregateSpec& a);
+
 struct TrainingSetup {
   Config config;
-  sim::AirframeModel model;
-  sim::EnvironmentSpec environment;
-  hil::SessionSpec session;
-  sim::InitialPose start;
-  FitnessSpec fitness;
+  EpisodeConditions conditions;
   PilotIo io;
   neat::NeatParams neat;
   FcAddress fc;
+  // common random numbers: every genome of a generation flies the same `trials` episodes
   int trials = 1;
+  AggregateSpec aggregate;
+  // held out: the best `validation_top` genomes of each generation fly `validation_episodes`
+  // fixed episodes that training never sees; the champion is the best of them there
+  int validation_episodes = 0;
+  int validation_top = 0;
   std::uint64_t seed = 1;
 };
 
@@ -34,9 +47,12 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc);
 /// The NEAT parameters of [neat], sized for `inputs` network inputs and the four sticks.
 neat::NeatParams neatParamsFrom(const Config& c, int inputs);
 
-/// The seed of one episode: the run seed, the generation, the genome and the trial decide it,
-/// whichever worker flies it.
-std::uint64_t episodeSeed(std::uint64_t run_seed, int generation, std::int64_t genome_id,
-                          int trial);
+/// The seed of training episode `trial` of a generation: the same for every genome in it, and
+/// for whichever worker flies it.
+std::uint64_t trainingEpisodeSeed(std::uint64_t run_seed, int generation, int trial);
+/// The seed of validation episode `index`: fixed for the run, drawn from a stream of its own so
+/// that no training episode shares it.
+std::uint64_t validationEpisodeSeed(std::uint64_t run_seed, int index);
+std::vector<std::uint64_t> validationEpisodeSeeds(const TrainingSetup& s);
 
 }  // namespace host

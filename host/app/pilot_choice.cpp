@@ -1,0 +1,42 @@
+#include "pilot_choice.hpp"
+
+#include <cmath>
+
+#include "neatpilot/hil/baseline_pilot.hpp"
+#include "neatpilot/host/genome_pilot.hpp"
+#include "neatpilot/host/sim_config.hpp"
+
+namespace cli {
+
+PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Config& config) {
+  PilotChoice c;
+  c.name = name;
+  if (name.rfind("genome:", 0) == 0) {
+    c.evolved = host::readPilotFile(name.substr(7));
+    const auto genome = c.evolved->genome;
+    const auto io = c.evolved->io;
+    c.make = [genome, io] { return std::make_unique<host::GenomePilot>(genome, io); };
+  } else if (name.rfind("exported:", 0) == 0) {
+    if (fc != "loopback") {
+      throw host::UsageError(
+          "--pilot exported: flies on board the in-process virtual FC: use --fc loopback");
+    }
+    const auto spec = host::sessionSpecFrom(config);
+    c.onboard = host::loadExportedPilot(name.substr(9), spec.target_m);
+    // position inputs on board come from the FC's GPS fix, so the frames must carry one
+    if (!c.onboard->extras().empty()) config.set("hitl.gps", "true", "the on-board pilot's inputs");
+    c.onboard_every =
+        static_cast<int>(std::lround(host::fcConfigFrom(config).loop_hz / spec.pilot_hz));
+    // the network flies on board; the host only arms
+    c.make = [] { return std::make_unique<hil::CentredSticksPilot>(); };
+  } else if (name == "baseline") {
+    const auto fc_config = host::fcConfigFrom(config);
+    const auto model = host::airframeModelFrom(config);
+    c.make = [fc_config, model] { return std::make_unique<hil::BaselinePilot>(fc_config, model); };
+  } else {
+    throw host::UsageError("--pilot " + name + ": use baseline, genome:FILE or exported:DIR");
+  }
+  return c;
+}
+
+}  // namespace cli

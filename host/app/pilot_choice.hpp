@@ -1,0 +1,28 @@
+// The --pilot argument of fly and evaluate: baseline, genome:FILE or exported:DIR, turned into
+// a factory of per-episode pilots (and, for an exported network, the pilot on board the FC).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "neatpilot/host/config.hpp"
+#include "neatpilot/host/evaluation.hpp"
+#include "neatpilot/host/export_pilot.hpp"
+#include "neatpilot/host/pilot_file.hpp"
+
+namespace cli {
+
+struct PilotChoice {
+  std::string name;
+  std::optional<host::PilotFile> evolved;
+  std::unique_ptr<host::ExportedOnboardPilot> onboard;
+  int onboard_every = 1;  // FC loops per on-board network step
+  host::PilotFactory make;
+};
+
+/// Throws UsageError for an unknown form or an exported pilot off the loopback. An exported
+/// pilot with position inputs turns on hitl.gps in `config` (it reads the FC's GPS fix).
+PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Config& config);
+
+}  // namespace cli

@@ -1,0 +1,46 @@
+// Scoring one generation: every genome flies the generation's K common episodes (on as many
+// workers as there are runners), then the best few fly the run's held-out validation episodes.
+// Results are by genome index, so the number of workers cannot change them.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "neatpilot/host/episode_runner.hpp"
+#include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/training_setup.hpp"
+#include "neatpilot/neat/genome.hpp"
+
+namespace host {
+
+using Runners = std::vector<std::unique_ptr<EpisodeRunner>>;
+
+struct GenerationScores {
+  bool interrupted = false;
+  std::vector<double> fitness;      // per genome: its K episodes aggregated
+  int completed = 0, hovering = 0;  // genomes that completed / hovered in every episode
+  int crashes = 0, boundary_exits = 0, deflection_events = 0, alignment_events = 0;  // episodes
+  std::int64_t episodes = 0;
+};
+
+GenerationScores scoreGeneration(Runners& runners, const TrainingSetup& setup,
+                                 const std::vector<neat::Genome>& genomes, int generation,
+                                 const std::atomic<bool>* stop);
+
+struct ValidationResult {
+  bool interrupted = false;
+  std::optional<std::size_t> best;  // genome index of the best on validation
+  ValidationScore score;            // its score there
+  std::int64_t episodes = 0;
+};
+
+/// The `setup.validation_top` genomes with the best fitness fly every seed in `seeds`.
+ValidationResult validateBest(Runners& runners, const TrainingSetup& setup,
+                              const std::vector<neat::Genome>& genomes,
+                              const std::vector<std::uint64_t>& seeds,
+                              const std::atomic<bool>* stop);
+
+}  // namespace host

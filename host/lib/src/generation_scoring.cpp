@@ -1,0 +1,157 @@
+#include "neatpilot/host/generation_scoring.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <thread>
+
+namespace host {
+namespace {
+
+// one episode of one genome
+struct Job {
+  std::size_t genome;
+  std::uint64_t seed;
+};
+
+struct EpisodeScore {
+  double fitness = 0;
+  bool flown = false;  // false: the run was stopped first
+  bool completed = false, hovered = false, crashed = false, left_box = false;
+  std::uint32_t deflection_events = 0, alignment_events = 0;
+};
+
+// every job flown on `runners.size()` threads; results by job index
+std::vector<EpisodeScore> flyAll(Runners& runners, const std::vector<neat::Genome>& genomes,
+                                 const std::vector<Job>& jobs, const std::atomic<bool>* stop) {
+  std::vector<EpisodeScore> out(jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::vector<std::exception_ptr> errors(runners.size());
+  auto work = [&](std::size_t w) {
+    try {
+      for (;;) {
+        if (failed.load() || (stop && stop->load())) return;
+        const std::size_t i = next.fetch_add(1);
+        if (i >= jobs.size()) return;
+        const auto o = runners[w]->fly(genomes[jobs[i].genome], jobs[i].seed, nullptr, stop);
+        if (o.session.end == hil::SessionEnd::Interrupted) return;
+        auto& r = out[i];
+        r.flown = true;
+        r.fitness = o.fitness.total;
+        r.completed = o.fitness.completed;
+        r.hovered = o.fitness.hovered;
+        r.crashed = o.fitness.crashed;
+        r.left_box = o.fitness.left_box;
+        r.deflection_events = o.session.events.deflection_events;
+        r.alignment_events = o.session.events.alignment_events;
+      }
+    } catch (...) {
+      errors[w] = std::current_exception();
+      failed.store(true);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t w = 1; w < runners.size(); ++w) threads.emplace_back(work, w);
+  work(0);
+  for (auto& t : threads) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  return out;
+}
+
+bool allFlown(const std::vector<EpisodeScore>& scores) {
+  return std::all_of(scores.begin(), scores.end(), [](const EpisodeScore& s) { return s.flown; });
+}
+
+// the `count` genomes with the best fitness, best first (ties: the lower index)
+std::vector<std::size_t> topGenomes(const std::vector<neat::Genome>& genomes, int count) {
+  std::vector<std::size_t> order(genomes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return genomes[a].fitness > genomes[b].fitness;
+  });
+  order.resize(std::min(order.size(), static_cast<std::size_t>(std::max(count, 0))));
+  return order;
+}
+
+}  // namespace
+
+GenerationScores scoreGeneration(Runners& runners, const TrainingSetup& setup,
+                                 const std::vector<neat::Genome>& genomes, int generation,
+                                 const std::atomic<bool>* stop) {
+  // common random numbers: the same K episodes for every genome of this generation
+  const auto k = static_cast<std::size_t>(setup.trials);
+  std::vector<Job> jobs;
+  jobs.reserve(genomes.size() * k);
+  for (std::size_t g = 0; g < genomes.size(); ++g) {
+    for (std::size_t t = 0; t < k; ++t) {
+      jobs.push_back({g, trainingEpisodeSeed(setup.seed, generation, static_cast<int>(t))});
+    }
+  }
+  const auto scores = flyAll(runners, genomes, jobs, stop);
+  GenerationScores r;
+  if (!allFlown(scores)) {
+    r.interrupted = true;
+    return r;
+  }
+  r.episodes = static_cast<std::int64_t>(jobs.size());
+  r.fitness.resize(genomes.size());
+  std::vector<double> fitness(k);
+  for (std::size_t g = 0; g < genomes.size(); ++g) {
+    bool all_completed = true, all_hovered = true;
+    for (std::size_t t = 0; t < k; ++t) {
+      const auto& e = scores[g * k + t];
+      fitness[t] = e.fitness;
+      all_completed = all_completed && e.completed;
+      all_hovered = all_hovered && e.hovered;
+      r.crashes += e.crashed;
+      r.boundary_exits += e.left_box;
+      r.deflection_events += static_cast<int>(e.deflection_events);
+      r.alignment_events += static_cast<int>(e.alignment_events);
+    }
+    r.fitness[g] = aggregateFitness(fitness, setup.aggregate);
+    r.completed += all_completed;
+    r.hovering += all_hovered;
+  }
+  return r;
+}
+
+ValidationResult validateBest(Runners& runners, const TrainingSetup& setup,
+                              const std::vector<neat::Genome>& genomes,
+                              const std::vector<std::uint64_t>& seeds,
+                              const std::atomic<bool>* stop) {
+  ValidationResult r;
+  if (seeds.empty()) return r;
+  const auto top = topGenomes(genomes, setup.validation_top);
+  std::vector<Job> jobs;
+  for (const auto g : top) {
+    for (const auto seed : seeds) jobs.push_back({g, seed});
+  }
+  const auto scores = flyAll(runners, genomes, jobs, stop);
+  if (!allFlown(scores)) {
+    r.interrupted = true;
+    return r;
+  }
+  r.episodes = static_cast<std::int64_t>(jobs.size());
+  const std::size_t v = seeds.size();
+  std::vector<double> fitness(v);
+  for (std::size_t i = 0; i < top.size(); ++i) {
+    ValidationScore score;
+    score.episodes = static_cast<int>(v);
+    for (std::size_t j = 0; j < v; ++j) {
+      const auto& e = scores[i * v + j];
+      fitness[j] = e.fitness;
+      score.hovered += e.hovered;
+      score.completed += e.completed;
+    }
+    score.fitness = aggregateFitness(fitness, setup.aggregate);
+    if (!r.best || score.better(r.score)) {
+      r.best = top[i];
+      r.score = score;
+    }
+  }
+  return r;
+}
+
+}  // namespace host

@@ -1,0 +1,97 @@
+// Robust training's pieces as the trainer uses them: common random numbers within a generation,
+// held-out validation seeds, the aggregates, and validation picking among the best.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "neatpilot/host/generation_scoring.hpp"
+#include "neatpilot/neat/population.hpp"
+
+namespace {
+
+host::TrainingSetup smallSetup(std::vector<std::string> extra = {}) {
+  std::vector<std::string> overrides{"neat.population_size=6",  "neat.weight_init_range=0.05",
+                                     "scenario.duration_s=3",   "scenario.start_z_m=1.5",
+                                     "train.trials=2",          "train.end_on_crash=false",
+                                     "randomize.enabled=true",  "randomize.mass_fraction=0.05",
+                                     "wind.gust_sigma_mps=0.5", "pilot.extra_inputs=target_body"};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  return host::trainingSetupFrom(host::Config::load({}, overrides), "loopback");
+}
+
+host::Runners runners(const host::TrainingSetup& setup, int n) {
+  host::Runners r;
+  for (int i = 0; i < n; ++i) r.push_back(std::make_unique<host::EpisodeRunner>(setup));
+  return r;
+}
+
+TEST(RobustTraining, TheSameNetworkScoresTheSameWithinAGeneration) {
+  const auto setup = smallSetup();
+  neat::Population pop(setup.neat, 3);
+  std::vector<neat::Genome> genomes = pop.genomes();
+  auto twin = genomes[0];
+  twin.id = 999;  // another genome id: the episodes must not depend on it
+  genomes.push_back(twin);
+  auto one = runners(setup, 1);
+  const auto a = host::scoreGeneration(one, setup, genomes, 4, nullptr);
+  ASSERT_FALSE(a.interrupted);
+  EXPECT_EQ(a.fitness.front(), a.fitness.back());
+  EXPECT_NE(a.fitness[0], a.fitness[1]) << "different networks scored alike: nothing was tested";
+  EXPECT_EQ(a.episodes, static_cast<std::int64_t>(genomes.size()) * 2);
+  // another generation meets other episodes
+  const auto b = host::scoreGeneration(one, setup, genomes, 5, nullptr);
+  EXPECT_NE(a.fitness[0], b.fitness[0]);
+  // and the number of workers changes nothing
+  auto two = runners(setup, 2);
+  EXPECT_EQ(host::scoreGeneration(two, setup, genomes, 4, nullptr).fitness, a.fitness);
+}
+
+TEST(RobustTraining, ValidationSeedsAreNeverTrainingSeeds) {
+  std::set<std::uint64_t> training;
+  for (int g = 0; g < 1000; ++g) {
+    for (int t = 0; t < 10; ++t) training.insert(host::trainingEpisodeSeed(7, g, t));
+  }
+  EXPECT_EQ(training.size(), 10000u);
+  for (int v = 0; v < 1000; ++v) {
+    EXPECT_EQ(training.count(host::validationEpisodeSeed(7, v)), 0u) << v;
+  }
+  // small seeds are what evaluate and fly use by default: training never meets them either
+  for (std::uint64_t s = 0; s < 100000; ++s) EXPECT_EQ(training.count(s), 0u);
+  EXPECT_NE(host::validationEpisodeSeed(7, 0), host::validationEpisodeSeed(8, 0));
+}
+
+TEST(RobustTraining, Aggregates) {
+  const std::vector<double> v{3, 1, 2, 10};
+  EXPECT_DOUBLE_EQ(host::aggregateFitness(v, {host::Aggregate::Mean, 0}), 4.0);
+  EXPECT_DOUBLE_EQ(host::aggregateFitness(v, {host::Aggregate::Min, 0}), 1.0);
+  // sorted 1 2 3 10: the 0.25 quantile lies at position 0.75, between 1 and 2
+  EXPECT_DOUBLE_EQ(host::aggregateFitness(v, {host::Aggregate::Quantile, 0.25}), 1.75);
+  EXPECT_DOUBLE_EQ(host::aggregateFitness(v, {host::Aggregate::Quantile, 1.0}), 10.0);
+  EXPECT_THROW(
+      host::trainingSetupFrom(host::Config::load({}, {"train.aggregate=median"}), "loopback"),
+      host::ConfigError);
+}
+
+TEST(RobustTraining, ValidationPicksAmongTheBestOnTraining) {
+  const auto setup = smallSetup({"train.validation_episodes=3", "train.validation_top=2"});
+  neat::Population pop(setup.neat, 3);
+  auto genomes = pop.genomes();
+  auto pool = runners(setup, 2);
+  const auto scores = host::scoreGeneration(pool, setup, genomes, 0, nullptr);
+  for (std::size_t g = 0; g < genomes.size(); ++g) genomes[g].fitness = scores.fitness[g];
+  const auto seeds = host::validationEpisodeSeeds(setup);
+  ASSERT_EQ(seeds.size(), 3u);
+  const auto v = host::validateBest(pool, setup, genomes, seeds, nullptr);
+  ASSERT_TRUE(v.best.has_value());
+  EXPECT_EQ(v.episodes, 6);
+  EXPECT_EQ(v.score.episodes, 3);
+  // the pick is one of the two best on training
+  std::vector<double> sorted = scores.fitness;
+  std::sort(sorted.rbegin(), sorted.rend());
+  EXPECT_GE(genomes[*v.best].fitness, sorted[1]);
+  // flown again, the pick scores the same there: validation episodes are fixed
+  EXPECT_EQ(host::validateBest(pool, setup, genomes, seeds, nullptr).score.fitness,
+            v.score.fitness);
+}
+
+}  // namespace
