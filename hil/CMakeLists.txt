@@ -7,6 +7,8 @@ add_library(np_hil
   src/flight_core.cpp
   src/flight_math.cpp
   src/inav_hitl_backend.cpp
+  src/inav_setup.cpp
+  src/biquad_lowpass.cpp
   src/inav_units.cpp
   src/loopback_link.cpp
   src/session.cpp

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <thread>
 
+#include "neatpilot/hil/inav_setup.hpp"
 #include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/hil/virtual_fc.hpp"
+#include "neatpilot/msp/fc_flags.hpp"
 #include "neatpilot/msp/messages.hpp"
 
 namespace hil {
@@ -19,7 +21,10 @@ constexpr std::uint16_t kHitlFlags = msp::sim_flag::kEnable | msp::sim_flag::kUs
 }  // namespace
 
 InavHitlBackend::InavHitlBackend(msp::Transport& transport, InavHitlOptions options)
-    : transport_(transport), options_(options), client_(transport, options.client) {}
+    : transport_(transport),
+      options_(options),
+      client_(transport, options.client),
+      acc_lpf_(options.inav_acc_lpf_hz, 1.0 / options.period_s) {}
 
 InavHitlBackend::~InavHitlBackend() {
   stop();
@@ -29,52 +34,24 @@ std::string InavHitlBackend::describe() const {
   return "INAV HITL on " + transport_.describe();
 }
 
-void InavHitlBackend::checkArmRange() {
-  const auto ids = client_.get<msp::BoxIds>();
-  const auto ranges = client_.get<msp::ModeRanges>();
-  for (const auto& r : ranges.ranges) {
-    if (r.permanent_id == 0 && r.aux_index == 0 && r.enabled() &&
-        msp::modeRangeUsFromStep(r.start_step) <= 1800 &&
-        msp::modeRangeUsFromStep(r.end_step) >= 1900) {
-      return;  // ARM on AUX1 covering the 2000 us neatpilot sends
-    }
-  }
-  if (std::find(ids.ids.begin(), ids.ids.end(), 0) == ids.ids.end()) {
-    throw FcNotReady(transport_.describe() + ": the FC has no ARM mode at all");
-  }
+void InavHitlBackend::checkSetup() {
+  const auto have = readInavSetup(client_);
+  const auto missing = have.missing();
+  if (missing.empty()) return;
+  std::string list;
+  for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
   if (!options_.provision) {
-    throw FcNotReady(transport_.describe() +
-                     ": no ARM mode range on AUX1; set one in the configurator (ARM on AUX1, "
-                     "1700..2100 us) or run again with --provision");
+    throw FcNotReady(transport_.describe() + ": the FC lacks " + list +
+                     "; set them in the configurator, or run again with --provision");
   }
-  msp::SetModeRange arm;
-  arm.slot = 0;
-  arm.range = {0, 0, msp::modeRangeStepFromUs(1700), msp::modeRangeStepFromUs(2100)};
-  client_.set(arm);
-}
-
-void InavHitlBackend::checkReceiver() {
-  std::array<std::uint8_t, 32> buf{};
-  msp::Writer w(buf);
-  msp::CommonSetting{"receiver_type"}.encode(w);
-  const auto reply = client_.request(msp::id::kCommonSetting, w.written());
-  if (reply.direction != msp::Direction::Response || reply.payload.size() != 1) {
-    throw FcNotReady(transport_.describe() +
-                     ": cannot read receiver_type (MSP2_COMMON_SETTING refused)");
-  }
-  if (reply.payload[0] == msp::kInavReceiverMsp) return;
-  if (!options_.provision) {
-    throw FcNotReady(
-        transport_.describe() + ": receiver_type is " + std::to_string(reply.payload[0]) +
-        ", so the FC ignores MSP sticks; in the CLI: set receiver_type = MSP, save (or run "
-        "again with --provision)");
-  }
-  client_.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});
-  client_.request(msp::id::kEepromWrite);
+  const auto changed = provisionInav(client_, have);
+  // mode ranges act at once; the receiver and the mixer only after a reboot
+  if (have.receiver_msp && have.multirotor && have.quad_x_mixer) return;
+  std::string done;
+  for (const auto& c : changed) done += (done.empty() ? "" : ", ") + c;
   client_.request(msp::id::kReboot);
-  throw FcNotReady(transport_.describe() +
-                   ": receiver_type set to MSP and saved; the FC reboots to apply "
-                   "it: run again once it is back");
+  throw FcNotReady(transport_.describe() + ": set " + done +
+                   " and saved; the FC reboots to apply it: run again once it is back");
 }
 
 // HITL enabled before INAV's boot gyro calibration ends keeps it calibrating for ever
@@ -88,6 +65,20 @@ void InavHitlBackend::waitForCalibration() {
                        ": the FC is still calibrating its sensors; keep it still and level");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+// SITL calibrates its gyro, accelerometer and baro on its own zero readings after boot, and
+// HITL enabled before they end stops those updates for good (seen: a fresh boot stays
+// SENSORS_CALIBRATING for a whole flight). Once they end, HITL's own baro and gravity
+// calibrations finish in about two seconds of HITL data. Some builds never finish without HITL
+// data, so a SITL still calibrating after the timeout gets HITL anyway.
+void InavHitlBackend::waitForSitlCalibration() {
+  constexpr std::uint32_t kCalibrating = 1u << 9;  // SENSORS_CALIBRATING
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(12);
+  while ((client_.get<msp::InavStatus>().arming_flags & kCalibrating) &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
 }
 
@@ -108,12 +99,26 @@ void InavHitlBackend::start() {
     throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
                      "' is not INAV; neatpilot's HITL needs INAV 6 or later");
   }
-  checkReceiver();
-  checkArmRange();
-  if (firmware_ == "INAV") waitForCalibration();
+  // SITL has no sensors of its own, so nothing calibrates until HITL feeds it; INAV marks its
+  // accelerometer calibrated itself when HITL starts
+  sitl_ = firmware_ == "INAV" && client_.get<msp::BoardInfo>().board_id == "SITL";
+  checkSetup();
+  if (firmware_ == "INAV") {
+    if (sitl_) {
+      waitForSitlCalibration();
+    } else {
+      waitForCalibration();
+    }
+  }
   findModeBoxes();
+  filter_acc_ = firmware_ == "INAV";  // the virtual FC filters its own, as a board does
+  acc_lpf_.reset();
   client_.set(msp::SimulatorRequest::toggle(true));
   hitl_on_ = true;
+  arm_gate_open_ = armed_seen_ = false;
+  blocking_ = 0;
+  arming_poll_every_ = std::max(1, static_cast<int>(std::lround(0.1 / options_.period_s)));
+  since_arming_poll_ = arming_poll_every_ - 1;  // the first exchange reads the flags
 }
 
 void InavHitlBackend::findModeBoxes() {
@@ -147,15 +152,44 @@ void InavHitlBackend::pollMode() {
   failsafe_active_ = active(failsafe_bit_);
 }
 
+// Until the FC first arms: its arming flags every 100 ms decide whether AUX1 may go high.
+void InavHitlBackend::pollArming() {
+  if (++since_arming_poll_ < arming_poll_every_) return;
+  since_arming_poll_ = 0;
+  const auto reply = client_.request(msp::id::kInavStatus);
+  // MSP2_INAV_STATUS: cycle, i2c errors, sensors, load (u16 each), profiles (u8), then the
+  // arming flags (u32): read in place, as the closed loop allocates nothing
+  constexpr std::size_t kArmingFlagsOffset = 9;
+  if (reply.direction != msp::Direction::Response ||
+      reply.payload.size() < kArmingFlagsOffset + 4) {
+    return;
+  }
+  std::uint32_t flags = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    flags |= static_cast<std::uint32_t>(reply.payload[kArmingFlagsOffset + i]) << (8 * i);
+  }
+  blocking_ = msp::inavArmingBlockers(flags);
+  // AUX1 stays low while anything blocks: raised now, it would latch the switch; when the switch
+  // alone blocks, it latched, and goes low for one poll so that the FC sees it cycle
+  arm_gate_open_ = blocking_ == 0;
+}
+
+std::string InavHitlBackend::armingBlockers() const {
+  std::string names;
+  for (const auto& n : msp::inavArmingFlagNames(blocking_)) names += (names.empty() ? "" : " ") + n;
+  return names;
+}
+
 FcOutput InavHitlBackend::exchange(const FcSensors& s) {
   msp::SimulatorRequest req;
   req.flags = kHitlFlags;
   // the attitude block stays zero: under USE_IMU INAV estimates attitude from acc and gyro and
   // skips it, so converting the truth every frame would cost three arc functions for nothing
-  req.acc_millig = inavAccMilliG(s.imu.specific_force_mps2);
+  req.acc_millig = inavAccMilliG(filter_acc_ ? acc_lpf_.apply(s.imu.specific_force_mps2)
+                                             : s.imu.specific_force_mps2);
   req.gyro_dps_x16 = inavGyroDpsX16(s.imu.gyro_radps);
   req.baro_pa = pressure_.pressurePa(s.altitude_m);
-  req.mag = {16000, 0, 0};  // a level compass pointing north: all zero would read as a failure
+  req.mag = inavMagBody(s.attitude);  // all zero would read as a failure
   if (options_.send_gps) inavGpsFields(s.position_m, s.velocity_mps, req);
   // rounded half up by truncation (no libm call per frame); NaN and negatives read 0
   const double decivolt = s.battery_v * 10;
@@ -174,6 +208,11 @@ FcOutput InavHitlBackend::exchange(const FcSensors& s) {
     out.motors[i] = std::clamp((motors.value[i] - options_.motor_min_us) / span, 0.0, 1.0);
   }
   if (!out.armed) out.motors.fill(0.0);
+  if (out.armed) {
+    armed_seen_ = arm_gate_open_ = true;
+  } else if (!armed_seen_) {
+    pollArming();
+  }
   pollMode();
   out.mode = !out.armed         ? FcMode::Disarmed
              : failsafe_active_ ? FcMode::Failsafe
@@ -190,7 +229,7 @@ void InavHitlBackend::sendRc(std::span<const std::uint16_t> aetr) {
 }
 
 bool InavHitlBackend::mayDriveRealMotors() const {
-  return firmware_ != kVirtualFcVariant;
+  return firmware_ != kVirtualFcVariant && !sitl_;  // SITL has no motors to spin
 }
 
 void InavHitlBackend::stop() noexcept {

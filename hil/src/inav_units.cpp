@@ -34,6 +34,13 @@ std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::EulerZyx& e) {
           static_cast<std::int16_t>(static_cast<int>(std::nearbyint(heading)) % 3600)};
 }
 
+std::array<std::int16_t, 3> inavMagBody(const sim::Quat& q) {
+  constexpr double kScale = 16000;
+  const sim::Vec3 north_body = q.conjugate() * sim::Vec3(0, 1, 0);
+  return {saturateI16(north_body.x() * kScale), saturateI16(north_body.y() * kScale),
+          saturateI16(north_body.z() * kScale)};
+}
+
 std::uint32_t isaPressurePa(double altitude_m) {
   const double p = 101325.0 * std::pow(1.0 - 2.25577e-5 * altitude_m, 5.25588);
   return static_cast<std::uint32_t>(std::nearbyint(std::max(p, 0.0)));

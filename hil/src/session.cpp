@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -70,7 +71,7 @@ bool holdUntilArmed(const sim::Simulator& sim, FcBackend& fc, const SessionSpec&
     const bool fc_due = fc_clock.tick();
     if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
     if (pilot_due) {
-      fc.sendRc(rcFrame(Sticks{}, 1000.0, t >= spec.arm_at_s));
+      fc.sendRc(rcFrame(Sticks{}, 1000.0, t >= spec.arm_at_s && fc.mayRaiseArmSwitch()));
     }
     if (fc_due) {
       out = fc.exchange(sensors);
@@ -111,7 +112,10 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   const int pilot_every = decimation(spec.pilot_hz, dt, "the pilot rate");
   const int telemetry_every = decimation(spec.telemetry_hz, dt, "the telemetry rate");
   const auto steps = static_cast<std::uint64_t>(std::llround(spec.duration_s / dt));
-  const double settle_s = spec.hold_until_armed ? 0.0 : spec.arm_at_s + 5.0;
+  // distances count from 5 s after the FC armed (a real FC may take seconds to let it), or
+  // from the start of a held start's clock; never before arming
+  constexpr double kSettleS = 5.0;
+  double settle_s = spec.hold_until_armed ? 0.0 : std::numeric_limits<double>::infinity();
   const double cos_alignment = std::cos(spec.alignment_limit_deg / kRadToDeg);
   const double cos_deflection = std::cos(spec.deflection_limit_deg / kRadToDeg);
   double min_up_z = 1.0;
@@ -125,6 +129,8 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   double distance_sum = 0;
   std::uint64_t distance_samples = 0;
   double period_sum = 0, period_sq = 0, latency_sum = 0;
+  sim::Vec3 imu_acc_sum = sim::Vec3::Zero(), imu_gyro_sum = sim::Vec3::Zero();
+  int imu_count = 0;
   if (spec.hold_until_armed) {
     bool armed = false;
     try {
@@ -142,6 +148,9 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       const bool stopped = stop && stop->load(std::memory_order_relaxed);
       result.end = stopped ? SessionEnd::Interrupted : SessionEnd::NotArmed;
       result.reason = stopped ? "stopped by the user" : "the FC did not arm at the start pose";
+      if (!stopped && !fc.armingBlockers().empty()) {
+        result.reason += " (blocked by " + fc.armingBlockers() + ")";
+      }
       return result;
     }
     out.armed = true;
@@ -162,12 +171,19 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
     const bool pilot_due = pilot_clock.tick();
     const bool fc_due = fc_clock.tick();
     const bool telemetry_due = telemetry_clock.tick();
+    // the FC gets the IMU's mean since its last exchange, as a sensor read through its FIFO or
+    // low-pass would be: at a 100 Hz exchange a lone sample would alias the noise (and INAV's
+    // calibrations, which test the spread of unfiltered HITL samples, would never finish)
+    imu_acc_sum += s.imu.sample.specific_force_mps2;
+    imu_gyro_sum += s.imu.sample.gyro_radps;
+    ++imu_count;
     if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
     try {
       if (pilot_due) {
         PilotInput in{t, &s.imu.sample, &s, spec.target_m};
         sticks = pilot.act(in);
-        aux1 = spec.hold_until_armed || t >= spec.arm_at_s;
+        // once armed AUX1 stays high; before, it rises when the FC can take it
+        aux1 = out.armed || result.was_armed || (t >= spec.arm_at_s && fc.mayRaiseArmSwitch());
         // arming needs the throttle low: the pilot gets it once the FC says it is armed
         const double throttle = out.armed ? sticks.throttle_us : 1000.0;
         fc.sendRc(rcFrame(sticks, throttle, aux1));
@@ -175,6 +191,14 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       if (fc_due) {
         FcSensors sensors{s.imu.sample,        s.attitude,   s.position_m.z(),
                           s.battery.voltage_v, s.position_m, s.velocity_mps};
+        if (imu_count > 1) {
+          const double n = static_cast<double>(imu_count);
+          sensors.imu.specific_force_mps2 = imu_acc_sum / n;
+          sensors.imu.gyro_radps = imu_gyro_sum / n;
+        }
+        imu_acc_sum.setZero();
+        imu_gyro_sum.setZero();
+        imu_count = 0;
         if (fc.lockstep()) {
           out = fc.exchange(sensors);  // no clock reads: in lockstep time is the step count
         } else {
@@ -198,6 +222,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
           result.flown_s = s.time_s;
           break;
         }
+        if (out.armed && !result.was_armed && !spec.hold_until_armed) settle_s = t + kSettleS;
         result.was_armed = result.was_armed || out.armed;
       }
     } catch (const msp::TransportError& e) {
@@ -267,8 +292,10 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   if (result.end == SessionEnd::Completed && !result.was_armed) {
     result.end = SessionEnd::NotArmed;
     char why[96];
-    std::snprintf(why, sizeof why, "the FC never armed (AUX1 high from %.1f s on)", spec.arm_at_s);
+    std::snprintf(why, sizeof why, "the FC never armed (AUX1 allowed from %.1f s on)",
+                  spec.arm_at_s);
     result.reason = why;
+    if (!fc.armingBlockers().empty()) result.reason += "; blocked by " + fc.armingBlockers();
   }
   const auto& fin = sim.state();
   result.events.max_tilt_deg = std::acos(std::clamp(min_up_z, -1.0, 1.0)) * kRadToDeg;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "neatpilot/hil/inav_setup.hpp"
 #include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/msp/encoder.hpp"
 #include "neatpilot/msp/fc_flags.hpp"
@@ -197,7 +198,22 @@ MspResult VirtualFc::handle(const msp::FrameView& req, msp::Writer& w) {
       if (arm_min_us_ < arm_max_us_) {
         m.ranges[0] = {kBoxArm, 0, modeRangeStepFromUs(arm_min_us_),
                        modeRangeStepFromUs(arm_max_us_)};
+        // configured for angle mode, this FC is in it whenever it is armed: as an INAV board
+        // with ANGLE on the arming range
+        if (rt_.config.mode == FlightMode::Angle) {
+          m.ranges[1] = {kBoxAngle, 0, modeRangeStepFromUs(arm_min_us_),
+                         modeRangeStepFromUs(arm_max_us_)};
+        }
       }
+      m.encode(w);
+      return MspResult::Ack;
+    }
+    case id::kCommonMotorMixer:  // its mixer is Quad X, as provisioning sets INAV's
+      MotorMixer{quadXMixer()}.encode(w);
+      return MspResult::Ack;
+    case id::kInavMixer: {
+      InavMixer m;
+      m.max_motors = 4;
       m.encode(w);
       return MspResult::Ack;
     }

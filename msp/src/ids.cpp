@@ -6,7 +6,7 @@
 namespace msp::id {
 namespace {
 
-constexpr std::array<std::pair<std::uint16_t, std::string_view>, 27> kNames{{
+constexpr std::array<std::pair<std::uint16_t, std::string_view>, 31> kNames{{
     {kApiVersion, "MSP_API_VERSION"},
     {kFcVariant, "MSP_FC_VARIANT"},
     {kFcVersion, "MSP_FC_VERSION"},
@@ -34,6 +34,10 @@ constexpr std::array<std::pair<std::uint16_t, std::string_view>, 27> kNames{{
     {kCommonSetSetting, "MSP2_COMMON_SET_SETTING"},
     {kInavStatus, "MSP2_INAV_STATUS"},
     {kInavSimulator, "MSP_SIMULATOR"},
+    {kCommonMotorMixer, "MSP2_COMMON_MOTOR_MIXER"},
+    {kCommonSetMotorMixer, "MSP2_COMMON_SET_MOTOR_MIXER"},
+    {kInavMixer, "MSP2_INAV_MIXER"},
+    {kInavSetMixer, "MSP2_INAV_SET_MIXER"},
 }};
 
 }  // namespace

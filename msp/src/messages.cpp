@@ -1,6 +1,7 @@
 #include "neatpilot/msp/messages.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace msp {
 namespace {
@@ -378,6 +379,87 @@ std::optional<ModeRanges> ModeRanges::decode(Payload p) {
     range.end_step = r.u8();
     m.ranges.push_back(range);
   }
+  return finish(r, std::move(m));
+}
+
+namespace {
+// INAV sends each mixer weight as (weight + 2) * 1000 in a u16
+std::uint16_t mixWire(double weight) {
+  return static_cast<std::uint16_t>(std::lround(std::clamp(weight + 2.0, 0.0, 4.0) * 1000.0));
+}
+double mixWeight(std::uint16_t wire) {
+  return wire / 1000.0 - 2.0;
+}
+void writeRule(Writer& w, const MotorMixRule& r) {
+  w.u16(mixWire(r.throttle));
+  w.u16(mixWire(r.roll));
+  w.u16(mixWire(r.pitch));
+  w.u16(mixWire(r.yaw));
+}
+MotorMixRule readRule(Reader& r) {
+  MotorMixRule m;
+  m.throttle = mixWeight(r.u16());
+  m.roll = mixWeight(r.u16());
+  m.pitch = mixWeight(r.u16());
+  m.yaw = mixWeight(r.u16());
+  return m;
+}
+}  // namespace
+
+std::size_t MotorMixer::motorCount() const {
+  std::size_t n = 0;
+  while (n < rules.size() && rules[n].throttle != 0.0) ++n;
+  return n;
+}
+void MotorMixer::encode(Writer& w) const {
+  for (const auto& r : rules) writeRule(w, r);
+}
+std::optional<MotorMixer> MotorMixer::decode(Payload p) {
+  if (p.size() % 8 != 0 || p.empty()) return std::nullopt;
+  Reader r(p);
+  MotorMixer m;
+  // a second mixer profile may follow the first: both are the same size, keep the first
+  const std::size_t count = p.size() / 8;
+  const std::size_t keep = count > kMaxRules && count % 2 == 0 ? count / 2 : count;
+  for (std::size_t i = 0; i < keep && i < kMaxRules; ++i) m.rules.push_back(readRule(r));
+  return m;
+}
+
+void SetMotorMixer::encode(Writer& w) const {
+  w.u8(index);
+  writeRule(w, rule);
+}
+std::optional<SetMotorMixer> SetMotorMixer::decode(Payload p) {
+  if (p.size() != 9) return std::nullopt;
+  Reader r(p);
+  SetMotorMixer m;
+  m.index = r.u8();
+  m.rule = readRule(r);
+  return finish(r, std::move(m));
+}
+
+void InavMixer::encode(Writer& w) const {
+  w.u8(motor_direction_inverted);
+  w.u8(0);  // once yaw_jump_prevention_limit
+  w.u8(motor_stop_on_low);
+  w.u8(platform_type);
+  w.u8(has_flaps);
+  w.u16(applied_preset);
+  w.u8(max_motors);
+  w.u8(max_servos);
+}
+std::optional<InavMixer> InavMixer::decode(Payload p) {
+  if (p.size() != 9) return std::nullopt;
+  Reader r(p);
+  InavMixer m;
+  m.motor_direction_inverted = r.u8();
+  r.u8();
+  m.motor_stop_on_low = r.u8();
+  m.platform_type = r.u8();
+  m.has_flaps = r.u8();
+  m.applied_preset = r.u16();
+  m.max_motors = r.u8();
+  m.max_servos = r.u8();
   return finish(r, std::move(m));
 }
 

@@ -156,7 +156,8 @@ TEST(HitlChecks, ReceiverMustBeMspAndProvisioningSetsIt) {
     refuse.start();
     FAIL() << "a serial receiver must be refused";
   } catch (const hil::FcNotReady& e) {
-    EXPECT_NE(std::string(e.what()).find("set receiver_type = MSP"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("receiver_type = MSP"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--provision"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fc.hitlActive());
 

@@ -9,7 +9,8 @@ namespace host {
 namespace {
 
 constexpr std::string_view kForms =
-    "use loopback, serial:/dev/ttyACM0, tcp:HOST:PORT or betaflight-sitl[:HOST]";
+    "use loopback, serial:/dev/ttyACM0, tcp:HOST:PORT, betaflight-sitl[:HOST] or "
+    "inav-sitl[:HOST]";
 
 std::uint16_t parsePort(std::string_view s, std::string_view whole) {
   unsigned v = 0;
@@ -46,6 +47,11 @@ FcAddress parseFcAddress(std::string_view text) {
     a.host = text.size() > 16 ? std::string(text.substr(16)) : "127.0.0.1";
     if (a.host.empty()) a.host = "127.0.0.1";
     a.port = kBetaflightSitlMspPort;
+  } else if (text == "inav-sitl" || text.starts_with("inav-sitl:")) {
+    a.kind = FcAddress::Kind::InavSitl;
+    a.host = text.size() > 10 ? std::string(text.substr(10)) : "127.0.0.1";
+    if (a.host.empty()) a.host = "127.0.0.1";
+    a.port = kInavSitlMspPort;
   } else {
     throw UsageError("--fc " + a.text + ": unknown backend; " + std::string(kForms));
   }
@@ -66,6 +72,7 @@ std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const
       return std::make_unique<msp::SerialTransport>(address.path, config.getInt("serial.baud"));
     case FcAddress::Kind::Tcp:
     case FcAddress::Kind::BetaflightSitl:
+    case FcAddress::Kind::InavSitl:
       return std::make_unique<msp::TcpTransport>(address.host, address.port);
     case FcAddress::Kind::Loopback:
       break;

@@ -1,5 +1,6 @@
 #include "neatpilot/host/fc_connection.hpp"
 
+#include "neatpilot/host/inav_sitl.hpp"
 #include "neatpilot/host/sim_config.hpp"
 
 namespace host {
@@ -11,6 +12,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
   o.provision = provision;
   o.client = clientOptionsFrom(config);
   o.send_gps = config.getBool("hitl.gps");
+  o.inav_acc_lpf_hz = config.getDouble("hitl.acc_lpf_hz");
   switch (address.kind) {
     case FcAddress::Kind::Loopback:
       c->vfc_runtime = hil::compileFcConfig(fcConfigFrom(config));
@@ -19,6 +21,12 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
       o.lockstep = true;
       o.period_s = c->vfc_runtime.dt_s;
       o.client.measure_rtt = false;
+      break;
+    case FcAddress::Kind::InavSitl:
+      c->provisioned = prepareInavSitl(address, config);
+      c->transport = openMspTransport(address, config);
+      o.lockstep = false;
+      o.period_s = config.getDouble("sitl.inav_period_ms") / 1000.0;
       break;
     case FcAddress::Kind::Serial:
     case FcAddress::Kind::Tcp:

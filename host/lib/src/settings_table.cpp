@@ -132,6 +132,9 @@ constexpr std::array kSettings{
                 "Ft5: times the mean over the episode of max(0, 1 - distance / proximity scale)"},
     SettingSpec{"fitness.survival_reward", T::Double, "200", 0, 1e6, "",
                 "Ft2: for completing the episode without crashing or leaving the box"},
+    SettingSpec{"hitl.acc_lpf_hz", T::Double, "15", 0, 500, "Hz",
+                "real INAV: low-pass on the HITL accelerometer, as INAV's acc_lpf_hz applies to a "
+                "board's own and skips for HITL (0 = off; the virtual FC filters its own)"},
     SettingSpec{"hitl.gps", T::Bool, "false", 0, 0, "",
                 "a GPS fix from truth in every MSP_SIMULATOR frame (INAV's GPS modes need it; "
                 "on by itself for an on-board pilot with position inputs)"},
@@ -282,6 +285,9 @@ constexpr std::array kSettings{
     SettingSpec{"sim.dt_s", T::Double, "0.001", 1e-5, 0.01, "s", "physics step"},
     SettingSpec{"sim.ground_friction", T::Double, "0.8", 0, 5, "",
                 "Coulomb friction of the ground contact"},
+    SettingSpec{"sitl.inav_period_ms", T::Double, "2", 1, 100, "ms",
+                "INAV SITL (--fc inav-sitl) exchange period: 2 ms = 500 Hz; INAV's rate loop runs "
+                "on the HITL gyro as it arrives, and at 100 Hz an x500 wobbles by 10 degrees"},
     SettingSpec{"sitl.speed", T::Double, "1", 0.1, 50, "x real time",
                 "Betaflight SITL: its clock follows our timestamps, so it can fly faster than real "
                 "time when both processes keep up (see fly's x_realtime)"},

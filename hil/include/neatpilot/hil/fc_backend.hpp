@@ -77,6 +77,12 @@ class FcBackend {
   virtual msp::ClientStats linkStats() const = 0;
   /// When the FC disarmed by itself during the flight: why, as far as it says; else empty.
   virtual std::string disarmReason() const { return {}; }
+  /// Before the FC has armed: whether AUX1 may go high now. An FC that latches its arm switch
+  /// when AUX1 rises while something else blocks arming (INAV, Betaflight) must see it low
+  /// until nothing else does; the backend says when, from the FC's own flags.
+  virtual bool mayRaiseArmSwitch() { return true; }
+  /// What the FC last said blocks arming, by name (empty when unknown or nothing).
+  virtual std::string armingBlockers() const { return {}; }
   /// After start(): true when arming may spin real motors (a board on the bench), so the user
   /// must confirm the propellers are off.
   virtual bool mayDriveRealMotors() const = 0;

@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "neatpilot/hil/biquad_lowpass.hpp"
 #include "neatpilot/hil/fc_backend.hpp"
 #include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/msp/client.hpp"
@@ -18,9 +19,13 @@ struct InavHitlOptions {
   msp::ClientOptions client{};
   int motor_min_us = 1000;  // MSP_MOTOR value of a stopped motor and of full power
   int motor_max_us = 2000;
-  bool provision = false;  // set a missing ARM range or receiver type over MSP instead of refusing
+  bool provision = false;  // set what HITL needs (inav_setup.hpp) over MSP instead of refusing
   double calibration_timeout_s = 15;  // how long to wait for INAV\'s boot calibration
   bool send_gps = false;  // a GPS fix from truth in every frame (INAV's GPS modes, on-board pilots)
+  // INAV skips its accelerometer low-pass (acc_lpf_hz, a 15 Hz biquad by default) for HITL data,
+  // so its attitude estimate and its calibrations (which wait for the spread of those samples
+  // to fall below 5 cm/s^2) would see raw sensor noise: real INAV gets it filtered here
+  double inav_acc_lpf_hz = 15;
 };
 
 class InavHitlBackend final : public FcBackend {
@@ -39,11 +44,16 @@ class InavHitlBackend final : public FcBackend {
   const std::string& firmware() const { return firmware_; }
   /// An INAV board skips its motor outputs in HITL, but a wrong setting would not: ask anyway.
   bool mayDriveRealMotors() const override;
+  bool mayRaiseArmSwitch() override { return arm_gate_open_; }
+  std::string armingBlockers() const override;
+  /// After start(): the FC is INAV's SITL build (no sensors of its own, no boot calibration).
+  bool isSitl() const { return sitl_; }
 
  private:
-  void checkArmRange();
-  void checkReceiver();
+  void checkSetup();
   void waitForCalibration();
+  void waitForSitlCalibration();
+  void pollArming();
   void findModeBoxes();
   void pollMode();
 
@@ -57,7 +67,14 @@ class InavHitlBackend final : public FcBackend {
   int mode_poll_every_ = 1, since_mode_poll_ = 0;
   bool angle_active_ = false, failsafe_active_ = false;
   bool stopped_ = false;
+  bool sitl_ = false;
+  // before arming: AUX1 held low until the FC's flags say only the switch is missing
+  bool arm_gate_open_ = false, armed_seen_ = false;
+  int arming_poll_every_ = 1, since_arming_poll_ = 0;
+  std::uint32_t blocking_ = 0;  // INAV arming flags that block, as last read
   IsaPressureTracker pressure_;
+  BiquadLowpass3 acc_lpf_;
+  bool filter_acc_ = false;
 };
 
 }  // namespace hil

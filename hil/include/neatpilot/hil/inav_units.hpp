@@ -22,6 +22,12 @@ std::array<std::int16_t, 3> inavGyroDpsX16(const sim::Vec3& rates_body_radps);
 std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::Quat& q_body_to_world);
 std::array<std::int16_t, 3> inavAttitudeDecideg(const sim::EulerZyx& body_to_world);
 
+/// The magnetometer field INAV's HITL takes: a horizontal field toward world north (ENU +y),
+/// on body FLU axes, scaled as the X-Plane plugin does (16000 for the unit vector; INAV stores
+/// a twentieth). It turns with the quad, so INAV's heading follows the true one (east at the
+/// start pose, 90 degrees).
+std::array<std::int16_t, 3> inavMagBody(const sim::Quat& q_body_to_world);
+
 /// International Standard Atmosphere pressure at an altitude above mean sea level.
 std::uint32_t isaPressurePa(double altitude_m);
 

@@ -62,7 +62,7 @@ struct EpisodeEvents {
   double proximity_s = 0;               // integral of max(0, 1 - distance / proximity_scale_m)
   double max_tilt_deg = 0;
   double final_distance_m = 0;
-  double mean_distance_after_takeoff_m = 0;  // from arm_at_s + 5 s on
+  double mean_distance_after_takeoff_m = 0;  // from 5 s after the FC armed on
   double max_distance_after_takeoff_m = 0;
 };
 

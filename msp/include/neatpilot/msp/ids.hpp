@@ -29,10 +29,14 @@ inline constexpr std::uint16_t kSetRawRc = 200;
 inline constexpr std::uint16_t kAccCalibration = 205;
 inline constexpr std::uint16_t kSetMotor = 214;
 inline constexpr std::uint16_t kEepromWrite = 250;
-inline constexpr std::uint16_t kCommonSetting = 0x1003;     // MSP2_COMMON_SETTING (read by name)
-inline constexpr std::uint16_t kCommonSetSetting = 0x1004;  // MSP2_COMMON_SET_SETTING
-inline constexpr std::uint16_t kInavStatus = 0x2000;        // MSP2_INAV_STATUS
-inline constexpr std::uint16_t kInavSimulator = 0x201F;     // MSP_SIMULATOR (INAV HITL)
+inline constexpr std::uint16_t kCommonSetting = 0x1003;        // MSP2_COMMON_SETTING (read by name)
+inline constexpr std::uint16_t kCommonSetSetting = 0x1004;     // MSP2_COMMON_SET_SETTING
+inline constexpr std::uint16_t kCommonMotorMixer = 0x1005;     // MSP2_COMMON_MOTOR_MIXER
+inline constexpr std::uint16_t kCommonSetMotorMixer = 0x1006;  // MSP2_COMMON_SET_MOTOR_MIXER
+inline constexpr std::uint16_t kInavStatus = 0x2000;           // MSP2_INAV_STATUS
+inline constexpr std::uint16_t kInavMixer = 0x2010;            // MSP2_INAV_MIXER (platform)
+inline constexpr std::uint16_t kInavSetMixer = 0x2011;         // MSP2_INAV_SET_MIXER
+inline constexpr std::uint16_t kInavSimulator = 0x201F;        // MSP_SIMULATOR (INAV HITL)
 
 /// Short name for logs and error messages ("MSP_STATUS"), or "MSP_<id>" when unknown.
 std::string_view name(std::uint16_t cmd);

@@ -216,6 +216,54 @@ struct ModeRange {
   bool enabled() const { return start_step < end_step; }
 };
 
+/// One motor's share of throttle, roll, pitch and yaw in INAV's custom mixer (each -2..2; a
+/// throttle of 0 ends the list: INAV counts its motors up to the first such rule).
+struct MotorMixRule {
+  double throttle = 0, roll = 0, pitch = 0, yaw = 0;
+  bool operator==(const MotorMixRule&) const = default;
+};
+
+/// MSP2_COMMON_MOTOR_MIXER: the rules of every motor slot (INAV sends a second profile's after
+/// the first; only the first is kept).
+struct MotorMixer {
+  static constexpr std::uint16_t kId = id::kCommonMotorMixer;
+  static constexpr std::size_t kMaxRules = 16;
+  std::vector<MotorMixRule> rules;
+  /// Motors INAV mixes: the rules before the first with throttle 0.
+  std::size_t motorCount() const;
+  void encode(Writer& w) const;
+  static std::optional<MotorMixer> decode(Payload p);
+};
+
+/// MSP2_COMMON_SET_MOTOR_MIXER: one motor's rule.
+struct SetMotorMixer {
+  static constexpr std::uint16_t kId = id::kCommonSetMotorMixer;
+  std::uint8_t index = 0;
+  MotorMixRule rule;
+  void encode(Writer& w) const;
+  static std::optional<SetMotorMixer> decode(Payload p);
+};
+
+/// MSP2_INAV_MIXER: the platform the mixer drives, among other things.
+struct InavMixer {
+  static constexpr std::uint16_t kId = id::kInavMixer;
+  static constexpr std::uint8_t kPlatformMultirotor = 0;
+  std::uint8_t motor_direction_inverted = 0;
+  std::uint8_t motor_stop_on_low = 0;
+  std::uint8_t platform_type = kPlatformMultirotor;
+  std::uint8_t has_flaps = 0;
+  std::uint16_t applied_preset = 0;
+  std::uint8_t max_motors = 0, max_servos = 0;
+  void encode(Writer& w) const;
+  static std::optional<InavMixer> decode(Payload p);
+};
+
+struct SetInavMixer {
+  static constexpr std::uint16_t kId = id::kInavSetMixer;
+  InavMixer mixer;
+  void encode(Writer& w) const { mixer.encode(w); }
+};
+
 struct ModeRanges {
   static constexpr std::uint16_t kId = id::kModeRanges;
   std::vector<ModeRange> ranges;  // one per slot

@@ -14,10 +14,10 @@
 namespace host {
 
 struct FcAddress {
-  enum class Kind { Loopback, Serial, Tcp, BetaflightSitl };
+  enum class Kind { Loopback, Serial, Tcp, BetaflightSitl, InavSitl };
   Kind kind = Kind::Loopback;
   std::string path;  // Serial
-  std::string host;  // Tcp, BetaflightSitl
+  std::string host;  // Tcp, BetaflightSitl, InavSitl
   std::uint16_t port = 0;
   std::string text;  // as the user wrote it
 };
@@ -27,12 +27,15 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// `loopback`, `serial:/dev/ttyACM0`, `tcp:HOST:PORT`, `betaflight-sitl[:HOST]`.
+/// `loopback`, `serial:/dev/ttyACM0`, `tcp:HOST:PORT`, `betaflight-sitl[:HOST]`,
+/// `inav-sitl[:HOST]`.
 /// Throws UsageError saying which forms exist.
 FcAddress parseFcAddress(std::string_view text);
 
 /// Betaflight SITL serves MSP on UART1 = TCP 5761.
 inline constexpr std::uint16_t kBetaflightSitlMspPort = 5761;
+/// INAV SITL serves MSP on UART1 = TCP 5760 (and UART2 = 5761).
+inline constexpr std::uint16_t kInavSitlMspPort = 5760;
 
 /// The [msp] settings as client options.
 msp::ClientOptions clientOptionsFrom(const Config& config);

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "neatpilot/hil/betaflight_sitl_backend.hpp"
 #include "neatpilot/hil/fc_backend.hpp"
@@ -19,6 +21,7 @@ struct FcConnection {
   std::unique_ptr<hil::VirtualFc> vfc;
   std::unique_ptr<msp::Transport> transport;
   std::unique_ptr<hil::FcBackend> backend;
+  std::vector<std::string> provisioned;  // inav-sitl: what was set on a fresh eeprom
 };
 
 /// Throws UsageError for backends this build cannot drive yet, TransportError when the port or

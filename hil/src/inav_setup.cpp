@@ -1,0 +1,129 @@
+#include "neatpilot/hil/inav_setup.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <tuple>
+
+namespace hil {
+namespace {
+
+constexpr std::uint8_t kBoxArm = 0, kBoxAngle = 1;  // permanent mode ids
+
+bool coversArm(const msp::ModeRange& r, std::uint8_t box) {
+  return r.permanent_id == box && r.aux_index == 0 && r.enabled() &&
+         msp::modeRangeUsFromStep(r.start_step) <= 1800 &&
+         msp::modeRangeUsFromStep(r.end_step) >= 1900;  // around the 2000 us neatpilot sends
+}
+
+// a slot no enabled range uses
+int freeSlot(const std::vector<msp::ModeRange>& ranges, std::vector<int>& taken) {
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const int slot = static_cast<int>(i);
+    if (!ranges[i].enabled() && std::find(taken.begin(), taken.end(), slot) == taken.end()) {
+      taken.push_back(slot);
+      return slot;
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+const std::vector<msp::MotorMixRule>& quadXMixer() {
+  // roll right and pitch nose-up positive, as INAV's PID outputs are; yaw as INAV's mixer
+  // applies it (the rule's yaw is negated in the mix)
+  static const std::vector<msp::MotorMixRule> rules{{1.0, -1.0, 1.0, -1.0},   // 1 rear-right
+                                                    {1.0, -1.0, -1.0, 1.0},   // 2 front-right
+                                                    {1.0, 1.0, 1.0, 1.0},     // 3 rear-left
+                                                    {1.0, 1.0, -1.0, -1.0}};  // 4 front-left
+  return rules;
+}
+
+std::vector<std::string> InavSetup::missing() const {
+  std::vector<std::string> m;
+  if (!receiver_msp) m.push_back("receiver_type = MSP");
+  if (!arm_range) m.push_back("ARM on AUX1 (1700..2100 us)");
+  if (!angle_range) m.push_back("ANGLE on AUX1 (1700..2100 us)");
+  if (!multirotor) m.push_back("platform MULTIROTOR");
+  if (!quad_x_mixer)
+    m.push_back("a Quad X motor mixer (" + std::to_string(motors) + " motors now)");
+  return m;
+}
+
+InavSetup readInavSetup(msp::Client& client) {
+  InavSetup s;
+  std::array<std::uint8_t, 32> buf{};
+  msp::Writer w(buf);
+  msp::CommonSetting{"receiver_type"}.encode(w);
+  const auto reply = client.request(msp::id::kCommonSetting, w.written());
+  if (reply.direction != msp::Direction::Response || reply.payload.size() != 1) {
+    throw msp::ClientError(msp::ClientError::Kind::ErrorReply,
+                           "cannot read receiver_type (MSP2_COMMON_SETTING refused)");
+  }
+  s.receiver_msp = reply.payload[0] == msp::kInavReceiverMsp;
+  for (const auto& r : client.get<msp::ModeRanges>().ranges) {
+    s.arm_range = s.arm_range || coversArm(r, kBoxArm);
+    s.angle_range = s.angle_range || coversArm(r, kBoxAngle);
+  }
+  s.multirotor = client.get<msp::InavMixer>().platform_type == msp::InavMixer::kPlatformMultirotor;
+  const auto mixer = client.get<msp::MotorMixer>();
+  s.motors = mixer.motorCount();
+  const auto& want = quadXMixer();
+  s.quad_x_mixer =
+      s.motors == want.size() &&
+      std::equal(want.begin(), want.end(), mixer.rules.begin(),
+                 [](const msp::MotorMixRule& a, const msp::MotorMixRule& b) {
+                   auto near = [](double x, double y) { return std::abs(x - y) < 0.01; };
+                   return near(a.throttle, b.throttle) && near(a.roll, b.roll) &&
+                          near(a.pitch, b.pitch) && near(a.yaw, b.yaw);
+                 });
+  return s;
+}
+
+std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have) {
+  std::vector<std::string> changed;
+  if (!have.receiver_msp) {
+    client.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});
+    changed.push_back("receiver_type = MSP");
+  }
+  if (!have.arm_range || !have.angle_range) {
+    const auto ranges = client.get<msp::ModeRanges>().ranges;
+    std::vector<int> taken;
+    for (const auto& [present, box, name] :
+         {std::tuple{have.arm_range, kBoxArm, "ARM on AUX1"},
+          std::tuple{have.angle_range, kBoxAngle, "ANGLE on AUX1"}}) {
+      if (present) continue;
+      const int slot = freeSlot(ranges, taken);
+      if (slot < 0) {
+        throw msp::ClientError(msp::ClientError::Kind::ErrorReply,
+                               "no free mode range slot for " + std::string(name));
+      }
+      msp::SetModeRange m;
+      m.slot = static_cast<std::uint8_t>(slot);
+      m.range = {box, 0, msp::modeRangeStepFromUs(kArmRangeMinUs),
+                 msp::modeRangeStepFromUs(kArmRangeMaxUs)};
+      client.set(m);
+      changed.push_back(name);
+    }
+  }
+  if (!have.multirotor) {
+    auto mixer = client.get<msp::InavMixer>();
+    mixer.platform_type = msp::InavMixer::kPlatformMultirotor;
+    client.set(msp::SetInavMixer{mixer});
+    changed.push_back("platform MULTIROTOR");
+  }
+  if (!have.quad_x_mixer) {
+    const auto& rules = quadXMixer();
+    for (std::size_t i = 0; i < rules.size(); ++i) {
+      client.set(msp::SetMotorMixer{static_cast<std::uint8_t>(i), rules[i]});
+    }
+    // a rule with throttle 0 after the fourth ends the list, whatever was there before
+    client.set(msp::SetMotorMixer{static_cast<std::uint8_t>(rules.size()), {}});
+    changed.push_back("Quad X motor mixer");
+  }
+  if (!changed.empty()) client.request(msp::id::kEepromWrite);
+  return changed;
+}
+
+}  // namespace hil

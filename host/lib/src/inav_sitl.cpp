@@ -1,0 +1,67 @@
+#include "neatpilot/host/inav_sitl.hpp"
+
+#include <chrono>
+#include <thread>
+
+#include "neatpilot/hil/fc_backend.hpp"
+#include "neatpilot/hil/inav_setup.hpp"
+#include "neatpilot/msp/messages.hpp"
+
+namespace host {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+// after a reboot the SITL closes its sockets and opens them again
+std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config& config,
+                                          double timeout_s) {
+  const auto deadline = clock_type::now() + std::chrono::duration<double>(timeout_s);
+  std::string last;
+  while (clock_type::now() < deadline) {
+    try {
+      auto t = openMspTransport(address, config);
+      msp::Client probe(*t, clientOptionsFrom(config));
+      (void)probe.get<msp::FcVariant>();
+      return t;
+    } catch (const std::exception& e) {
+      last = e.what();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  throw msp::TransportError(msp::TransportErrorKind::Disconnected,
+                            address.text + ": no answer after the reboot (" + last + ")");
+}
+
+}  // namespace
+
+std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config) {
+  auto transport = openMspTransport(address, config);
+  std::vector<std::string> changed;
+  {
+    msp::Client client(*transport, clientOptionsFrom(config));
+    const auto variant = client.get<msp::FcVariant>().code;
+    const auto board = client.get<msp::BoardInfo>();
+    if (variant != "INAV" || board.board_id != "SITL") {
+      throw hil::FcNotReady(address.text + ": expected INAV SITL, found " + variant + " " +
+                            board.board_id + "; for a board use --fc serial:PATH or tcp:HOST:PORT");
+    }
+    const auto have = hil::readInavSetup(client);
+    if (have.missing().empty()) return changed;
+    changed = hil::provisionInav(client, have);
+    client.request(msp::id::kReboot);
+  }
+  transport.reset();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto again = reconnect(address, config, 20.0);
+  msp::Client client(*again, clientOptionsFrom(config));
+  const auto after = hil::readInavSetup(client).missing();
+  if (!after.empty()) {
+    std::string list;
+    for (const auto& m : after) list += (list.empty() ? "" : ", ") + m;
+    throw hil::FcNotReady(address.text + ": provisioned, but after the reboot it still lacks " +
+                          list);
+  }
+  return changed;
+}
+
+}  // namespace host

@@ -1,0 +1,364 @@
+// What neatpilot needs of INAV before HITL, and how it gets there: provisioning a fresh eeprom
+// (a fake INAV peer that starts with nothing set), the arm switch held low until the FC's flags
+// allow it (against the virtual FC's latch), the magnetometer that turns with the quad, the
+// accelerometer filter INAV skips for HITL, and flights that never arm or are disarmed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "../sim/sim_fixtures.hpp"
+#include "neatpilot/hil/baseline_pilot.hpp"
+#include "neatpilot/hil/biquad_lowpass.hpp"
+#include "neatpilot/hil/inav_hitl_backend.hpp"
+#include "neatpilot/hil/inav_setup.hpp"
+#include "neatpilot/hil/inav_units.hpp"
+#include "neatpilot/hil/loopback_link.hpp"
+#include "neatpilot/hil/session.hpp"
+#include "neatpilot/hil/virtual_fc.hpp"
+#include "neatpilot/msp/decoder.hpp"
+#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/sim/simulator.hpp"
+
+namespace {
+
+// INAV as a fresh eeprom leaves it: serial receiver, no mode ranges, an airplane with no motor
+// rules; it answers the requests provisioning makes and remembers what is set
+class FreshInav final : public msp::Transport {
+ public:
+  void write(std::span<const std::uint8_t> bytes) override {
+    std::size_t pos = 0;
+    while (pos < bytes.size()) {
+      msp::DecodeEvent e;
+      pos += decoder_.feed(bytes.subspan(pos), e);
+      if (e == msp::DecodeEvent::Frame) answer(decoder_.frame());
+    }
+  }
+  std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds) override {
+    const std::size_t n = std::min(out.size(), pending_.size());
+    std::copy_n(pending_.begin(), n, out.begin());
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(n));
+    return n;
+  }
+  std::string describe() const override { return "fresh INAV"; }
+
+  std::uint8_t receiver = msp::kInavReceiverSerial;
+  std::vector<msp::ModeRange> ranges = std::vector<msp::ModeRange>(20);
+  msp::InavMixer mixer{0, 0, 1 /* airplane */, 0, 0, 12, 16};
+  std::vector<msp::MotorMixRule> rules = std::vector<msp::MotorMixRule>(12);
+  int saves = 0;
+  std::map<std::uint16_t, int> seen;
+
+ private:
+  void answer(const msp::FrameView& f) {
+    ++seen[f.cmd];
+    std::array<std::uint8_t, 512> buf{};
+    msp::Writer w(buf);
+    bool ok = true;
+    switch (f.cmd) {
+      case msp::id::kCommonSetting:
+        w.u8(receiver);
+        break;
+      case msp::id::kCommonSetSetting: {
+        const auto s = msp::SetCommonSetting::decode(f.payload);
+        ok = s && s->name == "receiver_type" && s->value.size() == 1;
+        if (ok) receiver = s->value[0];
+        break;
+      }
+      case msp::id::kModeRanges:
+        msp::ModeRanges{ranges}.encode(w);
+        break;
+      case msp::id::kSetModeRange: {
+        const auto m = msp::SetModeRange::decode(f.payload);
+        ok = m && m->slot < ranges.size();
+        if (ok) ranges[m->slot] = m->range;
+        break;
+      }
+      case msp::id::kInavMixer:
+        mixer.encode(w);
+        break;
+      case msp::id::kInavSetMixer: {
+        const auto m = msp::InavMixer::decode(f.payload);
+        ok = m.has_value();
+        if (ok) mixer = *m;
+        break;
+      }
+      case msp::id::kCommonMotorMixer:
+        msp::MotorMixer{rules}.encode(w);
+        break;
+      case msp::id::kCommonSetMotorMixer: {
+        const auto m = msp::SetMotorMixer::decode(f.payload);
+        ok = m && m->index < rules.size();
+        if (ok) rules[m->index] = m->rule;
+        break;
+      }
+      case msp::id::kEepromWrite:
+        ++saves;
+        break;
+      default:
+        ok = false;
+    }
+    std::array<std::uint8_t, 600> frame{};
+    const auto n = msp::encodeFrameBytes(
+        {f.version, ok ? msp::Direction::Response : msp::Direction::Error, f.cmd, 0}, w.written(),
+        frame);
+    pending_.insert(pending_.end(), frame.begin(), frame.begin() + static_cast<long>(n));
+  }
+  msp::Decoder decoder_{msp::kMaxPayload};
+  std::vector<std::uint8_t> pending_;
+};
+
+TEST(InavSetup, AFreshEepromIsProvisionedAndThenComplete) {
+  FreshInav fc;
+  msp::Client client(fc);
+  const auto before = hil::readInavSetup(client);
+  EXPECT_EQ(before.missing().size(), 5u);
+  EXPECT_EQ(before.motors, 0u);
+  const auto changed = hil::provisionInav(client, before);
+  EXPECT_EQ(changed.size(), 5u);
+  EXPECT_EQ(fc.saves, 1);
+  const auto after = hil::readInavSetup(client);
+  EXPECT_TRUE(after.missing().empty()) << after.missing().front();
+  EXPECT_EQ(after.motors, 4u);
+  EXPECT_EQ(fc.receiver, msp::kInavReceiverMsp);
+  EXPECT_EQ(fc.mixer.platform_type, msp::InavMixer::kPlatformMultirotor);
+  EXPECT_EQ(fc.mixer.max_motors, 12) << "the rest of the mixer settings were kept";
+  // nothing is changed twice
+  EXPECT_TRUE(hil::provisionInav(client, after).empty());
+  EXPECT_EQ(fc.saves, 1);
+}
+
+TEST(InavSetup, TheQuadXMixerTurnsTheQuadTheWayTheVirtualFcDoes) {
+  // the rules in Betaflight's motor order must push each axis as the virtual FC's mixer does:
+  // roll right lowers the right motors, pitch (nose down, +y in FLU) raises the rear ones, and
+  // INAV's yaw (its rule negated in the mix) raises the clockwise props 1 and 4 for a left yaw
+  const auto& q = hil::quadXMixer();
+  ASSERT_EQ(q.size(), 4u);
+  const sim::Vec3 hub[4] = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}, {1, 1, 0}};  // RR FR RL FL
+  const bool clockwise[4] = {true, false, false, true};
+  for (int m = 0; m < 4; ++m) {
+    EXPECT_EQ(q[m].throttle, 1.0);
+    EXPECT_EQ(q[m].roll, hub[m].y() > 0 ? 1.0 : -1.0) << m;   // left side up for a right roll
+    EXPECT_EQ(q[m].pitch, hub[m].x() < 0 ? 1.0 : -1.0) << m;  // rear up for nose down
+    EXPECT_EQ(-q[m].yaw, clockwise[m] ? 1.0 : -1.0) << m;     // CW props up for a CCW yaw
+  }
+  // and the virtual FC says it has that mixer, so the checks pass against it too
+  const auto rt = hil::compileFcConfig({});
+  hil::VirtualFc vfc(rt, true);
+  vfc.reboot();
+  hil::LoopbackLink link(vfc);
+  msp::Client client(link);
+  const auto s = hil::readInavSetup(client);
+  EXPECT_TRUE(s.missing().empty());
+}
+
+TEST(InavSetup, MixerRulesRoundTripInInavsWireFormat) {
+  msp::SetMotorMixer m{2, {1.0, -0.5, 0.25, -1.0}};
+  std::array<std::uint8_t, 16> buf{};
+  msp::Writer w(buf);
+  m.encode(w);
+  ASSERT_EQ(w.written().size(), 9u);
+  // (weight + 2) * 1000 as u16: throttle 1.0 -> 3000
+  EXPECT_EQ(w.written()[1] | w.written()[2] << 8, 3000);
+  const auto back = msp::SetMotorMixer::decode(w.written());
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->rule, m.rule);
+  // INAV 9 sends two mixer profiles of 12 rules: the first is kept
+  std::vector<msp::MotorMixRule> two(24);
+  two[0] = {1, 1, 1, 1};
+  two[12] = {1, -1, -1, -1};
+  std::array<std::uint8_t, 256> b2{};
+  msp::Writer w2(b2);
+  msp::MotorMixer{two}.encode(w2);
+  const auto decoded = msp::MotorMixer::decode(w2.written());
+  ASSERT_TRUE(decoded);
+  EXPECT_EQ(decoded->rules.size(), 12u);
+  EXPECT_EQ(decoded->motorCount(), 1u);
+}
+
+TEST(InavUnits, TheMagnetometerTurnsWithTheQuad) {
+  // heading east (the start pose): north lies to the left, +y in FLU
+  auto m = hil::inavMagBody(sim::Quat::Identity());
+  EXPECT_EQ(m[0], 0);
+  EXPECT_EQ(m[1], 16000);
+  EXPECT_EQ(m[2], 0);
+  // turned 90 degrees left (nose north): north ahead
+  m = hil::inavMagBody(sim::quatFromEuler({0, 0, sim::kPi / 2}));
+  EXPECT_NEAR(m[0], 16000, 1);
+  EXPECT_NEAR(m[1], 0, 1);
+  // rolled right 30 degrees while heading east: the field gains a body z part
+  m = hil::inavMagBody(sim::quatFromEuler({sim::kPi / 6, 0, 0}));
+  EXPECT_NEAR(m[1], 16000 * std::cos(sim::kPi / 6), 1);
+  EXPECT_NEAR(std::abs(m[2]), 8000, 1);
+}
+
+TEST(BiquadLowpass, PassesDcAndCutsNoiseAtItsCutoff) {
+  hil::BiquadLowpass3 f(15, 500);
+  sim::Vec3 y;
+  for (int i = 0; i < 100; ++i) y = f.apply({1, 2, 3});
+  EXPECT_NEAR((y - sim::Vec3(1, 2, 3)).norm(), 0, 1e-12);  // primed with the first sample
+  // a sine at the cutoff comes out 3 dB down; ten times above it, 40 dB down
+  for (const auto& [hz, gain] : {std::pair{15.0, std::sqrt(0.5)}, std::pair{150.0, 0.0}}) {
+    hil::BiquadLowpass3 g(15, 500);
+    double peak = 0;
+    for (int i = 0; i < 5000; ++i) {
+      const double x = std::sin(2 * sim::kPi * hz * i / 500.0);
+      const double out = g.apply({x, 0, 0}).x();
+      if (i > 2500) peak = std::max(peak, std::abs(out));
+    }
+    EXPECT_NEAR(peak, gain, 0.03) << hz;
+  }
+  hil::BiquadLowpass3 off(0, 500);
+  EXPECT_EQ(off.apply({5, 0, 0}).x(), 5);
+}
+
+struct Rig {
+  hil::VirtualFcRuntime rt = hil::compileFcConfig({});
+  hil::VirtualFc fc{rt, true};
+  hil::LoopbackLink link{fc};
+  sim::AirframeModel model = sim::compileAirframe(simtest::x500Spec(), 0.001);
+  sim::EnvironmentSpec env;
+  sim::Simulator sim{model, env};
+  hil::InavHitlOptions options() const {
+    hil::InavHitlOptions o;
+    o.lockstep = true;
+    o.period_s = rt.dt_s;
+    o.client.measure_rtt = false;
+    return o;
+  }
+  void ground() {
+    sim::InitialPose p;
+    p.position_m = {0, 0, 0.1};
+    sim.reset(p, 3);
+  }
+};
+
+// AUX1 as the FC saw it, with what blocked arming at that moment
+class RcTap final : public msp::Transport {
+ public:
+  RcTap(msp::Transport& inner, const hil::VirtualFc& fc) : inner_(inner), fc_(fc) {}
+  void write(std::span<const std::uint8_t> bytes) override {
+    std::size_t pos = 0;
+    while (pos < bytes.size()) {
+      msp::DecodeEvent e;
+      pos += decoder_.feed(bytes.subspan(pos), e);
+      if (e != msp::DecodeEvent::Frame || decoder_.frame().cmd != msp::id::kSetRawRc) continue;
+      const auto rc = msp::SetRawRc::decode(decoder_.frame().payload);
+      if (!rc || fc_.core().armed()) continue;
+      const bool high = rc->channel_us[4] > 1700;
+      const auto blocking = fc_.core().armingDisableFlags() & ~hil::arming_block::kArmSwitch;
+      if (high && blocking != 0) ++raised_while_blocked;
+      if (high) ++raised;
+    }
+    inner_.write(bytes);
+  }
+  std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override {
+    return inner_.read(out, timeout);
+  }
+  std::string describe() const override { return "rc tap"; }
+  int raised = 0, raised_while_blocked = 0;
+
+ private:
+  msp::Transport& inner_;
+  const hil::VirtualFc& fc_;
+  msp::Decoder decoder_{msp::kMaxPayload};
+};
+
+TEST(InavArming, AuxOneWaitsUntilNothingElseBlocksArming) {
+  Rig r;
+  r.ground();
+  r.fc.reboot();
+  RcTap tap(r.link, r.fc);
+  hil::InavHitlBackend backend(tap, r.options());
+  backend.start();
+  hil::BaselinePilot pilot(r.rt.config, r.model);
+  hil::SessionSpec spec;
+  spec.duration_s = 3;
+  spec.arm_at_s = 0;  // asked for at once: the FC is still calibrating then
+  const auto result = hil::runSession(r.sim, backend, pilot, spec, nullptr, nullptr);
+  backend.stop();
+  EXPECT_TRUE(result.was_armed);
+  EXPECT_EQ(result.end, hil::SessionEnd::Completed);
+  EXPECT_GT(tap.raised, 0);
+  EXPECT_EQ(tap.raised_while_blocked, 0);
+}
+
+TEST(InavArming, ALatchedSwitchIsLoweredAndRaisedAgain) {
+  Rig r;
+  r.ground();
+  r.fc.reboot();
+  hil::InavHitlBackend backend(r.link, r.options());
+  backend.start();
+  // AUX1 raised by hand while the FC calibrates: the switch latches, as on INAV
+  msp::Client hand(r.link);
+  hil::FcSensors rest;
+  rest.imu.specific_force_mps2 = {0, 0, sim::kStandardGravity};
+  for (int i = 0; i < 50; ++i) {
+    backend.sendRc(std::array<std::uint16_t, 8>{1500, 1500, 1000, 1500, 2000, 1000, 1000, 1000});
+    backend.exchange(rest);
+  }
+  for (int i = 0; i < 3000 && !(r.fc.core().armingDisableFlags() & hil::arming_block::kArmSwitch);
+       ++i) {
+    backend.sendRc(std::array<std::uint16_t, 8>{1500, 1500, 1000, 1500, 2000, 1000, 1000, 1000});
+    backend.exchange(rest);
+  }
+  ASSERT_TRUE(r.fc.core().armingDisableFlags() & hil::arming_block::kArmSwitch)
+      << "the virtual FC did not latch: nothing to test";
+  hil::BaselinePilot pilot(r.rt.config, r.model);
+  hil::SessionSpec spec;
+  spec.duration_s = 4;
+  spec.arm_at_s = 0;
+  const auto result = hil::runSession(r.sim, backend, pilot, spec, nullptr, nullptr);
+  backend.stop();
+  EXPECT_TRUE(result.was_armed) << result.reason;
+}
+
+// a backend whose FC arms, then lets go after a while; or never arms
+class ScriptedFc final : public hil::FcBackend {
+ public:
+  ScriptedFc(int arm_at, int disarm_at) : arm_at_(arm_at), disarm_at_(disarm_at) {}
+  std::string describe() const override { return "scripted"; }
+  bool lockstep() const override { return true; }
+  double periodS() const override { return 0.001; }
+  void start() override {}
+  hil::FcOutput exchange(const hil::FcSensors&) override {
+    ++n_;
+    hil::FcOutput o;
+    o.armed = arm_at_ >= 0 && n_ >= arm_at_ && (disarm_at_ < 0 || n_ < disarm_at_);
+    o.motors.fill(o.armed ? 0.6 : 0.0);
+    return o;
+  }
+  void sendRc(std::span<const std::uint16_t>) override {}
+  void stop() noexcept override {}
+  msp::ClientStats linkStats() const override { return {}; }
+  std::string disarmReason() const override { return "FAILSAFE RX_LINK"; }
+  std::string armingBlockers() const override { return arm_at_ < 0 ? "RC_LINK" : ""; }
+  bool mayDriveRealMotors() const override { return false; }
+
+ private:
+  int arm_at_, disarm_at_, n_ = 0;
+};
+
+TEST(SessionEnd, AnFcThatLetsGoOrNeverArmsIsNeverACompletedFlight) {
+  Rig r;
+  hil::SessionSpec spec;
+  spec.duration_s = 3;
+  hil::CentredSticksPilot pilot;
+  r.ground();
+  ScriptedFc disarms(900, 1500);
+  auto result = hil::runSession(r.sim, disarms, pilot, spec, nullptr, nullptr);
+  EXPECT_EQ(result.end, hil::SessionEnd::FcDisarmed);
+  EXPECT_EQ(result.reason, "FAILSAFE RX_LINK");
+  EXPECT_NEAR(result.flown_s, 1.5, 0.01);
+  r.ground();
+  ScriptedFc never(-1, -1);
+  result = hil::runSession(r.sim, never, pilot, spec, nullptr, nullptr);
+  EXPECT_EQ(result.end, hil::SessionEnd::NotArmed);
+  EXPECT_NE(result.reason.find("RC_LINK"), std::string::npos) << result.reason;
+  r.ground();
+  ScriptedFc fine(900, -1);
+  EXPECT_EQ(hil::runSession(r.sim, fine, pilot, spec, nullptr, nullptr).end,
+            hil::SessionEnd::Completed);
+}
+
+}  // namespace
