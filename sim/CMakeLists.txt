@@ -3,6 +3,7 @@ add_library(np_sim
   src/compile_airframe.cpp
   src/frames.cpp
   src/imu_model.cpp
+  src/ode_floor.cpp
   src/ode_world.cpp
   src/randomization.cpp
   src/rng.cpp

@@ -38,7 +38,7 @@ if(NEATPILOT_TESTS)
     LIBS np_neat np_host_lib)
   np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp fwexport/codegen_test.cpp LIBS np_fwexport)
   np_add_test(test_host
-    SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp host/betaflight_sitl_test.cpp
+    SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp
             host/airframes_test.cpp host/loopback_hover_test.cpp
             host/fly_test.cpp host/hover_fitness_test.cpp host/genome_pilot_test.cpp
             host/train_test.cpp host/export_test.cpp host/robust_training_test.cpp
@@ -47,6 +47,15 @@ if(NEATPILOT_TESTS)
   target_compile_definitions(test_host PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
                                                NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_host neatpilot)
+  # real firmware peers (skip unless NEATPILOT_BETAFLIGHT_SITL / NEATPILOT_INAV_SITL name the
+  # binaries); both SITLs listen on TCP 5760/5761, so their tests never run at the same time
+  add_executable(test_sitl host/betaflight_sitl_test.cpp host/inav_sitl_test.cpp)
+  target_link_libraries(test_sitl PRIVATE np_test_support GTest::gtest_main np_warnings)
+  target_compile_definitions(test_sitl PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
+                                               NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_sitl neatpilot)
+  gtest_discover_tests(test_sitl DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 RESOURCE_LOCK sitl_tcp_ports)
 endif()
 
 if(NEATPILOT_FUZZ)

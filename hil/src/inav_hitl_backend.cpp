@@ -35,18 +35,22 @@ std::string InavHitlBackend::describe() const {
 }
 
 void InavHitlBackend::checkSetup() {
-  const auto have = readInavSetup(client_);
+  auto have = readInavSetup(client_);
+  // the virtual FC flies the mode its fc.mode setting names, with or without an ANGLE range
+  if (firmware_ == kVirtualFcVariant) have.angle_range = true;
   const auto missing = have.missing();
-  if (missing.empty()) return;
+  if (missing.empty() && (!options_.provision || have.matches(options_.tune))) return;
   std::string list;
   for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
   if (!options_.provision) {
     throw FcNotReady(transport_.describe() + ": the FC lacks " + list +
                      "; set them in the configurator, or run again with --provision");
   }
-  const auto changed = provisionInav(client_, have);
-  // mode ranges act at once; the receiver and the mixer only after a reboot
-  if (have.receiver_msp && have.multirotor && have.quad_x_mixer) return;
+  const auto changed = provisionInav(client_, have, options_.tune);
+  // mode ranges act at once; the receiver, the mixer and the idle only after a reboot
+  if (have.receiver_msp && have.multirotor && have.quad_x_mixer && have.matches(options_.tune)) {
+    return;
+  }
   std::string done;
   for (const auto& c : changed) done += (done.empty() ? "" : ", ") + c;
   client_.request(msp::id::kReboot);

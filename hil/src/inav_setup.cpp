@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <tuple>
 
 namespace hil {
@@ -51,8 +53,31 @@ std::vector<std::string> InavSetup::missing() const {
   return m;
 }
 
+bool InavSetup::matches(const InavTune& t) const {
+  return throttle_idle_pct < 0 || std::abs(throttle_idle_pct - t.throttle_idle_pct) < 0.05;
+}
+
+namespace {
+
+// MSP2_COMMON_SETTING by name; empty when the FC has no such setting
+std::vector<std::uint8_t> readSetting(msp::Client& client, const char* name) {
+  std::array<std::uint8_t, 32> buf{};
+  msp::Writer w(buf);
+  msp::CommonSetting{name}.encode(w);
+  const auto reply = client.request(msp::id::kCommonSetting, w.written());
+  if (reply.direction != msp::Direction::Response) return {};
+  return {reply.payload.begin(), reply.payload.end()};
+}
+
+}  // namespace
+
 InavSetup readInavSetup(msp::Client& client) {
   InavSetup s;
+  if (const auto idle = readSetting(client, "throttle_idle"); idle.size() == 4) {
+    float v = 0;
+    std::memcpy(&v, idle.data(), 4);  // a float, little-endian as INAV sends it
+    s.throttle_idle_pct = v;
+  }
   std::array<std::uint8_t, 32> buf{};
   msp::Writer w(buf);
   msp::CommonSetting{"receiver_type"}.encode(w);
@@ -81,8 +106,18 @@ InavSetup readInavSetup(msp::Client& client) {
   return s;
 }
 
-std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have) {
+std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have,
+                                       const InavTune& tune) {
   std::vector<std::string> changed;
+  if (!have.matches(tune)) {
+    const auto v = static_cast<float>(tune.throttle_idle_pct);
+    std::vector<std::uint8_t> bytes(4);
+    std::memcpy(bytes.data(), &v, 4);
+    client.set(msp::SetCommonSetting{"throttle_idle", bytes});
+    char text[48];
+    std::snprintf(text, sizeof text, "throttle_idle = %.1f %%", tune.throttle_idle_pct);
+    changed.push_back(text);
+  }
   if (!have.receiver_msp) {
     client.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});
     changed.push_back("receiver_type = MSP");

@@ -129,8 +129,6 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   double distance_sum = 0;
   std::uint64_t distance_samples = 0;
   double period_sum = 0, period_sq = 0, latency_sum = 0;
-  sim::Vec3 imu_acc_sum = sim::Vec3::Zero(), imu_gyro_sum = sim::Vec3::Zero();
-  int imu_count = 0;
   if (spec.hold_until_armed) {
     bool armed = false;
     try {
@@ -171,12 +169,6 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
     const bool pilot_due = pilot_clock.tick();
     const bool fc_due = fc_clock.tick();
     const bool telemetry_due = telemetry_clock.tick();
-    // the FC gets the IMU's mean since its last exchange, as a sensor read through its FIFO or
-    // low-pass would be: at a 100 Hz exchange a lone sample would alias the noise (and INAV's
-    // calibrations, which test the spread of unfiltered HITL samples, would never finish)
-    imu_acc_sum += s.imu.sample.specific_force_mps2;
-    imu_gyro_sum += s.imu.sample.gyro_radps;
-    ++imu_count;
     if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
     try {
       if (pilot_due) {
@@ -191,14 +183,6 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       if (fc_due) {
         FcSensors sensors{s.imu.sample,        s.attitude,   s.position_m.z(),
                           s.battery.voltage_v, s.position_m, s.velocity_mps};
-        if (imu_count > 1) {
-          const double n = static_cast<double>(imu_count);
-          sensors.imu.specific_force_mps2 = imu_acc_sum / n;
-          sensors.imu.gyro_radps = imu_gyro_sum / n;
-        }
-        imu_acc_sum.setZero();
-        imu_gyro_sum.setZero();
-        imu_count = 0;
         if (fc.lockstep()) {
           out = fc.exchange(sensors);  // no clock reads: in lockstep time is the step count
         } else {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "neatpilot/hil/inav_setup.hpp"
 #include "neatpilot/hil/inav_units.hpp"
@@ -256,7 +257,14 @@ MspResult VirtualFc::handle(const msp::FrameView& req, msp::Writer& w) {
     }
     case id::kCommonSetting: {
       const auto m = CommonSetting::decode(req.payload);
-      if (!m || m->name != "receiver_type") return MspResult::Error;  // the one setting it has
+      if (m && m->name == "throttle_idle") {  // its idle, as INAV's float percent
+        const auto pct = static_cast<float>(rt_.config.motor_idle * 100.0);
+        std::array<std::uint8_t, 4> bytes{};
+        std::memcpy(bytes.data(), &pct, 4);
+        w.bytes(bytes);
+        return MspResult::Ack;
+      }
+      if (!m || m->name != "receiver_type") return MspResult::Error;
       w.u8(receiver_type_);
       return MspResult::Ack;
     }

@@ -8,6 +8,7 @@
 #include "neatpilot/host/bench_msp.hpp"
 #include "neatpilot/host/bench_neat.hpp"
 #include "neatpilot/host/bench_physics.hpp"
+#include "neatpilot/sim/ode_floor.hpp"
 #include "neatpilot/host/machine_info.hpp"
 #include "neatpilot/host/sim_config.hpp"
 
@@ -65,6 +66,12 @@ int runBench(int argc, char** argv) {
     const auto fc500 = host::benchClosedLoop(half_rate, loop_seconds);
     out["closed_loop_x_realtime_fc500hz"] = fc500.x_realtime;
     out["closed_loop_step_ns_fc500hz"] = fc500.step_ns;
+    // the floor, in the same run: a bare ODE body stepped as often, with nothing else
+    const double floor_wall = sim::odeFloorWallSeconds(loop_seconds, model.dt_s);
+    const double floor_x = loop_seconds / floor_wall;
+    out["ode_floor_x_realtime"] = floor_x;
+    out["ode_floor_step_ns"] = floor_wall * 1e9 / (loop_seconds / model.dt_s);
+    out["closed_loop_vs_ode_floor"] = out["closed_loop_x_realtime"].get<double>() / floor_x;
   }
   if (wanted("network")) {
     spdlog::info("bench: network activation");

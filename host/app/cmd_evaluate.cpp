@@ -91,12 +91,18 @@ void printTable(const nlohmann::json& rows, double hover_radius_m) {
               "tilt p50/max", "events", "fitness mean/min");
   for (const auto& r : rows) {
     std::string pilot = r["pilot"].get<std::string>();
-    if (pilot.size() > 34) pilot = "..." + pilot.substr(pilot.size() - 31);
+    if (pilot.size() > 34) {  // keep the kind and the file's name
+      const auto colon = pilot.find(':'), slash = pilot.rfind('/');
+      if (colon != std::string::npos && slash != std::string::npos && slash > colon) {
+        pilot = pilot.substr(0, colon + 1) + "..." + pilot.substr(slash);
+      }
+      if (pilot.size() > 34) pilot = "..." + pilot.substr(pilot.size() - 31);
+    }
     const auto& md = r["mean_distance_m"];
     const auto& xd = r["max_distance_m"];
     const auto& tl = r["max_tilt_deg"];
     std::printf(
-        "%-34s %-26s %7d %9d %7d %7d %6.2f/%-6.2f %6.2f/%-6.2f %6.1f/%-6.1f %6d %7.0f/%-7.0f\n",
+        "%-34s %-26s %7d %9d %7d %7d %6.2f/%-6.2f %6.2f/%-6.2f %6.1f/%-6.1f %6d %7.0f/%.0f\n",
         pilot.c_str(), r["variant"].get<std::string>().c_str(), r["flights"].get<int>(),
         r["completed"].get<int>(), r["hovered"].get<int>(), r["fc_disarmed"].get<int>(),
         md["p50"].get<double>(), md["p90"].get<double>(), xd["p50"].get<double>(),

@@ -63,6 +63,11 @@ int runTrain(int argc, char** argv) {
     config = setUp(common);
     if (seed >= 0) config.set("train.seed", std::to_string(seed), "--seed");
     if (!fc.empty()) config.set("train.fc", fc, "--fc");
+    // recorded in the run's config.ini, so that a resumed run ends where this one would
+    if (generations > 0) {
+      config.set("train.generations", std::to_string(generations), "--generations");
+      generations = 0;
+    }
     o.out_dir = out;
   }
   const unsigned cores = std::thread::hardware_concurrency();

@@ -3,7 +3,6 @@
 #include <mutex>
 
 namespace sim {
-namespace {
 
 // ODE's library init is process-wide and not thread-safe: do it once, before any world exists
 void ensureOdeInitialised() {
@@ -16,8 +15,6 @@ void ensureOdeInitialised() {
     thread_ready = true;
   }
 }
-
-}  // namespace
 
 OdeWorld::OdeWorld(const AirframeModel& model, double ground_friction)
     : friction_(ground_friction) {

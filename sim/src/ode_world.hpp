@@ -11,6 +11,9 @@
 
 namespace sim {
 
+/// Initialises ODE once per process and its collision data once per thread.
+void ensureOdeInitialised();
+
 class OdeWorld {
  public:
   static constexpr int kMaxContacts = 4;

@@ -114,8 +114,9 @@ TEST(InavSetup, AFreshEepromIsProvisionedAndThenComplete) {
   const auto before = hil::readInavSetup(client);
   EXPECT_EQ(before.missing().size(), 5u);
   EXPECT_EQ(before.motors, 0u);
-  const auto changed = hil::provisionInav(client, before);
-  EXPECT_EQ(changed.size(), 5u);
+  const hil::InavTune tune;
+  const auto changed = hil::provisionInav(client, before, tune);
+  EXPECT_EQ(changed.size(), 5u);  // the fake says no throttle_idle, so that is left alone
   EXPECT_EQ(fc.saves, 1);
   const auto after = hil::readInavSetup(client);
   EXPECT_TRUE(after.missing().empty()) << after.missing().front();
@@ -124,7 +125,7 @@ TEST(InavSetup, AFreshEepromIsProvisionedAndThenComplete) {
   EXPECT_EQ(fc.mixer.platform_type, msp::InavMixer::kPlatformMultirotor);
   EXPECT_EQ(fc.mixer.max_motors, 12) << "the rest of the mixer settings were kept";
   // nothing is changed twice
-  EXPECT_TRUE(hil::provisionInav(client, after).empty());
+  EXPECT_TRUE(hil::provisionInav(client, after, tune).empty());
   EXPECT_EQ(fc.saves, 1);
 }
 
@@ -150,6 +151,9 @@ TEST(InavSetup, TheQuadXMixerTurnsTheQuadTheWayTheVirtualFcDoes) {
   msp::Client client(link);
   const auto s = hil::readInavSetup(client);
   EXPECT_TRUE(s.missing().empty());
+  EXPECT_NEAR(s.throttle_idle_pct, 5.5, 1e-5);  // its fc.motor_idle, which provisioning copies
+  EXPECT_TRUE(s.matches(hil::InavTune{}));
+  EXPECT_FALSE(s.matches(hil::InavTune{8.0}));  // INAV's default idle would be set
 }
 
 TEST(InavSetup, MixerRulesRoundTripInInavsWireFormat) {

@@ -128,7 +128,7 @@ TEST(Fly, AnFcWithoutAnArmRangeIsRefusedUnlessProvisioned) {
   const std::string fc = "tcp:127.0.0.1:" + port;
   auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", fc, "--duration", "3"}, 60);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("no ARM mode range on AUX1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lacks ARM on AUX1"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--provision"), std::string::npos) << r.err;
   r = nptest::runProcess(
       {NEATPILOT_EXE, "fly", "--fc", fc, "--duration", "3", "--provision", "--json"}, 60);

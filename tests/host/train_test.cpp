@@ -136,6 +136,45 @@ TEST_F(TrainTest, FlyReplaysTheChampionsEpisodeExactly) {
   EXPECT_EQ(j["fitness"]["total"].get<double>(), champion["genome"]["fitness"].get<double>());
 }
 
+// common random numbers and held-out validation keep what the plain run guarantees: the thread
+// count changes nothing, a killed run resumes to the same end, and validation seeds are recorded
+TEST_F(TrainTest, RobustRunsAreDeterministicAndResume) {
+  const std::vector<std::string> robust{
+      "--set", "train.trials=2", "--set", "train.validation_episodes=2", "--set",
+      "train.validation_top=2", "--set", "randomize.enabled=true", "--set",
+      "randomize.mass_fraction=0.05", "--set", "wind.gust_sigma_mps=0.3"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), robust.begin(), robust.end());
+    return extra;
+  };
+  const auto one = (root_ / "one").string(), cut = (root_ / "cut").string();
+  const auto r1 = train(one, with({"--threads", "1", "--generations", "4"}));
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  {
+    std::vector<std::string> argv{NEATPILOT_EXE, "train", "--config", config_, "--out", cut,
+                                  "--seed", "7", "--threads", "2", "--generations", "4"};
+    argv.insert(argv.end(), robust.begin(), robust.end());
+    nptest::BackgroundProcess p(argv, root_.string(), (root_ / "cut.log").string());
+    for (int i = 0; i < 4000 && lines(fs::path(cut) / "generations.csv") < 3; ++i) {
+      std::this_thread::sleep_for(5ms);
+    }
+    p.signal(SIGKILL);
+    p.waitExit(10);
+  }
+  EXPECT_LT(lines(fs::path(cut) / "generations.csv") - 1, 4) << "finished before the kill";
+  const auto r2 =
+      nptest::runProcess({NEATPILOT_EXE, "train", "--resume", cut, "--threads", "2"}, 240);
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_EQ(read(fs::path(one) / "generations.csv"), read(fs::path(cut) / "generations.csv"));
+  EXPECT_EQ(read(fs::path(one) / "champion.json"), read(fs::path(cut) / "champion.json"));
+  // the champion carries its validation score, and the seeds it was picked on are recorded
+  const auto champion = nlohmann::json::parse(read(fs::path(one) / "champion.json"));
+  EXPECT_EQ(champion["validation"]["episodes"], 2);
+  EXPECT_EQ(lines(fs::path(one) / "validation_seeds.csv"), 3);  // header + 2
+  const auto csv = read(fs::path(one) / "generations.csv");
+  EXPECT_NE(csv.find("validation_fitness"), std::string::npos);
+}
+
 TEST_F(TrainTest, RefusesWhatItCannotUse) {
   const auto dir = (root_ / "run").string();
   ASSERT_EQ(train(dir, {"--generations", "1"}).exit_code, 0);

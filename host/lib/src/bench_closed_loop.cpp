@@ -40,6 +40,7 @@ ClosedLoopBenchResult benchClosedLoop(const Config& config, double sim_seconds) 
   r.x_realtime = r.sim_seconds / best;
   r.step_ns = best * 1e9 / (r.sim_seconds / model.dt_s);
   r.fc_exchanges_per_s = static_cast<double>(exchanges) / best;
+  r.episodes_per_s = episodes / best;
   return r;
 }
 
@@ -47,7 +48,8 @@ nlohmann::json toJson(const ClosedLoopBenchResult& r) {
   return {{"closed_loop_x_realtime", r.x_realtime},
           {"closed_loop_step_ns", r.step_ns},
           {"closed_loop_fc_exchanges_per_s", r.fc_exchanges_per_s},
-          {"closed_loop_sim_seconds", r.sim_seconds}};
+          {"closed_loop_sim_seconds", r.sim_seconds},
+          {"closed_loop_episodes_per_s_per_core", r.episodes_per_s}};
 }
 
 }  // namespace host

@@ -36,6 +36,8 @@ std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config
 
 std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config) {
   auto transport = openMspTransport(address, config);
+  hil::InavTune tune;
+  tune.throttle_idle_pct = config.getDouble("fc.motor_idle") * 100.0;
   std::vector<std::string> changed;
   {
     msp::Client client(*transport, clientOptionsFrom(config));
@@ -46,8 +48,8 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config&
                             board.board_id + "; for a board use --fc serial:PATH or tcp:HOST:PORT");
     }
     const auto have = hil::readInavSetup(client);
-    if (have.missing().empty()) return changed;
-    changed = hil::provisionInav(client, have);
+    if (have.missing().empty() && have.matches(tune)) return changed;
+    changed = hil::provisionInav(client, have, tune);
     client.request(msp::id::kReboot);
   }
   transport.reset();

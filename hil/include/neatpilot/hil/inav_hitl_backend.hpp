@@ -8,6 +8,7 @@
 
 #include "neatpilot/hil/biquad_lowpass.hpp"
 #include "neatpilot/hil/fc_backend.hpp"
+#include "neatpilot/hil/inav_setup.hpp"
 #include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/msp/client.hpp"
 
@@ -26,6 +27,7 @@ struct InavHitlOptions {
   // so its attitude estimate and its calibrations (which wait for the spread of those samples
   // to fall below 5 cm/s^2) would see raw sensor noise: real INAV gets it filtered here
   double inav_acc_lpf_hz = 15;
+  InavTune tune;  // what --provision matches to the airframe
 };
 
 class InavHitlBackend final : public FcBackend {

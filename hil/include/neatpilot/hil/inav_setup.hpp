@@ -19,6 +19,13 @@ inline constexpr int kArmRangeMinUs = 1700, kArmRangeMaxUs = 2100;
 /// 4 front-left; props in, so 1 and 4 spin clockwise seen from above.
 const std::vector<msp::MotorMixRule>& quadXMixer();
 
+/// Tuning that provisioning matches to the airframe (not required to fly, so never refused).
+struct InavTune {
+  // INAV's throttle_idle (percent of the motor range): the virtual FC's fc.motor_idle, so that a
+  // stick position gives the same thrust on both and a pilot trained on one flies the other
+  double throttle_idle_pct = 5.5;
+};
+
 struct InavSetup {
   bool receiver_msp = false;
   bool arm_range = false;
@@ -26,6 +33,8 @@ struct InavSetup {
   bool multirotor = false;
   bool quad_x_mixer = false;
   std::size_t motors = 0;  // what the FC's mixer drives
+  double throttle_idle_pct = -1;  // -1: the FC did not say
+  bool matches(const InavTune& t) const;
   /// What is missing, by the name a user finds in the configurator.
   std::vector<std::string> missing() const;
 };
@@ -33,8 +42,9 @@ struct InavSetup {
 /// Reads the items over MSP. Throws msp::ClientError when the FC refuses to tell.
 InavSetup readInavSetup(msp::Client& client);
 
-/// Sets each missing item and saves to eeprom; returns what it changed. The FC needs a reboot
-/// afterwards for the receiver and the mixer to take effect.
-std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have);
+/// Sets each missing item and the tune where it differs, and saves to eeprom; returns what it
+/// changed. The FC needs a reboot afterwards for the receiver, the mixer and the idle to apply.
+std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have,
+                                       const InavTune& tune);
 
 }  // namespace hil

@@ -12,6 +12,7 @@ struct ClosedLoopBenchResult {
   double x_realtime = 0;  // best of three
   double step_ns = 0;     // per physics step, everything included
   double fc_exchanges_per_s = 0;
+  double episodes_per_s = 0;  // one thread, whole episodes of scenario.duration_s
 };
 
 /// Flies `sim_seconds` of 45 s hover episodes over the in-process loopback.

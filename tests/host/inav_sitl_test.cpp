@@ -1,0 +1,94 @@
+// Real INAV 9 in the loop: fc-info, provisioning a fresh eeprom, the baseline pilot and an evolved
+// champion flown over HITL. Runs when NEATPILOT_INAV_SITL names INAV's SITL binary (built from
+// INAV's sources with cmake -DSITL=ON), and skips otherwise. These flights run in real time, so
+// they check what the real-time path guarantees (provisioned, armed, flown to the end, the link
+// kept), not how closely the quad hovers on a loaded machine.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "run_process.hpp"
+
+namespace {
+
+class InavSitl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* bin = std::getenv("NEATPILOT_INAV_SITL");
+    if (!bin || !*bin) GTEST_SKIP() << "set NEATPILOT_INAV_SITL=/path/to/SITL.elf to run";
+    ASSERT_TRUE(std::filesystem::exists(bin)) << bin;
+    // a fresh directory: SITL keeps its eeprom.bin in the working directory
+    dir_ = std::filesystem::temp_directory_path() /
+           ("neatpilot_inav_sitl_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    ASSERT_FALSE(nptest::waitForTcpPort(5760, 0.1)) << "something already listens on 5760";
+    sitl_ = std::make_unique<nptest::BackgroundProcess>(
+        std::vector<std::string>{bin}, dir_.string(), (dir_ / "sitl.log").string());
+    ASSERT_TRUE(nptest::waitForTcpPort(5760, 15)) << "SITL did not open its MSP port";
+  }
+  void TearDown() override {
+    sitl_.reset();
+    if (!dir_.empty()) std::filesystem::remove_all(dir_);
+  }
+
+  static nlohmann::json flown(const nptest::ProcessResult& r) {
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["end"], "completed") << j["reason"];
+    EXPECT_TRUE(j["armed"].get<bool>());
+    EXPECT_EQ(j["link"]["timeouts"], 0);
+    EXPECT_EQ(j["link"]["error_replies"], 0);
+    return j;
+  }
+
+  std::filesystem::path dir_;
+  std::unique_ptr<nptest::BackgroundProcess> sitl_;
+};
+
+TEST_F(InavSitl, FcInfoNamesAFreshSitl) {
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", "inav-sitl", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["variant"], "INAV");
+  EXPECT_EQ(j["target"], "SITL");
+  EXPECT_FALSE(j["armed"].get<bool>());
+  ASSERT_FALSE(j["arming_disable_flags"].empty());
+  for (const auto& f : j["arming_disable_flags"]) {
+    EXPECT_NE(f.get<std::string>().substr(0, 3), "BIT") << f;
+  }
+}
+
+TEST_F(InavSitl, AFreshEepromIsProvisionedAndTheBaselineFliesIt) {
+  // a fresh eeprom has no mixer and a serial receiver: tcp: refuses it and says what to do
+  auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:5760", "--duration", "5", "--json"}, 60);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--provision"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mixer"), std::string::npos) << r.err;
+  // inav-sitl provisions, reboots, reconnects and flies in one run
+  r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "15", "--json"},
+                         120);
+  auto j = flown(r);
+  EXPECT_GT(j["events"]["time_near_target_s"].get<double>(), 0.0);
+  // provisioned, the same SITL flies over plain TCP too
+  r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:5760", "--set",
+                          "hitl.period_ms=2", "--duration", "10", "--json"},
+                         120);
+  j = flown(r);
+  EXPECT_GT(j["link"]["exchanges"].get<int>(), 1000);
+}
+
+TEST_F(InavSitl, AnEvolvedChampionFliesIt) {
+  const std::string src = NEATPILOT_SOURCE_DIR;
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--config",
+       src + "/configs/experiments/hover_robust.ini", "--pilot",
+       "genome:" + src + "/tests/testdata/genomes/hover_robust.json", "--duration", "15", "--json"},
+      120);
+  flown(r);
+}
+
+}  // namespace
