@@ -103,8 +103,7 @@ void InavHitlBackend::start() {
     throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
                      "' is not INAV; neatpilot's HITL needs INAV 6 or later");
   }
-  // SITL has no sensors of its own, so nothing calibrates until HITL feeds it; INAV marks its
-  // accelerometer calibrated itself when HITL starts
+  // INAV's SITL target spins no motors, and its calibrations are waited out its own way
   sitl_ = firmware_ == "INAV" && client_.get<msp::BoardInfo>().board_id == "SITL";
   checkSetup();
   if (firmware_ == "INAV") {

@@ -54,7 +54,9 @@ std::vector<std::string> InavSetup::missing() const {
 }
 
 bool InavSetup::matches(const InavTune& t) const {
-  return throttle_idle_pct < 0 || std::abs(throttle_idle_pct - t.throttle_idle_pct) < 0.05;
+  auto same_limit = [&](int have) { return have < 0 || have == t.angle_limit_decideg; };
+  return (throttle_idle_pct < 0 || std::abs(throttle_idle_pct - t.throttle_idle_pct) < 0.05) &&
+         same_limit(roll_limit_decideg) && same_limit(pitch_limit_decideg);
 }
 
 namespace {
@@ -78,6 +80,12 @@ InavSetup readInavSetup(msp::Client& client) {
     std::memcpy(&v, idle.data(), 4);  // a float, little-endian as INAV sends it
     s.throttle_idle_pct = v;
   }
+  auto u16 = [&](const char* name) {
+    const auto b = readSetting(client, name);
+    return b.size() == 2 ? b[0] | b[1] << 8 : -1;
+  };
+  s.roll_limit_decideg = u16("max_angle_inclination_rll");
+  s.pitch_limit_decideg = u16("max_angle_inclination_pit");
   std::array<std::uint8_t, 32> buf{};
   msp::Writer w(buf);
   msp::CommonSetting{"receiver_type"}.encode(w);
@@ -117,6 +125,15 @@ std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& hav
     char text[48];
     std::snprintf(text, sizeof text, "throttle_idle = %.1f %%", tune.throttle_idle_pct);
     changed.push_back(text);
+  }
+  for (const auto& [limit, name] :
+       {std::pair{have.roll_limit_decideg, "max_angle_inclination_rll"},
+        std::pair{have.pitch_limit_decideg, "max_angle_inclination_pit"}}) {
+    if (limit < 0 || limit == tune.angle_limit_decideg) continue;
+    const auto v = static_cast<std::uint16_t>(tune.angle_limit_decideg);
+    client.set(msp::SetCommonSetting{
+        name, {static_cast<std::uint8_t>(v & 0xFF), static_cast<std::uint8_t>(v >> 8)}});
+    changed.push_back(std::string(name) + " = " + std::to_string(tune.angle_limit_decideg));
   }
   if (!have.receiver_msp) {
     client.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});

@@ -264,6 +264,10 @@ MspResult VirtualFc::handle(const msp::FrameView& req, msp::Writer& w) {
         w.bytes(bytes);
         return MspResult::Ack;
       }
+      if (m && (m->name == "max_angle_inclination_rll" || m->name == "max_angle_inclination_pit")) {
+        w.u16(static_cast<std::uint16_t>(std::lround(rt_.config.angle_limit_deg * 10)));
+        return MspResult::Ack;
+      }
       if (!m || m->name != "receiver_type") return MspResult::Error;
       w.u8(receiver_type_);
       return MspResult::Ack;

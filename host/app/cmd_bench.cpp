@@ -8,9 +8,9 @@
 #include "neatpilot/host/bench_msp.hpp"
 #include "neatpilot/host/bench_neat.hpp"
 #include "neatpilot/host/bench_physics.hpp"
-#include "neatpilot/sim/ode_floor.hpp"
 #include "neatpilot/host/machine_info.hpp"
 #include "neatpilot/host/sim_config.hpp"
+#include "neatpilot/sim/ode_floor.hpp"
 
 namespace cli {
 

@@ -139,10 +139,12 @@ TEST_F(TrainTest, FlyReplaysTheChampionsEpisodeExactly) {
 // common random numbers and held-out validation keep what the plain run guarantees: the thread
 // count changes nothing, a killed run resumes to the same end, and validation seeds are recorded
 TEST_F(TrainTest, RobustRunsAreDeterministicAndResume) {
-  const std::vector<std::string> robust{
-      "--set", "train.trials=2", "--set", "train.validation_episodes=2", "--set",
-      "train.validation_top=2", "--set", "randomize.enabled=true", "--set",
-      "randomize.mass_fraction=0.05", "--set", "wind.gust_sigma_mps=0.3"};
+  const std::vector<std::string> robust{"--set", "train.trials=2",
+                                        "--set", "train.validation_episodes=2",
+                                        "--set", "train.validation_top=2",
+                                        "--set", "randomize.enabled=true",
+                                        "--set", "randomize.mass_fraction=0.05",
+                                        "--set", "wind.gust_sigma_mps=0.3"};
   auto with = [&](std::vector<std::string> extra) {
     extra.insert(extra.end(), robust.begin(), robust.end());
     return extra;
@@ -151,8 +153,9 @@ TEST_F(TrainTest, RobustRunsAreDeterministicAndResume) {
   const auto r1 = train(one, with({"--threads", "1", "--generations", "4"}));
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   {
-    std::vector<std::string> argv{NEATPILOT_EXE, "train", "--config", config_, "--out", cut,
-                                  "--seed", "7", "--threads", "2", "--generations", "4"};
+    std::vector<std::string> argv{NEATPILOT_EXE, "train", "--config",      config_,
+                                  "--out",       cut,     "--seed",        "7",
+                                  "--threads",   "2",     "--generations", "4"};
     argv.insert(argv.end(), robust.begin(), robust.end());
     nptest::BackgroundProcess p(argv, root_.string(), (root_ / "cut.log").string());
     for (int i = 0; i < 4000 && lines(fs::path(cut) / "generations.csv") < 3; ++i) {

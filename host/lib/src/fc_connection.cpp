@@ -13,7 +13,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
   o.client = clientOptionsFrom(config);
   o.send_gps = config.getBool("hitl.gps");
   o.inav_acc_lpf_hz = config.getDouble("hitl.acc_lpf_hz");
-  o.tune.throttle_idle_pct = config.getDouble("fc.motor_idle") * 100.0;
+  o.tune = inavTuneFrom(config);
   switch (address.kind) {
     case FcAddress::Kind::Loopback:
       c->vfc_runtime = hil::compileFcConfig(fcConfigFrom(config));

@@ -1,6 +1,7 @@
 #include "neatpilot/host/inav_sitl.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "neatpilot/hil/fc_backend.hpp"
@@ -34,10 +35,17 @@ std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config
 
 }  // namespace
 
+hil::InavTune inavTuneFrom(const Config& config) {
+  hil::InavTune t;
+  t.throttle_idle_pct = config.getDouble("fc.motor_idle") * 100.0;
+  t.angle_limit_decideg =
+      static_cast<int>(std::lround(config.getDouble("fc.angle_limit_deg") * 10));
+  return t;
+}
+
 std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config) {
   auto transport = openMspTransport(address, config);
-  hil::InavTune tune;
-  tune.throttle_idle_pct = config.getDouble("fc.motor_idle") * 100.0;
+  const auto tune = inavTuneFrom(config);
   std::vector<std::string> changed;
   {
     msp::Client client(*transport, clientOptionsFrom(config));

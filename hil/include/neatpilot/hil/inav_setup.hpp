@@ -24,6 +24,9 @@ struct InavTune {
   // INAV's throttle_idle (percent of the motor range): the virtual FC's fc.motor_idle, so that a
   // stick position gives the same thrust on both and a pilot trained on one flies the other
   double throttle_idle_pct = 5.5;
+  // INAV's max_angle_inclination_rll and _pit: the virtual FC's fc.angle_limit_deg, so that full
+  // stick tilts the quad as far on both (INAV's default is 45 degrees)
+  int angle_limit_decideg = 600;
 };
 
 struct InavSetup {
@@ -32,8 +35,9 @@ struct InavSetup {
   bool angle_range = false;
   bool multirotor = false;
   bool quad_x_mixer = false;
-  std::size_t motors = 0;  // what the FC's mixer drives
-  double throttle_idle_pct = -1;  // -1: the FC did not say
+  std::size_t motors = 0;                                 // what the FC's mixer drives
+  double throttle_idle_pct = -1;                          // -1: the FC did not say
+  int roll_limit_decideg = -1, pitch_limit_decideg = -1;  // likewise
   bool matches(const InavTune& t) const;
   /// What is missing, by the name a user finds in the configurator.
   std::vector<std::string> missing() const;

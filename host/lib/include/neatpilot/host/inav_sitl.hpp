@@ -6,10 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "neatpilot/hil/inav_setup.hpp"
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/host/fc_address.hpp"
 
 namespace host {
+
+/// What provisioning matches on an INAV FC to the virtual FC's tune ([fc]).
+hil::InavTune inavTuneFrom(const Config& config);
 
 /// Provisions the INAV SITL at `address` if it needs it and waits until it answers again.
 /// Returns what it changed (empty when nothing was missing). Throws hil::FcNotReady when the
