@@ -122,3 +122,24 @@ TEST(PilotFile, RoundTripsAndRejectsDamage) {
 }
 
 }  // namespace
+
+TEST(GenomePilotYaw, CentredYawLeavesTheStickAtCentre) {
+  const auto io = host::pilotIoFrom(host::Config::load({}, {"pilot.yaw=centred"}));
+  EXPECT_TRUE(io.yaw_centred);
+  auto g = zeroGenome(io.inputCount());
+  for (int out = 0; out < host::kPilotOutputs; ++out)
+    setWeight(g, 6, out, 2.0);  // bias: full stick
+  host::GenomePilot pilot(g, io);
+  sim::SimState truth;
+  sim::ImuSample imu;
+  imu.specific_force_mps2 = {0, 0, 9.81};
+  const auto st = pilot.act({0.0, &imu, &truth, {0, 0, 1.5}});
+  EXPECT_EQ(st.yaw_us, 1500.0);
+  EXPECT_GT(st.roll_us, 1900.0);  // the other sticks still follow the network
+  host::PilotIo network = io;
+  network.yaw_centred = false;
+  host::GenomePilot free_yaw(g, network);
+  EXPECT_GT(free_yaw.act({0.0, &imu, &truth, {0, 0, 1.5}}).yaw_us, 1900.0);
+  EXPECT_THROW(host::pilotIoFrom(host::Config::load({}, {"pilot.yaw=sideways"})),
+               host::ConfigError);
+}

@@ -101,6 +101,12 @@ fwexport::ExportSpec exportSpecFor(const PilotIo& io) {
 
 nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const std::string& dir,
                            bool cortex_m) {
+  if (pilot.io.yaw_centred) {
+    // the generated code and its firmware glue drive all four sticks from the network
+    throw UsageError(
+        "export: this pilot leaves yaw centred (pilot.yaw = centred), which the "
+        "generated code does not do yet; export a pilot with pilot.yaw = network");
+  }
   const auto spec = exportSpecFor(pilot.io);
   neat::Network net(pilot.genome);
   const auto code = fwexport::generateC(net, spec);

@@ -60,6 +60,11 @@ PilotIo pilotIoFrom(const Config& c) {
   io.gyro_scale = c.getDouble("pilot.gyro_scale");
   io.rc_min_us = c.getDouble("pilot.rc_min_us");
   io.rc_max_us = c.getDouble("pilot.rc_max_us");
+  const auto& yaw = c.getString("pilot.yaw");
+  if (yaw != "network" && yaw != "centred") {
+    throw ConfigError("pilot.yaw: '" + yaw + "' is not network or centred");
+  }
+  io.yaw_centred = yaw == "centred";
   if (io.rc_max_us <= io.rc_min_us) {
     throw ConfigError("pilot.rc_max_us must be above pilot.rc_min_us");
   }
@@ -130,7 +135,7 @@ hil::Sticks GenomePilot::act(const hil::PilotInput& in) {
   auto stick = [&](double v) { return io_.rc_min_us + std::clamp(v, 0.0, 1.0) * span; };
   hil::Sticks st;
   st.throttle_us = stick(out[0]);
-  st.yaw_us = stick(out[1]);
+  st.yaw_us = io_.yaw_centred ? 1500.0 : stick(out[1]);
   st.pitch_us = stick(out[2]);
   st.roll_us = stick(out[3]);
   return st;

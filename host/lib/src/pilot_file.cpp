@@ -43,6 +43,7 @@ void writePilotFile(const std::string& path, const PilotFile& p) {
                      {"gyro_scale", p.io.gyro_scale},
                      {"rc_min_us", p.io.rc_min_us},
                      {"rc_max_us", p.io.rc_max_us},
+                     {"yaw", p.io.yaw_centred ? "centred" : "network"},
                      {"extra_inputs", extras}}},
                    {"genome", neat::genomeToJson(p.genome)}};
   if (p.validation.episodes > 0) {
@@ -80,6 +81,9 @@ PilotFile readPilotFile(const std::string& path) {
     p.io.gyro_scale = io.at("gyro_scale").get<double>();
     p.io.rc_min_us = io.at("rc_min_us").get<double>();
     p.io.rc_max_us = io.at("rc_max_us").get<double>();
+    const std::string yaw = io.value("yaw", "network");
+    if (yaw != "network" && yaw != "centred") fail("io.yaw must be network or centred");
+    p.io.yaw_centred = yaw == "centred";
     for (const auto& e : io.at("extra_inputs")) {
       const auto name = e.get<std::string>();
       const auto found = extraInputFromName(name);

@@ -241,6 +241,9 @@ constexpr std::array kSettings{
     SettingSpec{
         "pilot.rc_min_us", T::Double, "1000", 900, 2000, "us",
         "network output 0 maps here (the paper: 900); 1000..2000 puts output 0.5 at centre stick"},
+    SettingSpec{"pilot.yaw", T::String, "network", 0, 0, "",
+                "network: the network's fourth output is the yaw stick; centred: yaw stays centred "
+                "and the FC holds the heading"},
     SettingSpec{"ports.probe_timeout_ms", T::Int, "300", 10, 5000, "ms",
                 "how long `ports --probe` waits for each port to answer MSP_FC_VARIANT"},
     SettingSpec{"randomize.enabled", T::Bool, "false", 0, 0, "",

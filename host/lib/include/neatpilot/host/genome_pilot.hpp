@@ -30,6 +30,8 @@ struct PilotIo {
   double acc_scale = 0.05;  // per m/s^2
   double gyro_scale = 0.2;  // per rad/s
   double rc_min_us = 1000, rc_max_us = 2000;
+  // the yaw stick stays centred and the FC holds the heading; the network's yaw output is unused
+  bool yaw_centred = false;
   std::vector<ExtraInput> extras;
   int inputCount() const;
   /// Names of the network's inputs in order ("acc_x", ..., "target_body_x", ...).
