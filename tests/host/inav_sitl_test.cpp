@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "run_process.hpp"
 
@@ -28,6 +29,8 @@ class InavSitl : public ::testing::Test {
     sitl_ = std::make_unique<nptest::BackgroundProcess>(
         std::vector<std::string>{bin}, dir_.string(), (dir_ / "sitl.log").string());
     ASSERT_TRUE(nptest::waitForTcpPort(5760, 15)) << "SITL did not open its MSP port";
+    // it listens a moment before its MSP task answers
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   }
   void TearDown() override {
     sitl_.reset();

@@ -44,7 +44,8 @@ hil::InavTune inavTuneFrom(const Config& config) {
 }
 
 std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config) {
-  auto transport = openMspTransport(address, config);
+  // a SITL just started listens before it answers: give it the time a reboot gets
+  auto transport = reconnect(address, config, 10.0);
   const auto tune = inavTuneFrom(config);
   std::vector<std::string> changed;
   {
