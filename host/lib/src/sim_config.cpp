@@ -1,5 +1,7 @@
 #include "neatpilot/host/sim_config.hpp"
 
+#include "neatpilot/host/episode.hpp"
+
 #include <stdexcept>
 
 namespace host {
@@ -138,11 +140,7 @@ hil::SessionSpec sessionSpecFrom(const Config& c) {
 }
 
 sim::InitialPose startPoseFrom(const Config& c, const sim::AirframeModel& model) {
-  const double z = c.getDouble("scenario.start_z_m");
-  if (z > 0) return sim::hoverPose(model, {0, 0, z});
-  sim::InitialPose ground;
-  ground.position_m = {0, 0, model.spec.collision_box_m.z() / 2};
-  return ground;
+  return startPose(model, c.getDouble("scenario.start_z_m"));
 }
 
 }  // namespace host
