@@ -11,6 +11,7 @@ add_library(np_hil
   src/biquad_lowpass.cpp
   src/inav_units.cpp
   src/loopback_link.cpp
+  src/estimate_agreement.cpp
   src/session.cpp
   src/virtual_fc.cpp)
 target_include_directories(np_hil PUBLIC include)

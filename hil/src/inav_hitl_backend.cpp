@@ -138,11 +138,11 @@ void InavHitlBackend::findModeBoxes() {
   angle_active_ = failsafe_active_ = false;
 }
 
-void InavHitlBackend::pollMode() {
-  if (++since_mode_poll_ < mode_poll_every_) return;
+bool InavHitlBackend::pollMode() {
+  if (++since_mode_poll_ < mode_poll_every_) return false;
   since_mode_poll_ = 0;
   const auto reply = client_.request(msp::id::kInavStatus);
-  if (reply.direction != msp::Direction::Response) return;
+  if (reply.direction != msp::Direction::Response) return true;
   // MSP2_INAV_STATUS: 13 bytes of fixed fields, then the active-box mask (read in place: the
   // closed loop allocates nothing)
   constexpr std::size_t kBoxMaskOffset = 13;
@@ -153,6 +153,7 @@ void InavHitlBackend::pollMode() {
   };
   angle_active_ = active(angle_bit_);
   failsafe_active_ = active(failsafe_bit_);
+  return true;
 }
 
 // Until the FC first arms: its arming flags every 100 ms decide whether AUX1 may go high.
@@ -203,7 +204,12 @@ FcOutput InavHitlBackend::exchange(const FcSensors& s) {
   const auto reply = client_.request(msp::id::kInavSimulator, w.written());
   FcOutput out;
   if (reply.direction == msp::Direction::Response) {
-    if (const auto r = msp::SimulatorReply::decode(reply.payload)) out.armed = r->armed();
+    if (const auto r = msp::SimulatorReply::decode(reply.payload)) {
+      out.armed = r->armed();
+      out.has_attitude_estimate = true;
+      out.estimate_roll_deg = r->attitude_decideg[0] / 10.0;
+      out.estimate_pitch_deg = r->attitude_decideg[1] / 10.0;
+    }
   }
   const auto motors = client_.get<msp::Motor>();
   const double span = options_.motor_max_us - options_.motor_min_us;
@@ -216,7 +222,11 @@ FcOutput InavHitlBackend::exchange(const FcSensors& s) {
   } else if (!armed_seen_) {
     pollArming();
   }
-  pollMode();
+  if (pollMode() && out.armed) {
+    // INAV's altitude estimate (baro, no GPS): read with the mode, ten times a second
+    out.has_altitude_estimate = true;
+    out.estimate_altitude_m = client_.get<msp::Altitude>().altitude_cm / 100.0;
+  }
   out.mode = !out.armed         ? FcMode::Disarmed
              : failsafe_active_ ? FcMode::Failsafe
              : angle_active_    ? FcMode::Angle

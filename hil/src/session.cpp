@@ -129,6 +129,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   double distance_sum = 0;
   std::uint64_t distance_samples = 0;
   double period_sum = 0, period_sq = 0, latency_sum = 0;
+  EstimateComparer estimates(spec.banked_deg);
   if (spec.hold_until_armed) {
     bool armed = false;
     try {
@@ -198,6 +199,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
           last_exchange = before;
         }
         ++result.fc_exchanges;
+        if (spec.compare_estimates) estimates.add(s, out);
         if (result.was_armed && !out.armed) {
           // the FC let go by itself: the rest of the flight would be a fall, not the pilot's
           const std::string why = fc.disarmReason();
@@ -287,6 +289,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   result.events.boundary_exits = fin.events.boundary_exits;
   result.events.mean_distance_after_takeoff_m =
       distance_samples ? distance_sum / static_cast<double>(distance_samples) : 0;
+  result.estimates = estimates.result();
   result.wall_s = std::chrono::duration<double>(clock::now() - wall_start).count();
   if (!fc.lockstep() && result.fc_exchanges > 1) {
     const double n = static_cast<double>(result.fc_exchanges - 1);

@@ -48,6 +48,26 @@ nlohmann::json summary(const hil::SessionResult& r, const std::string& fc,
             {"error_replies", link.error_replies}}}};
 }
 
+// the FC's attitude and altitude estimates against the truth, for a backend that reads them
+nlohmann::json estimatesJson(const hil::EstimateAgreement& a, double banked_deg) {
+  nlohmann::json j;
+  if (a.attitude_samples) {
+    j["attitude"] = {{"samples", a.attitude_samples},
+                     {"error_mean_deg", a.attitude_error_mean_deg},
+                     {"error_max_deg", a.attitude_error_max_deg},
+                     {"max_true_tilt_deg", a.max_true_tilt_deg},
+                     {"banked_deg", banked_deg},
+                     {"banked_samples", a.banked_samples},
+                     {"banked_error_max_deg", a.banked_error_max_deg}};
+  }
+  if (a.altitude_samples) {
+    j["altitude"] = {{"samples", a.altitude_samples},
+                     {"error_mean_m", a.altitude_error_mean_m},
+                     {"error_max_m", a.altitude_error_max_m}};
+  }
+  return j;
+}
+
 }  // namespace
 
 int runFly(int argc, char** argv) {
@@ -79,7 +99,8 @@ int runFly(int argc, char** argv) {
   auto config = setUp(common);
   if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
   auto choice = choosePilot(pilot_name, fc, config);
-  const auto conditions = host::episodeConditionsFrom(config);
+  auto conditions = host::episodeConditionsFrom(config);
+  conditions.session.compare_estimates = true;
   const auto& spec = conditions.session;
   const auto address = host::parseFcAddress(fc);
   auto conn = host::openFc(address, config, provision);
@@ -99,6 +120,9 @@ int runFly(int argc, char** argv) {
   const auto& model = flier.lastModel();
   auto j = summary(result, backend.describe(), model.spec.name, backend.linkStats());
   j["pilot"] = pilot_name;
+  if (const auto est = estimatesJson(result.estimates, spec.banked_deg); !est.is_null()) {
+    j["fc_estimates"] = est;
+  }
   if (const double x = j["x_realtime"].get<double>();
       !backend.lockstep() && result.flown_s > 1 && x < 0.95 * backend.speed()) {
     spdlog::warn(
@@ -129,6 +153,14 @@ int runFly(int argc, char** argv) {
       std::cout << "link       " << result.exchange_hz << " Hz exchanges, "
                 << result.exchange_latency_ms << " ms latency, " << result.exchange_jitter_ms
                 << " ms jitter\n";
+    }
+    if (const auto& a = result.estimates; a.attitude_samples) {
+      std::cout << "estimates  FC attitude off the truth by " << a.attitude_error_mean_deg
+                << " deg on average, " << a.attitude_error_max_deg << " at most (true tilt up to "
+                << a.max_true_tilt_deg << " deg)";
+      if (a.altitude_samples)
+        std::cout << "; altitude by " << a.altitude_error_max_m << " m at most";
+      std::cout << "\n";
     }
     std::cout << "fitness    " << fitness.total << " =";
     for (std::size_t k = 0; k < host::kFitnessTerms; ++k) {

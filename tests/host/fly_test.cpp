@@ -99,6 +99,24 @@ TEST(Fly, LoopbackHoverWithTelemetry) {
   fs::remove(csv);
 }
 
+// the FC's estimates against the truth in a hover and then a dash to a target 5 m east, which
+// tilts the quad past 20 degrees: a sign or axis slip would read as twice the tilt
+TEST(Fly, ReportsHowFarTheFcsEstimatesAreFromTheTruth) {
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--json", "--duration", "15", "--set",
+                                     "scenario.target_x_m=5", "--set", "scenario.target_y_m=-2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& a = j["fc_estimates"]["attitude"];
+  EXPECT_GT(a["samples"].get<int>(), 5000);
+  EXPECT_GT(a["max_true_tilt_deg"].get<double>(), 20.0);
+  EXPECT_GT(a["banked_samples"].get<int>(), 50);
+  EXPECT_LT(a["banked_error_max_deg"].get<double>(), 5.0);
+  EXPECT_LT(a["error_mean_deg"].get<double>(), 3.0);
+  const auto& h = j["fc_estimates"]["altitude"];
+  EXPECT_GT(h["samples"].get<int>(), 100);
+  EXPECT_LT(h["error_max_m"].get<double>(), 0.5);
+}
+
 TEST(Fly, TelemetryNamesTheFcMode) {
   const auto csv = tempPath("acro.csv");
   const auto r = nptest::runProcess(

@@ -77,6 +77,39 @@ TEST(GenomePilot, ExtraInputsReadTargetOffsetInTheBodyFrame) {
   EXPECT_NEAR(st.throttle_us, 1000 + 1000 * sig(0.2), 1e-9);
 }
 
+TEST(GenomePilot, TargetIntegralAccumulatesTheBodyOffsetClampsAndResets) {
+  host::Config c;
+  c.set("pilot.extra_inputs", "target_integral_body", "test");
+  const auto io = host::pilotIoFrom(c);
+  ASSERT_EQ(io.inputCount(), 9);
+  EXPECT_EQ(io.inputNames()[6], "target_integral_body_x");
+  auto g = zeroGenome(9);
+  setWeight(g, 6, 2, 1.0);  // integral x -> pitch
+  setWeight(g, 7, 3, 1.0);  // integral y -> roll
+  host::GenomePilot pilot(g, io);
+  sim::ImuSample imu;
+  sim::SimState truth;
+  truth.position_m = {0, 0, 1};
+  // yawed 90 degrees left: a target 0.5 m east is 0.5 m to the right (body -y)
+  truth.attitude = sim::Quat(Eigen::AngleAxisd(M_PI / 2, sim::Vec3::UnitZ()));
+  const sim::Vec3 target{0.5, 0, 1};
+  auto st = pilot.act({0.0, &imu, &truth, target});
+  EXPECT_NEAR(st.roll_us, 1500, 1e-9);  // the first step has flown no time yet
+  for (int i = 1; i <= 100; ++i) st = pilot.act({0.01 * i, &imu, &truth, target});
+  EXPECT_NEAR(st.roll_us, 1000 + 1000 * sig(-0.5), 1e-6);  // 0.5 m for 1 s
+  EXPECT_NEAR(st.pitch_us, 1500, 1e-6);
+  for (int i = 101; i <= 1000; ++i) st = pilot.act({0.01 * i, &imu, &truth, target});
+  EXPECT_NEAR(st.roll_us, 1000 + 1000 * sig(-host::kTargetIntegralLimit), 1e-6);
+  // a gap in the stream counts as at most 0.1 s
+  pilot.reset();
+  pilot.act({0.0, &imu, &truth, target});
+  st = pilot.act({5.0, &imu, &truth, target});
+  EXPECT_NEAR(st.roll_us, 1000 + 1000 * sig(-0.05), 1e-6);
+  pilot.reset();
+  st = pilot.act({7.0, &imu, &truth, target});
+  EXPECT_NEAR(st.roll_us, 1500, 1e-9);
+}
+
 TEST(GenomePilot, RejectsBadIoSettingsAndMismatchedGenomes) {
   host::Config c;
   c.set("pilot.extra_inputs", "sonar", "test");

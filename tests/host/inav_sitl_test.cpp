@@ -84,6 +84,25 @@ TEST_F(InavSitl, AFreshEepromIsProvisionedAndTheBaselineFliesIt) {
   EXPECT_GT(j["link"]["exchanges"].get<int>(), 1000);
 }
 
+// INAV's own attitude (the HITL reply) and altitude (MSP_ALTITUDE) from our IMU and baro, against
+// the truth: in a hover, then in a dash to a target 5 m east and 2 m south that banks the quad
+// past 20 degrees. A frame or sign slip in the sensor feed would read as twice the tilt.
+TEST_F(InavSitl, ItsEstimatesMatchTheTruthInAHoverAndABank) {
+  auto r =
+      nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "25", "--set",
+                          "scenario.target_x_m=5", "--set", "scenario.target_y_m=-2", "--json"},
+                         120);
+  const auto j = flown(r);
+  const auto& a = j["fc_estimates"]["attitude"];
+  EXPECT_GT(a["max_true_tilt_deg"].get<double>(), 20.0);
+  EXPECT_GT(a["banked_samples"].get<int>(), 20);
+  EXPECT_LT(a["banked_error_max_deg"].get<double>(), 5.0);
+  EXPECT_LT(a["error_mean_deg"].get<double>(), 3.0);
+  const auto& h = j["fc_estimates"]["altitude"];
+  EXPECT_GT(h["samples"].get<int>(), 100);
+  EXPECT_LT(h["error_max_m"].get<double>(), 0.5);
+}
+
 TEST_F(InavSitl, AnEvolvedChampionFliesIt) {
   const std::string src = NEATPILOT_SOURCE_DIR;
   const auto r = nptest::runProcess(

@@ -1,5 +1,6 @@
 #include "neatpilot/host/export_pilot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -106,6 +107,13 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
     throw UsageError(
         "export: this pilot leaves yaw centred (pilot.yaw = centred), which the "
         "generated code does not do yet; export a pilot with pilot.yaw = network");
+  }
+  if (std::find(pilot.io.extras.begin(), pilot.io.extras.end(), ExtraInput::TargetIntegralBody) !=
+      pilot.io.extras.end()) {
+    // the integrator would have to run in the firmware glue, which has no such state yet
+    throw UsageError(
+        "export: this pilot reads target_integral_body, which the generated code does not "
+        "compute yet; export a pilot without it");
   }
   const auto spec = exportSpecFor(pilot.io);
   neat::Network net(pilot.genome);

@@ -15,13 +15,15 @@ const char* extraInputName(ExtraInput e) {
       return "altitude";
     case ExtraInput::VelocityBody:
       return "velocity_body";
+    case ExtraInput::TargetIntegralBody:
+      return "target_integral_body";
   }
   return "?";
 }
 
 std::optional<ExtraInput> extraInputFromName(std::string_view name) {
   for (const auto e : {ExtraInput::TargetBody, ExtraInput::Velocity, ExtraInput::Altitude,
-                       ExtraInput::VelocityBody}) {
+                       ExtraInput::VelocityBody, ExtraInput::TargetIntegralBody}) {
     if (name == extraInputName(e)) return e;
   }
   return std::nullopt;
@@ -48,6 +50,10 @@ std::vector<std::string> PilotIo::inputNames() const {
         break;
       case ExtraInput::VelocityBody:
         names.insert(names.end(), {"velocity_body_x", "velocity_body_y", "velocity_body_z"});
+        break;
+      case ExtraInput::TargetIntegralBody:
+        names.insert(names.end(), {"target_integral_body_x", "target_integral_body_y",
+                                   "target_integral_body_z"});
         break;
     }
   }
@@ -79,7 +85,8 @@ PilotIo pilotIoFrom(const Config& c) {
     const auto found = extraInputFromName(name);
     if (!found) {
       throw ConfigError("pilot.extra_inputs: '" + name +
-                        "' is not an input; use target_body, velocity, velocity_body, altitude");
+                        "' is not an input; use target_body, velocity, velocity_body, "
+                        "target_integral_body, altitude");
     }
     const ExtraInput e = *found;
     if (std::find(io.extras.begin(), io.extras.end(), e) != io.extras.end()) {
@@ -101,6 +108,8 @@ GenomePilot::GenomePilot(const neat::Genome& genome, const PilotIo& io) : net_(g
 
 void GenomePilot::reset() {
   net_.reset();
+  target_integral_.setZero();
+  last_time_s_ = -1;
 }
 
 hil::Sticks GenomePilot::act(const hil::PilotInput& in) {
@@ -109,13 +118,22 @@ hil::Sticks GenomePilot::act(const hil::PilotInput& in) {
   for (int a = 0; a < 3; ++a) inputs_[k++] = imu.specific_force_mps2[a] * io_.acc_scale;
   for (int a = 0; a < 3; ++a) inputs_[k++] = imu.gyro_radps[a] * io_.gyro_scale;
   const auto& s = *in.truth;
+  const sim::Vec3 target_body = s.attitude.conjugate() * (in.target_m - s.position_m);
+  // a step longer than 0.1 s is a pause in the stream, not time flown
+  const double dt = last_time_s_ < 0 ? 0.0 : std::clamp(in.time_s - last_time_s_, 0.0, 0.1);
+  last_time_s_ = in.time_s;
   for (const auto e : io_.extras) {
     switch (e) {
-      case ExtraInput::TargetBody: {
-        const sim::Vec3 body = s.attitude.conjugate() * (in.target_m - s.position_m);
-        for (int a = 0; a < 3; ++a) inputs_[k++] = body[a];
+      case ExtraInput::TargetBody:
+        for (int a = 0; a < 3; ++a) inputs_[k++] = target_body[a];
         break;
-      }
+      case ExtraInput::TargetIntegralBody:
+        for (int a = 0; a < 3; ++a) {
+          target_integral_[a] = std::clamp(target_integral_[a] + target_body[a] * dt,
+                                           -kTargetIntegralLimit, kTargetIntegralLimit);
+          inputs_[k++] = target_integral_[a];
+        }
+        break;
       case ExtraInput::Velocity:
         for (int a = 0; a < 3; ++a) inputs_[k++] = s.velocity_mps[a];
         break;

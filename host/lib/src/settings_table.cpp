@@ -231,9 +231,10 @@ constexpr std::array kSettings{
                 "per weight: perturbed with this chance, else replaced"},
     SettingSpec{"pilot.acc_scale", T::Double, "0.05", 1e-6, 100, "1/(m/s^2)",
                 "network input per m/s^2 of specific force: hover (9.81) gives 0.49"},
-    SettingSpec{"pilot.extra_inputs", T::String, "", 0, 0, "",
-                "comma list of inputs after the six IMU axes: target_body (3), velocity (3), "
-                "velocity_body (3), altitude (1)"},
+    SettingSpec{
+        "pilot.extra_inputs", T::String, "", 0, 0, "",
+        "comma list of inputs after the six IMU axes: target_body (3), velocity (3), "
+        "velocity_body (3), target_integral_body (3, target_body integrated, m s), altitude (1)"},
     SettingSpec{"pilot.gyro_scale", T::Double, "0.2", 1e-6, 100, "1/(rad/s)",
                 "network input per rad/s of body rate"},
     SettingSpec{"pilot.rc_max_us", T::Double, "2000", 1000, 2100, "us",

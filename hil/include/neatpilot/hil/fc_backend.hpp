@@ -53,6 +53,12 @@ struct FcOutput {
   sim::MotorCommand motors{};  // normalised 0..1
   bool armed = false;
   FcMode mode = FcMode::Unknown;
+  // the FC's own estimates, where the backend reads them: attitude in neatpilot's Euler angles
+  // (roll right side down +, pitch nose down +), altitude above where it armed
+  bool has_attitude_estimate = false;
+  double estimate_roll_deg = 0, estimate_pitch_deg = 0;
+  bool has_altitude_estimate = false;
+  double estimate_altitude_m = 0;
 };
 
 class FcBackend {

@@ -57,7 +57,8 @@ class InavHitlBackend final : public FcBackend {
   void waitForSitlCalibration();
   void pollArming();
   void findModeBoxes();
-  void pollMode();
+  /// True when it polled on this exchange.
+  bool pollMode();
 
   msp::Transport& transport_;
   InavHitlOptions options_;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "neatpilot/hil/estimate_agreement.hpp"
 #include "neatpilot/hil/fc_backend.hpp"
 #include "neatpilot/hil/pilot.hpp"
 #include "neatpilot/sim/simulator.hpp"
@@ -30,6 +31,10 @@ struct SessionSpec {
   double max_arming_s = 5.0;  // a held start fails if the FC has not armed by then
   // training: end the episode at the first touchdown after takeoff or exit from the box
   bool end_on_crash = false;
+  // compare the FC's attitude and altitude estimates with the truth while armed (fly, evaluate;
+  // training leaves it off, it costs an Euler conversion per exchange)
+  bool compare_estimates = false;
+  double banked_deg = 15;  // tilts from here on count as banked in that comparison
 };
 
 /// One telemetry row (SI, world ENU / body FLU, degrees for angles).
@@ -82,6 +87,7 @@ struct SessionResult {
   double exchange_hz = 0;          // achieved against a real-time FC
   double exchange_latency_ms = 0;  // mean
   double exchange_jitter_ms = 0;   // standard deviation of the exchange period
+  EstimateAgreement estimates;     // with spec.compare_estimates
 };
 
 /// Flies one episode. `stop` (may be null) ends it early as Interrupted, e.g. on Ctrl-C. The

@@ -19,10 +19,15 @@ namespace host {
 /// Inputs a waypoint task may add. They read ground truth, standing in for the GPS or baro
 /// estimate a real FC would pass on. target_body and velocity_body turn with the quad, so a
 /// network that reads them flies the same whatever its heading (a gyro bias turns it slowly).
-enum class ExtraInput { TargetBody, Velocity, Altitude, VelocityBody };
+/// target_integral_body is target_body integrated over the flight (m s, each axis clamped to
+/// +-kTargetIntegralLimit): the memory a pilot needs to trim out the steady tilt that an IMU
+/// bias leaves in the FC's level, which a feed-forward network cannot hold by itself.
+enum class ExtraInput { TargetBody, Velocity, Altitude, VelocityBody, TargetIntegralBody };
 
-/// "target_body", "velocity", "altitude", "velocity_body": the names in pilot.extra_inputs and
-/// pilot files.
+inline constexpr double kTargetIntegralLimit = 1.0;  // m s
+
+/// "target_body", "velocity", "altitude", "velocity_body", "target_integral_body": the names in
+/// pilot.extra_inputs and pilot files.
 const char* extraInputName(ExtraInput e);
 std::optional<ExtraInput> extraInputFromName(std::string_view name);
 
@@ -54,6 +59,8 @@ class GenomePilot final : public hil::Pilot {
   neat::Network net_;
   PilotIo io_;
   std::array<double, kMaxPilotInputs> inputs_{};
+  sim::Vec3 target_integral_{0, 0, 0};
+  double last_time_s_ = -1;  // below 0 until the first step of a flight
 };
 
 }  // namespace host
