@@ -6,10 +6,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <thread>
+#include <vector>
 
 #include "neatpilot/msp/fc_flags.hpp"
 #include "neatpilot/msp/messages.hpp"
@@ -159,6 +161,7 @@ void BetaflightSitlBackend::start() {
     m.has_link = true;
     client_->set(m);
   }
+  if (options_.angle_limit_deg > 0) setAngleLimit(options_.angle_limit_deg);
   // feed a quad at rest with AUX1 low until nothing blocks arming (boot grace, calibration)
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.ready_timeout_s);
@@ -187,6 +190,21 @@ void BetaflightSitlBackend::start() {
   started_ = true;
   stamp();
   stamp_scale_ = options_.speed;
+}
+
+void BetaflightSitlBackend::setAngleLimit(int degrees) {
+  // MSP_PID_ADVANCED and its SET are laid out alike; angle_limit is byte 17 (msp.c)
+  constexpr std::size_t kAngleLimitOffset = 17;
+  const auto reply = client_->request(msp::id::kPidAdvanced);
+  if (reply.direction != msp::Direction::Response || reply.payload.size() <= kAngleLimitOffset) {
+    throw FcNotReady(msp_link_->describe() + ": MSP_PID_ADVANCED gave no angle_limit (" +
+                     std::to_string(reply.payload.size()) + " bytes)");
+  }
+  std::vector<std::uint8_t> payload(reply.payload.begin(), reply.payload.end());
+  payload[kAngleLimitOffset] = static_cast<std::uint8_t>(std::clamp(degrees, 10, 80));
+  if (client_->request(msp::id::kSetPidAdvanced, payload).direction != msp::Direction::Response) {
+    throw FcNotReady(msp_link_->describe() + ": Betaflight refused MSP_SET_PID_ADVANCED");
+  }
 }
 
 double BetaflightSitlBackend::stamp() {

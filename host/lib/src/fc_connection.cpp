@@ -1,5 +1,7 @@
 #include "neatpilot/host/fc_connection.hpp"
 
+#include <cmath>
+
 #include "neatpilot/host/inav_sitl.hpp"
 #include "neatpilot/host/sim_config.hpp"
 
@@ -40,6 +42,8 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
       b.host = address.host;
       b.client = o.client;
       b.speed = config.getDouble("sitl.speed");
+      // the pilot was trained with the virtual FC's angle limit; Betaflight's default is 60
+      b.angle_limit_deg = static_cast<int>(std::lround(config.getDouble("fc.angle_limit_deg")));
       c->backend = std::make_unique<hil::BetaflightSitlBackend>(b);
       return c;
     }

@@ -32,6 +32,7 @@ struct BetaflightSitlOptions {
   double period_s = 0.002;  // a whole number of physics steps; SITL wants fdm less than 20 ms apart
   double ready_timeout_s = 30;  // boot grace and calibration before arming is possible
   double speed = 1.0;           // simulated seconds per wall second once start() has returned
+  int angle_limit_deg = 0;      // angle mode's full-stick tilt; 0 leaves Betaflight's (60)
   msp::ClientOptions client{};
 };
 
@@ -57,6 +58,8 @@ class BetaflightSitlBackend final : public FcBackend {
   /// Connects MSP, sets ARM and ANGLE on AUX1 (1700..2100 us) as a fresh eeprom lacks them,
   /// and feeds SITL a resting quad until nothing blocks arming.
   void start() override;
+  /// Sets angle_limit through MSP_PID_ADVANCED, read, changed in place and written back.
+  void setAngleLimit(int degrees);
   FcOutput exchange(const FcSensors& sensors) override;
   void sendRc(std::span<const std::uint16_t> aetr) override;
   void stop() noexcept override;
