@@ -94,9 +94,17 @@ BetaflightSitlBackend::BetaflightSitlBackend(BetaflightSitlOptions options)
 
 BetaflightSitlBackend::~BetaflightSitlBackend() {
   stop();
-  for (int fd : {fdm_socket_, rc_socket_, motor_socket_}) {
-    if (fd >= 0) ::close(fd);
+  closeLinks();
+}
+
+void BetaflightSitlBackend::closeLinks() {
+  for (int* fd : {&fdm_socket_, &rc_socket_, &motor_socket_}) {
+    if (*fd >= 0) ::close(*fd);
+    *fd = -1;
   }
+  // SITL serves one MSP client per port: the old connection goes before a new one opens
+  client_.reset();
+  msp_link_.reset();
 }
 
 std::string BetaflightSitlBackend::describe() const {
@@ -138,6 +146,7 @@ bool BetaflightSitlBackend::receiveMotors(FcOutput& out, int timeout_ms) {
 }
 
 void BetaflightSitlBackend::start() {
+  closeLinks();  // a backend flies episode after episode (evaluate); each starts afresh
   fdm_socket_ = udpSocket(0);
   rc_socket_ = udpSocket(0);
   motor_socket_ = udpSocket(options_.motor_port);

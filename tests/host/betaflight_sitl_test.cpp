@@ -107,4 +107,26 @@ TEST_F(BetaflightSitl, HoversFasterThanRealTime) {
   EXPECT_TRUE(sitl_->running());
 }
 
+// evaluate flies episode after episode against one SITL (each reconnects, sets the pilot's angle
+// limit and waits until SITL may arm): the shipped champion, twice at 1x. How well it hovers
+// depends on the machine's load; what the path guarantees is that every flight is flown, armed,
+// and either completes or ends with SITL's own disarm reported.
+TEST_F(BetaflightSitl, EvaluateFliesTheChampionEpisodeAfterEpisode) {
+  const std::string src = NEATPILOT_SOURCE_DIR;
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "evaluate", "--fc", "betaflight-sitl", "--config",
+       src + "/configs/experiments/hover_robust.ini", "--pilot",
+       "genome:" + src + "/tests/testdata/genomes/hover_robust.json", "--episodes", "2",
+       "--no-reference", "--set", "scenario.duration_s=20", "--json", "--log-level", "warn"},
+      180);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& row = j["rows"][0];
+  EXPECT_EQ(row["flights"], 2);
+  EXPECT_EQ(row["not_armed"], 0);
+  EXPECT_EQ(row["link_lost"], 0);
+  EXPECT_EQ(row["completed"].get<int>() + row["fc_disarmed"].get<int>(), 2);
+  EXPECT_TRUE(sitl_->running());
+}
+
 }  // namespace

@@ -93,6 +93,10 @@ TEST_F(InavSitl, ItsEstimatesMatchTheTruthInAHoverAndABank) {
                           "scenario.target_x_m=5", "--set", "scenario.target_y_m=-2", "--json"},
                          120);
   const auto j = flown(r);
+  // a motor in the wrong place flips the quad at takeoff, a reversed yaw mix turns it away from
+  // its heading: neither in a hover and a 20 degree dash
+  EXPECT_EQ(j["events"]["ground_touchdowns"], 0);
+  EXPECT_EQ(j["events"]["alignment_events"], 0);
   const auto& a = j["fc_estimates"]["attitude"];
   EXPECT_GT(a["max_true_tilt_deg"].get<double>(), 20.0);
   EXPECT_GT(a["banked_samples"].get<int>(), 20);

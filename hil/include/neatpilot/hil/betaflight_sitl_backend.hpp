@@ -56,10 +56,9 @@ class BetaflightSitlBackend final : public FcBackend {
   double periodS() const override { return options_.period_s; }
   double speed() const override { return options_.speed; }
   /// Connects MSP, sets ARM and ANGLE on AUX1 (1700..2100 us) as a fresh eeprom lacks them,
-  /// and feeds SITL a resting quad until nothing blocks arming.
+  /// sets angle mode's limit (options.angle_limit_deg), and feeds SITL a resting quad until
+  /// nothing blocks arming. Called again for the next episode, it reconnects.
   void start() override;
-  /// Sets angle_limit through MSP_PID_ADVANCED, read, changed in place and written back.
-  void setAngleLimit(int degrees);
   FcOutput exchange(const FcSensors& sensors) override;
   void sendRc(std::span<const std::uint16_t> aetr) override;
   void stop() noexcept override;
@@ -71,6 +70,9 @@ class BetaflightSitlBackend final : public FcBackend {
   std::string disarmReason() const override { return disarm_reason_; }
 
  private:
+  /// angle_limit through MSP_PID_ADVANCED: read, changed in place, written back.
+  void setAngleLimit(int degrees);
+  void closeLinks();
   void sendFdm(const FcSensors& sensors);
   void reportDisarm();
   bool receiveMotors(FcOutput& out, int timeout_ms);
