@@ -118,7 +118,7 @@ msp::ClientStats BetaflightSitlBackend::linkStats() const {
 void BetaflightSitlBackend::sendFdm(const FcSensors& s) {
   const SitlImu imu = toSitlFrames(s.imu, s.attitude);
   FdmPacket p{};
-  p.timestamp = stamp();
+  p.timestamp = stamps_.next(std::chrono::steady_clock::now());
   std::memcpy(p.gyro_rpy, imu.gyro.data(), sizeof p.gyro_rpy);
   std::memcpy(p.acc_xyz, imu.acc.data(), sizeof p.acc_xyz);
   std::memcpy(p.quat_wxyz, imu.quat.data(), sizeof p.quat_wxyz);
@@ -150,9 +150,10 @@ void BetaflightSitlBackend::start() {
   fdm_socket_ = udpSocket(0);
   rc_socket_ = udpSocket(0);
   motor_socket_ = udpSocket(options_.motor_port);
-  stamp_wall_ = std::chrono::steady_clock::now();
-  stamp_scale_ = 1.0;
-  last_motor_packet_ = stamp_wall_;
+  const auto now = std::chrono::steady_clock::now();
+  stamps_.start(now, 1.0);
+  last_motor_packet_ = now;
+  missed_motor_packets_ = 0;
   msp_link_ = std::make_unique<msp::TcpTransport>(options_.host, options_.msp_port);
   client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
   const auto variant = client_->get<msp::FcVariant>();
@@ -197,8 +198,7 @@ void BetaflightSitlBackend::start() {
                      std::to_string(flags) + "); see fc-info --fc betaflight-sitl");
   }
   started_ = true;
-  stamp();
-  stamp_scale_ = options_.speed;
+  stamps_.setSpeed(std::chrono::steady_clock::now(), options_.speed);
 }
 
 void BetaflightSitlBackend::setAngleLimit(int degrees) {
@@ -214,13 +214,6 @@ void BetaflightSitlBackend::setAngleLimit(int degrees) {
   if (client_->request(msp::id::kSetPidAdvanced, payload).direction != msp::Direction::Response) {
     throw FcNotReady(msp_link_->describe() + ": Betaflight refused MSP_SET_PID_ADVANCED");
   }
-}
-
-double BetaflightSitlBackend::stamp() {
-  const auto now = std::chrono::steady_clock::now();
-  stamp_s_ += std::chrono::duration<double>(now - stamp_wall_).count() * stamp_scale_;
-  stamp_wall_ = now;
-  return stamp_s_;
 }
 
 FcOutput BetaflightSitlBackend::exchange(const FcSensors& s) {
@@ -241,6 +234,7 @@ FcOutput BetaflightSitlBackend::exchange(const FcSensors& s) {
   // SITL sends one motor packet per PID loop that follows an fdm packet, so two fdm packets in
   // one loop get one answer: hold the last outputs, and give up only after half a second
   ++missed_motor_packets_;
+  stamps_.replyMissed();
   if (std::chrono::steady_clock::now() - last_motor_packet_ > std::chrono::milliseconds(500)) {
     throw msp::TransportError(msp::TransportErrorKind::Disconnected,
                               "betaflight-sitl: no motor packet for 500 ms (SITL stopped?)");
@@ -265,7 +259,7 @@ void BetaflightSitlBackend::reportDisarm() {
 void BetaflightSitlBackend::sendRc(std::span<const std::uint16_t> aetr) {
   for (std::size_t i = 0; i < rc_.size(); ++i) rc_[i] = i < aetr.size() ? aetr[i] : 1000;
   RcPacket p{};
-  p.timestamp = stamp();
+  p.timestamp = stamps_.current(std::chrono::steady_clock::now());
   std::memcpy(p.channels, rc_.data(), sizeof p.channels);
   sendTo(rc_socket_, options_.host, options_.rc_port, &p, sizeof p);
 }

@@ -18,7 +18,8 @@ namespace cli {
 namespace {
 
 nlohmann::json summary(const hil::SessionResult& r, const std::string& fc,
-                       const std::string& airframe, const msp::ClientStats& link) {
+                       const std::string& airframe, const msp::ClientStats& link,
+                       std::uint64_t missed_replies) {
   const auto& e = r.events;
   return {{"fc", fc},
           {"airframe", airframe},
@@ -45,7 +46,8 @@ nlohmann::json summary(const hil::SessionResult& r, const std::string& fc,
             {"jitter_ms", r.exchange_jitter_ms},
             {"requests", link.requests},
             {"timeouts", link.timeouts},
-            {"error_replies", link.error_replies}}}};
+            {"error_replies", link.error_replies},
+            {"missed_replies", missed_replies}}}};
 }
 
 // the FC's attitude and altitude estimates against the truth, for a backend that reads them
@@ -118,7 +120,8 @@ int runFly(int argc, char** argv) {
   const auto& result = outcome.session;
   const auto& fitness = outcome.fitness;
   const auto& model = flier.lastModel();
-  auto j = summary(result, backend.describe(), model.spec.name, backend.linkStats());
+  auto j = summary(result, backend.describe(), model.spec.name, backend.linkStats(),
+                   backend.missedReplies());
   j["pilot"] = pilot_name;
   if (const auto est = estimatesJson(result.estimates, spec.banked_deg); !est.is_null()) {
     j["fc_estimates"] = est;

@@ -10,7 +10,8 @@
 // host cannot keep up, SITL's clock still runs at `speed` and the flight's x_realtime falls short
 // of it; fly warns. Exchanges are strict ping-pong (the next fdm packet only after SITL answered
 // the last) because two packets that reach SITL back to back give a near-zero gap and a clock
-// rate spike; a stall of the host or of SITL longer than 150 ms / speed trips SITL's RX loss.
+// rate spike; after an answer that did not come in time, the stamps step past SITL's rate
+// estimate (SitlStamps). A stall of the host longer than 150 ms / speed trips SITL's RX loss.
 #pragma once
 
 #include <chrono>
@@ -19,6 +20,7 @@
 #include <string>
 
 #include "neatpilot/hil/fc_backend.hpp"
+#include "neatpilot/hil/sitl_stamps.hpp"
 #include "neatpilot/msp/client.hpp"
 
 namespace hil {
@@ -65,7 +67,7 @@ class BetaflightSitlBackend final : public FcBackend {
   msp::ClientStats linkStats() const override;
   bool mayDriveRealMotors() const override { return false; }
   /// Exchanges that got no motor packet in time and reused the previous outputs.
-  std::uint64_t missedMotorPackets() const { return missed_motor_packets_; }
+  std::uint64_t missedReplies() const override { return missed_motor_packets_; }
   /// SITL's arming-disable flags read when it disarmed while flying.
   std::string disarmReason() const override { return disarm_reason_; }
 
@@ -85,10 +87,7 @@ class BetaflightSitlBackend final : public FcBackend {
   int motor_socket_ = -1;
   // the fdm and RC timestamps: real seconds since start(), times 1 during start() and times
   // options_.speed after it
-  double stamp();
-  double stamp_s_ = 0;
-  double stamp_scale_ = 1.0;
-  std::chrono::steady_clock::time_point stamp_wall_{};
+  SitlStamps stamps_;
   std::chrono::steady_clock::time_point last_motor_packet_{};
   FcOutput last_output_{};
   std::uint64_t missed_motor_packets_ = 0;

@@ -87,6 +87,8 @@ class FcBackend {
   /// when AUX1 rises while something else blocks arming (INAV, Betaflight) must see it low
   /// until nothing else does; the backend says when, from the FC's own flags.
   virtual bool mayRaiseArmSwitch() { return true; }
+  /// Exchanges since start() that got no answer in time and reused the last outputs.
+  virtual std::uint64_t missedReplies() const { return 0; }
   /// What the FC last said blocks arming, by name (empty when unknown or nothing).
   virtual std::string armingBlockers() const { return {}; }
   /// After start(): true when arming may spin real motors (a board on the bench), so the user
