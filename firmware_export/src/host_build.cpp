@@ -1,8 +1,9 @@
 #include "neatpilot/fwexport/host_build.hpp"
 
+#include "neatpilot/fwexport/run_program.hpp"
+
 #include <dlfcn.h>
 
-#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -31,25 +32,19 @@ int inputsFromHeader(const std::string& header_path, const std::string& prefix) 
 
 }  // namespace
 
-int runCommand(const std::string& command, std::string& log) {
-  log.clear();
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return -1;
-  std::array<char, 4096> buf{};
-  while (const auto n = std::fread(buf.data(), 1, buf.size(), pipe)) log.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 HostBuild HostBuild::compile(const std::string& dir, const std::string& prefix) {
   namespace fs = std::filesystem;
   const fs::path d(dir);
   const fs::path so = d / "build" / ("lib" + prefix + "_net.so");
   fs::create_directories(so.parent_path());
-  const std::string cmd = compiler() + " " + kStrictCFlags + " -O2 -fPIC -shared -o '" +
-                          so.string() + "' '" + (d / (prefix + "_net.c")).string() + "'";
+  std::vector<std::string> argv{compiler()};
+  argv.insert(argv.end(), strictCFlags().begin(), strictCFlags().end());
+  argv.insert(argv.end(), {"-O2", "-fPIC", "-shared", "-o", so.string(),
+                           (d / (prefix + "_net.c")).string()});
   std::string log;
-  if (runCommand(cmd, log) != 0) {
+  if (runProgram(argv, log) != 0) {
+    std::string cmd;
+    for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + a;
     throw BuildError("compiling the exported network failed: " + cmd + "\n" + log);
   }
   HostBuild b;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "neatpilot/fwexport/host_build.hpp"
+#include "neatpilot/fwexport/run_program.hpp"
 
 namespace fwexport {
 namespace {
@@ -225,11 +226,6 @@ std::string withPrefix(std::string text, const std::string& prefix) {
   return text;
 }
 
-bool onPath(const std::string& tool) {
-  std::string log;
-  return runCommand("command -v " + tool, log) == 0;
-}
-
 }  // namespace
 
 void writeFirmwareGlue(const std::string& dir, const std::string& prefix) {
@@ -251,23 +247,27 @@ CortexM4Result checkCortexM4(const std::string& dir, const std::string& prefix) 
   fs::create_directories(d);
   std::ofstream(d / "startup.c") << kStartup;
   std::ofstream(d / "link.ld") << kLinkScript;
-  const std::string flags =
-      std::string(kStrictCFlags) +
-      " -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -ffunction-sections "
-      "-fdata-sections";
+  std::vector<std::string> flags = strictCFlags();
+  flags.insert(flags.end(), {"-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16",
+                             "-Os", "-ffunction-sections", "-fdata-sections"});
   const std::string net_c = (fs::path(dir) / (prefix + "_net.c")).string();
   const std::string net_o = (d / (prefix + "_net.o")).string();
   const std::string elf = (d / (prefix + "_net_test.elf")).string();
   std::string log;
-  auto run = [&](const std::string& cmd) {
-    const int rc = runCommand(cmd, log);
-    r.log += "$ " + cmd + "\n" + log;
+  auto run = [&](std::vector<std::string> argv, double timeout_s = 300) {
+    const int rc = runProgram(argv, log, timeout_s);
+    r.log += "$";
+    for (const auto& a : argv) r.log += " " + a;
+    r.log += "\n" + log;
     return rc;
   };
-  if (run("arm-none-eabi-gcc " + flags + " -c '" + net_c + "' -o '" + net_o + "'") != 0) {
+  std::vector<std::string> compile_net{"arm-none-eabi-gcc"};
+  compile_net.insert(compile_net.end(), flags.begin(), flags.end());
+  compile_net.insert(compile_net.end(), {"-c", net_c, "-o", net_o});
+  if (run(compile_net) != 0) {
     throw BuildError("Cortex-M4 build of the network failed:\n" + r.log);
   }
-  if (run("arm-none-eabi-size -A '" + net_o + "'") != 0) throw BuildError(r.log);
+  if (run({"arm-none-eabi-size", "-A", net_o}) != 0) throw BuildError(r.log);
   {
     std::istringstream in(log);
     // rows of `size -A`: section name, size, address
@@ -284,20 +284,18 @@ CortexM4Result checkCortexM4(const std::string& dir, const std::string& prefix) 
     }
   }
   const std::string test_c = (fs::path(dir) / (prefix + "_net_test.c")).string();
-  if (run("arm-none-eabi-gcc -std=c99 -Wall -Wextra -mcpu=cortex-m4 -mthumb -mfloat-abi=hard "
-          "-mfpu=fpv4-sp-d16 -Os -DNP_TEST_CYCLES -I'" +
-          dir + "' '" + net_o + "' '" + test_c + "' '" + (d / "startup.c").string() +
-          "' -nostartfiles --specs=rdimon.specs -T '" + (d / "link.ld").string() + "' -o '" + elf +
-          "'") != 0) {
+  if (run({"arm-none-eabi-gcc", "-std=c99", "-Wall", "-Wextra", "-mcpu=cortex-m4", "-mthumb",
+           "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-Os", "-DNP_TEST_CYCLES", "-I" + dir, net_o,
+           test_c, (d / "startup.c").string(), "-nostartfiles", "--specs=rdimon.specs", "-T",
+           (d / "link.ld").string(), "-o", elf}) != 0) {
     throw BuildError("Cortex-M4 build of the test program failed:\n" + r.log);
   }
   // -icount shift=0: one instruction per virtual ns; SysTick runs at the 25 MHz system clock,
   // so one tick is 40 instructions
-  const int rc =
-      run("timeout 60 qemu-system-arm -M mps2-an386 -nographic -monitor none "
-          "-serial none -icount shift=0 -semihosting-config enable=on,target=native "
-          "-kernel '" +
-          elf + "'");
+  const int rc = run({"qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none",
+                      "-serial", "none", "-icount", "shift=0", "-semihosting-config",
+                      "enable=on,target=native", "-kernel", elf},
+                     60);
   r.ran = true;
   r.bit_identical = rc == 0 && log.find("OK: 0 of") != std::string::npos;
   const auto at = log.find("ticks ");

@@ -184,12 +184,13 @@ void BetaflightSitlBackend::start() {
     sendRc(std::span<const std::uint16_t>(rc_.data(), 8));
     FcOutput ignored;
     receiveMotors(ignored, 5);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // 50 Hz keeps SITL's clock at 1x
+    // 15 ms apart with real-clock stamps: SITL's rate estimate settles at 1 (SitlStamps)
+    std::this_thread::sleep_for(std::chrono::milliseconds(15));
     if (++tick % 10 == 0) {
       const auto s = client_->get<msp::Status>();
       flags =
           s.arming_disable_flags & ~(1u << (s.arming_disable_flag_count - 1));  // ARM_SWITCH aside
-      if (flags == 0 && tick > 50) break;
+      if (flags == 0 && tick > 65) break;
     }
   }
   if (flags != 0) {

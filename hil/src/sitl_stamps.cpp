@@ -5,7 +5,7 @@ namespace hil {
 void SitlStamps::start(Clock::time_point now, double speed) {
   wall_ = now;
   speed_ = speed;
-  skip_ = false;
+  skip_ = frozen_ = false;
 }
 
 double SitlStamps::current(Clock::time_point now) {
@@ -16,7 +16,7 @@ double SitlStamps::current(Clock::time_point now) {
 
 double SitlStamps::next(Clock::time_point now) {
   current(now);
-  if (skip_) {
+  if (frozen_ || skip_) {
     stamp_s_ += kRateSkipS;
     skip_ = false;
   }

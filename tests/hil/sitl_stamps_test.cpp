@@ -36,4 +36,29 @@ TEST(SitlStamps, StepPastSitlsRateEstimateAfterAMissedAnswer) {
   EXPECT_GT(s.next(t0 + 20s + 2ms), after);
 }
 
+// at 1x the flight's packets all step past SITL's rate estimate, back to back or not, so its
+// clock keeps the rate set-up left it at; set-up itself (after start) uses real stamps
+TEST(SitlStamps, AtOneXEveryFlightStepLeavesSitlsRateAlone) {
+  hil::SitlStamps s;
+  const auto t0 = Clock::time_point{} + 1s;
+  s.start(t0, 1.0);
+  EXPECT_FALSE(s.rateFrozen());
+  const double setup = s.next(t0 + 15ms);
+  EXPECT_NEAR(setup, 0.015, 1e-9);
+  s.setSpeed(t0 + 16ms, 1.0);
+  EXPECT_TRUE(s.rateFrozen());
+  double last = s.next(t0 + 18ms);
+  EXPECT_GE(last - setup, 0.02);
+  for (const auto gap : {2ms, 0ms, 1ms, 30ms}) {
+    const auto now = t0 + 18ms + gap;
+    const double stamp = s.next(now);
+    EXPECT_GE(stamp - last, 0.02);
+    last = stamp;
+  }
+  s.start(t0 + 10s, 1.0);  // the next episode's set-up learns the rate again
+  EXPECT_FALSE(s.rateFrozen());
+  s.setSpeed(t0 + 10s, 2.0);
+  EXPECT_FALSE(s.rateFrozen());
+}
+
 }  // namespace

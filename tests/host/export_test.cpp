@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "neatpilot/fwexport/host_build.hpp"
+#include "neatpilot/fwexport/run_program.hpp"
 #include "neatpilot/host/export_pilot.hpp"
 #include "neatpilot/host/pilot_file.hpp"
 #include "run_process.hpp"
@@ -109,21 +110,52 @@ TEST_F(ExportTest, GeneratedCodeIsIntegerOnlyFreestandingC99) {
     // freestanding, strict, and the object needs no symbol from any library
     const auto obj = (dir / "np_net.o").string();
     std::string log;
-    ASSERT_EQ(fwexport::runCommand(std::string("cc ") + fwexport::kStrictCFlags +
-                                       " -ffreestanding -O2 -c '" + (dir / "np_net.c").string() +
-                                       "' -o '" + obj + "'",
-                                   log),
-              0)
-        << log;
-    ASSERT_EQ(fwexport::runCommand("nm -u '" + obj + "'", log), 0);
+    std::vector<std::string> cc{"cc"};
+    cc.insert(cc.end(), fwexport::strictCFlags().begin(), fwexport::strictCFlags().end());
+    cc.insert(cc.end(), {"-ffreestanding", "-O2", "-c", (dir / "np_net.c").string(), "-o", obj});
+    ASSERT_EQ(fwexport::runProgram(cc, log), 0) << log;
+    ASSERT_EQ(fwexport::runProgram({"nm", "-u", obj}, log), 0);
     EXPECT_EQ(log, "") << "undefined symbols: " << log;
   }
 }
 
-TEST_F(ExportTest, CortexM4BuildUnderQemuIsBitIdenticalToTheHostBuild) {
+// file names never reach a shell: a directory named with a quote and a command substitution is
+// exported into, compiled and flown like any other, and the command never runs
+TEST_F(ExportTest, ADirectoryNameIsNeverReadByAShell) {
+  fs::create_directories(root_);
+  const fs::path marker = root_ / "PWNED";
+  const fs::path dir = root_ / ("x'$(touch " + marker.string() + ")'bob's");
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "export", genomePath("steepened_imu.json"), "--config",
+       presetPath("paper_steepened_sigmoid.ini"), "--out", dir.string(), "--no-cortex-m", "--json"},
+      120);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "np_net.c"));
+  EXPECT_FALSE(fs::exists(marker));
+  const auto f = nptest::runProcess({NEATPILOT_EXE, "fly", "--config",
+                                     presetPath("paper_steepened_sigmoid.ini"), "--pilot",
+                                     "exported:" + dir.string(), "--duration", "2", "--json"},
+                                    120);
+  EXPECT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_FALSE(fs::exists(marker));
+}
+
+TEST(RunProgram, RunsAnArgumentVectorAndReportsStatusOutputAndTimeouts) {
   std::string log;
-  if (fwexport::runCommand("command -v arm-none-eabi-gcc && command -v qemu-system-arm", log) !=
-      0) {
+  EXPECT_EQ(fwexport::runProgram({"sh", "-c", "echo out; echo err >&2; exit 3"}, log), 3);
+  EXPECT_EQ(log, "out\nerr\n");
+  // an argument is one argument, quotes and all
+  EXPECT_EQ(fwexport::runProgram({"echo", "a'$(b)' c"}, log), 0);
+  EXPECT_EQ(log, "a'$(b)' c\n");
+  EXPECT_EQ(fwexport::runProgram({"no-such-program-neatpilot"}, log), -1);
+  EXPECT_EQ(fwexport::runProgram({"sleep", "10"}, log, 0.3), -1);
+  EXPECT_NE(log.find("killed"), std::string::npos);
+  EXPECT_TRUE(fwexport::onPath("sh"));
+  EXPECT_FALSE(fwexport::onPath("no-such-program-neatpilot"));
+}
+
+TEST_F(ExportTest, CortexM4BuildUnderQemuIsBitIdenticalToTheHostBuild) {
+  if (!fwexport::onPath("arm-none-eabi-gcc") || !fwexport::onPath("qemu-system-arm")) {
     GTEST_SKIP() << "arm-none-eabi-gcc or qemu-system-arm not installed";
   }
   for (const auto& c : kCases) {

@@ -15,12 +15,10 @@ class BuildError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Runs a command (through /bin/sh); returns its exit status, output in `log`.
-int runCommand(const std::string& command, std::string& log);
-
 class HostBuild {
  public:
-  /// Compiles DIR/<prefix>_net.c with $CC (default cc) and the strict C99 flags into
+  /// Compiles DIR/<prefix>_net.c with $CC (one program name, default cc; run without a shell)
+  /// and the strict C99 flags into
   /// DIR/build/lib<prefix>_net.so and loads it. Throws BuildError with the compiler's output.
   static HostBuild compile(const std::string& dir, const std::string& prefix);
   HostBuild(HostBuild&& o) noexcept;
@@ -42,6 +40,10 @@ class HostBuild {
 };
 
 /// The strict flags the generated code must compile with.
-inline constexpr const char* kStrictCFlags = "-std=c99 -Wall -Wextra -Werror -pedantic";
+inline const std::vector<std::string>& strictCFlags() {
+  static const std::vector<std::string> flags{"-std=c99", "-Wall", "-Wextra", "-Werror",
+                                              "-pedantic"};
+  return flags;
+}
 
 }  // namespace fwexport

@@ -1,11 +1,15 @@
-// Timestamps for Betaflight SITL's fdm packets. SITL sets its clock rate from each packet alone:
-// the timestamp step over the real gap since the previous packet, for steps under 20 ms. The
-// stamps follow the real clock times `speed`, so SITL's clock runs evenly at `speed`. One case
-// needs more: an fdm packet that SITL did not answer in time may still wait in its socket, and
-// the next one then reaches it right behind, a normal step over a near-zero gap, which SITL
-// would take as a clock rate in the hundreds (its firmware time then leaps by seconds and its
-// receiver times out). The packet after a missed answer therefore steps the stamp by at least
-// 20 ms more, which SITL leaves out of its rate estimate.
+// Timestamps for Betaflight SITL's fdm packets. SITL sets its clock rate from each packet alone,
+// as the timestamp step over the real gap since the previous packet, and only for steps under
+// 20 ms; larger steps leave the rate as it was. A packet that reaches SITL right behind another
+// (SITL stalled, then read both) gives a normal step over a near-zero gap: SITL takes that as a
+// clock rate in the hundreds, its firmware time leaps by seconds, and its receiver times out
+// (seen on an idle machine at 1x: a 5.6 s leap, then an RX failsafe).
+//
+// So the stamps work in two ways. While SITL must learn a rate (set-up, and any speed but 1x)
+// they follow the real clock times the speed, and the packet after one that SITL did not answer
+// in time steps 25 ms further, out of the estimate. At 1x, once set-up has left SITL's rate at
+// 1 (packets 15 ms apart with real-clock stamps), every packet steps 25 ms: SITL never updates
+// its rate again and its clock runs at real time whatever the gaps.
 #pragma once
 
 #include <chrono>
@@ -24,17 +28,20 @@ class SitlStamps {
   double current(Clock::time_point now);
   /// The last packet got no answer in time.
   void replyMissed() { skip_ = true; }
-  /// Changes the rate from now on (after set-up at 1x, the session's speed).
+  /// From now on, the session's speed: at exactly 1, SITL's rate is left as set-up made it.
   void setSpeed(Clock::time_point now, double speed) {
     current(now);
     speed_ = speed;
+    frozen_ = speed == 1.0;
   }
+  bool rateFrozen() const { return frozen_; }
 
  private:
   double stamp_s_ = 0;
   double speed_ = 1.0;
   Clock::time_point wall_{};
   bool skip_ = false;
+  bool frozen_ = false;
 };
 
 }  // namespace hil
