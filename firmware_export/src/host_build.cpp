@@ -39,8 +39,8 @@ HostBuild HostBuild::compile(const std::string& dir, const std::string& prefix) 
   fs::create_directories(so.parent_path());
   std::vector<std::string> argv{compiler()};
   argv.insert(argv.end(), strictCFlags().begin(), strictCFlags().end());
-  argv.insert(argv.end(), {"-O2", "-fPIC", "-shared", "-o", so.string(),
-                           (d / (prefix + "_net.c")).string()});
+  argv.insert(argv.end(),
+              {"-O2", "-fPIC", "-shared", "-o", so.string(), (d / (prefix + "_net.c")).string()});
   std::string log;
   if (runProgram(argv, log) != 0) {
     std::string cmd;

@@ -284,18 +284,34 @@ CortexM4Result checkCortexM4(const std::string& dir, const std::string& prefix) 
     }
   }
   const std::string test_c = (fs::path(dir) / (prefix + "_net_test.c")).string();
-  if (run({"arm-none-eabi-gcc", "-std=c99", "-Wall", "-Wextra", "-mcpu=cortex-m4", "-mthumb",
-           "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-Os", "-DNP_TEST_CYCLES", "-I" + dir, net_o,
-           test_c, (d / "startup.c").string(), "-nostartfiles", "--specs=rdimon.specs", "-T",
-           (d / "link.ld").string(), "-o", elf}) != 0) {
+  if (run({"arm-none-eabi-gcc",
+           "-std=c99",
+           "-Wall",
+           "-Wextra",
+           "-mcpu=cortex-m4",
+           "-mthumb",
+           "-mfloat-abi=hard",
+           "-mfpu=fpv4-sp-d16",
+           "-Os",
+           "-DNP_TEST_CYCLES",
+           "-I" + dir,
+           net_o,
+           test_c,
+           (d / "startup.c").string(),
+           "-nostartfiles",
+           "--specs=rdimon.specs",
+           "-T",
+           (d / "link.ld").string(),
+           "-o",
+           elf}) != 0) {
     throw BuildError("Cortex-M4 build of the test program failed:\n" + r.log);
   }
   // -icount shift=0: one instruction per virtual ns; SysTick runs at the 25 MHz system clock,
   // so one tick is 40 instructions
-  const int rc = run({"qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none",
-                      "-serial", "none", "-icount", "shift=0", "-semihosting-config",
-                      "enable=on,target=native", "-kernel", elf},
-                     60);
+  const int rc = run(
+      {"qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none", "-serial", "none",
+       "-icount", "shift=0", "-semihosting-config", "enable=on,target=native", "-kernel", elf},
+      60);
   r.ran = true;
   r.bit_identical = rc == 0 && log.find("OK: 0 of") != std::string::npos;
   const auto at = log.find("ticks ");

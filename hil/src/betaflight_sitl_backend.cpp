@@ -184,8 +184,12 @@ void BetaflightSitlBackend::start() {
     sendRc(std::span<const std::uint16_t>(rc_.data(), 8));
     FcOutput ignored;
     receiveMotors(ignored, 5);
-    // 15 ms apart with real-clock stamps: SITL's rate estimate settles at 1 (SitlStamps)
-    std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    // 15 ms apart with real-clock stamps: SITL's rate estimate settles at 1 (SitlStamps). Not
+    // at first: after a silence SITL times the second packet's gap from a stale instant (its
+    // first packet after 500 ms of silence does not record its arrival), and a rate worked out
+    // from that is near zero, which stretches SITL's delays without end; a step of 20 ms or
+    // more is left out of the estimate
+    std::this_thread::sleep_for(std::chrono::milliseconds(tick < 3 ? 25 : 15));
     if (++tick % 10 == 0) {
       const auto s = client_->get<msp::Status>();
       flags =

@@ -132,10 +132,10 @@ TEST_F(ExportTest, ADirectoryNameIsNeverReadByAShell) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "np_net.c"));
   EXPECT_FALSE(fs::exists(marker));
-  const auto f = nptest::runProcess({NEATPILOT_EXE, "fly", "--config",
-                                     presetPath("paper_steepened_sigmoid.ini"), "--pilot",
-                                     "exported:" + dir.string(), "--duration", "2", "--json"},
-                                    120);
+  const auto f = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--config", presetPath("paper_steepened_sigmoid.ini"), "--pilot",
+       "exported:" + dir.string(), "--duration", "2", "--json"},
+      120);
   EXPECT_EQ(f.exit_code, 0) << f.err;
   EXPECT_FALSE(fs::exists(marker));
 }

@@ -5,13 +5,13 @@
 //
 // SITL derives its clock rate from each packet alone (timestamp step over the real gap since the
 // previous packet), so packets stamped with simulated time but sent in a catch-up burst make its
-// clock leap. This backend stamps them with the real clock times `speed`: SITL then runs at
-// `speed` times real time, evenly, and the session paces the physics to the same rate. When the
-// host cannot keep up, SITL's clock still runs at `speed` and the flight's x_realtime falls short
-// of it; fly warns. Exchanges are strict ping-pong (the next fdm packet only after SITL answered
-// the last) because two packets that reach SITL back to back give a near-zero gap and a clock
-// rate spike; after an answer that did not come in time, the stamps step past SITL's rate
-// estimate (SitlStamps). A stall of the host longer than 150 ms / speed trips SITL's RX loss.
+// clock leap. This backend stamps them with the real clock times `speed` (SitlStamps, which at
+// 1x stops SITL's estimate once set-up has left it at 1): SITL then runs at `speed` times real
+// time, evenly, and the session paces the physics to the same rate. When the host cannot keep
+// up, SITL's clock still runs at `speed` and the flight's x_realtime falls short of it; fly
+// warns. Exchanges are strict ping-pong (the next fdm packet only after SITL answered the last)
+// because two packets that reach SITL back to back give a near-zero gap and a clock rate spike.
+// A stall of the host longer than 150 ms / speed trips SITL's RX loss.
 #pragma once
 
 #include <chrono>
