@@ -154,9 +154,22 @@ void BetaflightSitlBackend::start() {
   stamps_.start(now, 1.0);
   last_motor_packet_ = now;
   missed_motor_packets_ = 0;
-  msp_link_ = std::make_unique<msp::TcpTransport>(options_.host, options_.msp_port);
-  client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
-  const auto variant = client_->get<msp::FcVariant>();
+  // SITL serves one MSP client per port and may drop a connection opened just after the last
+  // one closed (seen once in ten episodes of evaluate): try again a moment later
+  msp::FcVariant variant;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      msp_link_ = std::make_unique<msp::TcpTransport>(options_.host, options_.msp_port);
+      client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
+      variant = client_->get<msp::FcVariant>();
+      break;
+    } catch (const msp::TransportError&) {
+      client_.reset();
+      msp_link_.reset();
+      if (attempt == 5) throw;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  }
   const auto board = client_->get<msp::BoardInfo>();
   if (variant.code != "BTFL" || board.target_name != "SITL") {
     throw FcNotReady(msp_link_->describe() + ": expected Betaflight SITL, found " + variant.code +
@@ -203,7 +216,9 @@ void BetaflightSitlBackend::start() {
                      std::to_string(flags) + "); see fc-info --fc betaflight-sitl");
   }
   started_ = true;
-  stamps_.setSpeed(std::chrono::steady_clock::now(), options_.speed);
+  // the flight's 500 ms without a motor packet count from here, not from before set-up
+  last_motor_packet_ = std::chrono::steady_clock::now();
+  stamps_.setSpeed(last_motor_packet_, options_.speed);
 }
 
 void BetaflightSitlBackend::setAngleLimit(int degrees) {

@@ -18,8 +18,10 @@ const std::atomic<bool>& interruptFlag() {
     struct sigaction sa {};
     sa.sa_handler = onSignal;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    // a closed terminal or a dropped ssh session (SIGHUP), kill (SIGTERM), Ctrl-\ (SIGQUIT) and
+    // a reader that went away (SIGPIPE) all end a flight the way Ctrl-C does: disarmed, out of
+    // HITL, telemetry kept
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) sigaction(sig, &sa, nullptr);
     return true;
   }();
   (void)installed;

@@ -206,19 +206,24 @@ TEST(Fly, KillingTheFcEndsTheFlightWithinHalfASecondAndKeepsTelemetry) {
   fs::remove(log);
 }
 
-TEST(Fly, CtrlCDisarmsAndLeavesHitlBeforeExiting) {
-  VfcProcess vfc;
-  ASSERT_FALSE(vfc.path().empty());
-  const auto log = tempPath("ctrlc.log");
-  nptest::BackgroundProcess fly({NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path()},
-                                fs::temp_directory_path().string(), log);
-  std::this_thread::sleep_for(3s);  // armed and climbing by now
-  fly.signal(SIGINT);
-  EXPECT_EQ(fly.waitExit(5), 130);
-  const auto info = fcInfo(vfc.path());
-  EXPECT_FALSE(info["armed"].get<bool>());
-  EXPECT_FALSE(info["hitl_active"].get<bool>());
-  fs::remove(log);
+// Ctrl-C, and the signals a bench session ends with otherwise: a closed terminal or dropped ssh
+// (SIGHUP), kill (SIGTERM), Ctrl-\ (SIGQUIT)
+TEST(Fly, EndingSignalsDisarmAndLeaveHitlBeforeExiting) {
+  for (const int sig : {SIGINT, SIGHUP, SIGTERM, SIGQUIT}) {
+    SCOPED_TRACE(sig);
+    VfcProcess vfc;
+    ASSERT_FALSE(vfc.path().empty());
+    const auto log = tempPath("signal.log");
+    nptest::BackgroundProcess fly({NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path()},
+                                  fs::temp_directory_path().string(), log);
+    std::this_thread::sleep_for(3s);  // armed and climbing by now
+    fly.signal(sig);
+    EXPECT_EQ(fly.waitExit(5), 130);
+    const auto info = fcInfo(vfc.path());
+    EXPECT_FALSE(info["armed"].get<bool>());
+    EXPECT_FALSE(info["hitl_active"].get<bool>());
+    fs::remove(log);
+  }
 }
 
 TEST(Fly, OverTcpToTheVirtualFc) {
