@@ -24,6 +24,7 @@ add_library(np_host_lib
   lib/src/hover_fitness.cpp
   lib/src/pilot_file.cpp
   lib/src/trainer.cpp
+  lib/src/run_lock.cpp
   lib/src/training_setup.cpp
   lib/src/bench_physics.cpp)
 target_include_directories(np_host_lib PUBLIC lib/include)

@@ -23,14 +23,22 @@ po::variables_map parse(int argc, char** argv, const po::options_description& de
                         const po::positional_options_description* positional) {
   po::variables_map vm;
   try {
+    // with no positional options declared, a stray word is an error, not silently dropped
+    static const po::positional_options_description kNone;
     auto parser = po::command_line_parser(argc, argv).options(desc);
-    if (positional) parser.positional(*positional);
+    parser.positional(positional ? *positional : kNone);
     po::store(parser.run(), vm);
     po::notify(vm);
   } catch (const po::error& e) {
     throw host::UsageError(e.what());
   }
   return vm;
+}
+
+void requireGiven(const po::variables_map& vm, const char* name, bool ok, const char* what) {
+  if (vm.count(name) && !vm[name].defaulted() && !ok) {
+    throw host::UsageError(std::string("--") + name + ": must be " + what);
+  }
 }
 
 host::Config setUp(const CommonOptions& c) {

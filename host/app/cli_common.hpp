@@ -27,6 +27,10 @@ po::variables_map parse(int argc, char** argv, const po::options_description& de
                         const po::positional_options_description* positional = nullptr);
 
 /// Applies the log level and loads the layered configuration.
+/// Throws UsageError ("--NAME: must be WHAT") when the user gave option NAME and `ok` is false:
+/// a number outside its range is refused, never replaced by the default.
+void requireGiven(const po::variables_map& vm, const char* name, bool ok, const char* what);
+
 host::Config setUp(const CommonOptions& common);
 
 void printHelp(const char* usage, const po::options_description& desc);

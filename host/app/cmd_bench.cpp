@@ -1,5 +1,6 @@
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <iostream>
 #include <thread>
 
@@ -8,6 +9,7 @@
 #include "neatpilot/host/bench_msp.hpp"
 #include "neatpilot/host/bench_neat.hpp"
 #include "neatpilot/host/bench_physics.hpp"
+#include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/machine_info.hpp"
 #include "neatpilot/host/sim_config.hpp"
 #include "neatpilot/sim/ode_floor.hpp"
@@ -30,6 +32,18 @@ int runBench(int argc, char** argv) {
         "usage: neatpilot bench [--quick]\n\nPrints one JSON object; units are in the key names.",
         desc);
     return 0;
+  }
+  static constexpr const char* kParts[] = {"msp", "physics", "closed_loop", "network",
+                                           "xor", "export",  "train"};
+  for (std::size_t pos = 0; pos < only.size();) {
+    const auto comma = std::min(only.find(',', pos), only.size());
+    const std::string part = only.substr(pos, comma - pos);
+    pos = comma + 1;
+    if (std::find(std::begin(kParts), std::end(kParts), part) == std::end(kParts)) {
+      throw host::UsageError("--only " + only + ": '" + part +
+                             "' is not a part; use msp, physics, closed_loop, network, xor, "
+                             "export, train");
+    }
   }
   auto config = setUp(common);
   const double scale = quick ? 0.1 : 1.0;

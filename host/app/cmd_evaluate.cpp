@@ -144,7 +144,7 @@ int runEvaluate(int argc, char** argv) {
       "confirm the propellers are off: needed to arm a real FC");
   po::positional_options_description positional;
   positional.add("pilot", 1);
-  parse(argc, argv, desc, &positional);
+  const auto vm = parse(argc, argv, desc, &positional);
   if (common.help) {
     printHelp(
         "usage: neatpilot evaluate [--pilot] genome:FILE|exported:DIR|baseline [--episodes N] "
@@ -155,7 +155,7 @@ int runEvaluate(int argc, char** argv) {
   if (pilot_name.empty()) throw host::UsageError("give the pilot: --pilot genome:FILE");
   if (episodes < 1 || episodes > 100000) throw host::UsageError("--episodes must be 1..100000");
   if (first_seed < 0) throw host::UsageError("--first-seed must be 0 or more");
-  if (threads < 0) throw host::UsageError("--threads must be at least 1");
+  requireGiven(vm, "threads", threads >= 1, "at least 1");
   auto base = setUp(common);
   std::vector<std::pair<std::string, std::string>> variants{{"", ""}};
   for (const auto& text : sweeps) {

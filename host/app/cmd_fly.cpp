@@ -90,7 +90,7 @@ int runFly(int argc, char** argv) {
       "provision", po::bool_switch(&provision), "set a missing ARM range on the FC over MSP")(
       "props-off", po::bool_switch(&props_off),
       "confirm the propellers are off: needed to arm a real FC");
-  parse(argc, argv, desc);
+  const auto vm = parse(argc, argv, desc);
   if (common.help) {
     printHelp(
         "usage: neatpilot fly [--fc BACKEND] [--pilot baseline|genome:FILE|exported:DIR] "
@@ -98,6 +98,8 @@ int runFly(int argc, char** argv) {
         desc);
     return 0;
   }
+  requireGiven(vm, "duration", std::isfinite(duration) && duration > 0,
+               "a number of seconds above 0");
   auto config = setUp(common);
   if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
   auto choice = choosePilot(pilot_name, fc, config);
@@ -118,6 +120,7 @@ int runFly(int argc, char** argv) {
       flier.fly(*pilot, seed, telemetry.get(), &interruptFlag(),
                 props_off ? nullptr : "remove the propellers, then run again with --props-off");
   const auto& result = outcome.session;
+  if (telemetry) telemetry->finish();
   const auto& fitness = outcome.fitness;
   const auto& model = flier.lastModel();
   auto j = summary(result, backend.describe(), model.spec.name, backend.linkStats(),

@@ -37,7 +37,7 @@ int runTrain(int argc, char** argv) {
       "generations", po::value(&generations),
       "generations in total (train.generations); with --resume it may extend the run")(
       "fc", po::value(&fc), "FC backend of every episode (train.fc, default loopback)");
-  parse(argc, argv, desc);
+  const auto vm = parse(argc, argv, desc);
   if (common.help) {
     printHelp(
         "usage: neatpilot train --config configs/experiments/FILE.ini --out DIR [--seed N] "
@@ -46,6 +46,9 @@ int runTrain(int argc, char** argv) {
         desc);
     return 0;
   }
+  requireGiven(vm, "seed", seed >= 0, "0 or more");
+  requireGiven(vm, "threads", threads >= 1, "at least 1");
+  requireGiven(vm, "generations", generations >= 1, "at least 1");
   if (out.empty() == resume.empty()) {
     throw host::UsageError("give either --out DIR (a new run) or --resume DIR");
   }

@@ -60,7 +60,14 @@ int main(int argc, char** argv) {
     if (s.name != name) continue;
     // one-line reason on stderr; 2 = the input was wrong, 1 = the world was (FC, port, I/O)
     try {
-      return s.run(argc - 1, argv + 1);
+      const int status = s.run(argc - 1, argv + 1);
+      // results that never reached stdout (a full disk, a closed pipe) are a failure
+      std::cout.flush();
+      if (!std::cout) {
+        std::cerr << "neatpilot " << name << ": writing the results to stdout failed\n";
+        return 1;
+      }
+      return status;
     } catch (const host::UsageError& e) {
       std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
       return 2;

@@ -52,7 +52,10 @@ std::optional<Reply> Client::awaitReply(std::uint16_t cmd, std::chrono::millisec
     rx_len_ = transport_.read(rx_, wait);
     rx_pos_ = 0;
     stats_.bytes_received += rx_len_;
-    if (rx_len_ == 0 && !deadline) deadline = std::chrono::steady_clock::now() + timeout;
+    // the first read takes what is already there without waiting; the timeout runs from then on,
+    // whether it brought bytes or not, so that a peer that never stops sending cannot hold the
+    // wait open
+    if (!deadline) deadline = std::chrono::steady_clock::now() + timeout;
   }
 }
 
@@ -88,7 +91,8 @@ void Client::send(std::uint16_t cmd, std::span<const std::uint8_t> payload) {
 }
 
 void Client::drain() {
-  for (;;) {
+  // a bounded number of reads: a peer that never stops sending must not keep us here
+  for (int reads = 0; reads < 16; ++reads) {
     while (rx_pos_ < rx_len_) {
       DecodeEvent event;
       rx_pos_ += decoder_.feed(

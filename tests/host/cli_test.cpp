@@ -1,9 +1,17 @@
 // Runs the neatpilot executable the way a user does and checks what it prints and returns.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "neatpilot/msp/serial_transport.hpp"
 #include "replay_fc.hpp"
@@ -73,6 +81,44 @@ TEST(Cli, SilentFcIsAOneLineError) {
   EXPECT_NE(r.err.find("2 attempts"), std::string::npos) << r.err;
 }
 
+// a peer that never stops sending (junk, never a reply) cannot hold a request open: fc-info
+// gives up within its reply timeouts
+TEST(Cli, APeerThatNeverStopsSendingTimesOut) {
+  const int listener = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(listener, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  ASSERT_EQ(::listen(listener, 1), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(listener, reinterpret_cast<sockaddr*>(&a), &len);
+  const int port = ntohs(a.sin_port);
+  std::atomic<bool> stop{false};
+  std::thread flood([&] {
+    const int c = ::accept(listener, nullptr, nullptr);
+    if (c < 0) return;
+    std::vector<std::uint8_t> junk(65536, 0x55);
+    while (!stop.load()) {
+      if (::send(c, junk.data(), junk.size(), MSG_NOSIGNAL) < 0) break;
+    }
+    ::close(c);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = neatpilot({"fc-info", "--fc", "tcp:127.0.0.1:" + std::to_string(port), "--set",
+                            "msp.timeout_ms=100", "--set", "msp.retries=1"});
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stop.store(true);
+  ::shutdown(listener, SHUT_RDWR);
+  ::close(listener);
+  flood.join();
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("no reply"), std::string::npos) << r.err;
+  EXPECT_LT(took, 5.0);
+}
+
 TEST(Cli, MissingPortsAndRefusedConnections) {
   auto r = neatpilot({"fc-info", "--fc", "serial:/dev/ttyNEATPILOT-missing"});
   EXPECT_EQ(r.exit_code, 1);
@@ -105,6 +151,42 @@ TEST(Cli, BadInputExitsWithTwo) {
   EXPECT_EQ(neatpilot({"fly-to-the-moon"}).exit_code, 2);
   EXPECT_EQ(neatpilot({}).exit_code, 2);
   EXPECT_EQ(neatpilot({"bench", "--log-level", "loud"}).exit_code, 2);
+}
+
+// a number outside its range is refused with the option's name, never replaced by a default
+TEST(Cli, OutOfRangeNumbersAreRefusedNotReplaced) {
+  const std::vector<std::vector<std::string>> bad{
+      {"fly", "--duration", "-5"},
+      {"fly", "--duration", "0"},
+      {"fly", "--duration", "nan"},
+      {"train", "--out", "x", "--generations", "0"},
+      {"train", "--out", "x", "--seed", "-1"},
+      {"train", "--out", "x", "--threads", "0"},
+      {"evaluate", "--pilot", "baseline", "--threads", "0"}};
+  for (const auto& args : bad) {
+    const auto r = neatpilot(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << args[args.size() - 2] << " " << args.back();
+    EXPECT_NE(r.err.find(args[args.size() - 2]), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists("x"));
+  const auto bench = neatpilot({"bench", "--only", "msp,bogus"});
+  EXPECT_EQ(bench.exit_code, 2);
+  EXPECT_NE(bench.err.find("bogus"), std::string::npos) << bench.err;
+  const auto dir = neatpilot({"dump-config", "--config", NEATPILOT_SOURCE_DIR});
+  EXPECT_EQ(dir.exit_code, 2);
+  EXPECT_NE(dir.err.find("directory"), std::string::npos) << dir.err;
+  EXPECT_EQ(neatpilot({"fly", "extra", "--duration", "1"}).exit_code, 2);
+}
+
+// a pilot file that is missing or a directory is bad input, named
+TEST(Cli, AMissingPilotFileIsBadInput) {
+  auto r = neatpilot({"fly", "--pilot", "genome:/nonexistent/champion.json", "--duration", "1"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/champion.json"), std::string::npos) << r.err;
+  r = neatpilot(
+      {"fly", "--pilot", std::string("genome:") + NEATPILOT_SOURCE_DIR, "--duration", "1"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("directory"), std::string::npos) << r.err;
 }
 
 TEST(Cli, EverySubcommandHasHelp) {

@@ -117,6 +117,20 @@ TEST(Fly, ReportsHowFarTheFcsEstimatesAreFromTheTruth) {
   EXPECT_LT(h["error_max_m"].get<double>(), 0.5);
 }
 
+// write errors are failures: telemetry to a full device, and results to a full stdout
+TEST(Fly, WriteErrorsFailTheCommand) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--duration", "2", "--telemetry", "/dev/full", "--json"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("/dev/full"), std::string::npos) << r.err;
+  // the shell only redirects; the executable's path reaches it as an argument ($0)
+  r = nptest::runProcess(
+      {"/bin/sh", "-c", "\"$0\" fly --duration 2 --json > /dev/full", NEATPILOT_EXE});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("stdout"), std::string::npos) << r.err;
+}
+
 TEST(Fly, TelemetryNamesTheFcMode) {
   const auto csv = tempPath("acro.csv");
   const auto r = nptest::runProcess(

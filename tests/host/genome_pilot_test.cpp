@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "neatpilot/host/genome_pilot.hpp"
 #include "neatpilot/host/pilot_file.hpp"
@@ -151,6 +152,32 @@ TEST(PilotFile, RoundTripsAndRejectsDamage) {
     EXPECT_NE(std::string(e.what()).find("version"), std::string::npos);
   }
   EXPECT_THROW(host::readPilotFile(path + ".missing"), std::runtime_error);
+  fs::remove(path);
+}
+
+// a pilot file is checked as the settings are: reversed or out-of-range sticks and bad scales
+// are refused when it is read, so fly and evaluate refuse what export refuses
+TEST(PilotFile, RefusesStickRangesAndScalesThatCannotFly) {
+  const auto path = (fs::temp_directory_path() / "neatpilot_pilot_io_test.json").string();
+  for (const auto& [lo, hi, acc] : {std::tuple{1900.0, 1000.0, 0.05}, std::tuple{-1e5, 1e5, 0.05},
+                                    std::tuple{1000.0, 2000.0, -1.0}}) {
+    host::PilotFile p;
+    p.genome = zeroGenome(6);
+    p.io.rc_min_us = lo;
+    p.io.rc_max_us = hi;
+    p.io.acc_scale = acc;
+    host::writePilotFile(path, p);
+    try {
+      host::readPilotFile(path);
+      ADD_FAILURE() << lo << " " << hi << " " << acc << " accepted";
+    } catch (const neat::FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("io:"), std::string::npos) << e.what();
+    }
+  }
+  host::Config c;
+  c.set("pilot.rc_min_us", "1900", "test");
+  c.set("pilot.rc_max_us", "1000", "test");
+  EXPECT_THROW(host::pilotIoFrom(c), host::ConfigError);
   fs::remove(path);
 }
 

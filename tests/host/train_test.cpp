@@ -123,6 +123,34 @@ TEST_F(TrainTest, CtrlCStopsWithExit130AndTheRunResumes) {
   EXPECT_EQ(read(fs::path(whole) / "champion.json"), read(fs::path(cut) / "champion.json"));
 }
 
+// a second train on a directory in use is refused with the holder's PID and changes nothing;
+// once the first has ended, the directory resumes as usual
+TEST_F(TrainTest, ARunDirectoryInUseIsRefusedWithTheHoldersPid) {
+  const auto dir = (root_ / "busy").string();
+  nptest::BackgroundProcess first({NEATPILOT_EXE, "train", "--config", config_, "--out", dir,
+                                   "--seed", "7", "--threads", "1", "--generations", "400"},
+                                  root_.string(), (root_ / "busy.log").string());
+  for (int i = 0; i < 2000 && lines(fs::path(dir) / "generations.csv") < 2; ++i) {
+    std::this_thread::sleep_for(5ms);
+  }
+  const auto rows = read(fs::path(dir) / "config.ini");
+  for (const auto& second :
+       {std::vector<std::string>{NEATPILOT_EXE, "train", "--resume", dir},
+        std::vector<std::string>{NEATPILOT_EXE, "train", "--config", config_, "--out", dir}}) {
+    const auto r = nptest::runProcess(second, 60);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("in use"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("PID"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(read(fs::path(dir) / "config.ini"), rows);
+  first.signal(SIGINT);
+  EXPECT_EQ(first.waitExit(10), 130);
+  // released: the lock no longer stands in the way of a resume
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "train", "--resume", dir, "--generations", "400", "--threads", "1"}, 1);
+  EXPECT_EQ(r.err.find("in use"), std::string::npos) << r.err;
+}
+
 TEST_F(TrainTest, FlyReplaysTheChampionsEpisodeExactly) {
   const auto dir = (root_ / "run").string();
   ASSERT_EQ(train(dir, {"--threads", "2", "--generations", "3"}).exit_code, 0);

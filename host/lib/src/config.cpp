@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -126,6 +127,9 @@ Config Config::load(const std::vector<std::string>& files,
                     const std::vector<std::string>& overrides) {
   Config c;
   for (const auto& f : files) {
+    // a directory opens as a stream that reads nothing: it would pass as an empty file
+    if (std::filesystem::is_directory(f))
+      throw ConfigError(f + ": a directory, not a configuration file");
     std::ifstream in(f);
     if (!in) throw ConfigError(f + ": cannot open configuration file");
     std::stringstream ss;

@@ -1,6 +1,7 @@
 #include "neatpilot/host/genome_pilot.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace host {
@@ -71,9 +72,7 @@ PilotIo pilotIoFrom(const Config& c) {
     throw ConfigError("pilot.yaw: '" + yaw + "' is not network or centred");
   }
   io.yaw_centred = yaw == "centred";
-  if (io.rc_max_us <= io.rc_min_us) {
-    throw ConfigError("pilot.rc_max_us must be above pilot.rc_min_us");
-  }
+  if (const auto why = pilotIoProblem(io); !why.empty()) throw ConfigError("pilot: " + why);
   const std::string& list = c.getString("pilot.extra_inputs");
   std::size_t pos = 0;
   while (pos < list.size()) {
@@ -95,6 +94,16 @@ PilotIo pilotIoFrom(const Config& c) {
     io.extras.push_back(e);
   }
   return io;
+}
+
+std::string pilotIoProblem(const PilotIo& io) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0 && v <= 100; };
+  if (!positive(io.acc_scale)) return "acc_scale must be above 0 and at most 100";
+  if (!positive(io.gyro_scale)) return "gyro_scale must be above 0 and at most 100";
+  if (!(io.rc_min_us >= 900 && io.rc_max_us <= 2100 && io.rc_min_us < io.rc_max_us)) {
+    return "rc_min_us and rc_max_us must lie within 900..2100 us, rc_min_us below rc_max_us";
+  }
+  return {};
 }
 
 GenomePilot::GenomePilot(const neat::Genome& genome, const PilotIo& io) : net_(genome), io_(io) {

@@ -1,6 +1,7 @@
 #include "neatpilot/host/pilot_file.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -56,8 +57,12 @@ void writePilotFile(const std::string& path, const PilotFile& p) {
 }
 
 PilotFile readPilotFile(const std::string& path) {
+  // bad input (exit 2), as a pilot file refused for its content is
+  if (std::filesystem::is_directory(path)) {
+    throw neat::FormatError(path + ": a directory, not a pilot file");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
+  if (!in) throw neat::FormatError(path + ": cannot read the pilot file");
   std::stringstream ss;
   ss << in.rdbuf();
   nlohmann::json j;
@@ -107,6 +112,7 @@ PilotFile readPilotFile(const std::string& path) {
   } catch (const std::logic_error&) {
     fail("episode_seed must be a decimal integer in a string");
   }
+  if (const auto why = pilotIoProblem(p.io); !why.empty()) fail("io: " + why);
   if (!j.contains("genome")) fail("genome is missing");
   p.genome = neat::genomeFromJson(j["genome"], path + ": genome");
   if (p.genome.inputs != p.io.inputCount() || p.genome.outputs != kPilotOutputs) {

@@ -29,4 +29,9 @@ void TelemetryCsv::record(const hil::TelemetryRow& r) {
   if (++rows_ % 10 == 0) out_.flush();
 }
 
+void TelemetryCsv::finish() {
+  out_.flush();
+  if (!out_) throw std::runtime_error(path_ + ": writing the telemetry failed");
+}
+
 }  // namespace host

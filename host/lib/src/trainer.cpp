@@ -14,6 +14,7 @@
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/generation_scoring.hpp"
 #include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/run_lock.hpp"
 #include "neatpilot/host/telemetry_csv.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 
@@ -166,6 +167,10 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   const int total = o.generations > 0 ? o.generations : config.getInt("train.generations");
   if (o.threads < 1) throw UsageError("--threads must be at least 1");
 
+  // two trains on one directory would interleave their rows: the second is refused
+  if (!o.resume) fs::create_directories(dir);
+  const RunLock lock(dir.string());
+
   std::unique_ptr<neat::Population> pop;
   Champion champion;
   std::int64_t evaluations = 0;
@@ -184,7 +189,6 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       throw UsageError(o.out_dir + " already holds a run; continue it with --resume " + o.out_dir +
                        " or choose another --out");
     }
-    fs::create_directories(dir);
     writeFileAtomically((dir / "config.ini").string(), config.toIni());
     writeFileAtomically(generations_csv.string(), std::string(kGenerationsHeader) + "\n");
     writeFileAtomically(timing_csv.string(), std::string(kTimingHeader) + "\n");
@@ -303,6 +307,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     // (the first of its generation's training episodes)
     const auto replay = runners.front()->fly(champion.pilot.genome, champion.pilot.episode_seed,
                                              &telemetry, o.stop);
+    telemetry.finish();
     result.champion_breakdown = replay.fitness;
     nlohmann::json terms;
     for (std::size_t k = 0; k < kFitnessTerms; ++k) {

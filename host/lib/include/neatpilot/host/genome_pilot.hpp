@@ -47,6 +47,10 @@ inline constexpr int kPilotOutputs = 4;
 inline constexpr int kMaxPilotInputs = 16;
 
 PilotIo pilotIoFrom(const Config& c);
+/// What makes `io` unflyable (sticks outside 900..2100 us or reversed, scales not positive and
+/// finite), or empty: one check for settings and for pilot files, so that fly, evaluate and
+/// export refuse the same values.
+std::string pilotIoProblem(const PilotIo& io);
 
 class GenomePilot final : public hil::Pilot {
  public:

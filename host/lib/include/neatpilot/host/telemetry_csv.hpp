@@ -13,6 +13,8 @@ class TelemetryCsv final : public hil::TelemetrySink {
   /// Throws std::runtime_error when the file cannot be created.
   explicit TelemetryCsv(const std::string& path);
   void record(const hil::TelemetryRow& row) override;
+  /// Flushes; throws std::runtime_error naming the file when any write failed (a full disk).
+  void finish();
   std::size_t rows() const { return rows_; }
 
  private:
