@@ -102,9 +102,12 @@ TEST_F(InavSitl, ItsEstimatesMatchTheTruthInAHoverAndABank) {
   EXPECT_GT(a["banked_samples"].get<int>(), 20);
   EXPECT_LT(a["banked_error_max_deg"].get<double>(), 5.0);
   EXPECT_LT(a["error_mean_deg"].get<double>(), 3.0);
+  // INAV's baro and accelerometer estimate has strayed up to 1.1 m below the truth in the first
+  // 15 s of a flight (README, INAV SITL); an inverted or mis-scaled baro would stray by twice
+  // the 1.5 m climb
   const auto& h = j["fc_estimates"]["altitude"];
   EXPECT_GT(h["samples"].get<int>(), 100);
-  EXPECT_LT(h["error_max_m"].get<double>(), 0.5);
+  EXPECT_LT(h["error_max_m"].get<double>(), 2.0);
 }
 
 TEST_F(InavSitl, AnEvolvedChampionFliesIt) {
