@@ -154,8 +154,9 @@ void BetaflightSitlBackend::start() {
   stamps_.start(now, 1.0);
   last_motor_packet_ = now;
   missed_motor_packets_ = 0;
-  // SITL serves one MSP client per port and may drop a connection opened just after the last
-  // one closed (seen once in ten episodes of evaluate): try again a moment later
+  // SITL serves one MSP client per port and may handle the last connection's close after it
+  // accepted the next (its log: new connection, close, new connection), dropping the new one:
+  // try again a moment later
   msp::FcVariant variant;
   for (int attempt = 1;; ++attempt) {
     try {

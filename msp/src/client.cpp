@@ -29,6 +29,7 @@ void Client::writeFrame(std::uint16_t cmd, std::span<const std::uint8_t> payload
 
 std::optional<Reply> Client::awaitReply(std::uint16_t cmd, std::chrono::milliseconds timeout) {
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  bool first_read = true;
   for (;;) {
     while (rx_pos_ < rx_len_) {
       DecodeEvent event;
@@ -43,19 +44,20 @@ std::optional<Reply> Client::awaitReply(std::uint16_t cmd, std::chrono::millisec
       }
       return Reply{f.direction, f.cmd, f.payload};
     }
+    // the first read takes what is already there without waiting (no clock read when the reply
+    // is in it); the timeout runs from the second on, whether the first brought bytes or not, so
+    // that a peer that never stops sending cannot hold the wait open
     std::chrono::microseconds wait{0};
-    if (deadline) {
+    if (!first_read) {
       const auto now = std::chrono::steady_clock::now();
+      if (!deadline) deadline = now + timeout;
       if (now >= *deadline) return std::nullopt;
       wait = std::chrono::duration_cast<std::chrono::microseconds>(*deadline - now);
     }
+    first_read = false;
     rx_len_ = transport_.read(rx_, wait);
     rx_pos_ = 0;
     stats_.bytes_received += rx_len_;
-    // the first read takes what is already there without waiting; the timeout runs from then on,
-    // whether it brought bytes or not, so that a peer that never stops sending cannot hold the
-    // wait open
-    if (!deadline) deadline = std::chrono::steady_clock::now() + timeout;
   }
 }
 
