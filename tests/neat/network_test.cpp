@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "neatpilot/neat/network.hpp"
 #include "test_genomes.hpp"
@@ -98,6 +99,28 @@ TEST(Network, DepthOrderDoesNotDependOnGeneOrder) {
   double out = 0;
   net.activate(std::span<const double>(&x, 1), std::span<double>(&out, 1));
   EXPECT_NEAR(out, sig(3.0 * 2.0 * 0.1), 1e-15);
+}
+
+// Each node sums its inputs in the order they become ready: inputs, bias and last activation's
+// values first, then nodes in evaluation order, whatever the genes' order. The output's gene
+// from hidden 4 comes first here, yet it is summed last.
+TEST(Network, NodesSumTheirSourcesInTheOrderTheyAreReady) {
+  auto g = bare(2, 1);  // inputs 0 1, bias 2, output 3
+  addHidden(g, 4, Activation::Identity);
+  addHidden(g, 5, Activation::Identity);
+  connect(g, 1, 4, 3, 1.0);
+  connect(g, 2, 5, 4, 1.0);
+  connect(g, 3, 0, 3, 1.0);
+  connect(g, 4, 0, 5, 1.0);
+  connect(g, 5, 2, 3, 1.0);
+  connect(g, 6, 5, 3, 1.0);
+  neat::Network net(g);
+  ASSERT_EQ(net.steps().size(), 3u);
+  const auto& output = net.steps().back();
+  std::vector<std::uint32_t> order(net.sources().begin() + output.conn_begin,
+                                   net.sources().begin() + output.conn_end);
+  // slots: 0 input, 2 bias, then hidden 5 (slot 5) before hidden 4 (slot 4)
+  EXPECT_EQ(order, (std::vector<std::uint32_t>{0, 2, 5, 4}));
 }
 
 }  // namespace

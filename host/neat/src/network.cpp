@@ -60,6 +60,17 @@ Network::Network(const Genome& g) : inputs_(g.inputs) {
 
   for (const auto i : order) {
     Step s{i, static_cast<std::uint32_t>(source_slot_.size()), 0, g.nodes[i].activation};
+    // Sum the values in the order they become ready (inputs and last activation's values, then
+    // nodes in evaluation order), so that a node waits on its latest source for one multiply-add
+    // instead of the rest of its sum: most of an activation is one chain of dependent nodes.
+    const auto ready = [&](const ConnectionGene* c) {
+      const auto p = position[slot(c->from)];
+      return p < position[i] ? p : 0;
+    };
+    std::stable_sort(incoming[i].begin(), incoming[i].end(),
+                     [&](const ConnectionGene* a, const ConnectionGene* b) {
+                       return ready(a) < ready(b);
+                     });
     for (const auto* c : incoming[i]) {
       const auto src = slot(c->from);
       if (position[src] >= position[i]) recurrent_ = true;  // reads last activation's value
