@@ -130,6 +130,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   std::uint64_t distance_samples = 0;
   double period_sum = 0, period_sq = 0, latency_sum = 0;
   EstimateComparer estimates(spec.banked_deg);
+  double fc_roll_deg = std::nan(""), fc_pitch_deg = std::nan(""), fc_altitude_m = std::nan("");
   if (spec.hold_until_armed) {
     bool armed = false;
     try {
@@ -200,6 +201,11 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
         }
         ++result.fc_exchanges;
         if (spec.compare_estimates) estimates.add(s, out);
+        if (out.has_attitude_estimate) {
+          fc_roll_deg = out.estimate_roll_deg;
+          fc_pitch_deg = out.estimate_pitch_deg;
+        }
+        if (out.has_altitude_estimate) fc_altitude_m = out.estimate_altitude_m;
         if (result.was_armed && !out.armed) {
           // the FC let go by itself: the rest of the flight would be a fall, not the pilot's
           const std::string why = fc.disarmReason();
@@ -266,7 +272,8 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       telemetry->record({n.time_s, n.position_m, n.velocity_mps, e.roll_rad * kRadToDeg,
                          e.pitch_rad * kRadToDeg, e.yaw_rad * kRadToDeg, n.angular_velocity_radps,
                          n.imu.sample.specific_force_mps2, n.imu.sample.gyro_radps, sticks, aux1,
-                         out.motors, out.armed, out.mode});
+                         out.motors, out.armed, out.mode, fc_roll_deg, fc_pitch_deg,
+                         fc_altitude_m});
     }
     if (ends) {
       result.end = SessionEnd::Crashed;

@@ -2,6 +2,8 @@
 // `neatpilot vfc --pty` running as a second process.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -53,25 +55,54 @@ std::vector<std::vector<double>> readCsv(const std::string& path) {
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
+    // every field, empty ones (an estimate not reported) and a trailing one included, as NaN
+    // when it is not a number
     std::vector<double> row;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) {
-      row.push_back(std::isdigit(static_cast<unsigned char>(cell.back())) ? std::stod(cell)
-                                                                          : std::nan(""));
+    for (std::size_t begin = 0;;) {
+      const auto end = std::min(line.find(',', begin), line.size());
+      const std::string cell = line.substr(begin, end - begin);
+      row.push_back(!cell.empty() && std::isdigit(static_cast<unsigned char>(cell.back()))
+                        ? std::stod(cell)
+                        : std::nan(""));
+      if (end == line.size()) break;
+      begin = end + 1;
     }
     rows.push_back(row);
   }
   return rows;
 }
 
-// the fc_mode column (the last) of every row
+// the telemetry columns, in order
+std::vector<std::string> header(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) names.push_back(cell);
+  return names;
+}
+
+std::size_t column(const std::string& path, const std::string& name) {
+  const auto names = header(path);
+  const auto it = std::find(names.begin(), names.end(), name);
+  EXPECT_NE(it, names.end()) << name;
+  return static_cast<std::size_t>(it - names.begin());
+}
+
+// the fc_mode column of every row
 std::vector<std::string> modes(const std::string& path) {
+  const auto k = column(path, "fc_mode");
   std::ifstream in(path);
   std::vector<std::string> out;
   std::string line;
   std::getline(in, line);
-  EXPECT_TRUE(line.ends_with(",armed,fc_mode")) << line;
-  while (std::getline(in, line)) out.push_back(line.substr(line.rfind(',') + 1));
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (std::size_t i = 0; i <= k; ++i) std::getline(ss, cell, ',');
+    out.push_back(cell);
+  }
   return out;
 }
 
@@ -96,6 +127,13 @@ TEST(Fly, LoopbackHoverWithTelemetry) {
   const auto m = modes(csv);
   EXPECT_EQ(m.front(), "disarmed");
   EXPECT_EQ(m.back(), "angle");
+  // the virtual FC's own altitude (MSP_ALTITUDE, polled while armed): none before it armed,
+  // then the height above where it armed
+  const auto alt = column(csv, "fc_altitude_m");
+  const auto z = column(csv, "z_m");
+  EXPECT_TRUE(std::isnan(rows.front()[alt]));
+  EXPECT_NEAR(rows.back()[alt], rows.back()[z] - rows.front()[z], 0.2);
+  EXPECT_FALSE(std::isnan(rows.back()[column(csv, "fc_roll_deg")]));
   fs::remove(csv);
 }
 

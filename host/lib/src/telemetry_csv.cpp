@@ -1,5 +1,6 @@
 #include "neatpilot/host/telemetry_csv.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace host {
@@ -9,7 +10,8 @@ TelemetryCsv::TelemetryCsv(const std::string& path) : out_(path), path_(path) {
   out_ << "time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_deg,pitch_deg,yaw_deg,p_radps,q_radps,r_"
           "radps,"
           "imu_ax_mps2,imu_ay_mps2,imu_az_mps2,imu_gx_radps,imu_gy_radps,imu_gz_radps,"
-          "roll_us,pitch_us,yaw_us,throttle_us,aux1_high,m1,m2,m3,m4,armed,fc_mode\n";
+          "roll_us,pitch_us,yaw_us,throttle_us,aux1_high,m1,m2,m3,m4,armed,fc_mode,"
+          "fc_roll_deg,fc_pitch_deg,fc_altitude_m\n";
 }
 
 void TelemetryCsv::record(const hil::TelemetryRow& r) {
@@ -24,7 +26,13 @@ void TelemetryCsv::record(const hil::TelemetryRow& r) {
   out_ << r.sticks.roll_us << ',' << r.sticks.pitch_us << ',' << r.sticks.yaw_us << ','
        << r.sticks.throttle_us << ',' << (r.aux1_high ? 1 : 0) << ',' << r.motors[0] << ','
        << r.motors[1] << ',' << r.motors[2] << ',' << r.motors[3] << ',' << (r.armed ? 1 : 0) << ','
-       << hil::fcModeName(r.mode) << '\n';
+       << hil::fcModeName(r.mode);
+  // an estimate the FC has not reported is an empty field
+  for (const double x : {r.fc_roll_deg, r.fc_pitch_deg, r.fc_altitude_m}) {
+    out_ << ',';
+    if (!std::isnan(x)) out_ << x;
+  }
+  out_ << '\n';
   // a tenth of a second at most is lost when the flight is cut short
   if (++rows_ % 10 == 0) out_.flush();
 }

@@ -49,6 +49,8 @@ struct TelemetryRow {
   sim::MotorCommand motors;
   bool armed;
   FcMode mode;
+  // the FC's own estimates as it last reported them; NaN while it has reported none
+  double fc_roll_deg, fc_pitch_deg, fc_altitude_m;
 };
 
 class TelemetrySink {
