@@ -36,13 +36,14 @@ void EstimateComparer::add(const sim::SimState& truth, const FcOutput& fc) {
     }
   }
   if (fc.has_altitude_estimate) {
+    // not the estimate's own first value as its zero: an estimate still on its way down from
+    // the last flight would shift every later sample by its offset
     if (!have_altitude_origin_) {
       have_altitude_origin_ = true;
       truth_origin_m_ = truth.position_m.z();
-      estimate_origin_m_ = fc.estimate_altitude_m;
     }
-    const double error = std::abs((fc.estimate_altitude_m - estimate_origin_m_) -
-                                  (truth.position_m.z() - truth_origin_m_));
+    const double error =
+        std::abs(fc.estimate_altitude_m - (truth.position_m.z() - truth_origin_m_));
     ++a_.altitude_samples;
     altitude_error_sum_ += error;
     a_.altitude_error_max_m = std::max(a_.altitude_error_max_m, error);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "neatpilot/hil/inav_setup.hpp"
@@ -120,6 +121,8 @@ void InavHitlBackend::start() {
   hitl_on_ = true;
   arm_gate_open_ = armed_seen_ = false;
   blocking_ = 0;
+  settle_polls_ = 0;
+  unsettled_altitude_m_ = 0;
   arming_poll_every_ = std::max(1, static_cast<int>(std::lround(0.1 / options_.period_s)));
   since_arming_poll_ = arming_poll_every_ - 1;  // the first exchange reads the flags
 }
@@ -176,11 +179,28 @@ void InavHitlBackend::pollArming() {
   // AUX1 stays low while anything blocks: raised now, it would latch the switch; when the switch
   // alone blocks, it latched, and goes low for one poll so that the FC sees it cycle
   arm_gate_open_ = blocking_ == 0;
+  if (arm_gate_open_ && firmware_ == "INAV" && settle_polls_ < kSettleLimitPolls) {
+    constexpr double kSettledM = 0.25;  // the quad rests where the baro was zeroed
+    unsettled_altitude_m_ = client_.get<msp::Altitude>().altitude_cm / 100.0;
+    if (std::abs(unsettled_altitude_m_) > kSettledM) {
+      arm_gate_open_ = false;
+      // an estimate that never settles (no baro) must not keep a board on the ground for good
+      if (++settle_polls_ == kSettleLimitPolls) arm_gate_open_ = true;
+    } else {
+      unsettled_altitude_m_ = 0;
+    }
+  }
 }
 
 std::string InavHitlBackend::armingBlockers() const {
   std::string names;
   for (const auto& n : msp::inavArmingFlagNames(blocking_)) names += (names.empty() ? "" : " ") + n;
+  if (blocking_ == 0 && unsettled_altitude_m_ != 0) {
+    char text[64];
+    std::snprintf(text, sizeof text, "INAV's altitude estimate, %.2f m on the ground",
+                  unsettled_altitude_m_);
+    names = text;
+  }
   return names;
 }
 

@@ -45,6 +45,20 @@ TEST(EstimateComparer, MeasuresAttitudeAndAltitudeErrorsWhileArmed) {
   EXPECT_NEAR(r.altitude_error_mean_m, 0.1, 1e-9);
 }
 
+// An FC whose estimate starts off zero (INAV's, still settling from the last flight) is off by
+// that much: its first value is not taken as its zero
+TEST(EstimateComparer, AnEstimateThatStartsOffIsOffByThatMuch) {
+  hil::EstimateComparer c(15);
+  hil::FcOutput fc;
+  fc.armed = fc.has_altitude_estimate = true;
+  fc.estimate_altitude_m = 1.1;
+  c.add(rolled(0, 0.1), fc);
+  fc.estimate_altitude_m = 2.5;
+  c.add(rolled(0, 1.5), fc);
+  EXPECT_NEAR(c.result().altitude_error_max_m, 1.1, 1e-9);
+  EXPECT_NEAR(c.result().altitude_error_mean_m, 1.1, 1e-9);
+}
+
 TEST(EstimateComparer, AnglesWrapAround) {
   hil::EstimateComparer c(15);
   hil::FcOutput fc;

@@ -17,7 +17,9 @@ struct EstimateAgreement {
   double banked_error_max_deg = 0;
   double max_true_tilt_deg = 0;  // over the attitude samples
   std::uint64_t altitude_samples = 0;
-  double altitude_error_mean_m = 0;  // |estimate - truth|, both relative to the first sample
+  // |estimate - truth|: the FC's altitude as it reports it (INAV counts from where its baro was
+  // zeroed, on the ground before arming), the truth from where the quad stood when it armed
+  double altitude_error_mean_m = 0;
   double altitude_error_max_m = 0;
 };
 
@@ -34,7 +36,7 @@ class EstimateComparer {
   EstimateAgreement a_;
   double attitude_error_sum_ = 0, altitude_error_sum_ = 0;
   bool have_altitude_origin_ = false;
-  double truth_origin_m_ = 0, estimate_origin_m_ = 0;
+  double truth_origin_m_ = 0;
 };
 
 }  // namespace hil

@@ -75,6 +75,12 @@ class InavHitlBackend final : public FcBackend {
   bool arm_gate_open_ = false, armed_seen_ = false;
   int arming_poll_every_ = 1, since_arming_poll_ = 0;
   std::uint32_t blocking_ = 0;  // INAV arming flags that block, as last read
+  // INAV keeps its altitude estimate across HITL sessions: after a flight it starts from where
+  // the last one ended and takes seconds to come down to its baro. AUX1 also waits for that,
+  // for at most kSettleLimitPolls polls, so that a flight starts from an FC that knows its height.
+  static constexpr int kSettleLimitPolls = 100;
+  int settle_polls_ = 0;
+  double unsettled_altitude_m_ = 0;  // INAV's estimate on the ground, as last read
   IsaPressureTracker pressure_;
   BiquadLowpass3 acc_lpf_;
   bool filter_acc_ = false;
