@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "pty_tcp_bridge.hpp"
 #include "run_process.hpp"
 
 namespace {
@@ -84,14 +85,43 @@ TEST_F(InavSitl, AFreshEepromIsProvisionedAndTheBaselineFliesIt) {
   EXPECT_GT(j["link"]["exchanges"].get<int>(), 1000);
 }
 
+// The path a USB board takes: INAV over a serial device (termios, not a socket), here a
+// pseudo-terminal relayed to SITL's first UART on TCP 5760. SITL names itself by its board id,
+// so it arms without --props-off (it has no motors); the flight ends disarmed with HITL off.
+TEST_F(InavSitl, TheSerialPathArmsFliesAndLeavesHitl) {
+  // provisioned first over TCP (a fresh eeprom has no mixer); calibration takes a few seconds
+  auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "8", "--json"}, 120);
+  flown(r);
+  nptest::PtyTcpBridge bridge(5760);
+  const std::string fc = "serial:" + bridge.devicePath();
+  r = nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", fc, "--json"}, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["target"], "SITL");
+  r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", fc, "--duration", "15", "--json"}, 120);
+  const auto j = flown(r);
+  EXPECT_GT(j["link"]["exchanges"].get<int>(), 500);
+  EXPECT_GT(j["events"]["time_near_target_s"].get<double>(), 0.0);
+  r = nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", fc, "--json"}, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto info = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(info["armed"].get<bool>());
+  EXPECT_FALSE(info["hitl_active"].get<bool>());
+  EXPECT_GT(bridge.bytesToPort(), 10000u);
+}
+
 // INAV's own attitude (the HITL reply) and altitude (MSP_ALTITUDE) from our IMU and baro, against
 // the truth: in a hover, then in a dash to a target 5 m east and 2 m south that banks the quad
 // 16-21 degrees. A frame or sign slip in the sensor feed would read as twice the tilt.
 TEST_F(InavSitl, ItsEstimatesMatchTheTruthInAHoverAndABank) {
-  auto r =
-      nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "25", "--set",
-                          "scenario.target_x_m=5", "--set", "scenario.target_y_m=-2", "--json"},
-                         120);
+  // an accelerometer without bias, as a calibrated board's: INAV does not calibrate one in HITL,
+  // and its estimator turns a vertical bias b into an altitude error near b / 0.35^2 (its baro
+  // weight), 1.6 m for our default 0.2 m/s^2 (README, INAV SITL)
+  auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "25", "--set",
+       "scenario.target_x_m=5", "--set", "scenario.target_y_m=-2", "--set", "imu.acc_bias_sigma=0",
+       "--set", "imu.acc_random_walk=0", "--json"},
+      120);
   const auto j = flown(r);
   // a motor in the wrong place flips the quad at takeoff, a reversed yaw mix turns it away from
   // its heading: neither in a hover and a 20 degree dash
@@ -105,12 +135,10 @@ TEST_F(InavSitl, ItsEstimatesMatchTheTruthInAHoverAndABank) {
   // degrees, and with both cores busy INAV's reply lags the truth by up to about 8 in the bank
   EXPECT_LT(a["banked_error_max_deg"].get<double>(), 12.0);
   EXPECT_LT(a["error_mean_deg"].get<double>(), 4.0);
-  // INAV's baro and accelerometer estimate has strayed up to 1.1 m below the truth in the first
-  // 15 s of a flight (README, INAV SITL); an inverted or mis-scaled baro would stray by twice
-  // the 1.5 m climb
+  // a baro that is inverted, mis-scaled or zeroed in the air would stray by metres
   const auto& h = j["fc_estimates"]["altitude"];
   EXPECT_GT(h["samples"].get<int>(), 100);
-  EXPECT_LT(h["error_max_m"].get<double>(), 2.0);
+  EXPECT_LT(h["error_max_m"].get<double>(), 0.5);
 }
 
 TEST_F(InavSitl, AnEvolvedChampionFliesIt) {
