@@ -117,11 +117,11 @@ TEST_F(InavSitl, ItsEstimatesMatchTheTruthInAHoverAndABank) {
   // an accelerometer without bias, as a calibrated board's: INAV does not calibrate one in HITL,
   // and its estimator turns a vertical bias b into an altitude error near b / 0.35^2 (its baro
   // weight), 1.6 m for our default 0.2 m/s^2 (README, INAV SITL)
-  auto r = nptest::runProcess(
-      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "25", "--set",
-       "scenario.target_x_m=5", "--set", "scenario.target_y_m=-2", "--set", "imu.acc_bias_sigma=0",
-       "--set", "imu.acc_random_walk=0", "--json"},
-      120);
+  auto r =
+      nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "25", "--set",
+                          "scenario.target_x_m=5", "--set", "scenario.target_y_m=-2", "--set",
+                          "imu.acc_bias_sigma=0", "--set", "imu.acc_random_walk=0", "--json"},
+                         120);
   const auto j = flown(r);
   // a motor in the wrong place flips the quad at takeoff, a reversed yaw mix turns it away from
   // its heading: neither in a hover and a 20 degree dash

@@ -67,10 +67,9 @@ Network::Network(const Genome& g) : inputs_(g.inputs) {
       const auto p = position[slot(c->from)];
       return p < position[i] ? p : 0;
     };
-    std::stable_sort(incoming[i].begin(), incoming[i].end(),
-                     [&](const ConnectionGene* a, const ConnectionGene* b) {
-                       return ready(a) < ready(b);
-                     });
+    std::stable_sort(
+        incoming[i].begin(), incoming[i].end(),
+        [&](const ConnectionGene* a, const ConnectionGene* b) { return ready(a) < ready(b); });
     for (const auto* c : incoming[i]) {
       const auto src = slot(c->from);
       if (position[src] >= position[i]) recurrent_ = true;  // reads last activation's value
