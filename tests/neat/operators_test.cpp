@@ -195,6 +195,33 @@ TEST(Crossover, EqualFitnessTakesUnmatchedGenesFromBoth) {
   EXPECT_LT(with5, 300);
 }
 
+// NEAT's reference implementation: of parents with equal fitness the smaller counts as the
+// fitter, so the child has exactly its genes, whichever parent comes first
+TEST(Crossover, EqualFitnessWithTiesPreferSmallerTakesTheSmallerParentsGenes) {
+  auto big = bare(2, 1), small = bare(2, 1);
+  addHidden(big, 4);
+  connect(big, 1, 0, 3, 1.0);
+  connect(big, 2, 1, 3, 1.0);
+  connect(big, 3, 0, 4, 1.0);
+  connect(big, 4, 4, 3, 1.0);
+  connect(small, 1, 0, 3, -1.0);
+  connect(small, 5, 2, 3, -1.0);
+  big.fitness = small.fitness = 1;
+  auto p = params();
+  p.ties_prefer_smaller = true;
+  neat::Rng rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    for (const bool big_first : {true, false}) {
+      const auto c = big_first ? neat::crossover(big, small, p, 0, rng)
+                               : neat::crossover(small, big, p, 0, rng);
+      ASSERT_EQ(c.connections.size(), 2u);
+      EXPECT_EQ(c.connections[0].innovation, 1);
+      EXPECT_EQ(c.connections[1].innovation, 5);
+      EXPECT_EQ(c.nodes.size(), small.nodes.size());
+    }
+  }
+}
+
 TEST(Crossover, DisabledInEitherParentIsDisabledThreeQuartersOfTheTime) {
   auto a = bare(2, 1), b = bare(2, 1);
   connect(a, 1, 0, 3, 1.0, false);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
 
 #include "neatpilot/neat/genome_json.hpp"
 #include "neatpilot/neat/operators.hpp"
@@ -183,6 +184,39 @@ TEST(Population, SameSeedSameRunOtherSeedOtherRun) {
   };
   EXPECT_EQ(run(1), run(1));
   EXPECT_NE(run(1), run(2));
+}
+
+// A task whose fitness is zero for most genomes: nine in ten score nothing, the rest by a coin
+// that does not look at the genome, so nearly every mating is a tie. With the reference
+// implementation's tie rule the population's mean complexity stays within 3x of its start
+// over 200 generations; with the other rule it grows past that.
+double meanComplexityAfterTiedRun(bool ties_prefer_smaller) {
+  auto p = params(150);
+  p.ties_prefer_smaller = ties_prefer_smaller;
+  neat::Population pop(p, 11);
+  neat::Rng luck(5);
+  double start = 0;
+  for (const auto& g : pop.genomes()) start += g.complexity();
+  start /= static_cast<double>(pop.genomes().size());
+  double mean = 0;
+  for (int gen = 0; gen < 200; ++gen) {
+    for (auto& g : pop.genomes()) {
+      g.fitness = luck.chance(0.1) ? 1.0 : 0.0;
+      g.evaluated = true;
+    }
+    mean = pop.speciate().mean_complexity;
+    pop.reproduce();
+  }
+  return mean / start;
+}
+
+TEST(Population, TiedFitnessKeepsComplexityBoundedWhenTiesPreferTheSmaller) {
+  const double smaller = meanComplexityAfterTiedRun(true);
+  const double both = meanComplexityAfterTiedRun(false);
+  EXPECT_LT(smaller, 3.0);
+  EXPECT_GT(both, 3.0);
+  RecordProperty("growth_ties_prefer_smaller", std::to_string(smaller));
+  RecordProperty("growth_ties_take_both", std::to_string(both));
 }
 
 }  // namespace

@@ -73,7 +73,16 @@ nlohmann::json benchXor(int seeds) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto sum = summariseXor(runs);
-  return {{"xor_runs", sum.runs},
+  // the same seeds with NEAT's reference tie rule (neat.ties_prefer_smaller), in the same run
+  auto ties = xorParams();
+  ties.ties_prefer_smaller = true;
+  std::vector<XorRun> tie_runs;
+  for (int s = 1; s <= seeds; ++s)
+    tie_runs.push_back(runXor(ties, static_cast<std::uint64_t>(s), 200));
+  const auto tie_sum = summariseXor(tie_runs);
+  return {{"xor_ties_prefer_smaller_mean_evaluations", tie_sum.mean_evaluations},
+          {"xor_ties_prefer_smaller_failures", tie_sum.failures},
+          {"xor_runs", sum.runs},
           {"xor_failures", sum.failures},
           {"xor_mean_evaluations", sum.mean_evaluations},
           {"xor_worst_evaluations", sum.worst_evaluations},

@@ -213,6 +213,9 @@ constexpr std::array kSettings{
                 "the dynamic threshold's floor"},
     SettingSpec{"neat.threshold_step", T::Double, "0.3", 0, 1000, "",
                 "the dynamic threshold's change per generation"},
+    SettingSpec{"neat.ties_prefer_smaller", T::Bool, "false", 0, 0, "",
+                "parents of equal fitness: the smaller alone passes on its unmatched genes (NEAT's "
+                "reference code); false: the first's all and half of the other's"},
     SettingSpec{"neat.toggle_enable_prob", T::Double, "0", 0, 1, "",
                 "chance an offspring flips one connection's enabled flag"},
     SettingSpec{"neat.weight_coefficient", T::Double, "0.4", 0, 100, "",

@@ -159,8 +159,12 @@ void mutate(Genome& g, const NeatParams& p, InnovationTracker& tracker, Rng& rng
 Genome crossover(const Genome& a, const Genome& b, const NeatParams& p, std::int64_t child_id,
                  Rng& rng) {
   const bool equal = a.fitness == b.fitness;
-  const Genome& fit = a.fitness >= b.fitness ? a : b;
-  const Genome& weak = a.fitness >= b.fitness ? b : a;
+  const bool a_fitter =
+      a.fitness > b.fitness ||
+      (equal && (!p.ties_prefer_smaller || a.connections.size() <= b.connections.size()));
+  const Genome& fit = a_fitter ? a : b;
+  const Genome& weak = a_fitter ? b : a;
+  const bool mix_unmatched = equal && !p.ties_prefer_smaller;
   Genome child;
   child.id = child_id;
   child.inputs = fit.inputs;
@@ -184,7 +188,7 @@ Genome crossover(const Genome& a, const Genome& b, const NeatParams& p, std::int
       inherit(*f, !f->enabled);
       ++i;
     } else {
-      if (equal && rng.chance(0.5)) from_weak.push_back(w);
+      if (mix_unmatched && rng.chance(0.5)) from_weak.push_back(w);
       ++k;
     }
   }

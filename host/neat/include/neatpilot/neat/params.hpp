@@ -36,6 +36,10 @@ struct NeatParams {
   double mate_only_prob = 0.2;     // crossover offspring left unmutated
   double interspecies_mate_prob = 0.001;
   double disable_inherit_prob = 0.75;
+  // parents of equal fitness: true, the smaller counts as the fitter and alone passes on its
+  // disjoint and excess genes (NEAT's reference implementation); false, the first parent's all
+  // and each of the other's at even odds, which grows genomes when many fitnesses tie
+  bool ties_prefer_smaller = false;
 
   double weight_mutate_prob = 0.8;      // per genome
   double weight_connection_prob = 1.0;  // per weight: mutated at all (the paper: every weight)
