@@ -64,6 +64,36 @@ TEST_F(TrainTest, OneAndTwoThreadsGiveByteIdenticalRuns) {
   EXPECT_EQ(csv, read(fs::path(b) / "generations.csv"));
   EXPECT_EQ(read(fs::path(a) / "champion.json"), read(fs::path(b) / "champion.json"));
   EXPECT_EQ(read(fs::path(a) / "config.ini"), read(fs::path(b) / "config.ini"));
+  // every row lists its species' sizes (adding up to the population) and ages, as many as the
+  // species column counts
+  {
+    std::istringstream rows(csv);
+    std::string line;
+    std::getline(rows, line);
+    EXPECT_TRUE(
+        line.ends_with(",species,compatibility_threshold,evaluations,validation_fitness,"
+                       "validation_hovered,validation_completed,species_sizes,species_ages"))
+        << line;
+    while (std::getline(rows, line)) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+      ASSERT_EQ(cells.size(), 20u) << line;
+      std::istringstream sizes(cells[18]), ages(cells[19]);
+      int total = 0, count = 0, ages_seen = 0;
+      for (int n = 0; sizes >> n;) {
+        total += n;
+        ++count;
+      }
+      for (int n = 0; ages >> n;) {
+        ++ages_seen;
+        EXPECT_GE(n, 0);
+      }
+      EXPECT_EQ(total, 12) << line;  // population_size in small.ini
+      EXPECT_EQ(count, std::stoi(cells[12])) << line;
+      EXPECT_EQ(ages_seen, count) << line;
+    }
+  }
   for (const char* f :
        {"checkpoint.json", "timing.csv", "champion_telemetry.csv", "summary.json"}) {
     EXPECT_TRUE(fs::exists(fs::path(a) / f)) << f;

@@ -219,4 +219,65 @@ TEST(Population, TiedFitnessKeepsComplexityBoundedWhenTiesPreferTheSmaller) {
   RecordProperty("growth_ties_take_both", std::to_string(both));
 }
 
+// The NEAT paper's population-wide rule: once the best genome has not improved for
+// population_stagnation_generations, only the two best species reproduce. Fitness here never
+// improves after the first generation, and a tiny threshold keeps many species.
+neat::NeatParams manySpecies(int stalled) {
+  auto p = params(60);
+  p.compatibility_threshold = 0.05;
+  p.target_species = 0;
+  p.weight_coefficient = 5.0;
+  p.population_stagnation_generations = stalled;
+  return p;
+}
+
+void scoreFlat(neat::Population& pop) {
+  for (std::size_t i = 0; i < pop.genomes().size(); ++i) {
+    pop.genomes()[i].fitness = 1.0 + static_cast<double>(i % 7);  // the same best every time
+    pop.genomes()[i].evaluated = true;
+  }
+}
+
+TEST(Population, AStalledPopulationBreedsFromItsTwoBestSpeciesOnly) {
+  for (const int stalled : {0, 3}) {
+    neat::Population pop(manySpecies(stalled), 4);
+    std::vector<std::size_t> after;  // species left with offspring after each generation
+    for (int gen = 0; gen < 5; ++gen) {
+      scoreFlat(pop);
+      const auto st = pop.speciate();
+      ASSERT_GT(st.species, 4) << "the test needs many species";
+      pop.reproduce();
+      after.push_back(pop.species().size());
+    }
+    if (stalled == 0) {
+      EXPECT_GT(after[3], 2u);  // today's rules alone: stagnation at 15 generations
+    } else {
+      EXPECT_GT(after[2], 2u);  // generations 0-2: not yet stalled for 3
+      EXPECT_EQ(after[3], 2u);  // generation 3: stalled since 0, two species breed
+      EXPECT_GT(after[4], 2u);  // and its clock restarted
+    }
+  }
+}
+
+TEST(Population, TheStallClockSurvivesACheckpoint) {
+  const auto p = manySpecies(3);
+  neat::Population a(p, 4);
+  for (int gen = 0; gen < 2; ++gen) {
+    scoreFlat(a);
+    a.speciate();
+    a.reproduce();
+  }
+  const auto text = neat::populationToJson(a.save()).dump();
+  neat::Population b(p, neat::populationFromJson(nlohmann::json::parse(text), "checkpoint"));
+  for (int gen = 0; gen < 4; ++gen) {
+    scoreFlat(a);
+    scoreFlat(b);
+    a.speciate();
+    b.speciate();
+    a.reproduce();
+    b.reproduce();
+  }
+  EXPECT_EQ(neat::populationToJson(a.save()).dump(), neat::populationToJson(b.save()).dump());
+}
+
 }  // namespace

@@ -1,5 +1,6 @@
 #include "neatpilot/host/trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -9,6 +10,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "neatpilot/host/fc_address.hpp"
@@ -30,7 +32,7 @@ constexpr const char* kGenerationsHeader =
     "generation,best_fitness,mean_fitness,median_fitness,completed,hovering,crashes,"
     "boundary_exits,deflection_events,alignment_events,mean_complexity,best_complexity,species,"
     "compatibility_threshold,evaluations,validation_fitness,validation_hovered,"
-    "validation_completed";
+    "validation_completed,species_sizes,species_ages";
 constexpr const char* kTimingHeader = "generation,wall_s,episodes_per_s";
 
 std::string readText(const fs::path& p) {
@@ -62,6 +64,22 @@ void truncateCsv(const fs::path& p, int generation, const char* header) {
     }
   }
   writeFileAtomically(p.string(), kept);
+}
+
+// every species' member count and age in generations, largest first, space-separated
+std::string speciesColumns(const neat::Population& pop) {
+  std::vector<std::pair<std::size_t, int>> size_age;
+  for (const auto& sp : pop.species()) {
+    size_age.emplace_back(sp.members.size(), pop.generation() - sp.created);
+  }
+  std::stable_sort(size_age.begin(), size_age.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::string sizes, ages;
+  for (const auto& [n, age] : size_age) {
+    sizes += (sizes.empty() ? "" : " ") + std::to_string(n);
+    ages += (ages.empty() ? "" : " ") + std::to_string(age);
+  }
+  return sizes + "," + ages;
 }
 
 std::string num(double v) {
@@ -282,7 +300,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
                    "," + std::to_string(r.alignment_events) + "," + num(st.mean_complexity) + "," +
                    std::to_string(st.best_complexity) + "," + std::to_string(st.species) + "," +
                    num(st.compatibility_threshold) + "," + std::to_string(evaluations) + "," +
-                   validation_columns);
+                   validation_columns + "," + speciesColumns(*pop));
     appendLine(timing_csv,
                std::to_string(gen) + "," + num(r.wall_s) + "," +
                    num(r.wall_s > 0 ? static_cast<double>(scores.episodes) / r.wall_s : 0.0));

@@ -33,6 +33,7 @@ neat::NeatParams neatParamsFrom(const Config& c, int inputs) {
   p.stagnation_generations = c.getInt("neat.stagnation_generations");
   p.protected_species = c.getInt("neat.protected_species");
   p.ties_prefer_smaller = c.getBool("neat.ties_prefer_smaller");
+  p.population_stagnation_generations = c.getInt("neat.population_stagnation_generations");
   p.elitism_min_species_size = c.getInt("neat.elitism_min_species_size");
   p.survival_threshold = c.getDouble("neat.survival_threshold");
   p.mutate_only_prob = c.getDouble("neat.mutate_only_prob");

@@ -1,5 +1,6 @@
 #include "neatpilot/neat/genome_json.hpp"
 
+#include <cmath>
 #include <string>
 
 namespace neat {
@@ -169,18 +170,22 @@ json populationToJson(const Population::Saved& s) {
                        {"representative", genomeToJson(sp.representative)}});
   }
   // the generator state as strings: JSON readers elsewhere lose 64-bit integers
-  return {{"format", kPopulationFormat},
-          {"version", kGenomeFormatVersion},
-          {"generation", s.generation},
-          {"threshold", s.threshold},
-          {"next_innovation", s.next_innovation},
-          {"next_node", s.next_node},
-          {"next_genome_id", s.next_genome_id},
-          {"next_species_id", s.next_species_id},
-          {"rng_state", std::to_string(s.rng_state)},
-          {"rng_increment", std::to_string(s.rng_increment)},
-          {"genomes", genomes},
-          {"species", species}};
+  json out = {{"format", kPopulationFormat},
+              {"version", kGenomeFormatVersion},
+              {"generation", s.generation},
+              {"threshold", s.threshold},
+              {"next_innovation", s.next_innovation},
+              {"next_node", s.next_node},
+              {"next_genome_id", s.next_genome_id},
+              {"next_species_id", s.next_species_id},
+              {"rng_state", std::to_string(s.rng_state)},
+              {"rng_increment", std::to_string(s.rng_increment)},
+              {"best_improved", s.best_improved},
+              {"genomes", genomes},
+              {"species", species}};
+  // before any generation was scored the best is -infinity, which JSON cannot hold
+  if (std::isfinite(s.best_fitness)) out["best_fitness"] = s.best_fitness;
+  return out;
 }
 
 Population::Saved populationFromJson(const json& j, const std::string& where) {
@@ -206,6 +211,11 @@ Population::Saved populationFromJson(const json& j, const std::string& where) {
   };
   s.rng_state = u64("rng_state");
   s.rng_increment = u64("rng_increment");
+  // the generation the population's best last improved (absent in older checkpoints: the
+  // population-wide stagnation clock then starts at the saved generation); the best itself is
+  // found again from the saved genomes' fitness when the run goes on
+  s.best_improved = j.contains("best_improved") ? f.integer<int>("best_improved") : s.generation;
+  if (j.contains("best_fitness")) s.best_fitness = f.number("best_fitness");
   const auto& genomes = f.array("genomes");
   for (std::size_t i = 0; i < genomes.size(); ++i) {
     s.genomes.push_back(genomeFromJson(genomes[i], f.path("genomes[" + std::to_string(i) + "]")));

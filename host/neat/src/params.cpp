@@ -24,6 +24,8 @@ void validate(const NeatParams& p) {
   require(p.target_species >= 0, "target_species", "0 or more");
   require(p.threshold_min > 0, "threshold_min", "positive");
   require(p.stagnation_generations >= 1, "stagnation_generations", "at least 1");
+  require(p.population_stagnation_generations >= 0, "population_stagnation_generations",
+          "0 (off) or more");
   require(p.survival_threshold > 0 && p.survival_threshold <= 1, "survival_threshold", "in (0, 1]");
   require(p.weight_max > 0, "weight_max", "positive");
   require(p.weight_init_range > 0 && p.weight_init_range <= p.weight_max, "weight_init_range",

@@ -41,7 +41,9 @@ Population::Population(const NeatParams& params, Saved saved)
       tracker_(saved.next_innovation, saved.next_node),
       next_genome_id_(saved.next_genome_id),
       next_species_id_(saved.next_species_id),
-      rng_(Rng::restore(saved.rng_state, saved.rng_increment)) {
+      rng_(Rng::restore(saved.rng_state, saved.rng_increment)),
+      best_fitness_(saved.best_fitness),
+      best_improved_(saved.best_improved) {
   validate(params_);
   for (const auto& g : genomes_) {
     if (g.inputs != params_.inputs || g.outputs != params_.outputs) {
@@ -66,6 +68,8 @@ Population::Saved Population::save() const {
   s.next_species_id = next_species_id_;
   s.rng_state = rng_.state();
   s.rng_increment = rng_.increment();
+  s.best_fitness = best_fitness_;
+  s.best_improved = best_improved_;
   return s;
 }
 
@@ -115,6 +119,10 @@ GenerationStats Population::speciate() {
     if (genomes_[i].fitness > genomes_[st.best_index].fitness) st.best_index = i;
   }
   st.best_fitness = genomes_[st.best_index].fitness;
+  if (st.best_fitness > best_fitness_) {
+    best_fitness_ = st.best_fitness;
+    best_improved_ = generation_;
+  }
   st.best_complexity = genomes_[st.best_index].complexity();
   st.mean_fitness = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
   st.mean_complexity = complexity / static_cast<double>(f.size());
@@ -136,6 +144,29 @@ int Population::offspringFor(std::vector<int>& counts) {
     const auto& s = species_[rank[r]];
     const bool stagnant = generation_ - s.last_improved >= params_.stagnation_generations;
     if (stagnant && static_cast<int>(r) >= params_.protected_species) alive[rank[r]] = 0;
+  }
+  const int stalled = params_.population_stagnation_generations;
+  if (stalled > 0 && generation_ - best_improved_ >= stalled) {
+    // the whole population stalled: the two species with the best genomes of this generation
+    // get half the offspring each, and the clock of all three restarts
+    std::vector<std::size_t> now(species_.size());
+    std::iota(now.begin(), now.end(), 0);
+    std::stable_sort(now.begin(), now.end(), [&](std::size_t a, std::size_t b) {
+      return genomes_[species_[a].members.front()].fitness >
+             genomes_[species_[b].members.front()].fitness;
+    });
+    counts.assign(species_.size(), 0);
+    const int pop = params_.population_size;
+    if (now.size() == 1) {
+      counts[now[0]] = pop;
+    } else {
+      counts[now[0]] = pop - pop / 2;
+      counts[now[1]] = pop / 2;
+      species_[now[1]].last_improved = generation_;
+    }
+    species_[now[0]].last_improved = generation_;
+    best_improved_ = generation_;
+    return pop;
   }
   // explicit fitness sharing: a species earns the sum of f / |S| over its members
   std::vector<double> share(species_.size(), 0.0);

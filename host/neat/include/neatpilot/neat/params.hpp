@@ -28,7 +28,10 @@ struct NeatParams {
   int normalise_below_genes = 20;  // N = 1 when both genomes are smaller than this
 
   int stagnation_generations = 15;
-  int protected_species = 2;         // the best species never go extinct by stagnation
+  int protected_species = 2;  // the best species never go extinct by stagnation
+  // when the population's best has not improved for this many generations, only the two best
+  // species reproduce, half the population each (the NEAT paper's rule; 0: off)
+  int population_stagnation_generations = 0;
   int elitism_min_species_size = 6;  // "more than five networks": copy the champion
   double survival_threshold = 0.2;   // fraction of each species allowed to breed
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "neatpilot/neat/genome.hpp"
@@ -51,6 +52,8 @@ class Population {
     std::int64_t next_genome_id = 0;
     std::int64_t next_species_id = 0;
     std::uint64_t rng_state = 0, rng_increment = 1;
+    double best_fitness = -std::numeric_limits<double>::infinity();  // best ever, any genome
+    int best_improved = 0;                                           // generation
   };
   Population(const NeatParams& params, Saved saved);
   Saved save() const;
@@ -80,6 +83,9 @@ class Population {
   std::int64_t next_genome_id_ = 0;
   std::int64_t next_species_id_ = 0;
   Rng rng_;
+  // the population-wide stagnation rule's memory
+  double best_fitness_ = -std::numeric_limits<double>::infinity();
+  int best_improved_ = 0;
 };
 
 }  // namespace neat
