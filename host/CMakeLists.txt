@@ -14,7 +14,6 @@ add_library(np_host_lib
   lib/src/settings_table.cpp
   lib/src/sim_config.cpp
   lib/src/telemetry_csv.cpp
-  lib/src/xor_experiment.cpp
   lib/src/episode.cpp
   lib/src/evaluation.cpp
   lib/src/generation_scoring.cpp

@@ -11,10 +11,16 @@ if(NEATPILOT_TESTS)
   target_compile_definitions(np_test_support PUBLIC
     NEATPILOT_TESTDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
 
+  # ALONE: the test links its LIBS and GoogleTest only (the NEAT core's tests prove that the
+  # library stands on its own)
   function(np_add_test name)
-    cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(T "ALONE" "" "SOURCES;LIBS" ${ARGN})
     add_executable(${name} ${T_SOURCES})
-    target_link_libraries(${name} PRIVATE ${T_LIBS} np_test_support GTest::gtest_main np_warnings)
+    if(T_ALONE)
+      target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main np_warnings)
+    else()
+      target_link_libraries(${name} PRIVATE ${T_LIBS} np_test_support GTest::gtest_main np_warnings)
+    endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endfunction()
 
@@ -34,10 +40,11 @@ if(NEATPILOT_TESTS)
     LIBS np_hil)
   # its own binary: it replaces the global operator new
   np_add_test(test_allocation SOURCES hil/allocation_test.cpp LIBS np_hil)
-  np_add_test(test_neat
+  np_add_test(test_neat ALONE
     SOURCES neat/activation_test.cpp neat/operators_test.cpp neat/network_test.cpp
             neat/population_test.cpp neat/genome_json_test.cpp neat/xor_test.cpp
-    LIBS np_neat np_host_lib)
+            neat/evolve_test.cpp
+    LIBS np_neat)
   np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp fwexport/codegen_test.cpp LIBS np_fwexport)
   np_add_test(test_host
     SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp

@@ -1,13 +1,13 @@
 #include <gtest/gtest.h>
 
-#include "neatpilot/host/xor_experiment.hpp"
 #include "neatpilot/neat/operators.hpp"
+#include "neatpilot/neat/xor_experiment.hpp"
 
 namespace {
 
 TEST(Xor, FitnessAndSuccessByHand) {
   // a hand-made XOR net: hidden = AND-ish, output = OR minus AND
-  auto p = host::xorParams();
+  auto p = neat::xorParams();
   neat::Rng rng(1);
   auto g = neat::initialGenome(p, 0, rng);
   g.nodes.push_back({4, neat::NodeKind::Hidden, neat::Activation::SteepenedSigmoid});
@@ -15,12 +15,12 @@ TEST(Xor, FitnessAndSuccessByHand) {
                    {3, 0, 4, 2.0, true}, {4, 1, 4, 2.0, true}, {5, 2, 4, -3.0, true},
                    {6, 4, 3, -4.0, true}};
   bool solved = false;
-  const double f = host::xorFitness(g, solved);
+  const double f = neat::xorFitness(g, solved);
   EXPECT_TRUE(solved);
   EXPECT_GT(f, 9.0);
   EXPECT_LE(f, 16.0);
   g.connections[6].weight = 0;  // OR, not XOR: (1,1) is wrong
-  host::xorFitness(g, solved);
+  neat::xorFitness(g, solved);
   EXPECT_FALSE(solved);
 }
 
@@ -28,15 +28,15 @@ TEST(Xor, FitnessAndSuccessByHand) {
 // than the acceptable band of shared/reference/neat.md (the paper's mean is 4,755; bench
 // reports ours). Deterministic: the same seeds give the same counts on every machine.
 TEST(Xor, SolvesEverySeed) {
-  std::vector<host::XorRun> runs;
+  std::vector<neat::XorRun> runs;
   for (std::uint64_t seed = 1; seed <= 50; ++seed) {
-    runs.push_back(host::runXor(host::xorParams(), seed, 200));
+    runs.push_back(neat::runXor(neat::xorParams(), seed, 200));
   }
-  const auto s = host::summariseXor(runs);
+  const auto s = neat::summariseXor(runs);
   EXPECT_EQ(s.failures, 0);
   EXPECT_LT(s.mean_evaluations, 10000);
   EXPECT_GE(s.mean_hidden, 1.0);  // XOR needs a hidden node
-  EXPECT_EQ(host::runXor(host::xorParams(), 3, 200).evaluations, runs[2].evaluations);
+  EXPECT_EQ(neat::runXor(neat::xorParams(), 3, 200).evaluations, runs[2].evaluations);
 }
 
 }  // namespace

@@ -15,9 +15,9 @@
 #include "neatpilot/host/export_pilot.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
 #include "neatpilot/host/trainer.hpp"
-#include "neatpilot/host/xor_experiment.hpp"
 #include "neatpilot/neat/network.hpp"
 #include "neatpilot/neat/operators.hpp"
+#include "neatpilot/neat/xor_experiment.hpp"
 
 namespace host {
 
@@ -66,20 +66,20 @@ nlohmann::json benchNetwork(int hidden, std::uint64_t activations) {
 }
 
 nlohmann::json benchXor(int seeds) {
-  std::vector<XorRun> runs;
+  std::vector<neat::XorRun> runs;
   const auto t0 = std::chrono::steady_clock::now();
   for (int s = 1; s <= seeds; ++s) {
-    runs.push_back(runXor(xorParams(), static_cast<std::uint64_t>(s), 200));
+    runs.push_back(neat::runXor(neat::xorParams(), static_cast<std::uint64_t>(s), 200));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto sum = summariseXor(runs);
+  const auto sum = neat::summariseXor(runs);
   // the same seeds with NEAT's reference tie rule (neat.ties_prefer_smaller), in the same run
-  auto ties = xorParams();
+  auto ties = neat::xorParams();
   ties.ties_prefer_smaller = true;
-  std::vector<XorRun> tie_runs;
+  std::vector<neat::XorRun> tie_runs;
   for (int s = 1; s <= seeds; ++s)
-    tie_runs.push_back(runXor(ties, static_cast<std::uint64_t>(s), 200));
-  const auto tie_sum = summariseXor(tie_runs);
+    tie_runs.push_back(neat::runXor(ties, static_cast<std::uint64_t>(s), 200));
+  const auto tie_sum = neat::summariseXor(tie_runs);
   return {{"xor_ties_prefer_smaller_mean_evaluations", tie_sum.mean_evaluations},
           {"xor_ties_prefer_smaller_failures", tie_sum.failures},
           {"xor_runs", sum.runs},

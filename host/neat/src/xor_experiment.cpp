@@ -1,16 +1,17 @@
-#include "neatpilot/host/xor_experiment.hpp"
+#include "neatpilot/neat/xor_experiment.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "neatpilot/neat/evolve.hpp"
 #include "neatpilot/neat/network.hpp"
 #include "neatpilot/neat/population.hpp"
 
-namespace host {
+namespace neat {
 
-neat::NeatParams xorParams() {
-  neat::NeatParams p;
+NeatParams xorParams() {
+  NeatParams p;
   p.population_size = 150;
   p.inputs = 2;
   p.outputs = 1;
@@ -25,10 +26,10 @@ neat::NeatParams xorParams() {
   return p;
 }
 
-double xorFitness(const neat::Genome& g, bool& solved) {
+double xorFitness(const Genome& g, bool& solved) {
   static constexpr std::array<std::array<double, 3>, 4> kCases{
       {{0, 0, 0}, {0, 1, 1}, {1, 0, 1}, {1, 1, 0}}};
-  neat::Network net(g);
+  Network net(g);
   double error = 0;
   solved = true;
   for (const auto& c : kCases) {
@@ -41,29 +42,47 @@ double xorFitness(const neat::Genome& g, bool& solved) {
   return (4.0 - error) * (4.0 - error);
 }
 
-XorRun runXor(const neat::NeatParams& params, std::uint64_t seed, int max_generations) {
-  neat::Population pop(params, seed);
-  XorRun run;
-  for (int gen = 0; gen < max_generations; ++gen) {
-    auto& genomes = pop.genomes();
+namespace {
+
+// The task as a user of the library writes it: score a generation, note the first solution
+class XorEvaluator final : public Evaluator {
+ public:
+  explicit XorEvaluator(int population_size) : population_size_(population_size) {}
+  bool evaluate(std::span<Genome> genomes, int generation) override {
     for (std::size_t i = 0; i < genomes.size(); ++i) {
       bool solved = false;
       genomes[i].fitness = xorFitness(genomes[i], solved);
       genomes[i].evaluated = true;
       if (solved && !run.solved) {
         run.solved = true;
-        run.generations = gen + 1;
-        run.evaluations = static_cast<std::int64_t>(params.population_size) * gen +
+        run.generations = generation + 1;
+        run.evaluations = static_cast<std::int64_t>(population_size_) * generation +
                           static_cast<std::int64_t>(i) + 1;
         run.hidden_nodes = genomes[i].hiddenCount();
         run.enabled_connections =
             genomes[i].complexity() - static_cast<int>(genomes[i].nodes.size());
       }
     }
-    if (run.solved) return run;
-    pop.speciate();
-    pop.reproduce();
+    return true;
   }
+  XorRun run;
+
+ private:
+  int population_size_;
+};
+
+}  // namespace
+
+XorRun runXor(const NeatParams& params, std::uint64_t seed, int max_generations) {
+  Population pop(params, seed);
+  XorEvaluator xor_task(params.population_size);
+  EvolveCallbacks stop_when_solved;
+  stop_when_solved.on_generation = [&](const Population&, const GenerationStats&) {
+    return !xor_task.run.solved;
+  };
+  evolve(pop, xor_task, max_generations, stop_when_solved);
+  if (xor_task.run.solved) return xor_task.run;
+  XorRun run;
   run.generations = max_generations;
   run.evaluations = static_cast<std::int64_t>(params.population_size) * max_generations;
   return run;
@@ -92,4 +111,4 @@ XorSummary summariseXor(const std::vector<XorRun>& runs) {
   return s;
 }
 
-}  // namespace host
+}  // namespace neat

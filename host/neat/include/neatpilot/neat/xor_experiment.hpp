@@ -1,4 +1,5 @@
-// XOR, the NEAT paper's first check of the method: counted the way the paper counts it
+// XOR, the NEAT paper's first check of the method and the library's example task (written on
+// evolve(), as a user would write theirs): counted the way the paper counts it
 // (a run is solved by the first network that classifies all four cases, and its cost is
 // population * (generations before) + its index in the generation).
 #pragma once
@@ -9,13 +10,13 @@
 #include "neatpilot/neat/genome.hpp"
 #include "neatpilot/neat/params.hpp"
 
-namespace host {
+namespace neat {
 
 /// The paper's XOR setting: population 150, two inputs plus bias, one output.
-neat::NeatParams xorParams();
+NeatParams xorParams();
 
 /// (4 - sum |error|)^2 over the four cases; `solved` when every output is on the right side of 0.5.
-double xorFitness(const neat::Genome& g, bool& solved);
+double xorFitness(const Genome& g, bool& solved);
 
 struct XorRun {
   bool solved = false;
@@ -25,7 +26,7 @@ struct XorRun {
   int enabled_connections = 0;
 };
 
-XorRun runXor(const neat::NeatParams& params, std::uint64_t seed, int max_generations);
+XorRun runXor(const NeatParams& params, std::uint64_t seed, int max_generations);
 
 struct XorSummary {
   int runs = 0, failures = 0;
@@ -34,4 +35,4 @@ struct XorSummary {
 };
 XorSummary summariseXor(const std::vector<XorRun>& runs);
 
-}  // namespace host
+}  // namespace neat
