@@ -45,6 +45,15 @@ if(NEATPILOT_TESTS)
             neat/population_test.cpp neat/genome_json_test.cpp neat/xor_test.cpp
             neat/evolve_test.cpp
     LIBS np_neat)
+  # the installed library, found by another project's find_package (a sanitizer build's
+  # library needs the sanitizer runtime, which the consumer does not link)
+  if(NOT NEATPILOT_SANITIZE)
+    add_test(NAME NeatConsumer.BuildsAgainstTheInstalledLibrary
+      COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/neat_consumer -DGENERATOR=${CMAKE_GENERATOR}
+              -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/neat/consumer_test.cmake)
+    set_tests_properties(NeatConsumer.BuildsAgainstTheInstalledLibrary PROPERTIES TIMEOUT 300)
+  endif()
   np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp fwexport/codegen_test.cpp LIBS np_fwexport)
   np_add_test(test_host
     SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp
