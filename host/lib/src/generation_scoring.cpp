@@ -21,7 +21,7 @@ struct EpisodeScore {
 };
 
 // every job flown on `runners.size()` threads; results by job index
-std::vector<EpisodeScore> flyAll(Runners& runners, const std::vector<neat::Genome>& genomes,
+std::vector<EpisodeScore> flyAll(Runners& runners, std::span<const neat::Genome> genomes,
                                  const std::vector<Job>& jobs, const std::atomic<bool>* stop) {
   std::vector<EpisodeScore> out(jobs.size());
   std::atomic<std::size_t> next{0};
@@ -65,7 +65,7 @@ bool allFlown(const std::vector<EpisodeScore>& scores) {
 }
 
 // the `count` genomes with the best fitness, best first (ties: the lower index)
-std::vector<std::size_t> topGenomes(const std::vector<neat::Genome>& genomes, int count) {
+std::vector<std::size_t> topGenomes(std::span<const neat::Genome> genomes, int count) {
   std::vector<std::size_t> order(genomes.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -78,7 +78,7 @@ std::vector<std::size_t> topGenomes(const std::vector<neat::Genome>& genomes, in
 }  // namespace
 
 GenerationScores scoreGeneration(Runners& runners, const TrainingSetup& setup,
-                                 const std::vector<neat::Genome>& genomes, int generation,
+                                 std::span<const neat::Genome> genomes, int generation,
                                  const std::atomic<bool>* stop) {
   // common random numbers: the same K episodes for every genome of this generation
   const auto k = static_cast<std::size_t>(setup.trials);
@@ -118,7 +118,7 @@ GenerationScores scoreGeneration(Runners& runners, const TrainingSetup& setup,
 }
 
 ValidationResult validateBest(Runners& runners, const TrainingSetup& setup,
-                              const std::vector<neat::Genome>& genomes,
+                              std::span<const neat::Genome> genomes,
                               const std::vector<std::uint64_t>& seeds,
                               const std::atomic<bool>* stop) {
   ValidationResult r;

@@ -18,6 +18,7 @@
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/host/run_lock.hpp"
 #include "neatpilot/host/telemetry_csv.hpp"
+#include "neatpilot/neat/evolve.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 
 namespace host {
@@ -81,6 +82,30 @@ std::string speciesColumns(const neat::Population& pop) {
   }
   return sizes + "," + ages;
 }
+
+// One generation's episodes on the runners: the task neat::evolve() runs
+class EpisodeEvaluator final : public neat::Evaluator {
+ public:
+  EpisodeEvaluator(Runners& runners, const TrainingSetup& setup, const std::atomic<bool>* stop)
+      : runners_(runners), setup_(setup), stop_(stop) {}
+  bool evaluate(std::span<neat::Genome> genomes, int generation) override {
+    started = clock_type::now();
+    scores = scoreGeneration(runners_, setup_, genomes, generation, stop_);
+    if (scores.interrupted) return false;
+    for (std::size_t g = 0; g < genomes.size(); ++g) {
+      genomes[g].fitness = scores.fitness[g];
+      genomes[g].evaluated = true;
+    }
+    return true;
+  }
+  GenerationScores scores;
+  clock_type::time_point started;
+
+ private:
+  Runners& runners_;
+  const TrainingSetup& setup_;
+  const std::atomic<bool>* stop_;
+};
 
 std::string num(double v) {
   char buf[64];
@@ -228,21 +253,14 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   const auto validation_seeds = validationEpisodeSeeds(setup);
   double wall_sum = 0;
   int timed = 0;
-  while (pop->generation() < total) {
-    const int gen = pop->generation();
-    const auto gen_start = clock_type::now();
-    auto& genomes = pop->genomes();
-    const auto scores = scoreGeneration(runners, setup, genomes, gen, o.stop);
-    if (scores.interrupted) {
-      result.interrupted = true;
-      break;
-    }
+  EpisodeEvaluator episodes(runners, setup, o.stop);
+  neat::EvolveCallbacks each;
+  each.on_generation = [&](const neat::Population& population, const neat::GenerationStats& st) {
+    const int gen = population.generation();
+    const auto& genomes = population.genomes();
+    const auto& scores = episodes.scores;
     GenerationReport r;
     r.generations_total = total;
-    for (std::size_t g = 0; g < genomes.size(); ++g) {
-      genomes[g].fitness = scores.fitness[g];
-      genomes[g].evaluated = true;
-    }
     r.completed = scores.completed;
     r.hovering = scores.hovering;
     r.crashes = scores.crashes;
@@ -258,7 +276,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       validated = validateBest(runners, setup, genomes, validation_seeds, o.stop);
       if (validated.interrupted) {
         result.interrupted = true;
-        break;
+        return false;
       }
       evaluations += validated.episodes;
       const auto& v = validated.score;
@@ -267,7 +285,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     }
     const auto& best_validated = validated.best;
     const auto& best_score = validated.score;
-    r.stats = pop->speciate();
+    r.stats = st;
     r.evaluations = evaluations;
     if (best_validated) {
       const auto& best = genomes[*best_validated];
@@ -287,11 +305,10 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     r.champion_fitness = champion.pilot.genome.fitness;
     r.champion_validation = champion.pilot.validation;
     r.validation_best = best_score;
-    r.wall_s = std::chrono::duration<double>(clock_type::now() - gen_start).count();
+    r.wall_s = std::chrono::duration<double>(clock_type::now() - episodes.started).count();
     wall_sum += r.wall_s;
     ++timed;
     r.eta_s = wall_sum / timed * (total - gen - 1);
-    const auto& st = r.stats;
     appendLine(generations_csv,
                std::to_string(gen) + "," + num(st.best_fitness) + "," + num(st.mean_fitness) + "," +
                    num(st.median_fitness) + "," + std::to_string(r.completed) + "," +
@@ -300,16 +317,21 @@ TrainResult train(const Config& given, const TrainOptions& o) {
                    "," + std::to_string(r.alignment_events) + "," + num(st.mean_complexity) + "," +
                    std::to_string(st.best_complexity) + "," + std::to_string(st.species) + "," +
                    num(st.compatibility_threshold) + "," + std::to_string(evaluations) + "," +
-                   validation_columns + "," + speciesColumns(*pop));
+                   validation_columns + "," + speciesColumns(population));
     appendLine(timing_csv,
                std::to_string(gen) + "," + num(r.wall_s) + "," +
                    num(r.wall_s > 0 ? static_cast<double>(scores.episodes) / r.wall_s : 0.0));
     result.last_hovering = r.hovering;
     if (o.on_generation) o.on_generation(r);
-    pop->reproduce();
-    if (pop->generation() % every == 0 || pop->generation() == total) {
-      writeCheckpoint(checkpoint_path, *pop, champion, evaluations);
+    return true;
+  };
+  each.on_bred = [&](const neat::Population& population) {
+    if (population.generation() % every == 0 || population.generation() == total) {
+      writeCheckpoint(checkpoint_path, population, champion, evaluations);
     }
+  };
+  if (neat::evolve(*pop, episodes, total, each).stopped && episodes.scores.interrupted) {
+    result.interrupted = true;
   }
 
   result.generations_done = pop->generation();

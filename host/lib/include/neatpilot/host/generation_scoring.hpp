@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "neatpilot/host/episode_runner.hpp"
@@ -27,7 +28,7 @@ struct GenerationScores {
 };
 
 GenerationScores scoreGeneration(Runners& runners, const TrainingSetup& setup,
-                                 const std::vector<neat::Genome>& genomes, int generation,
+                                 std::span<const neat::Genome> genomes, int generation,
                                  const std::atomic<bool>* stop);
 
 struct ValidationResult {
@@ -39,7 +40,7 @@ struct ValidationResult {
 
 /// The `setup.validation_top` genomes with the best fitness fly every seed in `seeds`.
 ValidationResult validateBest(Runners& runners, const TrainingSetup& setup,
-                              const std::vector<neat::Genome>& genomes,
+                              std::span<const neat::Genome> genomes,
                               const std::vector<std::uint64_t>& seeds,
                               const std::atomic<bool>* stop);
 
