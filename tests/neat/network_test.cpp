@@ -123,4 +123,16 @@ TEST(Network, NodesSumTheirSourcesInTheOrderTheyAreReady) {
   EXPECT_EQ(order, (std::vector<std::uint32_t>{0, 2, 5, 4}));
 }
 
+#ifndef NDEBUG
+// a debug build stops on spans too short for the network (release builds do not check)
+TEST(NetworkDeathTest, ShortSpansStopADebugBuild) {
+  auto g = bare(3, 2);
+  neat::Network net(g);
+  std::array<double, 2> two{};
+  std::array<double, 3> three{};
+  EXPECT_DEATH(net.activate(two, two), "too few inputs");
+  EXPECT_DEATH(net.activate(three, std::span<double>(three.data(), 1)), "too few outputs");
+}
+#endif
+
 }  // namespace

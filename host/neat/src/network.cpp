@@ -1,6 +1,7 @@
 #include "neatpilot/neat/network.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <stdexcept>
 
 namespace neat {
@@ -90,6 +91,9 @@ void Network::reset() {
 }
 
 void Network::activate(std::span<const double> in, std::span<double> out) {
+  // checked in debug builds only: the closed loop calls this every pilot period
+  assert(in.size() >= static_cast<std::size_t>(inputs_) && "too few inputs");
+  assert(out.size() >= output_slot_.size() && "too few outputs");
   double* v = values_.data();
   // inputs saturate where ReLU and identity nodes do: the exported code's Q16.16 range
   for (int i = 0; i < inputs_; ++i) {

@@ -21,7 +21,7 @@ class Network {
   explicit Network(const Genome& g);
 
   /// `in` has inputs() values (the bias is added here), each saturated at +-kUnboundedLimit;
-  /// `out` gets outputs() values.
+  /// `out` gets outputs() values. Shorter spans are a bug, caught by an assertion in debug builds.
   void activate(std::span<const double> in, std::span<double> out);
   void reset();
 
