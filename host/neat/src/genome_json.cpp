@@ -211,9 +211,8 @@ Population::Saved populationFromJson(const json& j, const std::string& where) {
   };
   s.rng_state = u64("rng_state");
   s.rng_increment = u64("rng_increment");
-  // the generation the population's best last improved (absent in older checkpoints: the
-  // population-wide stagnation clock then starts at the saved generation); the best itself is
-  // found again from the saved genomes' fitness when the run goes on
+  // the population-wide stagnation clock: the best fitness so far and the generation it last
+  // improved (absent in older checkpoints: the clock then starts at the saved generation)
   s.best_improved = j.contains("best_improved") ? f.integer<int>("best_improved") : s.generation;
   if (j.contains("best_fitness")) s.best_fitness = f.number("best_fitness");
   const auto& genomes = f.array("genomes");
