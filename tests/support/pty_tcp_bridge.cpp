@@ -79,6 +79,8 @@ void PtyTcpBridge::relay() {
       if (n > 0) {
         to_port_ += static_cast<std::uint64_t>(n);
         if (!writeAll(socket_, buf.data(), static_cast<std::size_t>(n))) return;
+      } else {
+        ::usleep(2000);  // EIO: the last process closed the device
       }
     } else if (fds[0].revents & (POLLHUP | POLLERR)) {
       // no process holds the device open (between two runs): wait for the next one
