@@ -76,7 +76,7 @@ int runFly(int argc, char** argv) {
   CommonOptions common;
   std::string fc = "loopback", pilot_name = "baseline", telemetry_path;
   double duration = 0;
-  std::uint64_t seed = 1;
+  std::int64_t seed = 1;  // signed, so that a negative seed is refused rather than wrapped
   bool provision = false, props_off = false;
   po::options_description desc("fly options");
   addCommonOptions(desc, common);
@@ -100,6 +100,7 @@ int runFly(int argc, char** argv) {
   }
   requireGiven(vm, "duration", std::isfinite(duration) && duration > 0,
                "a number of seconds above 0");
+  requireGiven(vm, "seed", seed >= 0, "0 or more");
   auto config = setUp(common);
   if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
   auto choice = choosePilot(pilot_name, fc, config);
@@ -117,7 +118,7 @@ int runFly(int argc, char** argv) {
   spdlog::info("fly: {} with the {} pilot on {}, {} s", conditions.model.spec.name, pilot_name,
                backend.describe(), spec.duration_s);
   const auto outcome =
-      flier.fly(*pilot, seed, telemetry.get(), &interruptFlag(),
+      flier.fly(*pilot, static_cast<std::uint64_t>(seed), telemetry.get(), &interruptFlag(),
                 props_off ? nullptr : "remove the propellers, then run again with --props-off");
   const auto& result = outcome.session;
   if (telemetry) telemetry->finish();

@@ -159,6 +159,7 @@ TEST(Cli, OutOfRangeNumbersAreRefusedNotReplaced) {
       {"fly", "--duration", "-5"},
       {"fly", "--duration", "0"},
       {"fly", "--duration", "nan"},
+      {"fly", "--seed", "-1"},
       {"train", "--out", "x", "--generations", "0"},
       {"train", "--out", "x", "--seed", "-1"},
       {"train", "--out", "x", "--threads", "0"},
