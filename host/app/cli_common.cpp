@@ -3,6 +3,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
 
 #include "neatpilot/host/fc_address.hpp"
@@ -39,6 +42,20 @@ void requireGiven(const po::variables_map& vm, const char* name, bool ok, const 
   if (vm.count(name) && !vm[name].defaulted() && !ok) {
     throw host::UsageError(std::string("--") + name + ": must be " + what);
   }
+}
+
+std::uint64_t parseSeed(const std::string& text) {
+  const bool digits =
+      !text.empty() && text.size() <= 20 &&
+      std::all_of(text.begin(), text.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  if (digits) {
+    errno = 0;
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+    if (errno == 0 && end == text.c_str() + text.size()) return static_cast<std::uint64_t>(v);
+  }
+  throw host::UsageError("--seed: must be a whole number from 0 to 18446744073709551615, not '" +
+                         text + "'");
 }
 
 host::Config setUp(const CommonOptions& c) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ po::variables_map parse(int argc, char** argv, const po::options_description& de
 /// Throws UsageError ("--NAME: must be WHAT") when the user gave option NAME and `ok` is false:
 /// a number outside its range is refused, never replaced by the default.
 void requireGiven(const po::variables_map& vm, const char* name, bool ok, const char* what);
+/// A --seed given as text: decimal digits only, 0 .. 2^64 - 1; anything else is a UsageError.
+std::uint64_t parseSeed(const std::string& text);
 
 host::Config setUp(const CommonOptions& common);
 

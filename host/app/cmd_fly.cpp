@@ -76,7 +76,8 @@ int runFly(int argc, char** argv) {
   CommonOptions common;
   std::string fc = "loopback", pilot_name = "baseline", telemetry_path;
   double duration = 0;
-  std::int64_t seed = 1;  // signed, so that a negative seed is refused rather than wrapped
+  // read as text: episode seeds span all 64 bits, and the number parser would wrap "-1"
+  std::string seed_text = "1";
   bool provision = false, props_off = false;
   po::options_description desc("fly options");
   addCommonOptions(desc, common);
@@ -85,8 +86,9 @@ int runFly(int argc, char** argv) {
       "pilot", po::value(&pilot_name)->default_value("baseline"),
       "baseline, genome:FILE (a champion.json of train), or exported:DIR (neatpilot export)")(
       "duration", po::value(&duration), "seconds to fly (default scenario.duration_s)")(
-      "seed", po::value(&seed)->default_value(1), "seed of the episode's randomness")(
-      "telemetry", po::value(&telemetry_path), "write telemetry rows to this CSV file")(
+      "seed", po::value(&seed_text)->default_value("1"),
+      "seed of the episode's randomness, 0 .. 2^64 - 1")("telemetry", po::value(&telemetry_path),
+                                                         "write telemetry rows to this CSV file")(
       "provision", po::bool_switch(&provision), "set a missing ARM range on the FC over MSP")(
       "props-off", po::bool_switch(&props_off),
       "confirm the propellers are off: needed to arm a real FC");
@@ -100,7 +102,7 @@ int runFly(int argc, char** argv) {
   }
   requireGiven(vm, "duration", std::isfinite(duration) && duration > 0,
                "a number of seconds above 0");
-  requireGiven(vm, "seed", seed >= 0, "0 or more");
+  const std::uint64_t seed = parseSeed(seed_text);
   auto config = setUp(common);
   if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
   auto choice = choosePilot(pilot_name, fc, config);
@@ -118,7 +120,7 @@ int runFly(int argc, char** argv) {
   spdlog::info("fly: {} with the {} pilot on {}, {} s", conditions.model.spec.name, pilot_name,
                backend.describe(), spec.duration_s);
   const auto outcome =
-      flier.fly(*pilot, static_cast<std::uint64_t>(seed), telemetry.get(), &interruptFlag(),
+      flier.fly(*pilot, seed, telemetry.get(), &interruptFlag(),
                 props_off ? nullptr : "remove the propellers, then run again with --props-off");
   const auto& result = outcome.session;
   if (telemetry) telemetry->finish();

@@ -247,6 +247,25 @@ TEST_F(TrainTest, RefusesWhatItCannotUse) {
   EXPECT_NE(r.err.find("config.ini"), std::string::npos) << r.err;
   r = nptest::runProcess({NEATPILOT_EXE, "train", "--resume", (root_ / "nothing").string()});
   EXPECT_EQ(r.exit_code, 2);
+  // a config.ini edited since the run began is refused, the run left as it was
+  {
+    const auto ini = fs::path(dir) / "config.ini";
+    const auto text = read(ini);
+    const auto at = text.find("population_size = 12");
+    ASSERT_NE(at, std::string::npos);
+    std::string edited = text;
+    edited.replace(at, 20, "population_size = 13");
+    std::ofstream(ini, std::ios::binary) << edited;
+    const auto checkpoint = read(fs::path(dir) / "checkpoint.json");
+    r = nptest::runProcess({NEATPILOT_EXE, "train", "--resume", dir, "--generations", "2"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("not the configuration this run was made with"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(read(fs::path(dir) / "checkpoint.json"), checkpoint);
+    std::ofstream(ini, std::ios::binary) << text;  // restored, it resumes
+    r = nptest::runProcess({NEATPILOT_EXE, "train", "--resume", dir, "--generations", "2"}, 120);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
   r = train((root_ / "bad").string(), {"--set", "neat.activation=softmax"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("neat.activation"), std::string::npos) << r.err;

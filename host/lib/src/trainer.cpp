@@ -122,10 +122,11 @@ struct Checkpoint {
   neat::Population::Saved population;
   Champion champion;
   std::int64_t evaluations = 0;
+  std::string config_ini;  // the configuration the run was made with (empty: an older checkpoint)
 };
 
 void writeCheckpoint(const fs::path& p, const neat::Population& pop, const Champion& champ,
-                     std::int64_t evaluations) {
+                     std::int64_t evaluations, const std::string& config_ini) {
   nlohmann::json champion = nullptr;
   if (champ.present) {
     const auto& v = champ.pilot.validation;
@@ -138,11 +139,10 @@ void writeCheckpoint(const fs::path& p, const neat::Population& pop, const Champ
                   {"fitness", v.fitness}}},
                 {"genome", neat::genomeToJson(champ.pilot.genome)}};
   }
-  const nlohmann::json j{{"format", kCheckpointFormat},
-                         {"version", kCheckpointVersion},
-                         {"evaluations", evaluations},
-                         {"champion", champion},
-                         {"population", neat::populationToJson(pop.save())}};
+  const nlohmann::json j{
+      {"format", kCheckpointFormat}, {"version", kCheckpointVersion},
+      {"evaluations", evaluations},  {"config", config_ini},
+      {"champion", champion},        {"population", neat::populationToJson(pop.save())}};
   writeFileAtomically(p.string(), j.dump() + "\n");
 }
 
@@ -162,6 +162,8 @@ Checkpoint readCheckpoint(const fs::path& p, const PilotIo& io) {
     fail("version must be " + std::to_string(kCheckpointVersion));
   }
   Checkpoint c;
+  if (j.contains("config") && j["config"].is_string())
+    c.config_ini = j["config"].get<std::string>();
   if (!j.contains("evaluations") || !j["evaluations"].is_number_integer()) {
     fail("evaluations is missing");
   }
@@ -206,6 +208,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   const fs::path timing_csv = dir / "timing.csv";
   const fs::path champion_path = dir / "champion.json";
   const Config config = o.resume ? runConfig(o.out_dir) : given;
+  const std::string config_ini = config.toIni();
   const TrainingSetup setup = trainingSetupFrom(config, config.getString("train.fc"));
   const int total = o.generations > 0 ? o.generations : config.getInt("train.generations");
   if (o.threads < 1) throw UsageError("--threads must be at least 1");
@@ -222,6 +225,13 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       throw UsageError(o.out_dir + " has no checkpoint.json to resume from");
     }
     auto cp = readCheckpoint(checkpoint_path, setup.io);
+    // a config.ini edited since the run began would continue a different run than it started
+    if (!cp.config_ini.empty() && cp.config_ini != config_ini) {
+      throw UsageError(o.out_dir +
+                       "/config.ini is not the configuration this run was made with; "
+                       "restore it, or start a new run with --config " +
+                       o.out_dir + "/config.ini --out NEWDIR");
+    }
     pop = std::make_unique<neat::Population>(setup.neat, std::move(cp.population));
     champion = std::move(cp.champion);
     evaluations = cp.evaluations;
@@ -232,7 +242,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       throw UsageError(o.out_dir + " already holds a run; continue it with --resume " + o.out_dir +
                        " or choose another --out");
     }
-    writeFileAtomically((dir / "config.ini").string(), config.toIni());
+    writeFileAtomically((dir / "config.ini").string(), config_ini);
     writeFileAtomically(generations_csv.string(), std::string(kGenerationsHeader) + "\n");
     writeFileAtomically(timing_csv.string(), std::string(kTimingHeader) + "\n");
     pop = std::make_unique<neat::Population>(setup.neat, setup.seed);
@@ -242,7 +252,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       seeds += std::to_string(i) + "," + std::to_string(held_out[i]) + "\n";
     }
     writeFileAtomically((dir / "validation_seeds.csv").string(), seeds);
-    writeCheckpoint(checkpoint_path, *pop, champion, evaluations);
+    writeCheckpoint(checkpoint_path, *pop, champion, evaluations, config_ini);
   }
 
   std::vector<std::unique_ptr<EpisodeRunner>> runners;
@@ -327,7 +337,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   };
   each.on_bred = [&](const neat::Population& population) {
     if (population.generation() % every == 0 || population.generation() == total) {
-      writeCheckpoint(checkpoint_path, population, champion, evaluations);
+      writeCheckpoint(checkpoint_path, population, champion, evaluations, config_ini);
     }
   };
   if (neat::evolve(*pop, episodes, total, each).stopped && episodes.scores.interrupted) {
