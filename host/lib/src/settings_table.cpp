@@ -197,11 +197,11 @@ constexpr std::array kSettings{
                 "N = 1 in the distance when both genomes have fewer genes"},
     SettingSpec{"neat.per_node_activation", T::Bool, "false", 0, 0, "",
                 "hidden nodes may carry their own activation function"},
+    SettingSpec{"neat.population_size", T::Int, "40", 2, 100000, "genomes",
+                "genomes per generation (the quadcopter paper: 40)"},
     SettingSpec{"neat.population_stagnation_generations", T::Int, "0", 0, 100000, "generations",
                 "when the best genome has not improved for this long, only the two best species "
                 "reproduce (the NEAT paper: 20; 0: off)"},
-    SettingSpec{"neat.population_size", T::Int, "40", 2, 100000, "genomes",
-                "genomes per generation (the quadcopter paper: 40)"},
     SettingSpec{"neat.protected_species", T::Int, "2", 0, 1000, "species",
                 "the best species by best-ever fitness never die of stagnation"},
     SettingSpec{"neat.recurrent", T::Bool, "false", 0, 0, "",
