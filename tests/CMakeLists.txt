@@ -31,7 +31,7 @@ if(NEATPILOT_TESTS)
     LIBS np_msp np_msp_serial util)
   np_add_test(test_sim
     SOURCES sim/frames_test.cpp sim/airframe_test.cpp sim/rotors_test.cpp sim/simulator_test.cpp
-            sim/noise_test.cpp
+            sim/noise_test.cpp sim/imu_average_test.cpp
     LIBS np_sim)
   np_add_test(test_hil
     SOURCES hil/inav_units_test.cpp hil/flight_math_test.cpp hil/flight_core_test.cpp

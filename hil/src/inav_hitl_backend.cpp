@@ -195,14 +195,6 @@ void InavHitlBackend::pollArming() {
 std::string InavHitlBackend::armingBlockers() const {
   std::string names;
   for (const auto& n : msp::inavArmingFlagNames(blocking_)) names += (names.empty() ? "" : " ") + n;
-  // seen on INAV 9 SITL fresh from boot: at 100 Hz the accelerometer samples spread too widely
-  // for INAV's gravity calibration, which never ends; at 200 Hz and faster it does
-  constexpr std::uint32_t kCalibrating = 1u << 9;  // SENSORS_CALIBRATING
-  if (sitl_ && (blocking_ & kCalibrating) && options_.period_s > 0.0055) {
-    names +=
-        " (a SITL fresh from boot calibrates only on HITL at 200 Hz or faster: "
-        "--set hitl.period_ms=2, as --fc inav-sitl does)";
-  }
   if (blocking_ == 0 && unsettled_altitude_m_ != 0) {
     char text[64];
     std::snprintf(text, sizeof text, "INAV's altitude estimate, %.2f m on the ground",

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "neatpilot/sim/decimator.hpp"
+#include "neatpilot/sim/imu_average.hpp"
 
 namespace hil {
 namespace {
@@ -159,6 +160,9 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   const auto wall_start = clock::now();
   auto last_exchange = wall_start;
   Decimator pilot_clock(pilot_every), fc_clock(fc_every), telemetry_clock(telemetry_every);
+  // an FC slower than the physics reads the accelerometer's mean over its period
+  const bool average_imu = fc_every > 1;
+  sim::ImuAverage imu_average;
 
   for (std::uint64_t k = 0; k < steps; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) {
@@ -183,8 +187,12 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
         fc.sendRc(rcFrame(sticks, throttle, aux1));
       }
       if (fc_due) {
-        FcSensors sensors{s.imu.sample,        s.attitude,   s.position_m.z(),
-                          s.battery.voltage_v, s.position_m, s.velocity_mps};
+        FcSensors sensors{average_imu ? imu_average.take(s.imu.sample) : s.imu.sample,
+                          s.attitude,
+                          s.position_m.z(),
+                          s.battery.voltage_v,
+                          s.position_m,
+                          s.velocity_mps};
         if (fc.lockstep()) {
           out = fc.exchange(sensors);  // no clock reads: in lockstep time is the step count
         } else {
@@ -229,6 +237,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
 
     sim.step(out.motors);
     const auto& n = sim.state();
+    if (average_imu) imu_average.add(n.imu.sample);
     result.flown_s = n.time_s;
     if (n.diverged) {
       result.end = SessionEnd::Diverged;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include "../sim/sim_fixtures.hpp"
 #include "neatpilot/hil/baseline_pilot.hpp"
@@ -342,6 +343,58 @@ class ScriptedFc final : public hil::FcBackend {
  private:
   int arm_at_, disarm_at_, n_ = 0;
 };
+
+// an FC that never arms and keeps the vertical accelerometer readings it was sent
+class AccRecordingFc final : public hil::FcBackend {
+ public:
+  explicit AccRecordingFc(double period_s) : period_s_(period_s) {}
+  std::string describe() const override { return "recording"; }
+  bool lockstep() const override { return true; }
+  double periodS() const override { return period_s_; }
+  void start() override {}
+  hil::FcOutput exchange(const hil::FcSensors& s) override {
+    acc_z.push_back(s.imu.specific_force_mps2.z());
+    return {};
+  }
+  void sendRc(std::span<const std::uint16_t>) override {}
+  void stop() noexcept override {}
+  msp::ClientStats linkStats() const override { return {}; }
+  bool mayDriveRealMotors() const override { return false; }
+  std::vector<double> acc_z;
+
+ private:
+  double period_s_;
+};
+
+double spreadAfter(const std::vector<double>& v, std::size_t skip) {
+  double sum = 0, sq = 0;
+  for (std::size_t i = skip; i < v.size(); ++i) sum += v[i], sq += v[i] * v[i];
+  const double n = static_cast<double>(v.size() - skip);
+  return std::sqrt(sq / n - (sum / n) * (sum / n));
+}
+
+TEST(Session, AnFcSlowerThanThePhysicsReadsTheImuMeanOverItsPeriod) {
+  Rig r;
+  r.env.imu.acc_noise_density = 0.004;  // 0.126 m/s^2 per sample at 1 kHz
+  sim::Simulator noisy{r.model, r.env};
+  sim::InitialPose p;
+  p.position_m = {0, 0, 0.1};
+  hil::SessionSpec spec;
+  spec.duration_s = 20;
+  spec.arm_at_s = 100;
+  hil::CentredSticksPilot pilot;
+  AccRecordingFc every_step(0.001), every_tenth(0.01);
+  noisy.reset(p, 3);
+  hil::runSession(noisy, every_step, pilot, spec, nullptr, nullptr);
+  noisy.reset(p, 3);
+  hil::runSession(noisy, every_tenth, pilot, spec, nullptr, nullptr);
+  ASSERT_EQ(every_tenth.acc_z.size(), 2000u);
+  // past the touchdown, the sensor sits still: what spreads is the noise
+  const double full_rate = spreadAfter(every_step.acc_z, 2000);
+  const double tenth = spreadAfter(every_tenth.acc_z, 200);
+  EXPECT_NEAR(full_rate, 0.004 * std::sqrt(1000.0), 0.01);
+  EXPECT_NEAR(tenth / full_rate, 1 / std::sqrt(10.0), 0.05);
+}
 
 TEST(SessionEnd, AnFcThatLetsGoOrNeverArmsIsNeverACompletedFlight) {
   Rig r;

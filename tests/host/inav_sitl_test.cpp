@@ -26,9 +26,14 @@ class InavSitl : public ::testing::Test {
            ("neatpilot_inav_sitl_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
+    bin_ = bin;
+    startSitl();
+  }
+  // a SITL fresh from boot, on the eeprom in dir_
+  void startSitl() {
     ASSERT_FALSE(nptest::waitForTcpPort(5760, 0.1)) << "something already listens on 5760";
     sitl_ = std::make_unique<nptest::BackgroundProcess>(
-        std::vector<std::string>{bin}, dir_.string(), (dir_ / "sitl.log").string());
+        std::vector<std::string>{bin_}, dir_.string(), (dir_ / "sitl.log").string());
     ASSERT_TRUE(nptest::waitForTcpPort(5760, 15)) << "SITL did not open its MSP port";
     // it listens a moment before its MSP task answers
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -48,6 +53,7 @@ class InavSitl : public ::testing::Test {
     return j;
   }
 
+  std::string bin_;
   std::filesystem::path dir_;
   std::unique_ptr<nptest::BackgroundProcess> sitl_;
 };
@@ -83,6 +89,22 @@ TEST_F(InavSitl, AFreshEepromIsProvisionedAndTheBaselineFliesIt) {
                          120);
   j = flown(r);
   EXPECT_GT(j["link"]["exchanges"].get<int>(), 1000);
+}
+
+// A board's HITL rate, 100 Hz, on a SITL fresh from boot: INAV's gravity calibration judges the
+// accelerometer's spread, which must be that of a sensor read at 100 Hz (the mean of its
+// samples), not of one 1 kHz sample; with the latter it never ends and INAV never arms.
+TEST_F(InavSitl, ASitlFreshFromBootArmsAtTheRateOfAUsbBoard) {
+  auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "5", "--json"}, 120);
+  flown(r);
+  sitl_.reset();
+  startSitl();
+  r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:5760", "--duration", "15", "--json"}, 120);
+  const auto j = flown(r);
+  EXPECT_NEAR(j["link"]["exchange_hz"].get<double>(), 100, 5);
+  EXPECT_GT(j["events"]["time_near_target_s"].get<double>(), 0.0);
 }
 
 // The path a USB board takes: INAV over a serial device (termios, not a socket), here a
