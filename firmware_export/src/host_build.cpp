@@ -5,6 +5,7 @@
 #include <dlfcn.h>
 
 #include <array>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,12 @@
 
 namespace fwexport {
 namespace {
+
+// generated networks read a few dozen inputs and keep a few hundred bytes of state; sizes beyond
+// these come from an edited file and would have the host read past its buffers or allocate
+// gigabytes
+constexpr int kMaxInputs = 256;
+constexpr std::uint32_t kMaxStateBytes = 1u << 20;
 
 std::string compiler() {
   const char* cc = std::getenv("CC");
@@ -25,7 +32,16 @@ int inputsFromHeader(const std::string& header_path, const std::string& prefix) 
   for (auto& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   const std::string key = "#define " + upper + "_INPUTS ";
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind(key, 0) == 0) return std::stoi(line.substr(key.size()));
+    if (line.rfind(key, 0) != 0) continue;
+    // bounded: the host feeds the network this many inputs from a buffer of its own
+    int n = 0;
+    const auto text = line.substr(key.size());
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+    if (ec != std::errc() || end == text.data() || n < 1 || n > kMaxInputs) {
+      throw BuildError(header_path + ": " + upper + "_INPUTS must be 1.." +
+                       std::to_string(kMaxInputs) + ", not \"" + text + "\"");
+    }
+    return n;
   }
   throw BuildError(header_path + ": no " + upper + "_INPUTS");
 }
@@ -58,6 +74,10 @@ HostBuild HostBuild::compile(const std::string& dir, const std::string& prefix) 
       ::dlsym(b.handle_, (prefix + "_step").c_str()));
   if (!bytes || !b.reset_ || !b.step_) {
     throw BuildError(so.string() + " lacks " + prefix + "_state_bytes, _reset or _step");
+  }
+  if (*bytes == 0 || *bytes > kMaxStateBytes) {
+    throw BuildError(so.string() + ": " + prefix + "_state_bytes is " + std::to_string(*bytes) +
+                     ", outside 1.." + std::to_string(kMaxStateBytes));
   }
   b.state_.assign(*bytes, 0);
   b.reset();

@@ -125,7 +125,7 @@ int runEvaluate(int argc, char** argv) {
   std::vector<std::string> sweeps;
   int episodes = 20, threads = 0;
   std::int64_t first_seed = 101;
-  bool no_reference = false, provision = false, props_off = false;
+  bool no_reference = false, provision = false, props_off = false, accept_edited = false;
   po::options_description desc("evaluate options");
   addCommonOptions(desc, common);
   desc.add_options()("pilot", po::value(&pilot_name),
@@ -141,7 +141,9 @@ int runEvaluate(int argc, char** argv) {
       "no-reference", po::bool_switch(&no_reference), "leave out the baseline pilot's rows")(
       "provision", po::bool_switch(&provision), "set a missing ARM range on the FC over MSP")(
       "props-off", po::bool_switch(&props_off),
-      "confirm the propellers are off: needed to arm a real FC");
+      "confirm the propellers are off: needed to arm a real FC")(
+      "accept-edited-export", po::bool_switch(&accept_edited),
+      "evaluate an exported:DIR whose C differs from what export wrote");
   po::positional_options_description positional;
   positional.add("pilot", 1);
   const auto vm = parse(argc, argv, desc, &positional);
@@ -177,7 +179,7 @@ int runEvaluate(int argc, char** argv) {
     auto config = base;
     if (!key.empty()) config.set(key, value, "--sweep");
     for (const auto& name : pilots) {
-      auto choice = choosePilot(name, fc, config);
+      auto choice = choosePilot(name, fc, config, accept_edited);
       const auto conditions = host::episodeConditionsFrom(config);
       hover_radius = conditions.session.hover_radius_m;
       host::EvaluationPlan plan;

@@ -78,7 +78,7 @@ int runFly(int argc, char** argv) {
   double duration = 0;
   // read as text: episode seeds span all 64 bits, and the number parser would wrap "-1"
   std::string seed_text = "1";
-  bool provision = false, props_off = false;
+  bool provision = false, props_off = false, accept_edited = false;
   po::options_description desc("fly options");
   addCommonOptions(desc, common);
   desc.add_options()("fc", po::value(&fc)->default_value("loopback"),
@@ -91,7 +91,9 @@ int runFly(int argc, char** argv) {
                                                          "write telemetry rows to this CSV file")(
       "provision", po::bool_switch(&provision), "set a missing ARM range on the FC over MSP")(
       "props-off", po::bool_switch(&props_off),
-      "confirm the propellers are off: needed to arm a real FC");
+      "confirm the propellers are off: needed to arm a real FC")(
+      "accept-edited-export", po::bool_switch(&accept_edited),
+      "fly an exported:DIR whose C differs from what export wrote (you changed it on purpose)");
   const auto vm = parse(argc, argv, desc);
   if (common.help) {
     printHelp(
@@ -105,7 +107,7 @@ int runFly(int argc, char** argv) {
   const std::uint64_t seed = parseSeed(seed_text);
   auto config = setUp(common);
   if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
-  auto choice = choosePilot(pilot_name, fc, config);
+  auto choice = choosePilot(pilot_name, fc, config, accept_edited);
   auto conditions = host::episodeConditionsFrom(config);
   conditions.session.compare_estimates = true;
   const auto& spec = conditions.session;

@@ -8,7 +8,8 @@
 
 namespace cli {
 
-PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Config& config) {
+PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Config& config,
+                        bool accept_edited_export) {
   PilotChoice c;
   c.name = name;
   if (name.rfind("genome:", 0) == 0) {
@@ -22,7 +23,7 @@ PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Co
           "--pilot exported: flies on board the in-process virtual FC: use --fc loopback");
     }
     const auto spec = host::sessionSpecFrom(config);
-    c.onboard = host::loadExportedPilot(name.substr(9), spec.target_m);
+    c.onboard = host::loadExportedPilot(name.substr(9), spec.target_m, accept_edited_export);
     // position inputs on board come from the FC's GPS fix, so the frames must carry one
     if (!c.onboard->extras().empty()) config.set("hitl.gps", "true", "the on-board pilot's inputs");
     c.onboard_every =

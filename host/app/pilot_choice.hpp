@@ -22,7 +22,9 @@ struct PilotChoice {
 };
 
 /// Throws UsageError for an unknown form or an exported pilot off the loopback. An exported
-/// pilot with position inputs turns on hitl.gps in `config` (it reads the FC's GPS fix).
-PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Config& config);
+/// pilot with position inputs turns on hitl.gps in `config` (it reads the FC's GPS fix); its
+/// sources must match export's SHA-256 unless `accept_edited_export`.
+PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Config& config,
+                        bool accept_edited_export = false);
 
 }  // namespace cli

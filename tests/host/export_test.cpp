@@ -140,6 +140,67 @@ TEST_F(ExportTest, ADirectoryNameIsNeverReadByAShell) {
   EXPECT_FALSE(fs::exists(marker));
 }
 
+// an exported directory is code: what fly compiles and loads must be what export wrote
+TEST_F(ExportTest, EditedSourcesAreRefusedBeforeTheyAreCompiled) {
+  const auto dir = root_ / "edited";
+  auto r = nptest::runProcess({NEATPILOT_EXE, "export", genomePath("steepened_imu.json"), "--config",
+                               presetPath("paper_steepened_sigmoid.ini"), "--out", dir.string(),
+                               "--no-cortex-m", "--json"},
+                              120);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto recorded = host::readPilotFile((dir / "pilot.json").string()).sources_sha256;
+  ASSERT_EQ(recorded.size(), 2u);
+  auto fly = [&](std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv{NEATPILOT_EXE,
+                                  "fly",
+                                  "--config",
+                                  presetPath("paper_steepened_sigmoid.ini"),
+                                  "--pilot",
+                                  "exported:" + dir.string(),
+                                  "--duration",
+                                  "1"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return nptest::runProcess(argv, 120);
+  };
+  ASSERT_EQ(fly().exit_code, 0);
+  // a constructor appended to the C would run inside neatpilot once loaded
+  const fs::path marker = root_ / "RAN";
+  const std::string original = read(dir / "np_net.c");
+  std::ofstream(dir / "np_net.c", std::ios::app)
+      << "#include <stdio.h>\n__attribute__((constructor)) static void np_x(void) { "
+         "fclose(fopen(\""
+      << marker.string() << "\", \"w\")); }\n";
+  r = fly();
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("np_net.c differs from what export wrote"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--accept-edited-export"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(marker)) << "the edited C was loaded";
+  EXPECT_FALSE(fs::exists(dir / "build" / "libnp_net.so") &&
+               fs::last_write_time(dir / "build" / "libnp_net.so") >
+                   fs::last_write_time(dir / "np_net.c"))
+      << "the edited C was compiled";
+  // knowingly accepted, it runs (and is the user's responsibility)
+  EXPECT_EQ(fly({"--accept-edited-export"}).exit_code, 0);
+  EXPECT_TRUE(fs::exists(marker));
+  // a header edited to claim absurd sizes is refused with the reason, not allocated
+  std::ofstream(dir / "np_net.c") << original;
+  std::string header = read(dir / "np_net.h");
+  const auto at = header.find("#define NP_INPUTS ");
+  ASSERT_NE(at, std::string::npos);
+  header.replace(at, header.find('\n', at) - at, "#define NP_INPUTS 4000000000");
+  std::ofstream(dir / "np_net.h") << header;
+  EXPECT_EQ(fly().exit_code, 2);
+  r = fly({"--accept-edited-export"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("NP_INPUTS must be 1..256"), std::string::npos) << r.err;
+  // an export that records no digests (or a pilot.json swapped for a champion's) is refused too
+  fs::copy_file(genomePath("steepened_imu.json"), dir / "pilot.json",
+                fs::copy_options::overwrite_existing);
+  r = fly();
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("records no SHA-256"), std::string::npos) << r.err;
+}
+
 TEST(RunProgram, RunsAnArgumentVectorAndReportsStatusOutputAndTimeouts) {
   std::string log;
   EXPECT_EQ(fwexport::runProgram({"sh", "-c", "echo out; echo err >&2; exit 3"}, log), 3);

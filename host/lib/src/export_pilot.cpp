@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "neatpilot/fwexport/codegen.hpp"
+#include "neatpilot/fwexport/source_digest.hpp"
 #include "neatpilot/fwexport/target_files.hpp"
 #include "neatpilot/fwexport/verify.hpp"
 #include "neatpilot/hil/inav_units.hpp"
@@ -84,6 +85,33 @@ int estimateFlash(const fwexport::GeneratedCode& g) {
   return g.table_bytes + 10 * g.multiply_accumulates + 40 * g.activations + 12 * g.inputs + 300;
 }
 
+// the C that is about to be compiled into this process must be the C that export wrote
+void checkExportedSources(const std::string& dir, const PilotFile& p) {
+  constexpr const char* kAccept = "; fly it anyway with --accept-edited-export if you changed it "
+                                  "on purpose, or export the pilot again";
+  if (p.sources_sha256.empty()) {
+    throw UsageError(dir + "/pilot.json records no SHA-256 of the generated sources" + kAccept);
+  }
+  for (const auto* name : {"_net.h", "_net.c"}) {
+    const std::string file = std::string(kPrefix) + name;
+    const auto recorded = p.sources_sha256.find(file);
+    if (recorded == p.sources_sha256.end()) {
+      throw UsageError(dir + "/pilot.json records no SHA-256 of " + file + kAccept);
+    }
+    std::string actual;
+    try {
+      actual = fwexport::fileSha256Hex((fs::path(dir) / file).string());
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string(e.what()) + " (an exported directory holds " + file + ")");
+    }
+    if (actual != recorded->second) {
+      throw UsageError(dir + "/" + file + " differs from what export wrote (SHA-256 " +
+                       actual.substr(0, 12) + "..., recorded " + recorded->second.substr(0, 12) +
+                       "...)" + kAccept);
+    }
+  }
+}
+
 }  // namespace
 
 fwexport::ExportSpec exportSpecFor(const PilotIo& io) {
@@ -119,9 +147,14 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
   neat::Network net(pilot.genome);
   const auto code = fwexport::generateC(net, spec);
   fs::create_directories(dir);
-  std::ofstream(fs::path(dir) / (std::string(kPrefix) + "_net.h")) << code.header;
-  std::ofstream(fs::path(dir) / (std::string(kPrefix) + "_net.c")) << code.source;
-  writePilotFile((fs::path(dir) / "pilot.json").string(), pilot);
+  const std::string header_name = std::string(kPrefix) + "_net.h";
+  const std::string source_name = std::string(kPrefix) + "_net.c";
+  writeFileAtomically((fs::path(dir) / header_name).string(), code.header);
+  writeFileAtomically((fs::path(dir) / source_name).string(), code.source);
+  PilotFile recorded = pilot;
+  recorded.sources_sha256 = {{header_name, fwexport::sha256Hex(code.header)},
+                             {source_name, fwexport::sha256Hex(code.source)}};
+  writePilotFile((fs::path(dir) / "pilot.json").string(), recorded);
 
   auto build = fwexport::HostBuild::compile(dir, kPrefix);
   const auto vectors = fwexport::generateVectors(spec, 2000, pilot.episode_seed);
@@ -177,8 +210,10 @@ void ExportedOnboardPilot::step(const std::int16_t* in, std::int16_t* rc_us) {
 }
 
 std::unique_ptr<ExportedOnboardPilot> loadExportedPilot(const std::string& dir,
-                                                        const sim::Vec3& target_m) {
+                                                        const sim::Vec3& target_m,
+                                                        bool accept_edited) {
   const auto p = readPilotFile((fs::path(dir) / "pilot.json").string());
+  if (!accept_edited) checkExportedSources(dir, p);
   std::vector<hil::OnboardInput> extras;
   for (const auto e : p.io.extras) {
     extras.push_back(e == ExtraInput::TargetBody     ? hil::OnboardInput::TargetBody

@@ -53,6 +53,7 @@ void writePilotFile(const std::string& path, const PilotFile& p) {
                        {"completed", p.validation.completed},
                        {"fitness", p.validation.fitness}};
   }
+  if (!p.sources_sha256.empty()) j["sources_sha256"] = p.sources_sha256;
   writeFileAtomically(path, j.dump(1) + "\n");
 }
 
@@ -105,6 +106,15 @@ PilotFile readPilotFile(const std::string& path) {
           p.validation.hovered > p.validation.episodes || p.validation.completed < 0 ||
           p.validation.completed > p.validation.episodes) {
         fail("validation: counts out of range");
+      }
+    }
+    if (j.contains("sources_sha256")) {
+      for (const auto& [name, digest] : j.at("sources_sha256").items()) {
+        const auto hex = digest.get<std::string>();
+        if (hex.size() != 64 || hex.find_first_not_of("0123456789abcdef") != std::string::npos) {
+          fail("sources_sha256." + name + ": not a SHA-256 in lower-case hex");
+        }
+        p.sources_sha256[name] = hex;
       }
     }
   } catch (const nlohmann::json::exception& e) {

@@ -43,8 +43,11 @@ class ExportedOnboardPilot final : public hil::OnboardPilot {
 };
 
 /// Loads DIR/pilot.json and compiles DIR's C for this machine. Extra inputs are computed on
-/// board from the GPS fix and the FC's attitude, with `target_m` as the hover target.
+/// board from the GPS fix and the FC's attitude, with `target_m` as the hover target. The
+/// sources must match the SHA-256 that export recorded in pilot.json (UsageError naming the
+/// file otherwise), unless `accept_edited` says the user changed them on purpose.
 std::unique_ptr<ExportedOnboardPilot> loadExportedPilot(const std::string& dir,
-                                                        const sim::Vec3& target_m);
+                                                        const sim::Vec3& target_m,
+                                                        bool accept_edited = false);
 
 }  // namespace host

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "neatpilot/host/genome_pilot.hpp"
@@ -26,6 +27,9 @@ struct PilotFile {
   int generation = 0;
   std::uint64_t episode_seed = 0;  // its generation's first training episode
   ValidationScore validation;
+  /// Only in an exported directory's pilot.json: file name -> SHA-256 (hex) of the generated
+  /// sources as export wrote them.
+  std::map<std::string, std::string> sources_sha256;
 };
 
 /// Written atomically (a temporary file renamed over the old one).
