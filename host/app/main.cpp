@@ -1,6 +1,7 @@
 // neatpilot: one program, one subcommand per job (DESIGN.md, "Command line").
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <iostream>
 #include <string_view>
 
@@ -47,6 +48,9 @@ void usage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // past a file-size limit a write then fails (EFBIG) and is reported with the file's name, as on
+  // a full disk, instead of the process dying with no word
+  std::signal(SIGXFSZ, SIG_IGN);
   if (argc < 2) {
     usage(std::cerr);
     return 2;

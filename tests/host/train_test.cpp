@@ -236,6 +236,43 @@ TEST_F(TrainTest, RobustRunsAreDeterministicAndResume) {
   EXPECT_NE(csv.find("validation_fitness"), std::string::npos);
 }
 
+// a full disk, as a file-size limit makes one (prlimit; neatpilot ignores SIGXFSZ, so the write
+// fails instead of killing it): the file that failed is named, no temporary is left, and the
+// files written before stay whole, so the run resumes
+TEST_F(TrainTest, AFullDiskNamesTheFileAndLeavesNoHalfFiles) {
+  const auto dir = root_ / "full";
+  const char* prlimit = "/usr/bin/prlimit";  // util-linux, on every Debian system
+  if (!fs::exists(prlimit)) GTEST_SKIP() << prlimit << " is missing";
+  auto limited = [&](const char* bytes) {
+    return nptest::runProcess({prlimit, std::string("--fsize=") + bytes, NEATPILOT_EXE, "train",
+                               "--config", config_, "--out", dir.string(), "--seed", "7",
+                               "--generations", "2"},
+                              240);
+  };
+  auto temporaries = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".tmp";
+    return n;
+  };
+  // the checkpoint (about 57 KB) is the first file past 30 KB
+  auto r = limited("30000");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("checkpoint.json failed"), std::string::npos) << r.err;
+  EXPECT_EQ(temporaries(), 0);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
+  fs::remove_all(dir);
+  // the champion's telemetry (about 150 KB) is the only file past 100 KB
+  r = limited("100000");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("champion_telemetry.csv failed"), std::string::npos) << r.err;
+  EXPECT_EQ(temporaries(), 0);
+  EXPECT_FALSE(fs::exists(dir / "champion_telemetry.csv"));
+  EXPECT_TRUE(nlohmann::json::accept(read(dir / "checkpoint.json")));
+  r = nptest::runProcess({NEATPILOT_EXE, "train", "--resume", dir.string()}, 240);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "champion_telemetry.csv"));
+}
+
 TEST_F(TrainTest, RefusesWhatItCannotUse) {
   const auto dir = (root_ / "run").string();
   ASSERT_EQ(train(dir, {"--generations", "1"}).exit_code, 0);

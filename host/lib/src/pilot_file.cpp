@@ -18,15 +18,21 @@ constexpr int kVersion = 1;
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
+  // a failed write (a full disk) leaves the old file as it was and no temporary behind
+  const auto fail = [&](const std::string& why) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error(why);
+  };
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) fail("cannot write " + tmp);
     out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp + " (disk full?)");
+    out.close();
+    if (!out) fail("writing " + path + " failed (disk full?); the previous copy is kept");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+    fail("cannot rename " + tmp + " to " + path);
   }
 }
 

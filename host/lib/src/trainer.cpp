@@ -352,12 +352,21 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     result.champion_validation = champion.pilot.validation;
   }
   if (!result.interrupted && champion.present) {
-    // the champion's own episode again, recorded
-    TelemetryCsv telemetry((dir / "champion_telemetry.csv").string());
-    // (the first of its generation's training episodes)
+    // the champion's own episode again, recorded (the first of its generation's training
+    // episodes), through a temporary so that a full disk leaves no half file
+    const auto telemetry_path = dir / "champion_telemetry.csv";
+    const auto telemetry_tmp = dir / "champion_telemetry.csv.tmp";
+    TelemetryCsv telemetry(telemetry_tmp.string());
     const auto replay = runners.front()->fly(champion.pilot.genome, champion.pilot.episode_seed,
                                              &telemetry, o.stop);
-    telemetry.finish();
+    try {
+      telemetry.finish();
+    } catch (const std::runtime_error&) {
+      std::error_code ignored;
+      fs::remove(telemetry_tmp, ignored);
+      throw std::runtime_error("writing " + telemetry_path.string() + " failed (disk full?)");
+    }
+    fs::rename(telemetry_tmp, telemetry_path);
     result.champion_breakdown = replay.fitness;
     nlohmann::json terms;
     for (std::size_t k = 0; k < kFitnessTerms; ++k) {
