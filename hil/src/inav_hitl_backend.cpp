@@ -59,12 +59,21 @@ void InavHitlBackend::checkSetup() {
                    " and saved; the FC reboots to apply it: run again once it is back");
 }
 
+void InavHitlBackend::throwIfStopped() const {
+  const auto* stop = options_.client.stop;
+  if (stop && stop->load(std::memory_order_relaxed)) {
+    throw msp::ClientError(msp::ClientError::Kind::Interrupted,
+                           transport_.describe() + ": stopped by the user");
+  }
+}
+
 // HITL enabled before INAV's boot gyro calibration ends keeps it calibrating for ever
 void InavHitlBackend::waitForCalibration() {
   constexpr std::uint32_t kCalibrating = 1u << 9;  // SENSORS_CALIBRATING
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration<double>(options_.calibration_timeout_s);
   while (client_.get<msp::InavStatus>().arming_flags & kCalibrating) {
+    throwIfStopped();
     if (std::chrono::steady_clock::now() > deadline) {
       throw FcNotReady(transport_.describe() +
                        ": the FC is still calibrating its sensors; keep it still and level");
@@ -83,12 +92,15 @@ void InavHitlBackend::waitForSitlCalibration() {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(12);
   while ((client_.get<msp::InavStatus>().arming_flags & kCalibrating) &&
          std::chrono::steady_clock::now() < deadline) {
+    throwIfStopped();
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
 }
 
 void InavHitlBackend::start() {
   stopped_ = false;
+  const auto& c = options_.client;
+  client_.setWaits(c.timeout, c.retries, c.stop);  // as they were before a stop()
   firmware_ = client_.get<msp::FcVariant>().code;
   const auto version = client_.get<msp::FcVersion>();
   if (firmware_ == "INAV") {
@@ -269,15 +281,23 @@ void InavHitlBackend::stop() noexcept {
   if (stopped_) return;
   stopped_ = true;
   // disarm with the switch first, then leave HITL (which disarms too); each may fail if the
-  // link is gone, and neither failure may hide the other
+  // link is gone, and neither failure may hide the other. After Ctrl-C too, yet within half a
+  // second whatever the peer does: an FC answers these in milliseconds, and a peer that never
+  // answered anything gets the frames without a wait
+  client_.setWaits(std::min(options_.client.timeout, std::chrono::milliseconds(100)),
+                   std::min(options_.client.retries, 1), nullptr);
+  const bool answers = client_.stats().replies > 0;
   try {
-    const std::array<std::uint16_t, 8> safe{1500, 1500, 1000, 1500, 1000, 1000, 1000, 1000};
-    sendRc(safe);
+    msp::SetRawRc safe;
+    safe.count = 8;
+    safe.channel_us = {1500, 1500, 1000, 1500, 1000, 1000, 1000, 1000};
+    answers ? client_.set(safe) : client_.post(safe);
   } catch (...) {
   }
   if (hitl_on_) {
     try {
-      client_.set(msp::SimulatorRequest::toggle(false));
+      const auto off = msp::SimulatorRequest::toggle(false);
+      answers ? client_.set(off) : client_.post(off);
       hitl_on_ = false;
     } catch (...) {
     }

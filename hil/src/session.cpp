@@ -141,8 +141,9 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       result.reason = e.what();
       return result;
     } catch (const msp::ClientError& e) {
-      result.end = SessionEnd::LinkLost;
-      result.reason = e.what();
+      const bool stopped = e.kind() == msp::ClientError::Kind::Interrupted;
+      result.end = stopped ? SessionEnd::Interrupted : SessionEnd::LinkLost;
+      result.reason = stopped ? "stopped by the user" : e.what();
       return result;
     }
     if (!armed) {
@@ -230,8 +231,9 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       result.reason = e.what();
       break;
     } catch (const msp::ClientError& e) {
-      result.end = SessionEnd::LinkLost;
-      result.reason = e.what();
+      const bool stopped = e.kind() == msp::ClientError::Kind::Interrupted;
+      result.end = stopped ? SessionEnd::Interrupted : SessionEnd::LinkLost;
+      result.reason = stopped ? "stopped by the user" : e.what();
       break;
     }
 

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "interrupt.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/fc_info.hpp"
 
@@ -28,7 +29,7 @@ int runFcInfo(int argc, char** argv) {
         "--fc is required, e.g. --fc serial:/dev/ttyACM0 or --fc tcp:127.0.0.1:5761");
   const auto address = host::parseFcAddress(fc);
   auto transport = host::openMspTransport(address, config);
-  msp::Client client(*transport, host::clientOptionsFrom(config));
+  msp::Client client(*transport, host::clientOptionsFrom(config, &interruptFlag()));
   host::FcInfo info;
   try {
     info = host::queryFcInfo(client);

@@ -112,7 +112,7 @@ int runFly(int argc, char** argv) {
   conditions.session.compare_estimates = true;
   const auto& spec = conditions.session;
   const auto address = host::parseFcAddress(fc);
-  auto conn = host::openFc(address, config, provision);
+  auto conn = host::openFc(address, config, provision, &interruptFlag());
   host::EpisodeFlier flier(conditions, *conn);
   flier.setOnboardPilot(choice.onboard.get(), choice.onboard_every);
   auto& backend = flier.backend();

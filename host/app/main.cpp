@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
       return 1;
     } catch (const msp::ClientError& e) {
       std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 1;
+      return e.kind() == msp::ClientError::Kind::Interrupted ? 130 : 1;
     } catch (const std::exception& e) {
       std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
       return 1;

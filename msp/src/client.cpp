@@ -49,10 +49,16 @@ std::optional<Reply> Client::awaitReply(std::uint16_t cmd, std::chrono::millisec
     // that a peer that never stops sending cannot hold the wait open
     std::chrono::microseconds wait{0};
     if (!first_read) {
+      if (options_.stop && options_.stop->load(std::memory_order_relaxed)) {
+        throw ClientError(ClientError::Kind::Interrupted,
+                          transport_.describe() + ": stopped by the user");
+      }
       const auto now = std::chrono::steady_clock::now();
       if (!deadline) deadline = now + timeout;
       if (now >= *deadline) return std::nullopt;
       wait = std::chrono::duration_cast<std::chrono::microseconds>(*deadline - now);
+      // a signal may land on another thread and leave this read asleep: look again soon
+      if (options_.stop) wait = std::min(wait, std::chrono::microseconds(50000));
     }
     first_read = false;
     rx_len_ = transport_.read(rx_, wait);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -81,42 +82,92 @@ TEST(Cli, SilentFcIsAOneLineError) {
   EXPECT_NE(r.err.find("2 attempts"), std::string::npos) << r.err;
 }
 
+// a TCP peer on a free local port that accepts one connection and then sends junk without a
+// pause (or, quiet, sends nothing at all): never a reply
+class JunkPeer {
+ public:
+  explicit JunkPeer(bool flood) {
+    listener_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = 0;
+    ok_ = listener_ >= 0 && ::bind(listener_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+          ::listen(listener_, 1) == 0;
+    socklen_t len = sizeof a;
+    ::getsockname(listener_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this, flood] {
+      const int c = ::accept(listener_, nullptr, nullptr);
+      if (c < 0) return;
+      std::vector<std::uint8_t> junk(65536, 0x55);
+      while (!stop_.load()) {
+        if (!flood) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        } else if (::send(c, junk.data(), junk.size(), MSG_NOSIGNAL) < 0) {
+          break;
+        }
+      }
+      ::close(c);
+    });
+  }
+  ~JunkPeer() {
+    stop_.store(true);
+    ::shutdown(listener_, SHUT_RDWR);
+    ::close(listener_);
+    thread_.join();
+  }
+  bool ok() const { return ok_; }
+  std::string address() const { return "tcp:127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  int listener_ = -1;
+  int port_ = 0;
+  bool ok_ = false;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 // a peer that never stops sending (junk, never a reply) cannot hold a request open: fc-info
 // gives up within its reply timeouts
 TEST(Cli, APeerThatNeverStopsSendingTimesOut) {
-  const int listener = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  ASSERT_GE(listener, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  ASSERT_EQ(::listen(listener, 1), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(listener, reinterpret_cast<sockaddr*>(&a), &len);
-  const int port = ntohs(a.sin_port);
-  std::atomic<bool> stop{false};
-  std::thread flood([&] {
-    const int c = ::accept(listener, nullptr, nullptr);
-    if (c < 0) return;
-    std::vector<std::uint8_t> junk(65536, 0x55);
-    while (!stop.load()) {
-      if (::send(c, junk.data(), junk.size(), MSG_NOSIGNAL) < 0) break;
-    }
-    ::close(c);
-  });
+  JunkPeer peer(true);
+  ASSERT_TRUE(peer.ok());
   const auto start = std::chrono::steady_clock::now();
-  const auto r = neatpilot({"fc-info", "--fc", "tcp:127.0.0.1:" + std::to_string(port), "--set",
-                            "msp.timeout_ms=100", "--set", "msp.retries=1"});
+  const auto r = neatpilot(
+      {"fc-info", "--fc", peer.address(), "--set", "msp.timeout_ms=100", "--set", "msp.retries=1"});
   const double took =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  stop.store(true);
-  ::shutdown(listener, SHUT_RDWR);
-  ::close(listener);
-  flood.join();
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("no reply"), std::string::npos) << r.err;
   EXPECT_LT(took, 5.0);
+}
+
+// Ctrl-C does not wait out a long reply timeout, whether the peer floods or stays silent
+TEST(Cli, CtrlCEndsAWaitForAReplyWithinHalfASecond) {
+  const auto log = (std::filesystem::temp_directory_path() /
+                    ("neatpilot_ctrl_c_" + std::to_string(::getpid()) + ".log"))
+                       .string();
+  for (const bool flood : {true, false}) {
+    for (const char* command : {"fc-info", "fly"}) {
+      SCOPED_TRACE(std::string(command) + (flood ? " against a flood" : " against silence"));
+      JunkPeer peer(flood);
+      ASSERT_TRUE(peer.ok());
+      nptest::BackgroundProcess p({NEATPILOT_EXE, command, "--fc", peer.address(), "--set",
+                                   "msp.timeout_ms=10000", "--set", "msp.retries=3"},
+                                  ".", log);
+      std::this_thread::sleep_for(std::chrono::milliseconds(700));
+      ASSERT_TRUE(p.running());
+      const auto sent = std::chrono::steady_clock::now();
+      p.signal(SIGINT);
+      const int code = p.waitExit(5);
+      const double took =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+      EXPECT_EQ(code, 130);
+      EXPECT_LT(took, 0.5);
+    }
+  }
+  std::filesystem::remove(log);
 }
 
 TEST(Cli, MissingPortsAndRefusedConnections) {
@@ -236,7 +287,8 @@ TEST(Cli, DumpConfigAppliesOverrides) {
 
 TEST(Cli, BenchPrintsTheMspFigures) {
   const auto r =
-      neatpilot({"bench", "--quick", "--set", "bench.msp_frames=20000", "--log-level", "warn"});
+      neatpilot({"bench", "--quick", "--only", "msp", "--set", "bench.msp_frames=20000",
+                 "--log-level", "warn"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["msp_decode_ns"].get<double>(), 0.0);

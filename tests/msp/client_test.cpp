@@ -75,6 +75,37 @@ TEST_F(ClientOverPipe, TimesOutAfterBoundedAttempts) {
   EXPECT_EQ(client.stats().timeouts, 3u);
 }
 
+TEST_F(ClientOverPipe, AStopFlagEndsALongWaitSoon) {
+  fc_->silent = true;
+  std::atomic<bool> user_stop{false};
+  msp::ClientOptions o{std::chrono::milliseconds(10000), 3, msp::Version::V1};
+  o.stop = &user_stop;
+  auto client = makeClient(o);
+  std::thread press([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    user_stop = true;  // as the signal handler does, from elsewhere
+  });
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    client.get<msp::ApiVersion>();
+    ADD_FAILURE() << "expected the wait to be interrupted";
+  } catch (const msp::ClientError& e) {
+    EXPECT_EQ(e.kind(), msp::ClientError::Kind::Interrupted);
+  }
+  press.join();
+  const auto took = std::chrono::steady_clock::now() - start;
+  EXPECT_LT(took, std::chrono::milliseconds(200 + 300));
+  EXPECT_EQ(fc_->requests_seen, 1);  // no retry after a stop
+  // shutting down watches no flag: its request gets its (short) timeout
+  client.setWaits(std::chrono::milliseconds(30), 0, nullptr);
+  try {
+    client.get<msp::ApiVersion>();
+    ADD_FAILURE() << "expected a timeout";
+  } catch (const msp::ClientError& e) {
+    EXPECT_EQ(e.kind(), msp::ClientError::Kind::Timeout);
+  }
+}
+
 TEST_F(ClientOverPipe, ErrorReplyIsReportedNotRetried) {
   auto client = makeClient();
   const auto reply = client.request(230);

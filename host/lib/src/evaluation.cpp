@@ -68,7 +68,7 @@ std::vector<EpisodeRecord> evaluateEpisodes(const EpisodeConditions& conditions,
   std::mutex report;
   auto work = [&](std::size_t w) {
     try {
-      auto conn = openFc(plan.fc, *plan.config, plan.provision);
+      auto conn = openFc(plan.fc, *plan.config, plan.provision, plan.stop);
       EpisodeFlier flier(conditions, *conn);
       flier.setOnboardPilot(plan.onboard, plan.onboard_every);
       for (;;) {

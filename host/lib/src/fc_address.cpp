@@ -58,8 +58,9 @@ FcAddress parseFcAddress(std::string_view text) {
   return a;
 }
 
-msp::ClientOptions clientOptionsFrom(const Config& config) {
+msp::ClientOptions clientOptionsFrom(const Config& config, const std::atomic<bool>* stop) {
   msp::ClientOptions o;
+  o.stop = stop;
   o.timeout = std::chrono::milliseconds(config.getInt("msp.timeout_ms"));
   o.retries = config.getInt("msp.retries");
   o.version = config.getInt("msp.version") == 2 ? msp::Version::V2 : msp::Version::V1;

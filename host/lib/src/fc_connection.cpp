@@ -8,11 +8,11 @@
 namespace host {
 
 std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config,
-                                     bool provision) {
+                                     bool provision, const std::atomic<bool>* stop) {
   auto c = std::make_unique<FcConnection>();
   hil::InavHitlOptions o;
   o.provision = provision;
-  o.client = clientOptionsFrom(config);
+  o.client = clientOptionsFrom(config, stop);
   o.send_gps = config.getBool("hitl.gps");
   o.inav_acc_lpf_hz = config.getDouble("hitl.acc_lpf_hz");
   o.tune = inavTuneFrom(config);
@@ -24,9 +24,10 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
       o.lockstep = true;
       o.period_s = c->vfc_runtime.dt_s;
       o.client.measure_rtt = false;
+      o.client.stop = nullptr;
       break;
     case FcAddress::Kind::InavSitl:
-      c->provisioned = prepareInavSitl(address, config);
+      c->provisioned = prepareInavSitl(address, config, stop);
       c->transport = openMspTransport(address, config);
       o.lockstep = false;
       o.period_s = config.getDouble("sitl.inav_period_ms") / 1000.0;

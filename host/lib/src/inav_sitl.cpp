@@ -15,15 +15,22 @@ using clock_type = std::chrono::steady_clock;
 
 // after a reboot the SITL closes its sockets and opens them again
 std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config& config,
-                                          double timeout_s) {
+                                          double timeout_s, const std::atomic<bool>* stop) {
   const auto deadline = clock_type::now() + std::chrono::duration<double>(timeout_s);
   std::string last;
   while (clock_type::now() < deadline) {
+    if (stop && stop->load()) {
+      throw msp::ClientError(msp::ClientError::Kind::Interrupted,
+                             address.text + ": stopped by the user");
+    }
     try {
       auto t = openMspTransport(address, config);
-      msp::Client probe(*t, clientOptionsFrom(config));
+      msp::Client probe(*t, clientOptionsFrom(config, stop));
       (void)probe.get<msp::FcVariant>();
       return t;
+    } catch (const msp::ClientError& e) {
+      if (e.kind() == msp::ClientError::Kind::Interrupted) throw;
+      last = e.what();
     } catch (const std::exception& e) {
       last = e.what();
     }
@@ -43,13 +50,14 @@ hil::InavTune inavTuneFrom(const Config& config) {
   return t;
 }
 
-std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config) {
+std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config,
+                                         const std::atomic<bool>* stop) {
   // a SITL just started listens before it answers: give it the time a reboot gets
-  auto transport = reconnect(address, config, 10.0);
+  auto transport = reconnect(address, config, 10.0, stop);
   const auto tune = inavTuneFrom(config);
   std::vector<std::string> changed;
   {
-    msp::Client client(*transport, clientOptionsFrom(config));
+    msp::Client client(*transport, clientOptionsFrom(config, stop));
     const auto variant = client.get<msp::FcVariant>().code;
     const auto board = client.get<msp::BoardInfo>();
     if (variant != "INAV" || board.board_id != "SITL") {
@@ -63,8 +71,8 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config&
   }
   transport.reset();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  auto again = reconnect(address, config, 20.0);
-  msp::Client client(*again, clientOptionsFrom(config));
+  auto again = reconnect(address, config, 20.0, stop);
+  msp::Client client(*again, clientOptionsFrom(config, stop));
   const auto after = hil::readInavSetup(client).missing();
   if (!after.empty()) {
     std::string list;

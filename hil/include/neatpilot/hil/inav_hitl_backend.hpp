@@ -53,6 +53,7 @@ class InavHitlBackend final : public FcBackend {
 
  private:
   void checkSetup();
+  void throwIfStopped() const;
   void waitForCalibration();
   void waitForSitlCalibration();
   void pollArming();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -24,7 +25,7 @@ namespace msp {
 /// The FC did not answer in time (after all retries), or answered with an error frame.
 class ClientError : public std::runtime_error {
  public:
-  enum class Kind : std::uint8_t { Timeout, ErrorReply, BadPayload };
+  enum class Kind : std::uint8_t { Timeout, ErrorReply, BadPayload, Interrupted };
   ClientError(Kind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
   Kind kind() const { return kind_; }
 
@@ -37,6 +38,9 @@ struct ClientOptions {
   int retries = 2;                         // extra attempts after the first
   Version version = Version::V1;           // framing for ids that fit v1; v2 ids always use v2
   bool measure_rtt = true;                 // off for the in-process loopback: no clock reads
+  /// When it turns true, a wait for a reply gives up within 50 ms with ClientError(Interrupted):
+  /// Ctrl-C must not wait out a long timeout or a peer that never stops sending.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct ClientStats {
@@ -113,6 +117,12 @@ class Client {
   ClientStats stats() const;
   const ClientOptions& options() const { return options_; }
   Transport& transport() { return transport_; }
+  /// Timeouts, retries and the stop flag for the requests from now on (the framing stays).
+  void setWaits(std::chrono::milliseconds timeout, int retries, const std::atomic<bool>* stop) {
+    options_.timeout = timeout;
+    options_.retries = retries;
+    options_.stop = stop;
+  }
 
  private:
   Version versionFor(std::uint16_t cmd) const;

@@ -18,6 +18,7 @@ hil::InavTune inavTuneFrom(const Config& config);
 /// Provisions the INAV SITL at `address` if it needs it and waits until it answers again.
 /// Returns what it changed (empty when nothing was missing). Throws hil::FcNotReady when the
 /// peer is not INAV SITL, msp::TransportError when it cannot be reached.
-std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config);
+std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config,
+                                         const std::atomic<bool>* stop = nullptr);
 
 }  // namespace host
