@@ -6,8 +6,8 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <csignal>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -286,9 +286,8 @@ TEST(Cli, DumpConfigAppliesOverrides) {
 }
 
 TEST(Cli, BenchPrintsTheMspFigures) {
-  const auto r =
-      neatpilot({"bench", "--quick", "--only", "msp", "--set", "bench.msp_frames=20000",
-                 "--log-level", "warn"});
+  const auto r = neatpilot({"bench", "--quick", "--only", "msp", "--set", "bench.msp_frames=20000",
+                            "--log-level", "warn"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["msp_decode_ns"].get<double>(), 0.0);

@@ -143,22 +143,18 @@ TEST_F(ExportTest, ADirectoryNameIsNeverReadByAShell) {
 // an exported directory is code: what fly compiles and loads must be what export wrote
 TEST_F(ExportTest, EditedSourcesAreRefusedBeforeTheyAreCompiled) {
   const auto dir = root_ / "edited";
-  auto r = nptest::runProcess({NEATPILOT_EXE, "export", genomePath("steepened_imu.json"), "--config",
-                               presetPath("paper_steepened_sigmoid.ini"), "--out", dir.string(),
-                               "--no-cortex-m", "--json"},
-                              120);
+  auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "export", genomePath("steepened_imu.json"), "--config",
+       presetPath("paper_steepened_sigmoid.ini"), "--out", dir.string(), "--no-cortex-m", "--json"},
+      120);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto recorded = host::readPilotFile((dir / "pilot.json").string()).sources_sha256;
   ASSERT_EQ(recorded.size(), 2u);
   auto fly = [&](std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv{NEATPILOT_EXE,
-                                  "fly",
-                                  "--config",
-                                  presetPath("paper_steepened_sigmoid.ini"),
-                                  "--pilot",
-                                  "exported:" + dir.string(),
-                                  "--duration",
-                                  "1"};
+    std::vector<std::string> argv{NEATPILOT_EXE, "fly",
+                                  "--config",    presetPath("paper_steepened_sigmoid.ini"),
+                                  "--pilot",     "exported:" + dir.string(),
+                                  "--duration",  "1"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return nptest::runProcess(argv, 120);
   };

@@ -244,10 +244,10 @@ TEST_F(TrainTest, AFullDiskNamesTheFileAndLeavesNoHalfFiles) {
   const char* prlimit = "/usr/bin/prlimit";  // util-linux, on every Debian system
   if (!fs::exists(prlimit)) GTEST_SKIP() << prlimit << " is missing";
   auto limited = [&](const char* bytes) {
-    return nptest::runProcess({prlimit, std::string("--fsize=") + bytes, NEATPILOT_EXE, "train",
-                               "--config", config_, "--out", dir.string(), "--seed", "7",
-                               "--generations", "2"},
-                              240);
+    return nptest::runProcess(
+        {prlimit, std::string("--fsize=") + bytes, NEATPILOT_EXE, "train", "--config", config_,
+         "--out", dir.string(), "--seed", "7", "--generations", "2"},
+        240);
   };
   auto temporaries = [&] {
     int n = 0;

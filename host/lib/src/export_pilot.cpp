@@ -87,8 +87,9 @@ int estimateFlash(const fwexport::GeneratedCode& g) {
 
 // the C that is about to be compiled into this process must be the C that export wrote
 void checkExportedSources(const std::string& dir, const PilotFile& p) {
-  constexpr const char* kAccept = "; fly it anyway with --accept-edited-export if you changed it "
-                                  "on purpose, or export the pilot again";
+  constexpr const char* kAccept =
+      "; fly it anyway with --accept-edited-export if you changed it "
+      "on purpose, or export the pilot again";
   if (p.sources_sha256.empty()) {
     throw UsageError(dir + "/pilot.json records no SHA-256 of the generated sources" + kAccept);
   }

@@ -7,8 +7,8 @@
 
 namespace host {
 
-std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config,
-                                     bool provision, const std::atomic<bool>* stop) {
+std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config, bool provision,
+                                     const std::atomic<bool>* stop) {
   auto c = std::make_unique<FcConnection>();
   hil::InavHitlOptions o;
   o.provision = provision;

@@ -301,7 +301,8 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       const auto& best = genomes[*best_validated];
       if (!champion.present || best_score.better(champion.pilot.validation)) {
         champion.present = true;
-        champion.pilot = {best, setup.io, gen, trainingEpisodeSeed(setup.seed, gen, 0), best_score, {}};
+        champion.pilot = {best,       setup.io, gen, trainingEpisodeSeed(setup.seed, gen, 0),
+                          best_score, {}};
         writePilotFile(champion_path.string(), champion.pilot);
       }
     } else {

@@ -38,8 +38,7 @@ inline constexpr std::uint16_t kBetaflightSitlMspPort = 5761;
 inline constexpr std::uint16_t kInavSitlMspPort = 5760;
 
 /// The [msp] settings as client options.
-msp::ClientOptions clientOptionsFrom(const Config& config,
-                                     const std::atomic<bool>* stop = nullptr);
+msp::ClientOptions clientOptionsFrom(const Config& config, const std::atomic<bool>* stop = nullptr);
 
 /// Opens the MSP byte stream of a serial, TCP or SITL backend (the loopback has none).
 std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const Config& config);

@@ -27,7 +27,7 @@ struct FcConnection {
 /// Throws UsageError for backends this build cannot drive yet, TransportError when the port or
 /// host cannot be opened. Every wait on a real FC gives up once `stop` turns true
 /// (ClientError(Interrupted)); the in-process loopback never waits.
-std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config,
-                                     bool provision, const std::atomic<bool>* stop = nullptr);
+std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config, bool provision,
+                                     const std::atomic<bool>* stop = nullptr);
 
 }  // namespace host
