@@ -63,6 +63,28 @@ TEST(Config, RejectsBadValues) {
   EXPECT_NE(errorOf({g}, {}).find("garbage.ini:2"), std::string::npos);
 }
 
+// words are checked where numbers are, so dump-config and fly refuse what train would
+TEST(Config, RejectsWordsOutsideASettingsVocabulary) {
+  const auto f = writeTemp("words.ini", "[neat]\nactivation = bogus\n");
+  const auto e = errorOf({f}, {});
+  EXPECT_NE(e.find("words.ini:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("'bogus' is not one of steepened_sigmoid"), std::string::npos) << e;
+  EXPECT_NE(errorOf({}, {"fc.mode=level"}).find("not one of angle, acro"), std::string::npos);
+  EXPECT_NE(errorOf({}, {"pilot.yaw=left"}).find("not one of network"), std::string::npos);
+  EXPECT_NE(errorOf({}, {"train.aggregate=max"}).find("not one of mean"), std::string::npos);
+  EXPECT_NE(errorOf({}, {"pilot.extra_inputs=velocity,bogus"}).find("'bogus' is not an input"),
+            std::string::npos);
+  EXPECT_NE(errorOf({}, {"pilot.extra_inputs=velocity, velocity"}).find("twice"),
+            std::string::npos);
+  EXPECT_NE(errorOf({}, {"train.fc=serial"}).find("unknown backend"), std::string::npos);
+  // every word the code knows is accepted
+  for (const auto* ok : {"neat.activation=relu", "fc.mode=acro", "pilot.yaw=centred",
+                         "train.aggregate=quantile", "pilot.extra_inputs=target_body, velocity",
+                         "pilot.extra_inputs=", "train.fc=tcp:127.0.0.1:5760"}) {
+    EXPECT_EQ(errorOf({}, {ok}), "") << ok;
+  }
+}
+
 TEST(Config, DumpReproducesTheConfiguration) {
   const auto c = host::Config::load({}, {"msp.timeout_ms=77", "serial.baud=57600"});
   const auto dumped = writeTemp("dump.ini", c.toIni());

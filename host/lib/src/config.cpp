@@ -6,6 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/genome_pilot.hpp"
+#include "neatpilot/neat/activation.hpp"
+
 namespace host {
 namespace {
 
@@ -39,6 +43,34 @@ std::string formatNumber(double v) {
   return o.str();
 }
 
+std::string oneOf(std::string_view value, std::initializer_list<std::string_view> allowed) {
+  std::string list;
+  for (const auto a : allowed) {
+    if (a == value) return {};
+    list += (list.empty() ? "" : ", ") + std::string(a);
+  }
+  return "'" + std::string(value) + "' is not one of " + list;
+}
+
+// the string settings with a vocabulary, checked where every value is (file and line), so that
+// dump-config and fly refuse what train would
+std::string stringProblem(std::string_view key, std::string_view value) {
+  if (key == "neat.activation") {
+    if (neat::activationFromName(value)) return {};
+    return oneOf(value, {"steepened_sigmoid", "sigmoid", "gaussian", "tanh", "relu", "identity"});
+  }
+  if (key == "fc.mode") return oneOf(value, {"angle", "acro"});
+  if (key == "pilot.yaw") return oneOf(value, {"network", "centred"});
+  if (key == "train.aggregate") return oneOf(value, {"mean", "min", "quantile"});
+  try {
+    if (key == "pilot.extra_inputs") (void)parseExtraInputs(value);
+    if (key == "train.fc") (void)parseFcAddress(std::string(value));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
 // checks a value against its spec; returns an error text or empty
 std::string validate(const SettingSpec& spec, std::string_view value) {
   const std::string range = " (allowed " + formatNumber(spec.min) + " .. " +
@@ -67,7 +99,7 @@ std::string validate(const SettingSpec& spec, std::string_view value) {
         return "'" + std::string(value) + "' is not true or false";
       return {};
     case SettingType::String:
-      return {};
+      return stringProblem(spec.key, value);
   }
   return {};
 }

@@ -73,27 +73,35 @@ PilotIo pilotIoFrom(const Config& c) {
   }
   io.yaw_centred = yaw == "centred";
   if (const auto why = pilotIoProblem(io); !why.empty()) throw ConfigError("pilot: " + why);
-  const std::string& list = c.getString("pilot.extra_inputs");
+  try {
+    io.extras = parseExtraInputs(c.getString("pilot.extra_inputs"));
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("pilot.extra_inputs: ") + e.what());
+  }
+  return io;
+}
+
+std::vector<ExtraInput> parseExtraInputs(std::string_view list) {
+  std::vector<ExtraInput> extras;
   std::size_t pos = 0;
   while (pos < list.size()) {
     const auto comma = std::min(list.find(',', pos), list.size());
-    std::string name = list.substr(pos, comma - pos);
+    std::string name(list.substr(pos, comma - pos));
     std::erase(name, ' ');
     pos = comma + 1;
     if (name.empty()) continue;
     const auto found = extraInputFromName(name);
     if (!found) {
-      throw ConfigError("pilot.extra_inputs: '" + name +
+      throw ConfigError("'" + name +
                         "' is not an input; use target_body, velocity, velocity_body, "
                         "target_integral_body, altitude");
     }
-    const ExtraInput e = *found;
-    if (std::find(io.extras.begin(), io.extras.end(), e) != io.extras.end()) {
-      throw ConfigError("pilot.extra_inputs names '" + name + "' twice");
+    if (std::find(extras.begin(), extras.end(), *found) != extras.end()) {
+      throw ConfigError("names '" + name + "' twice");
     }
-    io.extras.push_back(e);
+    extras.push_back(*found);
   }
-  return io;
+  return extras;
 }
 
 std::string pilotIoProblem(const PilotIo& io) {

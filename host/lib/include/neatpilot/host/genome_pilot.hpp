@@ -30,6 +30,8 @@ inline constexpr double kTargetIntegralLimit = 1.0;  // m s
 /// pilot.extra_inputs and pilot files.
 const char* extraInputName(ExtraInput e);
 std::optional<ExtraInput> extraInputFromName(std::string_view name);
+/// pilot.extra_inputs: a comma list of input names, each at most once; ConfigError otherwise.
+std::vector<ExtraInput> parseExtraInputs(std::string_view list);
 
 struct PilotIo {
   double acc_scale = 0.05;  // per m/s^2
