@@ -36,8 +36,7 @@ int runExport(int argc, char** argv) {
   if (format != "c99") throw host::UsageError("--format " + format + ": only c99 exists");
   const auto config = setUp(common);
   const auto pilot = host::readPilotFile(genome);
-  spdlog::info("export: genome {} (generation {}) to {}", pilot.genome.id, pilot.generation + 1,
-               out);
+  spdlog::info("export: genome {} (generation {}) to {}", pilot.genome.id, pilot.generation, out);
   const auto r = host::exportPilot(pilot, config, out, !no_cortex_m);
   if (common.json) {
     std::cout << r.dump(2) << "\n";

@@ -35,9 +35,13 @@ int runFcInfo(int argc, char** argv) {
     info = host::queryFcInfo(client);
   } catch (const msp::ClientError& e) {
     if (e.kind() != msp::ClientError::Kind::Timeout) throw;
+    // the baud rate is a question for a serial port only
+    const bool serial = address.kind == host::FcAddress::Kind::Serial;
     throw msp::ClientError(
         e.kind(),
-        std::string(e.what()) + "; is it an FC with MSP on this port, and is the baud rate right?");
+        std::string(e.what()) +
+            (serial ? "; is it an FC with MSP on this port, and is the baud rate right?"
+                    : "; is it an FC serving MSP there, and is no other client using it?"));
   }
   if (common.json) {
     std::cout << host::toJson(info).dump(2) << "\n";

@@ -136,10 +136,19 @@ int runFly(int argc, char** argv) {
   }
   if (const double x = j["x_realtime"].get<double>();
       !backend.lockstep() && result.flown_s > 1 && x < 0.95 * backend.speed()) {
-    spdlog::warn(
-        "fly: the host kept {:.2f}x real time of the {:.2f}x asked, so the FC's clock ran "
-        "ahead of the physics; lower sitl.speed",
-        x, backend.speed());
+    // only a SITL runs faster than real time; a board or a vfc device at 1x fell behind because
+    // this machine or the link was too slow
+    if (backend.speed() > 1) {
+      spdlog::warn(
+          "fly: the host kept {:.2f}x real time of the {:.2f}x asked, so the FC's clock ran "
+          "ahead of the physics; lower sitl.speed",
+          x, backend.speed());
+    } else {
+      spdlog::warn(
+          "fly: the host kept {:.2f}x real time, so the FC's clock ran ahead of the physics; "
+          "a busy machine or a slow link (see the round trip in link)",
+          x);
+    }
   }
   if (result.end == hil::SessionEnd::FcDisarmed) j["fc_disarm_reason"] = result.reason;
   nlohmann::json terms;

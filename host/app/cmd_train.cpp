@@ -107,7 +107,7 @@ int runTrain(int argc, char** argv) {
               << " generations, " << r.evaluations << " episodes, " << minutesSeconds(r.wall_s)
               << " wall\n"
               << "champion   fitness " << r.champion_fitness << " (generation "
-              << r.champion_generation + 1 << ")"
+              << r.champion_generation << ")"
               << (r.interrupted                  ? ""
                   : r.champion_breakdown.hovered ? ", hovers"
                                                  : ", no hover")

@@ -140,6 +140,9 @@ TEST(Cli, APeerThatNeverStopsSendingTimesOut) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("no reply"), std::string::npos) << r.err;
+  // a socket has no baud rate; a busy one may have another client
+  EXPECT_EQ(r.err.find("baud"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no other client"), std::string::npos) << r.err;
   EXPECT_LT(took, 5.0);
 }
 

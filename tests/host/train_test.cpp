@@ -64,6 +64,17 @@ TEST_F(TrainTest, OneAndTwoThreadsGiveByteIdenticalRuns) {
   EXPECT_EQ(csv, read(fs::path(b) / "generations.csv"));
   EXPECT_EQ(read(fs::path(a) / "champion.json"), read(fs::path(b) / "champion.json"));
   EXPECT_EQ(read(fs::path(a) / "config.ini"), read(fs::path(b) / "config.ini"));
+  // generations count from 1 everywhere: the console, the CSV rows, the champion's file
+  EXPECT_NE(ra.err.find("gen   1/6"), std::string::npos) << ra.err;
+  EXPECT_NE(csv.find("\n1,"), std::string::npos);
+  EXPECT_NE(csv.find("\n6,"), std::string::npos);
+  EXPECT_EQ(csv.find("\n0,"), std::string::npos);
+  const auto champion = nlohmann::json::parse(read(fs::path(a) / "champion.json"));
+  EXPECT_GE(champion["generation"].get<int>(), 1);
+  EXPECT_LE(champion["generation"].get<int>(), 6);
+  EXPECT_NE(ra.out.find("(generation " + std::to_string(champion["generation"].get<int>()) + ")"),
+            std::string::npos)
+      << ra.out;
   // every row lists its species' sizes (adding up to the population) and ages, as many as the
   // species column counts
   {

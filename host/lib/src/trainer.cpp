@@ -51,9 +51,9 @@ void appendLine(const fs::path& p, const std::string& line) {
   if (!out) throw std::runtime_error("cannot write " + p.string());
 }
 
-// keeps the header and the rows of generations before `generation` (a resumed run rewrites
-// the rest)
-void truncateCsv(const fs::path& p, int generation, const char* header) {
+// keeps the header and the rows of the first `done` generations (a resumed run rewrites the
+// rest); rows count generations from 1
+void truncateCsv(const fs::path& p, int done, const char* header) {
   std::string kept = std::string(header) + "\n";
   if (fs::exists(p)) {
     std::istringstream in(readText(p));
@@ -61,7 +61,7 @@ void truncateCsv(const fs::path& p, int generation, const char* header) {
     std::getline(in, line);
     while (std::getline(in, line)) {
       if (line.empty()) continue;
-      if (std::stoi(line.substr(0, line.find(','))) < generation) kept += line + "\n";
+      if (std::stoi(line.substr(0, line.find(','))) <= done) kept += line + "\n";
     }
   }
   writeFileAtomically(p.string(), kept);
@@ -266,7 +266,8 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   EpisodeEvaluator episodes(runners, setup, o.stop);
   neat::EvolveCallbacks each;
   each.on_generation = [&](const neat::Population& population, const neat::GenerationStats& st) {
-    const int gen = population.generation();
+    const int gen = population.generation();  // from 0 here; files and the console count from 1
+    const int number = gen + 1;
     const auto& genomes = population.genomes();
     const auto& scores = episodes.scores;
     GenerationReport r;
@@ -301,7 +302,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       const auto& best = genomes[*best_validated];
       if (!champion.present || best_score.better(champion.pilot.validation)) {
         champion.present = true;
-        champion.pilot = {best,       setup.io, gen, trainingEpisodeSeed(setup.seed, gen, 0),
+        champion.pilot = {best,       setup.io, number, trainingEpisodeSeed(setup.seed, gen, 0),
                           best_score, {}};
         writePilotFile(champion_path.string(), champion.pilot);
       }
@@ -309,7 +310,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       const auto& best = genomes[r.stats.best_index];
       if (!champion.present || best.fitness > champion.pilot.genome.fitness) {
         champion.present = true;
-        champion.pilot = {best, setup.io, gen, trainingEpisodeSeed(setup.seed, gen, 0), {}, {}};
+        champion.pilot = {best, setup.io, number, trainingEpisodeSeed(setup.seed, gen, 0), {}, {}};
         writePilotFile(champion_path.string(), champion.pilot);
       }
     }
@@ -321,8 +322,8 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     ++timed;
     r.eta_s = wall_sum / timed * (total - gen - 1);
     appendLine(generations_csv,
-               std::to_string(gen) + "," + num(st.best_fitness) + "," + num(st.mean_fitness) + "," +
-                   num(st.median_fitness) + "," + std::to_string(r.completed) + "," +
+               std::to_string(number) + "," + num(st.best_fitness) + "," + num(st.mean_fitness) +
+                   "," + num(st.median_fitness) + "," + std::to_string(r.completed) + "," +
                    std::to_string(r.hovering) + "," + std::to_string(r.crashes) + "," +
                    std::to_string(r.boundary_exits) + "," + std::to_string(r.deflection_events) +
                    "," + std::to_string(r.alignment_events) + "," + num(st.mean_complexity) + "," +
@@ -330,7 +331,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
                    num(st.compatibility_threshold) + "," + std::to_string(evaluations) + "," +
                    validation_columns + "," + speciesColumns(population));
     appendLine(timing_csv,
-               std::to_string(gen) + "," + num(r.wall_s) + "," +
+               std::to_string(number) + "," + num(r.wall_s) + "," +
                    num(r.wall_s > 0 ? static_cast<double>(scores.episodes) / r.wall_s : 0.0));
     result.last_hovering = r.hovering;
     if (o.on_generation) o.on_generation(r);

@@ -24,7 +24,7 @@ struct ValidationScore {
 struct PilotFile {
   neat::Genome genome;  // genome.fitness: its training fitness
   PilotIo io;
-  int generation = 0;
+  int generation = 0;  // the generation it was bred in, counted from 1 as train prints it
   std::uint64_t episode_seed = 0;  // its generation's first training episode
   ValidationScore validation;
   /// Only in an exported directory's pilot.json: file name -> SHA-256 (hex) of the generated
