@@ -112,11 +112,14 @@ TEST(GenomePilot, TargetIntegralAccumulatesTheBodyOffsetClampsAndResets) {
 }
 
 TEST(GenomePilot, RejectsBadIoSettingsAndMismatchedGenomes) {
+  // refused as the setting is made, before any pilot is built from it
   host::Config c;
-  c.set("pilot.extra_inputs", "sonar", "test");
-  EXPECT_THROW(host::pilotIoFrom(c), host::ConfigError);
-  c.set("pilot.extra_inputs", "velocity,velocity", "test");
-  EXPECT_THROW(host::pilotIoFrom(c), host::ConfigError);
+  EXPECT_THROW(c.set("pilot.extra_inputs", "sonar", "test"), host::ConfigError);
+  EXPECT_THROW(c.set("pilot.extra_inputs", "velocity,velocity", "test"), host::ConfigError);
+  EXPECT_THROW((void)host::parseExtraInputs("velocity, sonar"), host::ConfigError);
+  c.set("pilot.extra_inputs", "velocity, target_body", "test");
+  EXPECT_EQ(host::pilotIoFrom(c).extras,
+            (std::vector{host::ExtraInput::Velocity, host::ExtraInput::TargetBody}));
   EXPECT_THROW(host::GenomePilot(zeroGenome(7), host::PilotIo{}), std::invalid_argument);
 }
 
