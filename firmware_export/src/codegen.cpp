@@ -80,6 +80,12 @@ GeneratedCode generateC(const neat::Network& net, const ExportSpec& spec) {
   if (rc_max <= rc_min || rc_min < 0 || rc_max > 32767) {
     throw std::invalid_argument("RC range must be integer microseconds, min below max");
   }
+  const double bias = net.options().bias;
+  if (!std::isfinite(bias) || std::abs(bias) > kWeightMax) {
+    throw std::invalid_argument("the bias input's value must be within +-64");
+  }
+  const long bias_q = std::lround(bias * kOne);
+  const bool synchronous = net.options().propagation == neat::Propagation::Synchronous;
   const std::string p = spec.prefix, P = upper(spec.prefix);
   GeneratedCode g;
   g.inputs = net.inputs();
@@ -120,8 +126,11 @@ GeneratedCode generateC(const neat::Network& net, const ExportSpec& spec) {
   }
   h << " * Outputs, RC microseconds " << rc_min << ".." << rc_max << ":\n"
     << " *   rc_us[0] throttle, rc_us[1] yaw, rc_us[2] pitch, rc_us[3] roll\n */\n\n"
-    << "/* Node values in Q16.16. The network reads the previous step's values on the\n"
-    << " * connections that close cycles, so this state must persist between steps. */\n"
+    << (synchronous
+            ? "/* Node values in Q16.16. Every connection reads its source's value from the\n"
+              " * previous step, so this state must persist between steps. */\n"
+            : "/* Node values in Q16.16. The network reads the previous step's values on the\n"
+              " * connections that close cycles, so this state must persist between steps. */\n")
     << "typedef struct {\n  int32_t v[" << P << "_SLOTS];\n} " << p << "_state;\n\n"
     << "extern const uint32_t " << p << "_state_bytes;\n\n"
     << "/* Clears the state: call on arming, disarming and failsafe. */\n"
@@ -190,7 +199,7 @@ GeneratedCode generateC(const neat::Network& net, const ExportSpec& spec) {
   }
   c << "void " << p << "_reset(" << p << "_state *s) {\n"
     << "  int i;\n  for (i = 0; i < " << P << "_SLOTS; ++i) s->v[i] = 0;\n"
-    << "  s->v[" << net.inputs() << "] = 65536; /* bias */\n}\n\n";
+    << "  s->v[" << net.inputs() << "] = " << bias_q << "; /* bias */\n}\n\n";
   c << "void " << p << "_step(" << p << "_state *s, const int16_t in[" << P
     << "_INPUTS], int16_t rc_us[" << P
     << "_OUTPUTS]) {\n"
@@ -210,16 +219,25 @@ GeneratedCode generateC(const neat::Network& net, const ExportSpec& spec) {
   }
   const auto src = net.sources();
   const auto w = net.weights();
+  // synchronous: every node reads a copy taken before any is updated (this step's inputs, the
+  // previous step's nodes)
+  const char* read = "v";
+  if (synchronous) {
+    c << "  {\n  int32_t last[" << P << "_SLOTS];\n  int i;\n"
+      << "  for (i = 0; i < " << P << "_SLOTS; ++i) last[i] = v[i];\n";
+    read = "last";
+  }
   for (const auto& s : net.steps()) {
     c << "  acc = 0;\n";
     for (std::uint32_t k = s.conn_begin; k < s.conn_end; ++k) {
       const long wq = std::lround(w[k] * weightFactor(s.activation) * kOne);
-      c << "  acc += (int64_t)" << wq << " * v[" << src[k] << "];\n";
+      c << "  acc += (int64_t)" << wq << " * " << read << "[" << src[k] << "];\n";
       ++g.multiply_accumulates;
     }
     c << "  v[" << s.slot << "] = " << activationCall(s.activation) << "(acc);\n";
     ++g.activations;
   }
+  if (synchronous) c << "  }\n";
   const long span = rc_max - rc_min;
   c << "  /* outputs: [0, 1] to " << rc_min << ".." << rc_max << " us */\n";
   const auto outs = net.outputSlots();

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "neatpilot/fwexport/codegen.hpp"
 #include "neatpilot/fwexport/verify.hpp"
@@ -81,6 +83,49 @@ INSTANTIATE_TEST_SUITE_P(
         std::make_tuple(Activation::Gaussian, Activation::Gaussian, true),
         std::make_tuple(Activation::SteepenedSigmoid, Activation::Relu, false),
         std::make_tuple(Activation::Sigmoid, Activation::Identity, true)));
+
+// the network's options reach the generated code: the bias input's value and synchronous
+// propagation (every connection reads the last step) give the float network's outputs too
+TEST(CodegenOptions, ABiasOtherThanOneAndSynchronousPropagationMatchTheFloatNetwork) {
+  const auto g = handGenome(Activation::SteepenedSigmoid, Activation::Tanh, true);
+  fwexport::ExportSpec spec;
+  spec.inputs = fwexport::imuInputs(0.05, 0.2);
+  const auto vectors = fwexport::generateVectors(spec, 3000, 5);
+  int k = 0;
+  std::vector<double> first_outputs;
+  for (const auto propagation : {neat::Propagation::InOrder, neat::Propagation::Synchronous}) {
+    for (const double bias : {1.0, -0.5}) {
+      SCOPED_TRACE(std::string(neat::propagationName(propagation)) + " bias " +
+                   std::to_string(bias));
+      neat::Network net(g, {bias, propagation});
+      const auto code = fwexport::generateC(net, spec);
+      EXPECT_EQ(code.source.find("last[") != std::string::npos,
+                propagation == neat::Propagation::Synchronous);
+      const auto dir =
+          fs::temp_directory_path() /
+          ("neatpilot_codegen_options_" + std::to_string(::getpid()) + "_" + std::to_string(k++));
+      fs::create_directories(dir);
+      std::ofstream(dir / "np_net.h") << code.header;
+      std::ofstream(dir / "np_net.c") << code.source;
+      auto build = fwexport::HostBuild::compile(dir.string(), "np");
+      EXPECT_LT(fwexport::compare(net, spec, build, vectors).worst_us, 1.0);
+      fs::remove_all(dir);
+      // the options change what the network computes, so the comparison above could tell
+      net.reset();
+      std::array<double, 6> in{0.1, -0.2, 0.49, 0.3, 0.0, -0.1};
+      std::array<double, 4> out{};
+      net.activate(in, out);
+      net.activate(in, out);
+      if (first_outputs.empty()) {
+        first_outputs.assign(out.begin(), out.end());
+      } else {
+        EXPECT_NE(std::vector<double>(out.begin(), out.end()), first_outputs);
+      }
+    }
+  }
+  EXPECT_THROW(fwexport::generateC(neat::Network(g, {100.0, neat::Propagation::InOrder}), spec),
+               std::invalid_argument);
+}
 
 TEST(CodegenLimits, RefusesWhatCouldOverflowOrDoesNotFit) {
   auto g = handGenome(Activation::Sigmoid, Activation::Sigmoid, false);

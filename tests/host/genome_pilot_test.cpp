@@ -117,6 +117,11 @@ TEST(GenomePilot, RejectsBadIoSettingsAndMismatchedGenomes) {
   EXPECT_THROW(c.set("pilot.extra_inputs", "sonar", "test"), host::ConfigError);
   EXPECT_THROW(c.set("pilot.extra_inputs", "velocity,velocity", "test"), host::ConfigError);
   EXPECT_THROW((void)host::parseExtraInputs("velocity, sonar"), host::ConfigError);
+  c.set("neat.bias_input", "-2", "test");
+  c.set("neat.propagation", "synchronous", "test");
+  EXPECT_THROW(c.set("neat.propagation", "sideways", "test"), host::ConfigError);
+  EXPECT_EQ(host::pilotIoFrom(c).network.bias, -2.0);
+  EXPECT_EQ(host::pilotIoFrom(c).network.propagation, neat::Propagation::Synchronous);
   c.set("pilot.extra_inputs", "velocity, target_body", "test");
   EXPECT_EQ(host::pilotIoFrom(c).extras,
             (std::vector{host::ExtraInput::Velocity, host::ExtraInput::TargetBody}));
@@ -130,11 +135,14 @@ TEST(PilotFile, RoundTripsAndRejectsDamage) {
   p.io.extras = {host::ExtraInput::Velocity};
   p.io.rc_min_us = 900;
   p.generation = 42;
+  p.io.network = {-0.5, neat::Propagation::Synchronous};
   p.episode_seed = 18446744073709551557ull;
   const auto path = (fs::temp_directory_path() / "neatpilot_pilot_file_test.json").string();
   host::writePilotFile(path, p);
   const auto back = host::readPilotFile(path);
   EXPECT_EQ(back.generation, 42);
+  EXPECT_EQ(back.io.network.bias, -0.5);
+  EXPECT_EQ(back.io.network.propagation, neat::Propagation::Synchronous);
   EXPECT_EQ(back.episode_seed, p.episode_seed);
   EXPECT_EQ(back.io.extras, p.io.extras);
   EXPECT_EQ(back.io.rc_min_us, 900);

@@ -55,6 +55,54 @@ TEST(Network, OutputWithoutInputsIsTheActivationOfZero) {
   EXPECT_NEAR(out[0], sig(1.0), 1e-15);
 }
 
+TEST(Network, TheBiasInputCarriesItsConfiguredValue) {
+  // input 0, bias 1, output 2 (identity) fed by the bias only
+  auto g = bare(1, 1);
+  g.nodes[2].activation = Activation::Identity;
+  connect(g, 1, 1, 2, 0.5);
+  const std::array<double, 1> in{0.3};
+  double out = 0;
+  neat::Network ones(g);
+  ones.activate(in, std::span<double>(&out, 1));
+  EXPECT_DOUBLE_EQ(out, 0.5);
+  neat::Network minus_three(g, {-3.0, neat::Propagation::InOrder});
+  minus_three.activate(in, std::span<double>(&out, 1));
+  EXPECT_DOUBLE_EQ(out, -1.5);
+  minus_three.reset();  // the bias survives a reset
+  minus_three.activate(in, std::span<double>(&out, 1));
+  EXPECT_DOUBLE_EQ(out, -1.5);
+}
+
+TEST(Network, SynchronousConnectionsAllReadTheLastStep) {
+  // input 0 -> hidden 3 -> output 2, all identity: in order the input reaches the output in the
+  // same step; synchronously it takes one step per connection
+  auto g = bare(1, 1);
+  g.nodes[2].activation = Activation::Identity;
+  addHidden(g, 3, Activation::Identity);
+  connect(g, 1, 0, 3, 2.0);
+  connect(g, 2, 3, 2, 3.0);
+  const std::array<double, 1> a{1.0}, b{10.0};
+  double out = 0;
+  neat::Network in_order(g);
+  EXPECT_FALSE(in_order.recurrent());
+  in_order.activate(a, std::span<double>(&out, 1));
+  EXPECT_DOUBLE_EQ(out, 6.0);
+  neat::Network sync(g, {1.0, neat::Propagation::Synchronous});
+  EXPECT_TRUE(sync.recurrent());  // every node-to-node connection is a memory
+  sync.activate(a, std::span<double>(&out, 1));
+  EXPECT_DOUBLE_EQ(out, 0.0);  // the hidden node held 0 at the last step
+  sync.activate(b, std::span<double>(&out, 1));
+  EXPECT_DOUBLE_EQ(out, 6.0);  // the hidden node's 2 from input 1
+  sync.activate(b, std::span<double>(&out, 1));
+  EXPECT_DOUBLE_EQ(out, 60.0);
+  sync.reset();
+  sync.activate(b, std::span<double>(&out, 1));
+  EXPECT_DOUBLE_EQ(out, 0.0);
+  EXPECT_EQ(neat::propagationFromName("synchronous"), neat::Propagation::Synchronous);
+  EXPECT_EQ(neat::propagationName(neat::Propagation::InOrder), "in_order");
+  EXPECT_FALSE(neat::propagationFromName("bogus"));
+}
+
 TEST(Network, RecurrentConnectionsReadThePreviousActivation) {
   // one input, output 2 with a self-loop, hidden 3 fed by the output and feeding it (a cycle)
   auto g = bare(1, 1);

@@ -80,8 +80,18 @@ nlohmann::json benchXor(int seeds) {
   for (int s = 1; s <= seeds; ++s)
     tie_runs.push_back(neat::runXor(ties, static_cast<std::uint64_t>(s), 200));
   const auto tie_sum = neat::summariseXor(tie_runs);
+  // and with synchronous propagation (neat.propagation): each case gets as many steps as the
+  // network has nodes
+  std::vector<neat::XorRun> sync_runs;
+  for (int s = 1; s <= seeds; ++s) {
+    sync_runs.push_back(neat::runXor(neat::xorParams(), static_cast<std::uint64_t>(s), 200,
+                                     {1.0, neat::Propagation::Synchronous}));
+  }
+  const auto sync_sum = neat::summariseXor(sync_runs);
   return {{"xor_ties_prefer_smaller_mean_evaluations", tie_sum.mean_evaluations},
           {"xor_ties_prefer_smaller_failures", tie_sum.failures},
+          {"xor_synchronous_mean_evaluations", sync_sum.mean_evaluations},
+          {"xor_synchronous_failures", sync_sum.failures},
           {"xor_runs", sum.runs},
           {"xor_failures", sum.failures},
           {"xor_mean_evaluations", sum.mean_evaluations},

@@ -60,6 +60,7 @@ std::string stringProblem(std::string_view key, std::string_view value) {
     return oneOf(value, {"steepened_sigmoid", "sigmoid", "gaussian", "tanh", "relu", "identity"});
   }
   if (key == "fc.mode") return oneOf(value, {"angle", "acro"});
+  if (key == "neat.propagation") return oneOf(value, {"in_order", "synchronous"});
   if (key == "pilot.yaw") return oneOf(value, {"network", "centred"});
   if (key == "train.aggregate") return oneOf(value, {"mean", "min", "quantile"});
   try {

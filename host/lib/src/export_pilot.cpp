@@ -145,7 +145,7 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
         "compute yet; export a pilot without it");
   }
   const auto spec = exportSpecFor(pilot.io);
-  neat::Network net(pilot.genome);
+  neat::Network net(pilot.genome, pilot.io.network);
   const auto code = fwexport::generateC(net, spec);
   fs::create_directories(dir);
   const std::string header_name = std::string(kPrefix) + "_net.h";

@@ -73,6 +73,9 @@ PilotIo pilotIoFrom(const Config& c) {
   }
   io.yaw_centred = yaw == "centred";
   if (const auto why = pilotIoProblem(io); !why.empty()) throw ConfigError("pilot: " + why);
+  io.network.bias = c.getDouble("neat.bias_input");
+  // the vocabulary was checked when the setting was made
+  io.network.propagation = *neat::propagationFromName(c.getString("neat.propagation"));
   try {
     io.extras = parseExtraInputs(c.getString("pilot.extra_inputs"));
   } catch (const ConfigError& e) {
@@ -114,7 +117,8 @@ std::string pilotIoProblem(const PilotIo& io) {
   return {};
 }
 
-GenomePilot::GenomePilot(const neat::Genome& genome, const PilotIo& io) : net_(genome), io_(io) {
+GenomePilot::GenomePilot(const neat::Genome& genome, const PilotIo& io)
+    : net_(genome, io.network), io_(io) {
   if (genome.inputs != io.inputCount() || genome.outputs != kPilotOutputs) {
     throw std::invalid_argument("the genome has " + std::to_string(genome.inputs) + " inputs and " +
                                 std::to_string(genome.outputs) + " outputs; this pilot needs " +

@@ -1,5 +1,6 @@
 #include "neatpilot/host/pilot_file.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -51,7 +52,9 @@ void writePilotFile(const std::string& path, const PilotFile& p) {
                      {"rc_min_us", p.io.rc_min_us},
                      {"rc_max_us", p.io.rc_max_us},
                      {"yaw", p.io.yaw_centred ? "centred" : "network"},
-                     {"extra_inputs", extras}}},
+                     {"extra_inputs", extras},
+                     {"bias_input", p.io.network.bias},
+                     {"propagation", neat::propagationName(p.io.network.propagation)}}},
                    {"genome", neat::genomeToJson(p.genome)}};
   if (p.validation.episodes > 0) {
     j["validation"] = {{"episodes", p.validation.episodes},
@@ -102,6 +105,15 @@ PilotFile readPilotFile(const std::string& path) {
       if (!found) fail("io.extra_inputs: unknown input '" + name + "'");
       p.io.extras.push_back(*found);
     }
+    // files written before these were parameters flew with a bias of 1 in order
+    p.io.network.bias = io.value("bias_input", 1.0);
+    if (!std::isfinite(p.io.network.bias) || std::abs(p.io.network.bias) > 64) {
+      fail("io.bias_input must be within +-64");
+    }
+    const std::string propagation = io.value("propagation", "in_order");
+    const auto found_propagation = neat::propagationFromName(propagation);
+    if (!found_propagation) fail("io.propagation must be in_order or synchronous");
+    p.io.network.propagation = *found_propagation;
     if (j.contains("validation")) {
       const auto& v = j.at("validation");
       p.validation.episodes = v.at("episodes").get<int>();

@@ -175,6 +175,8 @@ constexpr std::array kSettings{
                 "chance an offspring gains a connection (NEAT paper, small populations)"},
     SettingSpec{"neat.add_node_prob", T::Double, "0.03", 0, 1, "",
                 "chance an offspring splits a connection with a new node"},
+    SettingSpec{"neat.bias_input", T::Double, "1", -64, 64, "",
+                "the bias input's value (the NEAT reference implementation: 1)"},
     SettingSpec{"neat.compatibility_threshold", T::Double, "3.0", 0.01, 1000, "",
                 "speciation distance threshold (the start value when target_species > 0)"},
     SettingSpec{"neat.delete_connection_prob", T::Double, "0", 0, 1, "",
@@ -202,6 +204,10 @@ constexpr std::array kSettings{
     SettingSpec{"neat.population_stagnation_generations", T::Int, "0", 0, 100000, "generations",
                 "when the best genome has not improved for this long, only the two best species "
                 "reproduce (the NEAT paper: 20; 0: off)"},
+    SettingSpec{"neat.propagation", T::String, "in_order", 0, 0, "",
+                "in_order: each node reads the nodes before it at this step, only cycles read the "
+                "last step; synchronous: every connection reads the last step (NEAT's reference "
+                "implementation)"},
     SettingSpec{"neat.protected_species", T::Int, "2", 0, 1000, "species",
                 "the best species by best-ever fitness never die of stagnation"},
     SettingSpec{"neat.recurrent", T::Bool, "false", 0, 0, "",

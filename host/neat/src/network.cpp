@@ -6,7 +6,7 @@
 
 namespace neat {
 
-Network::Network(const Genome& g) : inputs_(g.inputs) {
+Network::Network(const Genome& g, NetworkOptions options) : options_(options), inputs_(g.inputs) {
   const std::size_t n = g.nodes.size();
   auto slot = [&](std::int32_t id) {
     const auto* node = g.findNode(id);
@@ -73,7 +73,12 @@ Network::Network(const Genome& g) : inputs_(g.inputs) {
         [&](const ConnectionGene* a, const ConnectionGene* b) { return ready(a) < ready(b); });
     for (const auto* c : incoming[i]) {
       const auto src = slot(c->from);
-      if (position[src] >= position[i]) recurrent_ = true;  // reads last activation's value
+      // reads last activation's value: a cycle in order, any node-to-node connection in step
+      const bool from_node = position[src] > 0;
+      if (position[src] >= position[i] ||
+          (options_.propagation == Propagation::Synchronous && from_node)) {
+        recurrent_ = true;
+      }
       source_slot_.push_back(src);
       weight_.push_back(c->weight);
     }
@@ -82,12 +87,23 @@ Network::Network(const Genome& g) : inputs_(g.inputs) {
   }
   for (int k = 0; k < g.outputs; ++k) output_slot_.push_back(slot(g.outputId(k)));
   values_.assign(n, 0.0);
+  if (options_.propagation == Propagation::Synchronous) previous_.assign(n, 0.0);
   reset();
+}
+
+std::string_view propagationName(Propagation p) {
+  return p == Propagation::Synchronous ? "synchronous" : "in_order";
+}
+
+std::optional<Propagation> propagationFromName(std::string_view name) {
+  if (name == "in_order") return Propagation::InOrder;
+  if (name == "synchronous") return Propagation::Synchronous;
+  return std::nullopt;
 }
 
 void Network::reset() {
   std::fill(values_.begin(), values_.end(), 0.0);
-  if (!values_.empty()) values_[static_cast<std::size_t>(inputs_)] = 1.0;  // bias
+  if (!values_.empty()) values_[static_cast<std::size_t>(inputs_)] = options_.bias;
 }
 
 void Network::activate(std::span<const double> in, std::span<double> out) {
@@ -101,9 +117,16 @@ void Network::activate(std::span<const double> in, std::span<double> out) {
   }
   const std::uint32_t* src = source_slot_.data();
   const double* w = weight_.data();
+  // in order, nodes read the values as they are updated; synchronously, all read a copy taken
+  // before any is (this step's inputs, last step's nodes)
+  const double* read = v;
+  if (options_.propagation == Propagation::Synchronous) {
+    std::copy(values_.begin(), values_.end(), previous_.begin());
+    read = previous_.data();
+  }
   for (const auto& s : steps_) {
     double sum = 0;
-    for (std::uint32_t c = s.conn_begin; c < s.conn_end; ++c) sum += w[c] * v[src[c]];
+    for (std::uint32_t c = s.conn_begin; c < s.conn_end; ++c) sum += w[c] * read[src[c]];
     v[s.slot] = neat::activate(s.activation, sum);
   }
   for (std::size_t k = 0; k < output_slot_.size(); ++k) out[k] = v[output_slot_[k]];

@@ -26,16 +26,21 @@ NeatParams xorParams() {
   return p;
 }
 
-double xorFitness(const Genome& g, bool& solved) {
+double xorFitness(const Genome& g, bool& solved, NetworkOptions network) {
   static constexpr std::array<std::array<double, 3>, 4> kCases{
       {{0, 0, 0}, {0, 1, 1}, {1, 0, 1}, {1, 1, 0}}};
-  Network net(g);
+  Network net(g, network);
+  const std::size_t steps = network.propagation == Propagation::Synchronous
+                                ? std::max<std::size_t>(1, net.steps().size())
+                                : 1;
   double error = 0;
   solved = true;
   for (const auto& c : kCases) {
     net.reset();
     double out = 0;
-    net.activate(std::span<const double>(c.data(), 2), std::span<double>(&out, 1));
+    for (std::size_t k = 0; k < steps; ++k) {
+      net.activate(std::span<const double>(c.data(), 2), std::span<double>(&out, 1));
+    }
     error += std::abs(out - c[2]);
     solved = solved && ((out >= 0.5) == (c[2] > 0.5));
   }
@@ -47,11 +52,12 @@ namespace {
 // The task as a user of the library writes it: score a generation, note the first solution
 class XorEvaluator final : public Evaluator {
  public:
-  explicit XorEvaluator(int population_size) : population_size_(population_size) {}
+  XorEvaluator(int population_size, NetworkOptions network)
+      : population_size_(population_size), network_(network) {}
   bool evaluate(std::span<Genome> genomes, int generation) override {
     for (std::size_t i = 0; i < genomes.size(); ++i) {
       bool solved = false;
-      genomes[i].fitness = xorFitness(genomes[i], solved);
+      genomes[i].fitness = xorFitness(genomes[i], solved, network_);
       genomes[i].evaluated = true;
       if (solved && !run.solved) {
         run.solved = true;
@@ -69,13 +75,15 @@ class XorEvaluator final : public Evaluator {
 
  private:
   int population_size_;
+  NetworkOptions network_;
 };
 
 }  // namespace
 
-XorRun runXor(const NeatParams& params, std::uint64_t seed, int max_generations) {
+XorRun runXor(const NeatParams& params, std::uint64_t seed, int max_generations,
+              NetworkOptions network) {
   Population pop(params, seed);
-  XorEvaluator xor_task(params.population_size);
+  XorEvaluator xor_task(params.population_size, network);
   EvolveCallbacks stop_when_solved;
   stop_when_solved.on_generation = [&](const Population&, const GenerationStats&) {
     return !xor_task.run.solved;

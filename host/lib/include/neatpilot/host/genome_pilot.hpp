@@ -40,6 +40,7 @@ struct PilotIo {
   // the yaw stick stays centred and the FC holds the heading; the network's yaw output is unused
   bool yaw_centred = false;
   std::vector<ExtraInput> extras;
+  neat::NetworkOptions network;  // the bias input's value and how values propagate
   int inputCount() const;
   /// Names of the network's inputs in order ("acc_x", ..., "target_body_x", ...).
   std::vector<std::string> inputNames() const;

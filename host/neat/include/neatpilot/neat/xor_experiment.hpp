@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "neatpilot/neat/genome.hpp"
+#include "neatpilot/neat/network.hpp"
 #include "neatpilot/neat/params.hpp"
 
 namespace neat {
@@ -16,7 +17,9 @@ namespace neat {
 NeatParams xorParams();
 
 /// (4 - sum |error|)^2 over the four cases; `solved` when every output is on the right side of 0.5.
-double xorFitness(const Genome& g, bool& solved);
+/// Synchronous networks get each case for as many steps as they have nodes (a signal crosses one
+/// connection per step), from a reset state.
+double xorFitness(const Genome& g, bool& solved, NetworkOptions network = {});
 
 struct XorRun {
   bool solved = false;
@@ -26,7 +29,8 @@ struct XorRun {
   int enabled_connections = 0;
 };
 
-XorRun runXor(const NeatParams& params, std::uint64_t seed, int max_generations);
+XorRun runXor(const NeatParams& params, std::uint64_t seed, int max_generations,
+              NetworkOptions network = {});
 
 struct XorSummary {
   int runs = 0, failures = 0;
