@@ -269,6 +269,96 @@ class RcTap final : public msp::Transport {
   msp::Decoder decoder_{msp::kMaxPayload};
 };
 
+// the virtual FC dressed as an INAV 9 board on USB (a MATEKF405): its variant, version and board
+// replies rewritten, the rest as it says
+class BoardDisguise final : public msp::Transport {
+ public:
+  explicit BoardDisguise(msp::Transport& inner) : inner_(inner) {}
+  void write(std::span<const std::uint8_t> bytes) override { inner_.write(bytes); }
+  std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override {
+    if (pending_.empty()) {
+      std::array<std::uint8_t, 4096> raw{};
+      const auto n = inner_.read(raw, timeout);
+      std::size_t pos = 0;
+      while (pos < n) {
+        msp::DecodeEvent e;
+        pos += decoder_.feed(std::span<const std::uint8_t>(raw.data() + pos, n - pos), e);
+        if (e != msp::DecodeEvent::Frame) continue;
+        const auto& f = decoder_.frame();
+        std::array<std::uint8_t, 256> body{};
+        msp::Writer w(body);
+        std::span<const std::uint8_t> payload = f.payload;
+        if (f.cmd == msp::id::kFcVariant) {
+          msp::FcVariant{"INAV"}.encode(w);
+          payload = w.written();
+        } else if (f.cmd == msp::id::kFcVersion) {
+          msp::FcVersion v;
+          v.major = 9;
+          v.encode(w);
+          payload = w.written();
+        } else if (f.cmd == msp::id::kInavStatus && f.direction == msp::Direction::Response) {
+          // a board calibrates on its own sensors at power-on; a lockstep FC's clock moves
+          // only with HITL frames, so its boot calibration is reported done here
+          auto st = *msp::InavStatus::decode(f.payload);
+          st.arming_flags &= ~(1u << 9);  // SENSORS_CALIBRATING
+          st.encode(w);
+          payload = w.written();
+        } else if (f.cmd == msp::id::kBoardInfo) {
+          auto b = *msp::BoardInfo::decode(f.payload);
+          b.board_id = "MF4S";
+          b.target_name = "MATEKF405";
+          b.encode(w);
+          payload = w.written();
+        }
+        std::array<std::uint8_t, 512> frame{};
+        const auto len = msp::encodeFrame({f.version, f.direction, f.cmd, f.flags}, payload, frame);
+        pending_.insert(pending_.end(), frame.begin(), frame.begin() + *len);
+      }
+    }
+    const auto k = std::min(out.size(), pending_.size());
+    std::copy_n(pending_.begin(), k, out.begin());
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(k));
+    return k;
+  }
+  std::string describe() const override { return "disguised vfc"; }
+
+ private:
+  msp::Transport& inner_;
+  msp::Decoder decoder_{msp::kMaxPayload};
+  std::vector<std::uint8_t> pending_;
+};
+
+// an INAV board drives motors, so fly refuses it without --props-off; SITL and the virtual FC
+// spin none
+TEST(InavHitl, ABoardOnUsbIsOneThatDrivesRealMotors) {
+  Rig r;
+  r.ground();
+  r.fc.reboot();
+  hil::InavHitlBackend vfc(r.link, r.options());
+  vfc.start();
+  EXPECT_FALSE(vfc.mayDriveRealMotors());
+  vfc.stop();
+  hil::VirtualFc fc(r.rt, true);
+  hil::LoopbackLink link(fc);
+  BoardDisguise board_link(link);
+  auto o = r.options();
+  o.provision = true;  // the virtual FC lacks what a board needs only in name (the ANGLE range)
+  hil::InavHitlBackend board(board_link, o);
+  try {
+    board.start();
+  } catch (const hil::FcNotReady&) {
+    // a reboot asked for after provisioning: the next start finds it all set
+    fc.reboot();
+    board.start();
+  }
+  EXPECT_TRUE(board.mayDriveRealMotors());
+  EXPECT_FALSE(board.isSitl());
+  EXPECT_TRUE(fc.hitlActive());
+  board.stop();  // what fly does when it refuses the board for want of --props-off
+  EXPECT_FALSE(fc.core().armed());
+  EXPECT_FALSE(fc.hitlActive());
+}
+
 TEST(InavArming, AuxOneWaitsUntilNothingElseBlocksArming) {
   Rig r;
   r.ground();
