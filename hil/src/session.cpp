@@ -161,8 +161,11 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   const auto wall_start = clock::now();
   auto last_exchange = wall_start;
   Decimator pilot_clock(pilot_every), fc_clock(fc_every), telemetry_clock(telemetry_every);
-  // an FC slower than the physics reads the accelerometer's mean over its period
-  const bool average_imu = fc_every > 1;
+  // an FC that reads every 5 ms or slower (a board at 100 Hz) gets the accelerometer's mean over
+  // its period: the last 1 kHz sample's spread keeps INAV's gravity calibration from ending. At
+  // 500 Hz (SITL) it gets the last sample: with the mean, INAV's altitude estimate leaned on the
+  // biased accelerometer and took over 10 s to settle on the ground after a flight
+  const bool average_imu = fc_every >= 5;
   sim::ImuAverage imu_average;
 
   for (std::uint64_t k = 0; k < steps; ++k) {

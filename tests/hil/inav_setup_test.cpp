@@ -463,7 +463,7 @@ double spreadAfter(const std::vector<double>& v, std::size_t skip) {
   return std::sqrt(sq / n - (sum / n) * (sum / n));
 }
 
-TEST(Session, AnFcSlowerThanThePhysicsReadsTheImuMeanOverItsPeriod) {
+TEST(Session, AnFcReadingAt100HzGetsTheAccelerometerMeanOverItsPeriod) {
   Rig r;
   r.env.imu.acc_noise_density = 0.004;  // 0.126 m/s^2 per sample at 1 kHz
   sim::Simulator noisy{r.model, r.env};
@@ -473,17 +473,19 @@ TEST(Session, AnFcSlowerThanThePhysicsReadsTheImuMeanOverItsPeriod) {
   spec.duration_s = 20;
   spec.arm_at_s = 100;
   hil::CentredSticksPilot pilot;
-  AccRecordingFc every_step(0.001), every_tenth(0.01);
-  noisy.reset(p, 3);
-  hil::runSession(noisy, every_step, pilot, spec, nullptr, nullptr);
-  noisy.reset(p, 3);
-  hil::runSession(noisy, every_tenth, pilot, spec, nullptr, nullptr);
+  AccRecordingFc every_step(0.001), every_second(0.002), every_tenth(0.01);
+  for (auto* fc : {&every_step, &every_second, &every_tenth}) {
+    noisy.reset(p, 3);
+    hil::runSession(noisy, *fc, pilot, spec, nullptr, nullptr);
+  }
   ASSERT_EQ(every_tenth.acc_z.size(), 2000u);
   // past the touchdown, the sensor sits still: what spreads is the noise
   const double full_rate = spreadAfter(every_step.acc_z, 2000);
   const double tenth = spreadAfter(every_tenth.acc_z, 200);
   EXPECT_NEAR(full_rate, 0.004 * std::sqrt(1000.0), 0.01);
   EXPECT_NEAR(tenth / full_rate, 1 / std::sqrt(10.0), 0.05);
+  // at 500 Hz (SITL's rate) the last sample, as it is
+  EXPECT_NEAR(spreadAfter(every_second.acc_z, 1000) / full_rate, 1.0, 0.1);
 }
 
 TEST(SessionEnd, AnFcThatLetsGoOrNeverArmsIsNeverACompletedFlight) {
