@@ -194,10 +194,7 @@ void BetaflightSitlBackend::start() {
   std::uint32_t flags = ~0u;
   int tick = 0;
   while (std::chrono::steady_clock::now() < deadline) {
-    if (options_.client.stop && options_.client.stop->load(std::memory_order_relaxed)) {
-      throw msp::ClientError(msp::ClientError::Kind::Interrupted,
-                             msp_link_->describe() + ": stopped by the user");
-    }
+    if (options_.client.stop) msp::throwIfStopped(options_.client.stop, msp_link_->describe());
     sendFdm(rest);
     sendRc(std::span<const std::uint16_t>(rc_.data(), 8));
     FcOutput ignored;

@@ -59,21 +59,13 @@ void InavHitlBackend::checkSetup() {
                    " and saved; the FC reboots to apply it: run again once it is back");
 }
 
-void InavHitlBackend::throwIfStopped() const {
-  const auto* stop = options_.client.stop;
-  if (stop && stop->load(std::memory_order_relaxed)) {
-    throw msp::ClientError(msp::ClientError::Kind::Interrupted,
-                           transport_.describe() + ": stopped by the user");
-  }
-}
-
 // HITL enabled before INAV's boot gyro calibration ends keeps it calibrating for ever
 void InavHitlBackend::waitForCalibration() {
   constexpr std::uint32_t kCalibrating = 1u << 9;  // SENSORS_CALIBRATING
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration<double>(options_.calibration_timeout_s);
   while (client_.get<msp::InavStatus>().arming_flags & kCalibrating) {
-    throwIfStopped();
+    if (options_.client.stop) msp::throwIfStopped(options_.client.stop, transport_.describe());
     if (std::chrono::steady_clock::now() > deadline) {
       throw FcNotReady(transport_.describe() +
                        ": the FC is still calibrating its sensors; keep it still and level");
@@ -92,7 +84,7 @@ void InavHitlBackend::waitForSitlCalibration() {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(12);
   while ((client_.get<msp::InavStatus>().arming_flags & kCalibrating) &&
          std::chrono::steady_clock::now() < deadline) {
-    throwIfStopped();
+    if (options_.client.stop) msp::throwIfStopped(options_.client.stop, transport_.describe());
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
 }

@@ -83,6 +83,13 @@ bool holdUntilArmed(const sim::Simulator& sim, FcBackend& fc, const SessionSpec&
   return false;
 }
 
+// an FC that stopped answering lost the link; a wait the user stopped is an interruption
+void endOnClientError(const msp::ClientError& e, SessionResult& result) {
+  const bool stopped = e.kind() == msp::ClientError::Kind::Interrupted;
+  result.end = stopped ? SessionEnd::Interrupted : SessionEnd::LinkLost;
+  result.reason = stopped ? "stopped by the user" : e.what();
+}
+
 }  // namespace
 
 const char* sessionEndName(SessionEnd e) {
@@ -141,9 +148,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       result.reason = e.what();
       return result;
     } catch (const msp::ClientError& e) {
-      const bool stopped = e.kind() == msp::ClientError::Kind::Interrupted;
-      result.end = stopped ? SessionEnd::Interrupted : SessionEnd::LinkLost;
-      result.reason = stopped ? "stopped by the user" : e.what();
+      endOnClientError(e, result);
       return result;
     }
     if (!armed) {
@@ -234,9 +239,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
       result.reason = e.what();
       break;
     } catch (const msp::ClientError& e) {
-      const bool stopped = e.kind() == msp::ClientError::Kind::Interrupted;
-      result.end = stopped ? SessionEnd::Interrupted : SessionEnd::LinkLost;
-      result.reason = stopped ? "stopped by the user" : e.what();
+      endOnClientError(e, result);
       break;
     }
 

@@ -49,10 +49,7 @@ std::optional<Reply> Client::awaitReply(std::uint16_t cmd, std::chrono::millisec
     // that a peer that never stops sending cannot hold the wait open
     std::chrono::microseconds wait{0};
     if (!first_read) {
-      if (options_.stop && options_.stop->load(std::memory_order_relaxed)) {
-        throw ClientError(ClientError::Kind::Interrupted,
-                          transport_.describe() + ": stopped by the user");
-      }
+      if (options_.stop) throwIfStopped(options_.stop, transport_.describe());
       const auto now = std::chrono::steady_clock::now();
       if (!deadline) deadline = now + timeout;
       if (now >= *deadline) return std::nullopt;

@@ -19,10 +19,7 @@ std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config
   const auto deadline = clock_type::now() + std::chrono::duration<double>(timeout_s);
   std::string last;
   while (clock_type::now() < deadline) {
-    if (stop && stop->load()) {
-      throw msp::ClientError(msp::ClientError::Kind::Interrupted,
-                             address.text + ": stopped by the user");
-    }
+    msp::throwIfStopped(stop, address.text);
     try {
       auto t = openMspTransport(address, config);
       msp::Client probe(*t, clientOptionsFrom(config, stop));

@@ -53,7 +53,6 @@ class InavHitlBackend final : public FcBackend {
 
  private:
   void checkSetup();
-  void throwIfStopped() const;
   void waitForCalibration();
   void waitForSitlCalibration();
   void pollArming();

@@ -33,6 +33,14 @@ class ClientError : public std::runtime_error {
   Kind kind_;
 };
 
+/// Throws ClientError(Interrupted) naming `where` once `stop` (may be null) has turned true:
+/// the one check every wait on an FC makes.
+inline void throwIfStopped(const std::atomic<bool>* stop, const std::string& where) {
+  if (stop && stop->load(std::memory_order_relaxed)) {
+    throw ClientError(ClientError::Kind::Interrupted, where + ": stopped by the user");
+  }
+}
+
 struct ClientOptions {
   std::chrono::milliseconds timeout{250};  // per attempt
   int retries = 2;                         // extra attempts after the first
