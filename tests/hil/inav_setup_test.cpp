@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "../sim/sim_fixtures.hpp"
@@ -270,10 +271,12 @@ class RcTap final : public msp::Transport {
 };
 
 // the virtual FC dressed as an INAV 9 board on USB (a MATEKF405): its variant, version and board
-// replies rewritten, the rest as it says
+// replies rewritten, the rest as it says; with `altitude_cm`, its MSP_ALTITUDE always says that
 class BoardDisguise final : public msp::Transport {
  public:
-  explicit BoardDisguise(msp::Transport& inner) : inner_(inner) {}
+  explicit BoardDisguise(msp::Transport& inner, std::optional<std::int32_t> altitude_cm = {})
+      : inner_(inner), altitude_cm_(altitude_cm) {}
+  int altitude_replies = 0;
   void write(std::span<const std::uint8_t> bytes) override { inner_.write(bytes); }
   std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override {
     if (pending_.empty()) {
@@ -303,6 +306,13 @@ class BoardDisguise final : public msp::Transport {
           st.arming_flags &= ~(1u << 9);  // SENSORS_CALIBRATING
           st.encode(w);
           payload = w.written();
+        } else if (f.cmd == msp::id::kAltitude && f.direction == msp::Direction::Response &&
+                   altitude_cm_) {
+          auto a = *msp::Altitude::decode(f.payload);
+          a.altitude_cm = *altitude_cm_;
+          a.encode(w);
+          payload = w.written();
+          ++altitude_replies;
         } else if (f.cmd == msp::id::kBoardInfo) {
           auto b = *msp::BoardInfo::decode(f.payload);
           b.board_id = "MF4S";
@@ -324,6 +334,7 @@ class BoardDisguise final : public msp::Transport {
 
  private:
   msp::Transport& inner_;
+  std::optional<std::int32_t> altitude_cm_;
   msp::Decoder decoder_{msp::kMaxPayload};
   std::vector<std::uint8_t> pending_;
 };
@@ -357,6 +368,40 @@ TEST(InavHitl, ABoardOnUsbIsOneThatDrivesRealMotors) {
   board.stop();  // what fly does when it refuses the board for want of --props-off
   EXPECT_FALSE(fc.core().armed());
   EXPECT_FALSE(fc.hitlActive());
+}
+
+// INAV's altitude estimate on the ground can stay off its baro for good (an accelerometer bias it
+// does not calibrate in HITL): AUX1 waits for it a while, then arms anyway, inside the deadline
+// of a held start
+TEST(InavArming, AnAltitudeEstimateThatNeverSettlesDelaysAHeldStartButDoesNotStopIt) {
+  Rig r;
+  sim::InitialPose hover;
+  hover.position_m = {0, 0, 1.5};
+  r.sim.reset(hover, 3);
+  r.fc.reboot();
+  BoardDisguise board_link(r.link, 80);  // 0.8 m on the ground, every time it is asked
+  auto o = r.options();
+  o.provision = true;
+  hil::InavHitlBackend board(board_link, o);
+  try {
+    board.start();
+  } catch (const hil::FcNotReady&) {
+    r.fc.reboot();
+    board.start();
+  }
+  hil::BaselinePilot pilot(r.rt.config, r.model);
+  hil::SessionSpec spec;
+  spec.duration_s = 2;
+  spec.hold_until_armed = true;
+  spec.arm_at_s = 0;
+  const auto result = hil::runSession(r.sim, board, pilot, spec, nullptr, nullptr);
+  board.stop();
+  EXPECT_EQ(result.end, hil::SessionEnd::Completed) << result.reason;
+  EXPECT_TRUE(result.was_armed);
+  // it asked for the altitude on every arming poll (ten a second) before it gave up waiting:
+  // 3 s of them, then one at most with each of the mode polls of a 2 s flight
+  EXPECT_GE(board_link.altitude_replies, 30);
+  EXPECT_LE(board_link.altitude_replies, 30 + 25);
 }
 
 TEST(InavArming, AuxOneWaitsUntilNothingElseBlocksArming) {

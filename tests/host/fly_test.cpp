@@ -181,10 +181,10 @@ TEST(Fly, TelemetryNamesTheFcMode) {
 }
 
 TEST(Fly, AHeldStartThatNeverArmsFailsWithTheReason) {
-  // an airborne start waits for the FC to arm; with AUX1 raised only after the 5 s limit it
+  // an airborne start waits for the FC to arm; with AUX1 raised only after the 10 s limit it
   // never does
   const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--duration", "3", "--set",
-                                     "scenario.start_z_m=1.5", "--set", "scenario.arm_at_s=9"});
+                                     "scenario.start_z_m=1.5", "--set", "scenario.arm_at_s=10"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("did not arm"), std::string::npos) << r.err;
 }

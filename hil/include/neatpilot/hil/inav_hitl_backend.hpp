@@ -77,8 +77,11 @@ class InavHitlBackend final : public FcBackend {
   std::uint32_t blocking_ = 0;  // INAV arming flags that block, as last read
   // INAV keeps its altitude estimate across HITL sessions: after a flight it starts from where
   // the last one ended and takes seconds to come down to its baro. AUX1 also waits for that,
-  // for at most kSettleLimitPolls polls, so that a flight starts from an FC that knows its height.
-  static constexpr int kSettleLimitPolls = 100;
+  // for at most kSettleLimitPolls polls (3 s), so that a flight starts from an FC that knows its
+  // height. The limit matters: an accelerometer bias holds the estimate off the baro for good
+  // (INAV does not calibrate it in HITL), and the wait must end well inside a held start's
+  // arming deadline (SessionSpec::max_arming_s).
+  static constexpr int kSettleLimitPolls = 30;
   int settle_polls_ = 0;
   double unsettled_altitude_m_ = 0;  // INAV's estimate on the ground, as last read
   IsaPressureTracker pressure_;

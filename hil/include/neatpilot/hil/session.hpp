@@ -28,7 +28,9 @@ struct SessionSpec {
   // until the FC has armed; the episode clock starts then. Without it the quad would fall
   // while the FC calibrates and arms.
   bool hold_until_armed = false;
-  double max_arming_s = 5.0;  // a held start fails if the FC has not armed by then
+  // a held start fails if the FC has not armed by then: INAV SITL takes about 4 s of
+  // calibration and up to 3 s of altitude settling after the first flight
+  double max_arming_s = 10.0;
   // training: end the episode at the first touchdown after takeoff or exit from the box
   bool end_on_crash = false;
   // compare the FC's attitude and altitude estimates with the truth while armed (fly, evaluate;
