@@ -10,6 +10,7 @@
 #include "neatpilot/host/bench_neat.hpp"
 #include "neatpilot/host/bench_physics.hpp"
 #include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/genome_pilot.hpp"
 #include "neatpilot/host/machine_info.hpp"
 #include "neatpilot/host/sim_config.hpp"
 #include "neatpilot/sim/ode_floor.hpp"
@@ -89,7 +90,14 @@ int runBench(int argc, char** argv) {
   }
   if (wanted("network")) {
     spdlog::info("bench: network activation");
-    out.update(host::benchNetwork(10, quick ? 200000 : 2000000));
+    // as pilots run by default (neat.propagation), and in order beside it
+    const auto options = host::pilotIoFrom(config).network;
+    const std::uint64_t activations = quick ? 200000 : 2000000;
+    out.update(host::benchNetwork(10, activations, options));
+    auto in_order = options;
+    in_order.propagation = neat::Propagation::InOrder;
+    out["network_activation_in_order_ns"] =
+        host::benchNetwork(10, activations, in_order)["network_activation_ns"];
   }
   const int xor_seeds = quick ? 10 : 50;
   if (wanted("xor")) {

@@ -177,7 +177,9 @@ TEST(Crossover, MatchingFromEitherDisjointAndExcessFromTheFitter) {
   EXPECT_EQ(c.connections.size(), 4u);
 }
 
-TEST(Crossover, EqualFitnessTakesUnmatchedGenesFromBoth) {
+// with ties_prefer_smaller off (the default is on), parents of equal fitness both pass on their
+// unmatched genes
+TEST(Crossover, EqualFitnessWithoutTiesPreferSmallerTakesUnmatchedGenesFromBoth) {
   auto a = bare(2, 1), b = bare(2, 1);
   connect(a, 1, 0, 3, 1.0);
   connect(a, 2, 1, 3, 1.0);
@@ -185,6 +187,7 @@ TEST(Crossover, EqualFitnessTakesUnmatchedGenesFromBoth) {
   connect(b, 5, 2, 3, 1.0);
   a.fitness = b.fitness = 1;
   auto p = params();
+  p.ties_prefer_smaller = false;
   neat::Rng rng(2);
   int with5 = 0;
   for (int trial = 0; trial < 400; ++trial) {

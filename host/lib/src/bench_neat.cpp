@@ -41,9 +41,10 @@ neat::Genome syntheticGenome(int hidden, int connections, bool recurrent, std::u
   return g;
 }
 
-nlohmann::json benchNetwork(int hidden, std::uint64_t activations) {
+nlohmann::json benchNetwork(int hidden, std::uint64_t activations,
+                            const neat::NetworkOptions& options) {
   const auto g = syntheticGenome(hidden, 4 * 7 + 5 * hidden, false, 1);
-  neat::Network net(g);
+  neat::Network net(g, options);
   std::array<double, 6> in{0.01, -0.02, 0.49, 0.001, 0.002, -0.003};
   std::array<double, kPilotOutputs> out{};
   double sink = 0;
@@ -60,6 +61,7 @@ nlohmann::json benchNetwork(int hidden, std::uint64_t activations) {
   }
   const auto enabled = g.complexity() - static_cast<int>(g.nodes.size());
   return {{"network_activation_ns", best * 1e9 / static_cast<double>(activations)},
+          {"network_propagation", neat::propagationName(options.propagation)},
           {"network_hidden_nodes", g.hiddenCount()},
           {"network_connections", enabled},
           {"network_checksum", sink}};
@@ -73,13 +75,15 @@ nlohmann::json benchXor(int seeds) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto sum = neat::summariseXor(runs);
-  // the same seeds with NEAT's reference tie rule (neat.ties_prefer_smaller), in the same run
-  auto ties = neat::xorParams();
-  ties.ties_prefer_smaller = true;
-  std::vector<neat::XorRun> tie_runs;
+  // the same seeds without the two published rules that are on by default (the tie rule and the
+  // population-wide stagnation rule), in the same run
+  auto without = neat::xorParams();
+  without.ties_prefer_smaller = false;
+  without.population_stagnation_generations = 0;
+  std::vector<neat::XorRun> without_runs;
   for (int s = 1; s <= seeds; ++s)
-    tie_runs.push_back(neat::runXor(ties, static_cast<std::uint64_t>(s), 200));
-  const auto tie_sum = neat::summariseXor(tie_runs);
+    without_runs.push_back(neat::runXor(without, static_cast<std::uint64_t>(s), 200));
+  const auto without_sum = neat::summariseXor(without_runs);
   // and with synchronous propagation (neat.propagation): each case gets as many steps as the
   // network has nodes
   std::vector<neat::XorRun> sync_runs;
@@ -88,8 +92,8 @@ nlohmann::json benchXor(int seeds) {
                                      {1.0, neat::Propagation::Synchronous}));
   }
   const auto sync_sum = neat::summariseXor(sync_runs);
-  return {{"xor_ties_prefer_smaller_mean_evaluations", tie_sum.mean_evaluations},
-          {"xor_ties_prefer_smaller_failures", tie_sum.failures},
+  return {{"xor_without_published_rules_mean_evaluations", without_sum.mean_evaluations},
+          {"xor_without_published_rules_failures", without_sum.failures},
           {"xor_synchronous_mean_evaluations", sync_sum.mean_evaluations},
           {"xor_synchronous_failures", sync_sum.failures},
           {"xor_runs", sum.runs},

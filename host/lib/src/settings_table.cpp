@@ -201,10 +201,10 @@ constexpr std::array kSettings{
                 "hidden nodes may carry their own activation function"},
     SettingSpec{"neat.population_size", T::Int, "40", 2, 100000, "genomes",
                 "genomes per generation (the quadcopter paper: 40)"},
-    SettingSpec{"neat.population_stagnation_generations", T::Int, "0", 0, 100000, "generations",
+    SettingSpec{"neat.population_stagnation_generations", T::Int, "20", 0, 100000, "generations",
                 "when the best genome has not improved for this long, only the two best species "
                 "reproduce (the NEAT paper: 20; 0: off)"},
-    SettingSpec{"neat.propagation", T::String, "in_order", 0, 0, "",
+    SettingSpec{"neat.propagation", T::String, "synchronous", 0, 0, "",
                 "in_order: each node reads the nodes before it at this step, only cycles read the "
                 "last step; synchronous: every connection reads the last step (NEAT's reference "
                 "implementation)"},
@@ -222,7 +222,7 @@ constexpr std::array kSettings{
                 "the dynamic threshold's floor"},
     SettingSpec{"neat.threshold_step", T::Double, "0.3", 0, 1000, "",
                 "the dynamic threshold's change per generation"},
-    SettingSpec{"neat.ties_prefer_smaller", T::Bool, "false", 0, 0, "",
+    SettingSpec{"neat.ties_prefer_smaller", T::Bool, "true", 0, 0, "",
                 "parents of equal fitness: the smaller alone passes on its unmatched genes (NEAT's "
                 "reference code); false: the first's all and half of the other's"},
     SettingSpec{"neat.toggle_enable_prob", T::Double, "0", 0, 1, "",

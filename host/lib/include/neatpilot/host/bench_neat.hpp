@@ -6,6 +6,7 @@
 
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/neat/genome.hpp"
+#include "neatpilot/neat/network.hpp"
 
 namespace host {
 
@@ -13,7 +14,8 @@ namespace host {
 /// connections (6 inputs, 4 outputs), for benchmarks and export tests.
 neat::Genome syntheticGenome(int hidden, int connections, bool recurrent, std::uint64_t seed);
 /// ns per activation of a 6-input, 4-output network with `hidden` hidden nodes.
-nlohmann::json benchNetwork(int hidden, std::uint64_t activations);
+nlohmann::json benchNetwork(int hidden, std::uint64_t activations,
+                            const neat::NetworkOptions& options);
 /// XOR over seeds 1..seeds with population 150.
 nlohmann::json benchXor(int seeds);
 /// A training run with `config` in a temporary directory: wall time, episodes per second.

@@ -31,7 +31,7 @@ struct NeatParams {
   int protected_species = 2;  // the best species never go extinct by stagnation
   // when the population's best has not improved for this many generations, only the two best
   // species reproduce, half the population each (the NEAT paper's rule; 0: off)
-  int population_stagnation_generations = 0;
+  int population_stagnation_generations = 20;
   int elitism_min_species_size = 6;  // "more than five networks": copy the champion
   double survival_threshold = 0.2;   // fraction of each species allowed to breed
 
@@ -42,7 +42,7 @@ struct NeatParams {
   // parents of equal fitness: true, the smaller counts as the fitter and alone passes on its
   // disjoint and excess genes (NEAT's reference implementation); false, the first parent's all
   // and each of the other's at even odds, which grows genomes when many fitnesses tie
-  bool ties_prefer_smaller = false;
+  bool ties_prefer_smaller = true;
 
   double weight_mutate_prob = 0.8;      // per genome
   double weight_connection_prob = 1.0;  // per weight: mutated at all (the paper: every weight)
