@@ -4,11 +4,12 @@
 #include <cmath>
 
 #include "neatpilot/hil/flight_math.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace hil {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using sim::kRadToDeg;
 
 }  // namespace
 

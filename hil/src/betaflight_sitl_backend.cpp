@@ -16,6 +16,7 @@
 #include "neatpilot/msp/fc_flags.hpp"
 #include "neatpilot/msp/messages.hpp"
 #include "neatpilot/msp/tcp_transport.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace hil {
 namespace {
@@ -126,7 +127,7 @@ void BetaflightSitlBackend::sendFdm(const FcSensors& s) {
   p.position_xyz[0] = 8.5417;
   p.position_xyz[1] = 47.3769;
   p.position_xyz[2] = s.altitude_m;
-  p.pressure = 101325.0 * std::pow(1.0 - 2.25577e-5 * s.altitude_m, 5.25588);
+  p.pressure = sim::isa::pressurePa(s.altitude_m);
   sendTo(fdm_socket_, options_.host, options_.fdm_port, &p, sizeof p);
 }
 
@@ -181,7 +182,8 @@ void BetaflightSitlBackend::start() {
        {std::uint8_t{0}, std::uint8_t{1}}) {  // slot 0 ARM (id 0), slot 1 ANGLE (id 1)
     msp::SetModeRange m;
     m.slot = slot;
-    m.range = {slot, 0, msp::modeRangeStepFromUs(1700), msp::modeRangeStepFromUs(2100)};
+    m.range = {slot, 0, msp::modeRangeStepFromUs(kArmRangeMinUs),
+               msp::modeRangeStepFromUs(kArmRangeMaxUs)};
     m.has_link = true;
     client_->set(m);
   }
@@ -290,8 +292,7 @@ void BetaflightSitlBackend::stop() noexcept {
   if (!started_) return;
   started_ = false;
   try {
-    const std::array<std::uint16_t, 8> safe{1500, 1500, 1000, 1500, 1000, 1000, 1000, 1000};
-    for (int i = 0; i < 5; ++i) sendRc(safe);  // UDP may drop one
+    for (int i = 0; i < 5; ++i) sendRc(kSafeRcFrameUs);  // UDP may drop one
   } catch (...) {
   }
 }

@@ -4,11 +4,12 @@
 #include <cmath>
 
 #include "neatpilot/sim/frames.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace hil {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using sim::kRadToDeg;
 
 // the smallest signed difference of two angles in degrees
 double angleError(double a_deg, double b_deg) {

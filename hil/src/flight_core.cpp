@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "neatpilot/sim/units.hpp"
+
 namespace hil {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using sim::kRadToDeg;
 
 // Betaflight's rxfail defaults in AUTO mode: sticks centred, throttle low; AUX channels hold
 double failsafeValue(std::size_t channel, double last_valid, int rx_min_us) {

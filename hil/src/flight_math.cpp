@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "neatpilot/sim/units.hpp"
+
 namespace hil {
 namespace {
 
@@ -58,7 +60,7 @@ double pt3Alpha(double cutoff_hz, double dt_s) {
 
 double pt1Alpha(double cutoff_hz, double dt_s) {
   if (cutoff_hz <= 0) return 1.0;
-  const double rc = 1.0 / (2.0 * 3.14159265358979323846 * cutoff_hz);
+  const double rc = 1.0 / (2.0 * sim::kPi * cutoff_hz);
   return dt_s / (rc + dt_s);
 }
 

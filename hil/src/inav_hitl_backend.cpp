@@ -282,7 +282,7 @@ void InavHitlBackend::stop() noexcept {
   try {
     msp::SetRawRc safe;
     safe.count = 8;
-    safe.channel_us = {1500, 1500, 1000, 1500, 1000, 1000, 1000, 1000};
+    std::copy(kSafeRcFrameUs.begin(), kSafeRcFrameUs.end(), safe.channel_us.begin());
     answers ? client_.set(safe) : client_.post(safe);
   } catch (...) {
   }

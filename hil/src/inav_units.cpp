@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "neatpilot/sim/units.hpp"
+
 namespace hil {
 
 std::int16_t saturateI16(double v) {
@@ -42,17 +44,18 @@ std::array<std::int16_t, 3> inavMagBody(const sim::Quat& q) {
 }
 
 std::uint32_t isaPressurePa(double altitude_m) {
-  const double p = 101325.0 * std::pow(1.0 - 2.25577e-5 * altitude_m, 5.25588);
+  const double p = sim::isa::pressurePa(altitude_m);
   return static_cast<std::uint32_t>(std::nearbyint(std::max(p, 0.0)));
 }
 
 std::uint32_t IsaPressureTracker::pressurePa(double altitude_m) {
-  constexpr double kLapse = 2.25577e-5, kExponent = 5.25588;
+  using sim::isa::kExponent;
+  constexpr double kLapse = sim::isa::kLapsePerM;
   if (anchor_pa_ < 0 || std::abs(altitude_m - anchor_m_) > 0.5) {
     const double base = 1.0 - kLapse * altitude_m;
     if (base <= 0) return 0;
     anchor_m_ = altitude_m;
-    anchor_pa_ = 101325.0 * std::pow(base, kExponent);
+    anchor_pa_ = sim::isa::kSeaLevelPa * std::pow(base, kExponent);
     slope_pa_per_m_ = -kExponent * kLapse * anchor_pa_ / base;
   }
   const double p = anchor_pa_ + slope_pa_per_m_ * (altitude_m - anchor_m_);

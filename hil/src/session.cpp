@@ -11,11 +11,12 @@
 
 #include "neatpilot/sim/decimator.hpp"
 #include "neatpilot/sim/imu_average.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace hil {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using sim::kRadToDeg;
 
 int decimation(double rate_hz, double dt_s, const char* what) {
   const double ratio = 1.0 / (rate_hz * dt_s);

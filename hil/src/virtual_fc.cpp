@@ -8,11 +8,12 @@
 #include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/msp/encoder.hpp"
 #include "neatpilot/msp/fc_flags.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace hil {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+using sim::kDegToRad;
 constexpr std::uint8_t kBoxArm = 0, kBoxAngle = 1, kBoxFailsafe = 27;  // permanent box ids
 constexpr std::array<std::uint8_t, 3> kBoxIds{kBoxArm, kBoxAngle, kBoxFailsafe};
 constexpr std::size_t kModeRangeSlots = 20;
@@ -63,7 +64,7 @@ void VirtualFc::reboot() {
   now_s_ = 0;
   hitl_ = false;
   attitude_decideg_of_ = ~std::uint64_t{0};
-  baro_pa_ = 101325;
+  baro_pa_ = sim::isa::kSeaLevelPa;
   motor_test_us_.fill(1000);  // settings such as receiver_type survive a reboot, as saved ones do
   decoder_.reset();
 }
@@ -313,7 +314,7 @@ MspResult VirtualFc::handle(const msp::FrameView& req, msp::Writer& w) {
       return MspResult::Ack;
     }
     case id::kAltitude: {
-      const double altitude_m = (1.0 - std::pow(baro_pa_ / 101325.0, 1.0 / 5.25588)) / 2.25577e-5;
+      const double altitude_m = sim::isa::altitudeM(baro_pa_);
       Altitude{static_cast<std::int32_t>(std::lround(altitude_m * 100)), 0, false, 0}.encode(w);
       return MspResult::Ack;
     }

@@ -5,10 +5,11 @@
 #include <cmath>
 
 #include "neatpilot/sim/frames.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+using sim::kDegToRad;
 
 sim::SimState rolled(double roll_deg, double z_m) {
   sim::SimState s;

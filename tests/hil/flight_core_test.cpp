@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "neatpilot/hil/flight_core.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace {
 
@@ -74,7 +75,7 @@ TEST_F(Core, ThrottleUpBlocksArmingAndTheSwitchMustBeCycled) {
 
 TEST_F(Core, TiltBeyondSmallAngleBlocksArming) {
   // the accelerometer says the quad lies at 40 degrees
-  const double a = 40 * 3.14159265358979 / 180;
+  const double a = 40 * sim::kDegToRad;
   core.setSensors(sim::Vec3::Zero(), sim::Vec3(0, std::sin(a), std::cos(a)) * 9.80665);
   run(1.5, sticks(1000, 1000));
   EXPECT_TRUE(core.armingDisableFlags() & block::kAngle);

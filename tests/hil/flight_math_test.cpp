@@ -5,6 +5,7 @@
 
 #include "neatpilot/hil/flight_math.hpp"
 #include "neatpilot/sim/rng.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace {
 
@@ -38,7 +39,7 @@ TEST(Rates, DeflectionForRateInvertsTheCurve) {
 TEST(Attitude, Atan2ApproxMatchesTheLibraryInEveryQuadrant) {
   double worst = 0;
   for (int i = -3600; i <= 3600; ++i) {
-    const double a = i * 3.14159265358979323846 / 3600;
+    const double a = i * sim::kPi / 3600;
     for (const double r : {1e-3, 1.0, 250.0}) {
       const double y = r * std::sin(a), x = r * std::cos(a);
       worst = std::max(worst, std::abs(hil::atan2Approx(y, x) - std::atan2(y, x)));
@@ -46,7 +47,7 @@ TEST(Attitude, Atan2ApproxMatchesTheLibraryInEveryQuadrant) {
   }
   EXPECT_LT(worst, 3e-7);
   EXPECT_EQ(hil::atan2Approx(0, 0), 0);
-  EXPECT_NEAR(hil::atan2Approx(-0.0, -1), -3.14159265358979323846, 1e-9);
+  EXPECT_NEAR(hil::atan2Approx(-0.0, -1), -sim::kPi, 1e-9);
   // the FC's Euler angles agree with the exact conversion over the whole sphere
   sim::Rng rng(7);
   for (int k = 0; k < 2000; ++k) {
@@ -55,9 +56,7 @@ TEST(Attitude, Atan2ApproxMatchesTheLibraryInEveryQuadrant) {
     const auto fast = hil::eulerFromQuatApprox(q);
     const auto exact = sim::eulerFromQuat(q);
     // angles within pi of each other, compared on the circle
-    auto near = [](double a, double b) {
-      return std::abs(std::remainder(a - b, 2 * 3.14159265358979323846));
-    };
+    auto near = [](double a, double b) { return std::abs(std::remainder(a - b, 2 * sim::kPi)); };
     EXPECT_LT(near(fast.roll_rad, exact.roll_rad), 1e-6);
     EXPECT_LT(near(fast.pitch_rad, exact.pitch_rad), 1e-6);
     EXPECT_LT(near(fast.yaw_rad, exact.yaw_rad), 1e-6);
@@ -69,7 +68,7 @@ TEST(Filters, Pt3IsThreeDecibelsDownAtItsCutoff) {
   const double dt = 1e-5, cutoff = 50;
   const double a = hil::pt3Alpha(cutoff, dt);
   // one stage y += a (x - y) is H(z) = a / (1 - (1 - a) z^-1); three of them in a row
-  const std::complex<double> z = std::polar(1.0, 2.0 * M_PI * cutoff * dt);
+  const std::complex<double> z = std::polar(1.0, 2.0 * sim::kPi * cutoff * dt);
   const double stage = std::abs(a / (1.0 - (1.0 - a) / z));
   EXPECT_NEAR(stage * stage * stage, std::sqrt(0.5), 0.01);
 }
@@ -140,7 +139,7 @@ TEST(Mixer, WithoutAirmodeAuthorityShrinksAtLowThrottle) {
 }
 
 TEST(Filters, Pt1Alpha) {
-  EXPECT_NEAR(hil::pt1Alpha(100, 0.001), 0.001 / (1 / (2 * 3.14159265358979 * 100) + 0.001), 1e-12);
+  EXPECT_NEAR(hil::pt1Alpha(100, 0.001), 0.001 / (1 / (2 * sim::kPi * 100) + 0.001), 1e-12);
   EXPECT_DOUBLE_EQ(hil::pt1Alpha(0, 0.001), 1.0);
 }
 

@@ -9,6 +9,7 @@
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 #include "neatpilot/neat/operators.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace {
 
@@ -72,7 +73,7 @@ TEST(GenomePilot, ExtraInputsReadTargetOffsetInTheBodyFrame) {
   sim::SimState truth;
   truth.position_m = {0, 0, 2};
   // yawed 90 degrees left: the target 1 m east is 1 m to the right (body -y)
-  truth.attitude = sim::Quat(Eigen::AngleAxisd(M_PI / 2, sim::Vec3::UnitZ()));
+  truth.attitude = sim::Quat(Eigen::AngleAxisd(sim::kPi / 2, sim::Vec3::UnitZ()));
   const auto st = pilot.act({0, &imu, &truth, {1, 0, 2}});
   EXPECT_NEAR(st.roll_us, 1000 + 1000 * sig(-1.0), 1e-9);
   EXPECT_NEAR(st.throttle_us, 1000 + 1000 * sig(0.2), 1e-9);
@@ -92,7 +93,7 @@ TEST(GenomePilot, TargetIntegralAccumulatesTheBodyOffsetClampsAndResets) {
   sim::SimState truth;
   truth.position_m = {0, 0, 1};
   // yawed 90 degrees left: a target 0.5 m east is 0.5 m to the right (body -y)
-  truth.attitude = sim::Quat(Eigen::AngleAxisd(M_PI / 2, sim::Vec3::UnitZ()));
+  truth.attitude = sim::Quat(Eigen::AngleAxisd(sim::kPi / 2, sim::Vec3::UnitZ()));
   const sim::Vec3 target{0.5, 0, 1};
   auto st = pilot.act({0.0, &imu, &truth, target});
   EXPECT_NEAR(st.roll_us, 1500, 1e-9);  // the first step has flown no time yet

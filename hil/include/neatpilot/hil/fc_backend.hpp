@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "neatpilot/hil/rc_channels.hpp"
 #include "neatpilot/msp/client.hpp"
 #include "neatpilot/sim/airframe.hpp"
 #include "neatpilot/sim/imu_model.hpp"

@@ -7,13 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "neatpilot/hil/rc_channels.hpp"
 #include "neatpilot/msp/client.hpp"
 #include "neatpilot/msp/messages.hpp"
 
 namespace hil {
-
-/// AUX1 range that arms (and selects angle mode): neatpilot sends 2000 us to arm, 1000 us not.
-inline constexpr int kArmRangeMinUs = 1700, kArmRangeMaxUs = 2100;
 
 /// Quad X in Betaflight's (and INAV's) order: 1 rear-right, 2 front-right, 3 rear-left,
 /// 4 front-left; props in, so 1 and 4 spin clockwise seen from above.

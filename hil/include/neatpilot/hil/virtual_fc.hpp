@@ -13,9 +13,11 @@
 
 #include "neatpilot/hil/flight_core.hpp"
 #include "neatpilot/hil/onboard_pilot.hpp"
+#include "neatpilot/hil/rc_channels.hpp"
 #include "neatpilot/msp/decoder.hpp"
 #include "neatpilot/msp/messages.hpp"
 #include "neatpilot/msp/transport.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace hil {
 
@@ -78,13 +80,13 @@ class VirtualFc {
   double now_s_ = 0;
   bool hitl_ = false;
   bool reboot_pending_ = false;
-  double baro_pa_ = 101325;
+  double baro_pa_ = sim::isa::kSeaLevelPa;
   std::uint8_t receiver_type_ =
       msp::kInavReceiverMsp;  // INAV's receiver_type; RC over MSP only if MSP
   OnboardPilot* onboard_ = nullptr;
   int onboard_every_ = 1, onboard_count_ = 0;
   bool onboard_was_armed_ = false;
-  std::array<std::uint16_t, 8> host_rc_{1500, 1500, 1000, 1500, 1000, 1000, 1000, 1000};
+  std::array<std::uint16_t, 8> host_rc_ = kSafeRcFrameUs;
   std::array<std::int16_t, 4> onboard_rc_{1000, 1500, 1500, 1500};  // throttle, yaw, pitch, roll
   int arm_min_us_, arm_max_us_;  // the saved ARM range on AUX1; min >= max: none
   std::array<std::uint16_t, 4> motor_test_us_{1000, 1000, 1000, 1000};

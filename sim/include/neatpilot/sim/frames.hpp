@@ -4,13 +4,12 @@
 
 #include <Eigen/Geometry>
 
+#include "neatpilot/sim/units.hpp"
+
 namespace sim {
 
 using Vec3 = Eigen::Vector3d;
 using Quat = Eigen::Quaterniond;
-
-inline constexpr double kStandardGravity = 9.80665;  // m/s^2
-inline constexpr double kPi = 3.14159265358979323846;
 
 inline Vec3 bodyToWorld(const Quat& q_body_to_world, const Vec3& v_body) {
   return q_body_to_world * v_body;
