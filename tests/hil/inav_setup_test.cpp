@@ -339,6 +339,17 @@ class BoardDisguise final : public msp::Transport {
   std::vector<std::uint8_t> pending_;
 };
 
+// starts a backend that provisions the FC: after provisioning it asks for a reboot, and the
+// next start finds it all set
+void startProvisioned(hil::InavHitlBackend& backend, hil::VirtualFc& fc) {
+  try {
+    backend.start();
+  } catch (const hil::FcNotReady&) {
+    fc.reboot();
+    backend.start();
+  }
+}
+
 // an INAV board drives motors, so fly refuses it without --props-off; SITL and the virtual FC
 // spin none
 TEST(InavHitl, ABoardOnUsbIsOneThatDrivesRealMotors) {
@@ -355,13 +366,7 @@ TEST(InavHitl, ABoardOnUsbIsOneThatDrivesRealMotors) {
   auto o = r.options();
   o.provision = true;  // the virtual FC lacks what a board needs only in name (the ANGLE range)
   hil::InavHitlBackend board(board_link, o);
-  try {
-    board.start();
-  } catch (const hil::FcNotReady&) {
-    // a reboot asked for after provisioning: the next start finds it all set
-    fc.reboot();
-    board.start();
-  }
+  startProvisioned(board, fc);
   EXPECT_TRUE(board.mayDriveRealMotors());
   EXPECT_FALSE(board.isSitl());
   EXPECT_TRUE(fc.hitlActive());
@@ -383,12 +388,7 @@ TEST(InavArming, AnAltitudeEstimateThatNeverSettlesDelaysAHeldStartButDoesNotSto
   auto o = r.options();
   o.provision = true;
   hil::InavHitlBackend board(board_link, o);
-  try {
-    board.start();
-  } catch (const hil::FcNotReady&) {
-    r.fc.reboot();
-    board.start();
-  }
+  startProvisioned(board, r.fc);
   hil::BaselinePilot pilot(r.rt.config, r.model);
   hil::SessionSpec spec;
   spec.duration_s = 2;
