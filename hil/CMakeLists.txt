@@ -13,6 +13,7 @@ add_library(np_hil
   src/loopback_link.cpp
   src/estimate_agreement.cpp
   src/session.cpp
+  src/task.cpp
   src/sitl_stamps.cpp
   src/virtual_fc.cpp)
 target_include_directories(np_hil PUBLIC include)

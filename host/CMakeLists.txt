@@ -20,7 +20,10 @@ add_library(np_host_lib
   lib/src/episode_runner.cpp
   lib/src/export_pilot.cpp
   lib/src/genome_pilot.cpp
-  lib/src/hover_fitness.cpp
+  lib/src/tasks/hover_task.cpp
+  lib/src/tasks/takeoff_land_task.cpp
+  lib/src/tasks/task_spec.cpp
+  lib/src/tasks/waypoint_task.cpp
   lib/src/pilot_file.cpp
   lib/src/trainer.cpp
   lib/src/run_lock.cpp

@@ -113,8 +113,9 @@ const char* sessionEndName(SessionEnd e) {
   return "?";
 }
 
-SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const SessionSpec& spec,
-                         TelemetrySink* telemetry, const std::atomic<bool>* stop) {
+SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, Task& task,
+                         const SessionSpec& spec, TelemetrySink* telemetry,
+                         const std::atomic<bool>* stop) {
   using clock = std::chrono::steady_clock;
   const double dt = sim.model().dt_s;
   const int fc_every = decimation(1.0 / fc.periodS(), dt, "the FC period");
@@ -131,12 +132,11 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
 
   SessionResult result;
   pilot.reset();
+  task.begin(sim.state());
   FcOutput out{};
   Sticks sticks{};
   bool aux1 = false;
   bool tilted = false, misaligned = false;
-  double distance_sum = 0;
-  std::uint64_t distance_samples = 0;
   double period_sum = 0, period_sq = 0, latency_sum = 0;
   EstimateComparer estimates(spec.banked_deg);
   double fc_roll_deg = std::nan(""), fc_pitch_deg = std::nan(""), fc_altitude_m = std::nan("");
@@ -188,10 +188,12 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
     if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
     try {
       if (pilot_due) {
-        PilotInput in{t, &s.imu.sample, &s, spec.target_m};
+        PilotInput in{t, &s.imu.sample, &s, task.target()};
         sticks = pilot.act(in);
-        // once armed AUX1 stays high; before, it rises when the FC can take it
-        aux1 = out.armed || result.was_armed || (t >= spec.arm_at_s && fc.mayRaiseArmSwitch());
+        // once armed AUX1 stays high until the task lowers it; before, it rises when the FC
+        // can take it
+        aux1 = task.armSwitchHigh() &&
+               (out.armed || result.was_armed || (t >= spec.arm_at_s && fc.mayRaiseArmSwitch()));
         // arming needs the throttle low: the pilot gets it once the FC says it is armed
         const double throttle = out.armed ? sticks.throttle_us : 1000.0;
         fc.sendRc(rcFrame(sticks, throttle, aux1));
@@ -224,7 +226,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
           fc_pitch_deg = out.estimate_pitch_deg;
         }
         if (out.has_altitude_estimate) fc_altitude_m = out.estimate_altitude_m;
-        if (result.was_armed && !out.armed) {
+        if (result.was_armed && !out.armed && task.armSwitchHigh()) {
           // the FC let go by itself: the rest of the flight would be a fall, not the pilot's
           const std::string why = fc.disarmReason();
           result.end = SessionEnd::FcDisarmed;
@@ -270,21 +272,9 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
         nose.x() < 0 || nose.x() * nose.x() < cos_alignment * cos_alignment * horizontal_sq;
     if (now_misaligned && !misaligned) ++result.events.alignment_events;
     misaligned = now_misaligned;
-    const sim::Vec3 offset = n.position_m - spec.target_m;
-    const double distance = offset.norm();
-    if (distance <= spec.hover_radius_m) result.events.time_near_target_s += dt;
-    if (std::abs(offset.z()) <= spec.hover_radius_m) result.events.time_near_altitude_s += dt;
-    result.events.proximity_s += std::max(0.0, 1.0 - distance / spec.proximity_scale_m) * dt;
-    if (n.time_s >= settle_s) {
-      distance_sum += distance;
-      ++distance_samples;
-      result.events.max_distance_after_takeoff_m =
-          std::max(result.events.max_distance_after_takeoff_m, distance);
-    }
-    result.events.final_distance_m = distance;
-
-    const bool crashed = n.events.ground_touchdowns > 0 || n.events.boundary_exits > 0;
-    const bool ends = spec.end_on_crash && crashed;
+    const TaskVerdict verdict = task.onStep({n.time_s, dt, n, out.armed, n.time_s >= settle_s});
+    const bool failed = verdict == TaskVerdict::Failed && spec.end_on_crash;
+    const bool ends = failed || verdict == TaskVerdict::Done;
     if (telemetry && (ends || telemetry_due)) {
       const auto e = sim::eulerFromQuat(n.attitude);
       telemetry->record({n.time_s, n.position_m, n.velocity_mps, e.roll_rad * kRadToDeg,
@@ -293,12 +283,11 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
                          out.motors, out.armed, out.mode, fc_roll_deg, fc_pitch_deg,
                          fc_altitude_m});
     }
-    if (ends) {
+    if (failed) {
       result.end = SessionEnd::Crashed;
-      result.reason =
-          n.events.ground_touchdowns > 0 ? "touched the ground" : "left the bounding box";
-      break;
+      result.reason = task.failure();
     }
+    if (ends) break;
   }
   if (result.end == SessionEnd::Completed && !result.was_armed) {
     result.end = SessionEnd::NotArmed;
@@ -312,8 +301,7 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const
   result.events.max_tilt_deg = std::acos(std::clamp(min_up_z, -1.0, 1.0)) * kRadToDeg;
   result.events.ground_touchdowns = fin.events.ground_touchdowns;
   result.events.boundary_exits = fin.events.boundary_exits;
-  result.events.mean_distance_after_takeoff_m =
-      distance_samples ? distance_sum / static_cast<double>(distance_samples) : 0;
+  result.events.max_impact_speed_mps = fin.events.max_impact_speed_mps;
   result.estimates = estimates.result();
   result.wall_s = std::chrono::duration<double>(clock::now() - wall_start).count();
   if (!fc.lockstep() && result.fc_exchanges > 1) {

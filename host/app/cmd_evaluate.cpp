@@ -85,9 +85,9 @@ nlohmann::json rowJson(const host::RobustnessRow& row) {
       {"episodes", episodes}};
 }
 
-void printTable(const nlohmann::json& rows, double hover_radius_m) {
+void printTable(const nlohmann::json& rows, const std::string& success_rule) {
   std::printf("%-34s %-26s %7s %9s %7s %7s %13s %13s %13s %6s %15s\n", "pilot", "variant",
-              "flights", "completed", "hovered", "disarms", "mean d p50/90", "max d p50/max",
+              "flights", "completed", "success", "disarms", "mean d p50/90", "max d p50/max",
               "tilt p50/max", "events", "fitness mean/min");
   for (const auto& r : rows) {
     std::string pilot = r["pilot"].get<std::string>();
@@ -112,9 +112,9 @@ void printTable(const nlohmann::json& rows, double hover_radius_m) {
         r["fitness"]["mean"].get<double>(), r["fitness"]["min"].get<double>());
   }
   std::printf(
-      "hovered: completed, and half the episode within %.2f m of the target; distances in m "
-      "from 5 s after arming on; events: touchdowns + box exits + tilt limit crossings\n",
-      hover_radius_m);
+      "success (hovered in the JSON): %s; distances in m to the task's target from 5 s after "
+      "arming on; events: touchdowns + box exits + tilt limit crossings\n",
+      success_rule.c_str());
 }
 
 }  // namespace
@@ -174,14 +174,14 @@ int runEvaluate(int argc, char** argv) {
   const auto& interrupted = interruptFlag();
 
   nlohmann::json rows = nlohmann::json::array();
-  double hover_radius = 0;
+  std::string success_rule;
   for (const auto& [key, value] : variants) {
     auto config = base;
     if (!key.empty()) config.set(key, value, "--sweep");
     for (const auto& name : pilots) {
       auto choice = choosePilot(name, fc, config, accept_edited);
       const auto conditions = host::episodeConditionsFrom(config);
-      hover_radius = conditions.session.hover_radius_m;
+      success_rule = host::successRule(conditions.task);
       host::EvaluationPlan plan;
       plan.config = &config;
       plan.fc = address;
@@ -209,7 +209,7 @@ int runEvaluate(int argc, char** argv) {
     std::cout << nlohmann::json{{"fc", fc}, {"first_seed", first_seed}, {"rows", rows}}.dump(2)
               << "\n";
   } else {
-    printTable(rows, hover_radius);
+    printTable(rows, success_rule);
   }
   if (interrupted.load()) return 130;
   for (const auto& r : rows) {

@@ -9,17 +9,18 @@
 #include "interrupt.hpp"
 #include "neatpilot/host/episode.hpp"
 #include "neatpilot/host/fc_connection.hpp"
-#include "neatpilot/host/hover_fitness.hpp"
 #include "neatpilot/host/sim_config.hpp"
+#include "neatpilot/host/tasks/task_spec.hpp"
 #include "neatpilot/host/telemetry_csv.hpp"
 #include "pilot_choice.hpp"
 
 namespace cli {
 namespace {
 
-nlohmann::json summary(const hil::SessionResult& r, const std::string& fc,
+nlohmann::json summary(const host::EpisodeOutcome& o, const std::string& fc,
                        const std::string& airframe, const msp::ClientStats& link,
                        std::uint64_t missed_replies) {
+  const auto& r = o.session;
   const auto& e = r.events;
   return {{"fc", fc},
           {"airframe", airframe},
@@ -34,11 +35,11 @@ nlohmann::json summary(const hil::SessionResult& r, const std::string& fc,
             {"boundary_exits", e.boundary_exits},
             {"deflection_events", e.deflection_events},
             {"alignment_events", e.alignment_events},
-            {"time_near_target_s", e.time_near_target_s},
             {"max_tilt_deg", e.max_tilt_deg},
-            {"mean_distance_after_takeoff_m", e.mean_distance_after_takeoff_m},
-            {"max_distance_after_takeoff_m", e.max_distance_after_takeoff_m},
-            {"final_distance_m", e.final_distance_m}}},
+            {"max_impact_speed_mps", e.max_impact_speed_mps},
+            {"mean_distance_after_takeoff_m", o.fitness.mean_distance_m},
+            {"max_distance_after_takeoff_m", o.fitness.max_distance_m},
+            {"final_distance_m", o.fitness.final_distance_m}}},
           {"link",
            {{"exchanges", r.fc_exchanges},
             {"exchange_hz", r.exchange_hz},
@@ -128,7 +129,7 @@ int runFly(int argc, char** argv) {
   if (telemetry) telemetry->finish();
   const auto& fitness = outcome.fitness;
   const auto& model = flier.lastModel();
-  auto j = summary(result, backend.describe(), model.spec.name, backend.linkStats(),
+  auto j = summary(outcome, backend.describe(), model.spec.name, backend.linkStats(),
                    backend.missedReplies());
   j["pilot"] = pilot_name;
   if (const auto est = estimatesJson(result.estimates, spec.banked_deg); !est.is_null()) {
@@ -152,10 +153,15 @@ int runFly(int argc, char** argv) {
   }
   if (result.end == hil::SessionEnd::FcDisarmed) j["fc_disarm_reason"] = result.reason;
   nlohmann::json terms;
-  for (std::size_t k = 0; k < host::kFitnessTerms; ++k) {
-    terms[std::string(host::kFitnessTermNames[k])] = fitness.terms[k];
+  for (std::size_t k = 0; k < fitness.term_names.size(); ++k) {
+    terms[std::string(fitness.term_names[k])] = fitness.terms[k];
   }
-  j["fitness"] = {{"total", fitness.total}, {"hovered", fitness.hovered}, {"terms", terms}};
+  nlohmann::json task_measures;
+  for (const auto& m : flier.task().measures()) task_measures[std::string(m.name)] = m.value;
+  j["task"] = {{"kind", host::taskName(conditions.task)},
+               {"succeeded", fitness.succeeded},
+               {"measures", task_measures}};
+  j["fitness"] = {{"total", fitness.total}, {"hovered", fitness.succeeded}, {"terms", terms}};
   if (common.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -163,9 +169,12 @@ int runFly(int argc, char** argv) {
     std::cout << "flight     " << j["end"].get<std::string>() << " after " << result.flown_s
               << " s (" << j["x_realtime"].get<double>() << "x real time)"
               << (result.was_armed ? "" : ", never armed") << "\n"
-              << "hover      mean " << e.mean_distance_after_takeoff_m << " m, max "
-              << e.max_distance_after_takeoff_m << " m from the target after takeoff; "
-              << e.time_near_target_s << " s within " << spec.hover_radius_m << " m\n"
+              << "task       " << host::taskName(conditions.task)
+              << (fitness.succeeded ? ", succeeded" : ", not succeeded") << ";";
+    for (const auto& m : flier.task().measures()) std::cout << " " << m.name << " " << m.value;
+    std::cout << "\n"
+              << "target     mean " << fitness.mean_distance_m << " m, max "
+              << fitness.max_distance_m << " m from the target after takeoff\n"
               << "events     " << e.ground_touchdowns << " touchdowns, " << e.boundary_exits
               << " boundary exits, " << e.deflection_events << " deflections, "
               << e.alignment_events << " alignment, max tilt " << e.max_tilt_deg << " deg\n";
@@ -183,10 +192,10 @@ int runFly(int argc, char** argv) {
       std::cout << "\n";
     }
     std::cout << "fitness    " << fitness.total << " =";
-    for (std::size_t k = 0; k < host::kFitnessTerms; ++k) {
+    for (std::size_t k = 0; k < fitness.term_names.size(); ++k) {
       std::cout << (k ? " + " : " ") << fitness.terms[k];
     }
-    std::cout << " (Ft1..Ft11)\n";
+    std::cout << "\n";
     if (telemetry)
       std::cout << "telemetry  " << telemetry_path << " (" << telemetry->rows() << " rows)\n";
   }

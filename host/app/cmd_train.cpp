@@ -82,7 +82,7 @@ int runTrain(int argc, char** argv) {
     const auto& s = r.stats;
     if (json) return;
     std::fprintf(stderr,
-                 "gen %3d/%d  best %8.1f  mean %8.1f  hovering %2d  completed %2d  species %2d  "
+                 "gen %3d/%d  best %8.1f  mean %8.1f  success %2d  completed %2d  species %2d  "
                  "complexity %5.1f  %5.1f s  ETA %s\n",
                  s.generation + 1, r.generations_total, s.best_fitness, s.mean_fitness, r.hovering,
                  r.completed, s.species, s.mean_complexity, r.wall_s,
@@ -97,7 +97,7 @@ int runTrain(int argc, char** argv) {
                          {"champion_generation", r.champion_generation},
                          {"champion_fitness", r.champion_fitness},
                          {"champion_replay_fitness", r.champion_breakdown.total},
-                         {"champion_hovered", r.champion_breakdown.hovered},
+                         {"champion_hovered", r.champion_breakdown.succeeded},
                          {"last_generation_hovering", r.last_hovering},
                          {"wall_s", r.wall_s}};
   if (json) {
@@ -108,9 +108,9 @@ int runTrain(int argc, char** argv) {
               << " wall\n"
               << "champion   fitness " << r.champion_fitness << " (generation "
               << r.champion_generation << ")"
-              << (r.interrupted                  ? ""
-                  : r.champion_breakdown.hovered ? ", hovers"
-                                                 : ", no hover")
+              << (r.interrupted                    ? ""
+                  : r.champion_breakdown.succeeded ? ", succeeds in its replay"
+                                                   : ", fails in its replay")
               << "\n"
               << "run        " << o.out_dir << (r.interrupted ? " (continue with --resume)" : "")
               << "\n";

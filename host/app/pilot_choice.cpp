@@ -5,6 +5,7 @@
 #include "neatpilot/hil/baseline_pilot.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
 #include "neatpilot/host/sim_config.hpp"
+#include "neatpilot/host/tasks/task_spec.hpp"
 
 namespace cli {
 
@@ -23,7 +24,14 @@ PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Co
           "--pilot exported: flies on board the in-process virtual FC: use --fc loopback");
     }
     const auto spec = host::sessionSpecFrom(config);
-    c.onboard = host::loadExportedPilot(name.substr(9), spec.target_m, accept_edited_export);
+    const auto task = host::taskSpecFrom(config);
+    if (!std::holds_alternative<host::HoverTaskSpec>(task)) {
+      throw host::UsageError(std::string("--pilot exported: the on-board pilot steers to one fixed "
+                                         "target; task.kind ") +
+                             host::taskName(task) + " moves it: use task.kind = hover");
+    }
+    c.onboard =
+        host::loadExportedPilot(name.substr(9), host::firstTarget(task), accept_edited_export);
     // position inputs on board come from the FC's GPS fix, so the frames must carry one
     if (!c.onboard->extras().empty()) config.set("hitl.gps", "true", "the on-board pilot's inputs");
     c.onboard_every =

@@ -56,9 +56,9 @@ std::uint64_t allocationsForFlight(double seconds) {
   backend.start();
   hil::SessionSpec spec;
   spec.duration_s = seconds;
-  spec.target_m = {0, 0, 1.5};
+  hil::HoldPoint task({0, 0, 1.5});
   const auto before = g_allocations.load();
-  const auto r = hil::runSession(sim, backend, pilot, spec, nullptr, nullptr);
+  const auto r = hil::runSession(sim, backend, pilot, task, spec, nullptr, nullptr);
   const auto used = g_allocations.load() - before;
   EXPECT_EQ(r.end, hil::SessionEnd::Completed);
   EXPECT_TRUE(r.was_armed);

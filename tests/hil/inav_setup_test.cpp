@@ -391,10 +391,11 @@ TEST(InavArming, AnAltitudeEstimateThatNeverSettlesDelaysAHeldStartButDoesNotSto
   startProvisioned(board, r.fc);
   hil::BaselinePilot pilot(r.rt.config, r.model);
   hil::SessionSpec spec;
+  hil::HoldPoint task({0, 0, 1});
   spec.duration_s = 2;
   spec.hold_until_armed = true;
   spec.arm_at_s = 0;
-  const auto result = hil::runSession(r.sim, board, pilot, spec, nullptr, nullptr);
+  const auto result = hil::runSession(r.sim, board, pilot, task, spec, nullptr, nullptr);
   board.stop();
   EXPECT_EQ(result.end, hil::SessionEnd::Completed) << result.reason;
   EXPECT_TRUE(result.was_armed);
@@ -413,9 +414,10 @@ TEST(InavArming, AuxOneWaitsUntilNothingElseBlocksArming) {
   backend.start();
   hil::BaselinePilot pilot(r.rt.config, r.model);
   hil::SessionSpec spec;
+  hil::HoldPoint task({0, 0, 1});
   spec.duration_s = 3;
   spec.arm_at_s = 0;  // asked for at once: the FC is still calibrating then
-  const auto result = hil::runSession(r.sim, backend, pilot, spec, nullptr, nullptr);
+  const auto result = hil::runSession(r.sim, backend, pilot, task, spec, nullptr, nullptr);
   backend.stop();
   EXPECT_TRUE(result.was_armed);
   EXPECT_EQ(result.end, hil::SessionEnd::Completed);
@@ -446,9 +448,10 @@ TEST(InavArming, ALatchedSwitchIsLoweredAndRaisedAgain) {
       << "the virtual FC did not latch: nothing to test";
   hil::BaselinePilot pilot(r.rt.config, r.model);
   hil::SessionSpec spec;
+  hil::HoldPoint task({0, 0, 1});
   spec.duration_s = 4;
   spec.arm_at_s = 0;
-  const auto result = hil::runSession(r.sim, backend, pilot, spec, nullptr, nullptr);
+  const auto result = hil::runSession(r.sim, backend, pilot, task, spec, nullptr, nullptr);
   backend.stop();
   EXPECT_TRUE(result.was_armed) << result.reason;
 }
@@ -515,13 +518,14 @@ TEST(Session, AnFcReadingAt100HzGetsTheAccelerometerMeanOverItsPeriod) {
   sim::InitialPose p;
   p.position_m = {0, 0, 0.1};
   hil::SessionSpec spec;
+  hil::HoldPoint task({0, 0, 1});
   spec.duration_s = 20;
   spec.arm_at_s = 100;
   hil::CentredSticksPilot pilot;
   AccRecordingFc every_step(0.001), every_second(0.002), every_tenth(0.01);
   for (auto* fc : {&every_step, &every_second, &every_tenth}) {
     noisy.reset(p, 3);
-    hil::runSession(noisy, *fc, pilot, spec, nullptr, nullptr);
+    hil::runSession(noisy, *fc, pilot, task, spec, nullptr, nullptr);
   }
   ASSERT_EQ(every_tenth.acc_z.size(), 2000u);
   // past the touchdown, the sensor sits still: what spreads is the noise
@@ -536,22 +540,23 @@ TEST(Session, AnFcReadingAt100HzGetsTheAccelerometerMeanOverItsPeriod) {
 TEST(SessionEnd, AnFcThatLetsGoOrNeverArmsIsNeverACompletedFlight) {
   Rig r;
   hil::SessionSpec spec;
+  hil::HoldPoint task({0, 0, 1});
   spec.duration_s = 3;
   hil::CentredSticksPilot pilot;
   r.ground();
   ScriptedFc disarms(900, 1500);
-  auto result = hil::runSession(r.sim, disarms, pilot, spec, nullptr, nullptr);
+  auto result = hil::runSession(r.sim, disarms, pilot, task, spec, nullptr, nullptr);
   EXPECT_EQ(result.end, hil::SessionEnd::FcDisarmed);
   EXPECT_EQ(result.reason, "FAILSAFE RX_LINK");
   EXPECT_NEAR(result.flown_s, 1.5, 0.01);
   r.ground();
   ScriptedFc never(-1, -1);
-  result = hil::runSession(r.sim, never, pilot, spec, nullptr, nullptr);
+  result = hil::runSession(r.sim, never, pilot, task, spec, nullptr, nullptr);
   EXPECT_EQ(result.end, hil::SessionEnd::NotArmed);
   EXPECT_NE(result.reason.find("RC_LINK"), std::string::npos) << result.reason;
   r.ground();
   ScriptedFc fine(900, -1);
-  EXPECT_EQ(hil::runSession(r.sim, fine, pilot, spec, nullptr, nullptr).end,
+  EXPECT_EQ(hil::runSession(r.sim, fine, pilot, task, spec, nullptr, nullptr).end,
             hil::SessionEnd::Completed);
 }
 

@@ -30,7 +30,11 @@ struct Loopback {
     o.period_s = fc_rt.dt_s;
     return o;
   }
-  hil::SessionResult fly(double seconds, sim::Vec3 target, std::uint64_t seed = 1) {
+  struct Flight {
+    hil::SessionResult result;
+    hil::DistanceTracker distance;
+  };
+  Flight fly(double seconds, sim::Vec3 target, std::uint64_t seed = 1) {
     sim::InitialPose ground;
     ground.position_m = {0, 0, model.spec.collision_box_m.z() / 2};
     sim.reset(ground, seed);
@@ -38,10 +42,10 @@ struct Loopback {
     backend.start();
     hil::SessionSpec spec;
     spec.duration_s = seconds;
-    spec.target_m = target;
-    auto r = hil::runSession(sim, backend, pilot, spec, nullptr, nullptr);
+    hil::HoldPoint task(target);
+    auto r = hil::runSession(sim, backend, pilot, task, spec, nullptr, nullptr);
     backend.stop();
-    return r;
+    return {r, task.distance()};
   }
   const sim::AirframeModel& model;
   const sim::EnvironmentSpec& env;
@@ -57,15 +61,13 @@ TEST(LoopbackFlight, BaselineHoversTheX500) {
   const auto model = sim::compileAirframe(simtest::x500Spec(), 0.001);
   const auto env = simtest::quietEnvironment();
   Loopback lb(model, env);
-  const auto r = lb.fly(45, {0, 0, 1.5});
+  const auto [r, d] = lb.fly(45, {0, 0, 1.5});
   EXPECT_EQ(r.end, hil::SessionEnd::Completed) << r.reason;
   EXPECT_TRUE(r.was_armed);
-  EXPECT_LT(r.events.max_distance_after_takeoff_m, 0.3);
-  EXPECT_LT(r.events.mean_distance_after_takeoff_m, 0.1);
-  std::printf("mean %.4f max %.4f near %.1f s tilt %.1f deg exchanges %llu\n",
-              r.events.mean_distance_after_takeoff_m, r.events.max_distance_after_takeoff_m,
-              r.events.time_near_target_s, r.events.max_tilt_deg,
-              static_cast<unsigned long long>(r.fc_exchanges));
+  EXPECT_LT(d.maxM(), 0.3);
+  EXPECT_LT(d.meanM(), 0.1);
+  std::printf("mean %.4f max %.4f tilt %.1f deg exchanges %llu\n", d.meanM(), d.maxM(),
+              r.events.max_tilt_deg, static_cast<unsigned long long>(r.fc_exchanges));
   EXPECT_FALSE(lb.fc.hitlActive());  // stop() left HITL
   EXPECT_FALSE(lb.fc.core().armed());
 }

@@ -1,15 +1,28 @@
 #include <gtest/gtest.h>
 
-#include "neatpilot/host/hover_fitness.hpp"
+#include "neatpilot/host/tasks/hover_task.hpp"
 
 namespace {
 
-hil::SessionSpec spec() {
-  hil::SessionSpec s;
-  s.duration_s = 40;
-  s.deflection_limit_deg = 45;
+constexpr double kDuration = 40, kDeflectionLimit = 45;
+
+host::HoverTaskSpec spec(const host::FitnessSpec& f = {}) {
+  host::HoverTaskSpec s;
   s.proximity_scale_m = 2;
+  s.fitness = f;
   return s;
+}
+
+host::FitnessBreakdown score(const hil::SessionResult& r, const host::HoverMeasures& m,
+                             const host::FitnessSpec& f = {}) {
+  return host::hoverFitness(r, m, kDuration, kDeflectionLimit, spec(f));
+}
+
+// a measure whose last distance is `d`
+host::HoverMeasures finalDistance(double d) {
+  host::HoverMeasures m;
+  m.distance.add(d, true);
+  return m;
 }
 
 TEST(HoverFitness, CompletedEpisodeByHand) {
@@ -17,15 +30,14 @@ TEST(HoverFitness, CompletedEpisodeByHand) {
   r.end = hil::SessionEnd::Completed;
   r.flown_s = 40;
   auto& e = r.events;
-  e.time_near_target_s = 30;    // TH / TA = 0.75
-  e.time_near_altitude_s = 36;  // 0.9
-  e.proximity_s = 32;           // 0.8
-  e.final_distance_m = 0.5;     // 1 - 0.5 / 2 = 0.75
+  auto m = finalDistance(0.5);  // 1 - 0.5 / 2 = 0.75
+  m.time_near_target_s = 30;    // TH / TA = 0.75
+  m.time_near_altitude_s = 36;  // 0.9
+  m.proximity_s = 32;           // 0.8
   e.max_tilt_deg = 9;           // 1 - 9 / 45 = 0.8
   e.deflection_events = 1;
   e.alignment_events = 2;
-  const host::FitnessSpec f;
-  const auto b = host::hoverFitness(r, spec(), f);
+  const auto b = score(r, m);
   EXPECT_DOUBLE_EQ(b.terms[0], 300);          // Ft1: TF / TA = 1
   EXPECT_DOUBLE_EQ(b.terms[1], 200);          // Ft2
   EXPECT_DOUBLE_EQ(b.terms[2], 0.9 * 100);    // Ft3
@@ -39,7 +51,8 @@ TEST(HoverFitness, CompletedEpisodeByHand) {
   EXPECT_DOUBLE_EQ(b.terms[10], -40);
   EXPECT_NEAR(b.total, 300 + 200 + 90 + 375 + 160 + 75 + 96 - 20 - 40, 1e-9);
   EXPECT_TRUE(b.completed);
-  EXPECT_TRUE(b.hovered);  // 30 s of 40 >= half
+  EXPECT_TRUE(b.succeeded);  // hovered: 30 s of 40 >= half
+  EXPECT_EQ(b.term_names.size(), 11u);
 }
 
 TEST(HoverFitness, CrashEndsTheRewardsAndCosts) {
@@ -47,10 +60,10 @@ TEST(HoverFitness, CrashEndsTheRewardsAndCosts) {
   r.end = hil::SessionEnd::Crashed;
   r.flown_s = 10;  // a quarter of the episode
   r.events.ground_touchdowns = 1;
-  r.events.time_near_target_s = 8;
+  auto m = finalDistance(0);
+  m.time_near_target_s = 8;
   r.events.max_tilt_deg = 90;  // beyond the limit: no level reward
-  r.events.final_distance_m = 0;
-  const auto b = host::hoverFitness(r, spec(), host::FitnessSpec{});
+  const auto b = score(r, m);
   EXPECT_DOUBLE_EQ(b.terms[0], 0.25 * 300);
   EXPECT_DOUBLE_EQ(b.terms[1], 0);  // not completed
   EXPECT_DOUBLE_EQ(b.terms[3], 0.2 * 500);
@@ -58,7 +71,7 @@ TEST(HoverFitness, CrashEndsTheRewardsAndCosts) {
   EXPECT_DOUBLE_EQ(b.terms[6], 0);
   EXPECT_DOUBLE_EQ(b.terms[7], -300);
   EXPECT_FALSE(b.completed);
-  EXPECT_FALSE(b.hovered);
+  EXPECT_FALSE(b.succeeded);
   EXPECT_TRUE(b.crashed);
 }
 
@@ -70,7 +83,7 @@ TEST(HoverFitness, BoundaryExitAndWeightsFromTheConfig) {
   host::FitnessSpec f;
   f.boundary_penalty = 77;
   f.flight_time_reward = 10;
-  const auto b = host::hoverFitness(r, spec(), f);
+  const auto b = score(r, {}, f);
   EXPECT_DOUBLE_EQ(b.terms[8], -77);
   EXPECT_DOUBLE_EQ(b.terms[0], 5);
   EXPECT_TRUE(b.left_box);

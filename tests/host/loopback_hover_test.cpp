@@ -4,28 +4,21 @@
 #include <gtest/gtest.h>
 
 #include "neatpilot/hil/baseline_pilot.hpp"
-#include "neatpilot/hil/session.hpp"
 #include "neatpilot/host/config.hpp"
+#include "neatpilot/host/episode.hpp"
 #include "neatpilot/host/fc_connection.hpp"
-#include "neatpilot/host/sim_config.hpp"
 
 namespace {
 
-hil::SessionResult flyLoopback(const host::Config& config, std::uint64_t seed) {
-  const auto model = host::airframeModelFrom(config);
-  const auto env = host::environmentFrom(config);
+host::EpisodeOutcome flyLoopback(const host::Config& config, std::uint64_t seed) {
+  const auto conditions = host::episodeConditionsFrom(config);
   auto conn = host::openFc(host::parseFcAddress("loopback"), config, false);
-  sim::Simulator sim(model, env);
-  sim.reset(host::startPoseFrom(config, model), seed);
-  hil::BaselinePilot pilot(conn->vfc_runtime.config, model);
-  conn->vfc->reboot();
-  conn->backend->start();
-  auto r =
-      hil::runSession(sim, *conn->backend, pilot, host::sessionSpecFrom(config), nullptr, nullptr);
-  conn->backend->stop();
+  host::EpisodeFlier flier(conditions, *conn);
+  hil::BaselinePilot pilot(conn->vfc_runtime.config, conditions.model);
+  auto o = flier.fly(pilot, seed, nullptr, nullptr, nullptr);
   EXPECT_FALSE(conn->vfc->core().armed());  // stop() disarmed it
   EXPECT_FALSE(conn->vfc->hitlActive());    // and left HITL
-  return r;
+  return o;
 }
 
 class BaselineHover : public ::testing::TestWithParam<const char*> {};
@@ -35,17 +28,18 @@ TEST_P(BaselineHover, StaysWithinThirtyCentimetresFor45Seconds) {
       {std::string(NEATPILOT_TESTDATA_DIR) + "/../../configs/airframes/" + GetParam() + ".ini"},
       {});
   for (std::uint64_t seed : {1, 2}) {
-    const auto r = flyLoopback(config, seed);
+    const auto o = flyLoopback(config, seed);
+    const auto& r = o.session;
     EXPECT_EQ(r.end, hil::SessionEnd::Completed) << r.reason;
     EXPECT_TRUE(r.was_armed);
     EXPECT_DOUBLE_EQ(r.flown_s, 45.0);
-    EXPECT_LT(r.events.max_distance_after_takeoff_m, 0.3) << GetParam() << " seed " << seed;
+    EXPECT_LT(o.fitness.max_distance_m, 0.3) << GetParam() << " seed " << seed;
+    EXPECT_TRUE(o.fitness.succeeded);
     EXPECT_EQ(r.events.ground_touchdowns, 0u);
     EXPECT_EQ(r.events.deflection_events, 0u);
-    std::printf("%s seed %llu: mean %.3f m, max %.3f m, %.1f s within 0.3 m, max tilt %.1f deg\n",
-                GetParam(), static_cast<unsigned long long>(seed),
-                r.events.mean_distance_after_takeoff_m, r.events.max_distance_after_takeoff_m,
-                r.events.time_near_target_s, r.events.max_tilt_deg);
+    std::printf("%s seed %llu: mean %.3f m, max %.3f m, max tilt %.1f deg\n", GetParam(),
+                static_cast<unsigned long long>(seed), o.fitness.mean_distance_m,
+                o.fitness.max_distance_m, r.events.max_tilt_deg);
   }
 }
 
@@ -54,10 +48,10 @@ INSTANTIATE_TEST_SUITE_P(Airframes, BaselineHover,
 
 // a slow heading oscillation once took a minute to grow: long flights must hold too
 TEST(BaselineHoverLong, FiveMinutesStayWithinThirtyCentimetres) {
-  const auto r = flyLoopback(host::Config::load({}, {"scenario.duration_s=300"}), 3);
-  EXPECT_EQ(r.end, hil::SessionEnd::Completed);
-  EXPECT_LT(r.events.max_distance_after_takeoff_m, 0.3);
-  EXPECT_EQ(r.events.alignment_events, 0u);
+  const auto o = flyLoopback(host::Config::load({}, {"scenario.duration_s=300"}), 3);
+  EXPECT_EQ(o.session.end, hil::SessionEnd::Completed);
+  EXPECT_LT(o.fitness.max_distance_m, 0.3);
+  EXPECT_EQ(o.session.events.alignment_events, 0u);
 }
 
 }  // namespace

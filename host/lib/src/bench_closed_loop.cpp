@@ -5,19 +5,18 @@
 #include <cmath>
 
 #include "neatpilot/hil/baseline_pilot.hpp"
-#include "neatpilot/hil/session.hpp"
+#include "neatpilot/host/episode.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/fc_connection.hpp"
-#include "neatpilot/host/sim_config.hpp"
 
 namespace host {
 
 ClosedLoopBenchResult benchClosedLoop(const Config& config, double sim_seconds) {
-  const auto model = airframeModelFrom(config);
-  const auto env = environmentFrom(config);
-  auto spec = sessionSpecFrom(config);
+  const auto conditions = episodeConditionsFrom(config);
+  const auto& model = conditions.model;
+  const auto& spec = conditions.session;
   const auto conn = openFc(parseFcAddress("loopback"), config, false);
-  sim::Simulator sim(model, env);
+  EpisodeFlier flier(conditions, *conn);
   hil::BaselinePilot pilot(conn->vfc_runtime.config, model);
   const int episodes = std::max(1, static_cast<int>(std::lround(sim_seconds / spec.duration_s)));
   ClosedLoopBenchResult r;
@@ -28,11 +27,8 @@ ClosedLoopBenchResult benchClosedLoop(const Config& config, double sim_seconds) 
     exchanges = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (int e = 0; e < episodes; ++e) {
-      sim.reset(startPoseFrom(config, model), static_cast<std::uint64_t>(e + 1));
-      conn->vfc->reboot();
-      conn->backend->start();
-      exchanges += hil::runSession(sim, *conn->backend, pilot, spec, nullptr, nullptr).fc_exchanges;
-      conn->backend->stop();
+      const auto seed = static_cast<std::uint64_t>(e + 1);
+      exchanges += flier.fly(pilot, seed, nullptr, nullptr, nullptr).session.fc_exchanges;
     }
     best = std::min(best,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

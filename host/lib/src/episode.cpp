@@ -19,7 +19,11 @@ EpisodeConditions episodeConditionsFrom(const Config& c) {
   e.randomization = randomizationFrom(c);
   e.session = sessionSpecFrom(c);
   e.start_z_m = c.getDouble("scenario.start_z_m");
-  e.fitness = fitnessSpecFrom(c);
+  e.task = taskSpecFrom(c);
+  if (std::holds_alternative<TakeoffLandTaskSpec>(e.task) && e.start_z_m > 0) {
+    throw ConfigError(
+        "task.kind = takeoff_land starts on the ground: scenario.start_z_m must be 0");
+  }
   return e;
 }
 
@@ -34,7 +38,8 @@ EpisodeFlier::EpisodeFlier(const EpisodeConditions& conditions, FcConnection& fc
     : c_(conditions),
       fc_(fc),
       varied_model_(conditions.model),
-      varied_env_(conditions.environment) {
+      varied_env_(conditions.environment),
+      task_(makeTask(conditions.task, conditions.session)) {
   if (!c_.randomization.enabled) {
     sim_ = std::make_unique<sim::Simulator>(c_.model, c_.environment);
   }
@@ -77,9 +82,10 @@ EpisodeOutcome EpisodeFlier::fly(hil::Pilot& pilot, std::uint64_t seed,
                           " is a real flight controller: " + real_motors_refusal);
   }
   EpisodeOutcome o;
-  o.session = hil::runSession(*sim_, backend, pilot, c_.session, telemetry, stop);
+  task_->prepare(seed);
+  o.session = hil::runSession(*sim_, backend, pilot, *task_, c_.session, telemetry, stop);
   backend.stop();
-  o.fitness = hoverFitness(o.session, c_.session, c_.fitness);
+  o.fitness = task_->score(o.session);
   return o;
 }
 

@@ -40,10 +40,10 @@ EpisodeRecord recordOf(std::uint64_t seed, const EpisodeOutcome& o) {
   r.end = s.end;
   r.reason = s.reason;
   r.completed = o.fitness.completed && s.end == hil::SessionEnd::Completed;
-  r.hovered = o.fitness.hovered && r.completed;
+  r.hovered = o.fitness.succeeded && r.completed;
   r.fitness = o.fitness.total;
-  r.mean_distance_m = s.events.mean_distance_after_takeoff_m;
-  r.max_distance_m = s.events.max_distance_after_takeoff_m;
+  r.mean_distance_m = o.fitness.mean_distance_m;
+  r.max_distance_m = o.fitness.max_distance_m;
   r.max_tilt_deg = s.events.max_tilt_deg;
   r.flown_s = s.flown_s;
   r.touchdowns = s.events.ground_touchdowns;

@@ -11,6 +11,7 @@
 #include "neatpilot/fwexport/target_files.hpp"
 #include "neatpilot/fwexport/verify.hpp"
 #include "neatpilot/hil/inav_units.hpp"
+#include "neatpilot/host/episode.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/fc_connection.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
@@ -63,19 +64,13 @@ class RecordingPilot final : public hil::Pilot {
 };
 
 std::vector<fwexport::RawInputs> recordFlight(const Config& config, const PilotFile& p) {
-  const auto model = airframeModelFrom(config);
-  const auto env = environmentFrom(config);
-  const auto spec = sessionSpecFrom(config);
+  const auto conditions = episodeConditionsFrom(config);
   auto conn = openFc(parseFcAddress("loopback"), config, false);
-  sim::Simulator sim(model, env);
-  sim.reset(startPoseFrom(config, model), p.episode_seed);
-  conn->vfc->reboot();
-  conn->backend->start();
+  EpisodeFlier flier(conditions, *conn);
   GenomePilot genome_pilot(p.genome, p.io);
   std::vector<fwexport::RawInputs> record;
   RecordingPilot pilot(genome_pilot, p.io, record);
-  hil::runSession(sim, *conn->backend, pilot, spec, nullptr, nullptr);
-  conn->backend->stop();
+  flier.fly(pilot, p.episode_seed, nullptr, nullptr, nullptr);
   return record;
 }
 

@@ -39,7 +39,7 @@ std::vector<EpisodeScore> flyAll(Runners& runners, std::span<const neat::Genome>
         r.flown = true;
         r.fitness = o.fitness.total;
         r.completed = o.fitness.completed;
-        r.hovered = o.fitness.hovered;
+        r.hovered = o.fitness.succeeded;
         r.crashed = o.fitness.crashed;
         r.left_box = o.fitness.left_box;
         r.deflection_events = o.session.events.deflection_events;

@@ -128,12 +128,8 @@ hil::SessionSpec sessionSpecFrom(const Config& c) {
   s.pilot_hz = c.getDouble("scenario.pilot_hz");
   s.telemetry_hz = c.getDouble("scenario.telemetry_hz");
   s.arm_at_s = c.getDouble("scenario.arm_at_s");
-  s.target_m = {c.getDouble("scenario.target_x_m"), c.getDouble("scenario.target_y_m"),
-                c.getDouble("scenario.target_z_m")};
-  s.hover_radius_m = c.getDouble("scenario.hover_radius_m");
   s.deflection_limit_deg = c.getDouble("scenario.deflection_limit_deg");
   s.alignment_limit_deg = c.getDouble("scenario.alignment_limit_deg");
-  s.proximity_scale_m = c.getDouble("scenario.proximity_scale_m");
   // an airborne start is held at its pose until the FC has armed
   s.hold_until_armed = c.getDouble("scenario.start_z_m") > 0;
   return s;

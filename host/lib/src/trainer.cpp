@@ -371,27 +371,26 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     fs::rename(telemetry_tmp, telemetry_path);
     result.champion_breakdown = replay.fitness;
     nlohmann::json terms;
-    for (std::size_t k = 0; k < kFitnessTerms; ++k) {
-      terms[std::string(kFitnessTermNames[k])] = replay.fitness.terms[k];
+    for (std::size_t k = 0; k < replay.fitness.term_names.size(); ++k) {
+      terms[std::string(replay.fitness.term_names[k])] = replay.fitness.terms[k];
     }
-    const nlohmann::json summary{
-        {"generations", result.generations_done},
-        {"evaluations", evaluations},
-        {"champion_generation", result.champion_generation},
-        {"champion_fitness", result.champion_fitness},
-        {"champion_validation",
-         {{"episodes", champion.pilot.validation.episodes},
-          {"hovered", champion.pilot.validation.hovered},
-          {"completed", champion.pilot.validation.completed},
-          {"fitness", champion.pilot.validation.fitness}}},
-        {"replay_seed", std::to_string(champion.pilot.episode_seed)},
-        {"replay_fitness", replay.fitness.total},
-        {"replay_end", hil::sessionEndName(replay.session.end)},
-        {"replay_flown_s", replay.session.flown_s},
-        {"replay_hovered", replay.fitness.hovered},
-        {"replay_mean_distance_m", replay.session.events.mean_distance_after_takeoff_m},
-        {"replay_max_distance_m", replay.session.events.max_distance_after_takeoff_m},
-        {"terms", terms}};
+    const nlohmann::json summary{{"generations", result.generations_done},
+                                 {"evaluations", evaluations},
+                                 {"champion_generation", result.champion_generation},
+                                 {"champion_fitness", result.champion_fitness},
+                                 {"champion_validation",
+                                  {{"episodes", champion.pilot.validation.episodes},
+                                   {"hovered", champion.pilot.validation.hovered},
+                                   {"completed", champion.pilot.validation.completed},
+                                   {"fitness", champion.pilot.validation.fitness}}},
+                                 {"replay_seed", std::to_string(champion.pilot.episode_seed)},
+                                 {"replay_fitness", replay.fitness.total},
+                                 {"replay_end", hil::sessionEndName(replay.session.end)},
+                                 {"replay_flown_s", replay.session.flown_s},
+                                 {"replay_hovered", replay.fitness.succeeded},
+                                 {"replay_mean_distance_m", replay.fitness.mean_distance_m},
+                                 {"replay_max_distance_m", replay.fitness.max_distance_m},
+                                 {"terms", terms}};
     writeFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
   }
   result.wall_s = std::chrono::duration<double>(clock_type::now() - wall_start).count();

@@ -9,6 +9,7 @@
 #include "neatpilot/hil/estimate_agreement.hpp"
 #include "neatpilot/hil/fc_backend.hpp"
 #include "neatpilot/hil/pilot.hpp"
+#include "neatpilot/hil/task.hpp"
 #include "neatpilot/sim/simulator.hpp"
 
 namespace hil {
@@ -18,12 +19,9 @@ struct SessionSpec {
   double pilot_hz = 100;
   double telemetry_hz = 100;
   double arm_at_s = 0.8;  // AUX1 goes high here; the throttle stays low until the FC has armed
-  sim::Vec3 target_m{0, 0, 1};
-  // episode events: thresholds the paper leaves open
-  double hover_radius_m = 0.3;
+  // flight events: thresholds the paper leaves open
   double deflection_limit_deg = 45;  // tilt
   double alignment_limit_deg = 30;   // heading away from the start heading
-  double proximity_scale_m = 2.0;    // proximity falls linearly from 1 at the target to 0 here
   // An airborne start: the airframe is held at its start pose, the FC fed that pose's sensors,
   // until the FC has armed; the episode clock starts then. Without it the quad would fall
   // while the FC calibrates and arms.
@@ -31,7 +29,7 @@ struct SessionSpec {
   // a held start fails if the FC has not armed by then: INAV SITL takes about 4 s of
   // calibration and up to 3 s of altitude settling after the first flight
   double max_arming_s = 10.0;
-  // training: end the episode at the first touchdown after takeoff or exit from the box
+  // training: end the episode at the task's first failure (a touchdown, an exit from the box)
   bool end_on_crash = false;
   // compare the FC's attitude and altitude estimates with the truth while armed (fly, evaluate;
   // training leaves it off, it costs an Euler conversion per exchange)
@@ -61,18 +59,14 @@ class TelemetrySink {
   virtual void record(const TelemetryRow& row) = 0;
 };
 
-struct EpisodeEvents {
-  std::uint32_t ground_touchdowns = 0;
+/// How the quad flew, whatever the task: what the tasks' scores share.
+struct FlightEvents {
+  std::uint32_t ground_touchdowns = 0;  // after takeoff
   std::uint32_t boundary_exits = 0;
   std::uint32_t deflection_events = 0;  // crossings of the tilt limit
   std::uint32_t alignment_events = 0;   // crossings of the heading limit
-  double time_near_target_s = 0;        // within hover_radius_m
-  double time_near_altitude_s = 0;      // within hover_radius_m of the target height
-  double proximity_s = 0;               // integral of max(0, 1 - distance / proximity_scale_m)
   double max_tilt_deg = 0;
-  double final_distance_m = 0;
-  double mean_distance_after_takeoff_m = 0;  // from 5 s after the FC armed on
-  double max_distance_after_takeoff_m = 0;
+  double max_impact_speed_mps = 0;  // the fastest vertical speed at a touchdown
 };
 
 // NotArmed: the FC never armed (a held start that timed out, or a flight whose FC never said
@@ -86,7 +80,7 @@ struct SessionResult {
   double flown_s = 0;  // simulated seconds (after arming for a held start)
   double wall_s = 0;
   bool was_armed = false;
-  EpisodeEvents events;
+  FlightEvents events;
   std::uint64_t fc_exchanges = 0;
   double exchange_hz = 0;          // achieved against a real-time FC
   double exchange_latency_ms = 0;  // mean
@@ -94,9 +88,11 @@ struct SessionResult {
   EstimateAgreement estimates;     // with spec.compare_estimates
 };
 
-/// Flies one episode. `stop` (may be null) ends it early as Interrupted, e.g. on Ctrl-C. The
-/// backend must be started; the session never stops it (the caller does, on every path).
-SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, const SessionSpec& spec,
-                         TelemetrySink* telemetry, const std::atomic<bool>* stop);
+/// Flies one episode of `task` (begun here). `stop` (may be null) ends it early as Interrupted,
+/// e.g. on Ctrl-C. The backend must be started; the session never stops it (the caller does,
+/// on every path).
+SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, Task& task,
+                         const SessionSpec& spec, TelemetrySink* telemetry,
+                         const std::atomic<bool>* stop);
 
 }  // namespace hil

@@ -65,5 +65,6 @@ class Rng {
 inline constexpr std::uint64_t kStreamImu = 1;
 inline constexpr std::uint64_t kStreamWind = 2;
 inline constexpr std::uint64_t kStreamRandomize = 3;
+inline constexpr std::uint64_t kStreamTask = 4;  // what a task varies per episode (a course)
 
 }  // namespace sim

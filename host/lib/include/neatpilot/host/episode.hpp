@@ -11,7 +11,7 @@
 #include "neatpilot/hil/session.hpp"
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/host/fc_connection.hpp"
-#include "neatpilot/host/hover_fitness.hpp"
+#include "neatpilot/host/tasks/task_spec.hpp"
 #include "neatpilot/sim/randomization.hpp"
 #include "neatpilot/sim/simulator.hpp"
 
@@ -24,14 +24,14 @@ struct EpisodeConditions {
   sim::RandomizationSpec randomization;
   hil::SessionSpec session;
   double start_z_m = 0;  // 0: on the ground; else hovering there, rotors at hover speed
-  FitnessSpec fitness;
+  TaskSpec task;
 };
 
 EpisodeConditions episodeConditionsFrom(const Config& c);
 
 struct EpisodeOutcome {
   hil::SessionResult session;
-  FitnessBreakdown fitness;
+  FitnessBreakdown fitness;  // the task's score
 };
 
 /// Where the episode's quad starts, for its own (possibly varied) airframe.
@@ -53,6 +53,8 @@ class EpisodeFlier {
   EpisodeOutcome fly(hil::Pilot& pilot, std::uint64_t seed, hil::TelemetrySink* telemetry,
                      const std::atomic<bool>* stop, const char* real_motors_refusal);
   hil::FcBackend& backend() { return *fc_.backend; }
+  /// This flier's task, as the last episode left it (its course, its stage).
+  const EpisodeTask& task() const { return *task_; }
   /// The airframe the last episode flew (the nominal one without randomization).
   const sim::AirframeModel& lastModel() const;
 
@@ -62,6 +64,7 @@ class EpisodeFlier {
   sim::AirframeModel varied_model_;
   sim::EnvironmentSpec varied_env_;
   std::unique_ptr<sim::Simulator> sim_;
+  std::unique_ptr<EpisodeTask> task_;
   hil::OnboardPilot* onboard_ = nullptr;
   int onboard_every_ = 1;
 };

@@ -14,8 +14,8 @@
 #include <string>
 
 #include "neatpilot/host/config.hpp"
-#include "neatpilot/host/hover_fitness.hpp"
 #include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/tasks/task_spec.hpp"
 #include "neatpilot/neat/population.hpp"
 
 namespace host {

@@ -1,5 +1,6 @@
-// The quadcopter paper's hover fitness: eleven terms, seven rewards and four penalties, over
-// the measured values of one episode. The weights are configuration ([fitness]).
+// Hover at one point: the quadcopter paper's task and its fitness, eleven terms, seven rewards
+// and four penalties, over the measured values of one episode. The weights are configuration
+// ([fitness]).
 //
 // Measured (per episode): TA episode length; TF time flown before a crash ended it; TH time
 // within the hover radius of the target; TZ the same for the target height alone; P the
@@ -22,8 +23,8 @@
 #include <array>
 #include <string_view>
 
-#include "neatpilot/hil/session.hpp"
 #include "neatpilot/host/config.hpp"
+#include "neatpilot/host/tasks/episode_task.hpp"
 
 namespace host {
 
@@ -38,22 +39,50 @@ struct FitnessSpec {
 
 FitnessSpec fitnessSpecFrom(const Config& c);
 
-inline constexpr std::size_t kFitnessTerms = 11;
-inline constexpr std::array<std::string_view, kFitnessTerms> kFitnessTermNames{
+struct HoverTaskSpec {
+  sim::Vec3 target_m{0, 0, 1.5};
+  double hover_radius_m = 0.3;
+  double proximity_scale_m = 2.0;  // proximity falls linearly from 1 at the target to 0 here
+  FitnessSpec fitness;
+};
+
+HoverTaskSpec hoverTaskSpecFrom(const Config& c);
+
+inline constexpr std::size_t kHoverFitnessTerms = 11;
+inline constexpr std::array<std::string_view, kHoverFitnessTerms> kHoverFitnessTermNames{
     "ft1_flight_time", "ft2_survival",       "ft3_altitude_time", "ft4_hover_time",
     "ft5_proximity",   "ft6_final_position", "ft7_level",         "ft8_crash",
     "ft9_boundary",    "ft10_deflection",    "ft11_alignment"};
 
-struct FitnessBreakdown {
-  std::array<double, kFitnessTerms> terms{};
-  double total = 0;
-  bool completed = false;  // flew the whole episode
-  bool hovered = false;
-  bool crashed = false;
-  bool left_box = false;
+/// What a hover episode measures beyond the session's flight events.
+struct HoverMeasures {
+  double time_near_target_s = 0;    // within hover_radius_m
+  double time_near_altitude_s = 0;  // within hover_radius_m of the target height
+  double proximity_s = 0;           // integral of max(0, 1 - distance / proximity_scale_m)
+  hil::DistanceTracker distance;
 };
 
-FitnessBreakdown hoverFitness(const hil::SessionResult& r, const hil::SessionSpec& spec,
-                              const FitnessSpec& f);
+/// The eleven terms; `duration_s` is TA, `deflection_limit_deg` the tilt of no level reward.
+FitnessBreakdown hoverFitness(const hil::SessionResult& r, const HoverMeasures& m,
+                              double duration_s, double deflection_limit_deg,
+                              const HoverTaskSpec& spec);
+
+class HoverTask final : public EpisodeTask {
+ public:
+  HoverTask(const HoverTaskSpec& spec, const hil::SessionSpec& session)
+      : spec_(spec), session_(session) {}
+  void begin(const sim::SimState&) override { m_ = HoverMeasures{}; }
+  const sim::Vec3& target() const override { return spec_.target_m; }
+  hil::TaskVerdict onStep(const hil::TaskStep& step) override;
+  const char* failure() const override { return failure_; }
+  FitnessBreakdown score(const hil::SessionResult& result) const override;
+  std::vector<TaskMeasure> measures() const override;
+
+ private:
+  const HoverTaskSpec& spec_;
+  const hil::SessionSpec& session_;
+  HoverMeasures m_;
+  const char* failure_ = "";
+};
 
 }  // namespace host

@@ -1,0 +1,96 @@
+#include "neatpilot/host/tasks/hover_task.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace host {
+
+FitnessSpec fitnessSpecFrom(const Config& c) {
+  FitnessSpec f;
+  f.flight_time_reward = c.getDouble("fitness.flight_time_reward");
+  f.survival_reward = c.getDouble("fitness.survival_reward");
+  f.altitude_time_reward = c.getDouble("fitness.altitude_time_reward");
+  f.hover_time_reward = c.getDouble("fitness.hover_time_reward");
+  f.proximity_reward = c.getDouble("fitness.proximity_reward");
+  f.final_position_reward = c.getDouble("fitness.final_position_reward");
+  f.level_reward = c.getDouble("fitness.level_reward");
+  f.crash_penalty = c.getDouble("fitness.crash_penalty");
+  f.boundary_penalty = c.getDouble("fitness.boundary_penalty");
+  f.deflection_penalty = c.getDouble("fitness.deflection_penalty");
+  f.alignment_penalty = c.getDouble("fitness.alignment_penalty");
+  f.hover_fraction = c.getDouble("fitness.hover_fraction");
+  return f;
+}
+
+HoverTaskSpec hoverTaskSpecFrom(const Config& c) {
+  HoverTaskSpec h;
+  h.target_m = {c.getDouble("scenario.target_x_m"), c.getDouble("scenario.target_y_m"),
+                c.getDouble("scenario.target_z_m")};
+  h.hover_radius_m = c.getDouble("scenario.hover_radius_m");
+  h.proximity_scale_m = c.getDouble("scenario.proximity_scale_m");
+  h.fitness = fitnessSpecFrom(c);
+  return h;
+}
+
+hil::TaskVerdict HoverTask::onStep(const hil::TaskStep& step) {
+  const sim::Vec3 offset = step.state.position_m - spec_.target_m;
+  const double distance = offset.norm();
+  const double dt = step.dt_s;
+  if (distance <= spec_.hover_radius_m) m_.time_near_target_s += dt;
+  if (std::abs(offset.z()) <= spec_.hover_radius_m) m_.time_near_altitude_s += dt;
+  m_.proximity_s += std::max(0.0, 1.0 - distance / spec_.proximity_scale_m) * dt;
+  m_.distance.add(distance, step.settled);
+  if (const char* why = hil::crashReason(step.state)) {
+    failure_ = why;
+    return hil::TaskVerdict::Failed;
+  }
+  return hil::TaskVerdict::Continue;
+}
+
+FitnessBreakdown HoverTask::score(const hil::SessionResult& result) const {
+  return hoverFitness(result, m_, session_.duration_s, session_.deflection_limit_deg, spec_);
+}
+
+std::vector<TaskMeasure> HoverTask::measures() const {
+  return {{"time_near_target_s", m_.time_near_target_s},
+          {"time_near_altitude_s", m_.time_near_altitude_s},
+          {"proximity_s", m_.proximity_s}};
+}
+
+FitnessBreakdown hoverFitness(const hil::SessionResult& r, const HoverMeasures& m,
+                              double duration_s, double deflection_limit_deg,
+                              const HoverTaskSpec& spec) {
+  const auto& f = spec.fitness;
+  FitnessBreakdown b;
+  b.term_names = kHoverFitnessTermNames;
+  const auto& e = r.events;
+  const double ta = duration_s;
+  const double flown = std::clamp(r.flown_s / ta, 0.0, 1.0);
+  b.completed =
+      r.end == hil::SessionEnd::Completed && e.ground_touchdowns == 0 && e.boundary_exits == 0;
+  b.crashed = e.ground_touchdowns > 0 || r.end == hil::SessionEnd::Diverged;
+  b.left_box = e.boundary_exits > 0;
+  const double done = b.completed ? 1.0 : 0.0;
+  const double tilt = std::clamp(e.max_tilt_deg / deflection_limit_deg, 0.0, 1.0);
+  const double final_proximity = std::max(0.0, 1.0 - m.distance.finalM() / spec.proximity_scale_m);
+  auto& t = b.terms;
+  t[0] = flown * f.flight_time_reward;
+  t[1] = done * f.survival_reward;
+  t[2] = m.time_near_altitude_s / ta * f.altitude_time_reward;
+  t[3] = m.time_near_target_s / ta * f.hover_time_reward;
+  t[4] = m.proximity_s / ta * f.proximity_reward;
+  t[5] = done * final_proximity * f.final_position_reward;
+  t[6] = (1.0 - tilt) * flown * f.level_reward;
+  t[7] = b.crashed ? -f.crash_penalty : 0.0;
+  t[8] = b.left_box ? -f.boundary_penalty : 0.0;
+  t[9] = -static_cast<double>(e.deflection_events) * f.deflection_penalty;
+  t[10] = -static_cast<double>(e.alignment_events) * f.alignment_penalty;
+  for (std::size_t k = 0; k < kHoverFitnessTerms; ++k) b.total += t[k];
+  b.succeeded = b.completed && m.time_near_target_s >= f.hover_fraction * ta;
+  b.mean_distance_m = m.distance.meanM();
+  b.max_distance_m = m.distance.maxM();
+  b.final_distance_m = m.distance.finalM();
+  return b;
+}
+
+}  // namespace host

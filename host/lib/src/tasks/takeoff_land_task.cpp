@@ -1,0 +1,161 @@
+#include "neatpilot/host/tasks/takeoff_land_task.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "neatpilot/sim/units.hpp"
+
+namespace host {
+namespace {
+
+// the target sinks this far below the resting height, so the pilot keeps descending to contact
+constexpr double kBelowGroundM = 0.3;
+
+}  // namespace
+
+TakeoffLandTaskSpec takeoffLandTaskSpecFrom(const Config& c) {
+  TakeoffLandTaskSpec t;
+  t.hover_m = {c.getDouble("scenario.target_x_m"), c.getDouble("scenario.target_y_m"),
+               c.getDouble("scenario.target_z_m")};
+  t.ground_z_m = c.getDouble("airframe.collision_z_m") / 2;
+  t.arrival_radius_m = c.getDouble("takeoff_land.arrival_radius_m");
+  t.hold_s = c.getDouble("takeoff_land.hold_s");
+  t.descent_mps = c.getDouble("takeoff_land.descent_mps");
+  t.landing_speed_limit_mps = c.getDouble("takeoff_land.landing_speed_limit_mps");
+  t.touchdown_speed_scale_mps = c.getDouble("takeoff_land.touchdown_speed_scale_mps");
+  t.proximity_scale_m = c.getDouble("takeoff_land.proximity_scale_m");
+  t.takeoff_limit_s = c.getDouble("takeoff_land.takeoff_limit_s");
+  t.hover_rotor_speed_radps = std::sqrt(c.getDouble("airframe.mass_kg") * sim::kStandardGravity /
+                                        (4 * c.getDouble("airframe.thrust_coefficient")));
+  t.flight_time_reward = c.getDouble("takeoff_land.flight_time_reward");
+  t.proximity_reward = c.getDouble("takeoff_land.proximity_reward");
+  t.stage_reward = c.getDouble("takeoff_land.stage_reward");
+  t.touchdown_reward = c.getDouble("takeoff_land.touchdown_reward");
+  t.level_reward = c.getDouble("takeoff_land.level_reward");
+  t.spool_up_reward = c.getDouble("takeoff_land.spool_up_reward");
+  t.penalties = fitnessSpecFrom(c);
+  return t;
+}
+
+void TakeoffLandTask::begin(const sim::SimState& start) {
+  stage_ = Stage::Climb;
+  target_ = spec_.hover_m;
+  hold_s_ = 0;
+  touchdown_mps_ = -1;
+  finish_s_ = -1;
+  proximity_s_ = 0;
+  airborne_s_ = 0;
+  armed_on_ground_s_ = 0;
+  spool_up_ = 0;
+  touchdowns_at_begin_ = start.events.ground_touchdowns;
+  distance_.reset();
+  failure_ = "";
+}
+
+hil::TaskVerdict TakeoffLandTask::onStep(const hil::TaskStep& step) {
+  const auto& s = step.state;
+  const double d = (s.position_m - target_).norm();
+  if (stage_ < Stage::Down) {
+    proximity_s_ += std::max(0.0, 1.0 - d / spec_.proximity_scale_m) * step.dt_s;
+    distance_.add(d, step.settled);
+    if (!s.events.on_ground) airborne_s_ += step.dt_s;
+  }
+  if (airborne_s_ > 0) {
+    spool_up_ = 1;
+  } else if (spec_.hover_rotor_speed_radps > 0) {
+    double sq = 0;  // thrust goes with the square of rotor speed
+    for (const double w : s.rotor_speed_radps) sq += w * w;
+    const double hover_sq = 4 * spec_.hover_rotor_speed_radps * spec_.hover_rotor_speed_radps;
+    spool_up_ = std::max(spool_up_, std::min(1.0, sq / hover_sq));
+  }
+  const bool touched = s.events.ground_touchdowns > touchdowns_at_begin_;
+  if (s.events.boundary_exits > 0) {
+    failure_ = "left the bounding box";
+    return hil::TaskVerdict::Failed;
+  }
+  switch (stage_) {
+    case Stage::Climb:
+    case Stage::Hold:
+      if (touched) {
+        failure_ = "touched the ground before the landing";
+        return hil::TaskVerdict::Failed;
+      }
+      if (step.armed && s.events.on_ground && airborne_s_ == 0 &&
+          (armed_on_ground_s_ += step.dt_s) >= spec_.takeoff_limit_s) {
+        failure_ = "did not take off";
+        return hil::TaskVerdict::Failed;
+      }
+      if (stage_ == Stage::Climb && d <= spec_.arrival_radius_m) stage_ = Stage::Hold;
+      if (stage_ == Stage::Hold && (hold_s_ += step.dt_s) >= spec_.hold_s) stage_ = Stage::Descend;
+      break;
+    case Stage::Descend:
+      if (touched) {
+        touchdown_mps_ = s.events.max_impact_speed_mps;
+        stage_ = Stage::Down;  // AUX1 goes low at the next RC frame
+        break;
+      }
+      target_.z() =
+          std::max(spec_.ground_z_m - kBelowGroundM, target_.z() - spec_.descent_mps * step.dt_s);
+      break;
+    case Stage::Down:
+      if (!step.armed) {
+        stage_ = Stage::Disarmed;
+        finish_s_ = step.time_s;
+        return hil::TaskVerdict::Done;
+      }
+      break;
+    case Stage::Disarmed:
+      return hil::TaskVerdict::Done;
+  }
+  return hil::TaskVerdict::Continue;
+}
+
+std::vector<TaskMeasure> TakeoffLandTask::measures() const {
+  // stages reached: 0 climbing, 1 held, 2 descending, 3 down, 4 disarmed
+  return {{"stage", static_cast<double>(stage_)},
+          {"airborne_s", airborne_s_},
+          {"spool_up", spool_up_},
+          {"touchdown_speed_mps", touchdown_mps_},
+          {"finish_s", finish_s_}};
+}
+
+FitnessBreakdown TakeoffLandTask::score(const hil::SessionResult& r) const {
+  FitnessBreakdown b;
+  b.term_names = kTakeoffLandFitnessTermNames;
+  const auto& e = r.events;
+  const double ta = session_.duration_s;
+  const bool finished = stage_ == Stage::Disarmed;
+  const double after_finish_s = finished ? std::max(0.0, ta - finish_s_) : 0.0;
+  // time in the air: sitting on the ground earns nothing; after the landing, all of it
+  const double flown = std::clamp((airborne_s_ + after_finish_s) / ta, 0.0, 1.0);
+  const bool down = stage_ >= Stage::Down;
+  // the landing's own touchdown is the task's, not a crash
+  const std::uint32_t unplanned_touchdowns = e.ground_touchdowns - (down ? 1u : 0u);
+  b.crashed = unplanned_touchdowns > 0 || r.end == hil::SessionEnd::Diverged;
+  b.left_box = e.boundary_exits > 0;
+  b.completed = r.end == hil::SessionEnd::Completed && !b.crashed && !b.left_box;
+  const double tilt = std::clamp(e.max_tilt_deg / session_.deflection_limit_deg, 0.0, 1.0);
+  const int stages = (stage_ >= Stage::Hold) + (stage_ >= Stage::Descend) + down + finished;
+  const auto& f = spec_.penalties;
+  auto& t = b.terms;
+  t[0] = flown * spec_.flight_time_reward;
+  t[1] = std::min(1.0, (proximity_s_ + after_finish_s) / ta) * spec_.proximity_reward;
+  t[2] = stages * spec_.stage_reward;
+  t[3] = down ? std::max(0.0, 1.0 - touchdown_mps_ / spec_.touchdown_speed_scale_mps) *
+                    spec_.touchdown_reward
+              : 0.0;
+  t[4] = (1.0 - tilt) * flown * spec_.level_reward;
+  t[5] = spool_up_ * spec_.spool_up_reward;
+  t[6] = b.crashed ? -f.crash_penalty : 0.0;
+  t[7] = b.left_box ? -f.boundary_penalty : 0.0;
+  t[8] = -static_cast<double>(e.deflection_events) * f.deflection_penalty;
+  t[9] = -static_cast<double>(e.alignment_events) * f.alignment_penalty;
+  for (std::size_t k = 0; k < kTakeoffLandFitnessTermNames.size(); ++k) b.total += t[k];
+  b.succeeded = b.completed && finished && touchdown_mps_ < spec_.landing_speed_limit_mps;
+  b.mean_distance_m = distance_.meanM();
+  b.max_distance_m = distance_.maxM();
+  b.final_distance_m = distance_.finalM();
+  return b;
+}
+
+}  // namespace host
