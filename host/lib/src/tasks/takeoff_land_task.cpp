@@ -10,6 +10,8 @@ namespace {
 
 // the target sinks this far below the resting height, so the pilot keeps descending to contact
 constexpr double kBelowGroundM = 0.3;
+// taken off: this far above the resting height (a hop of a few steps is not a takeoff)
+constexpr double kTakenOffM = 0.2;
 
 }  // namespace
 
@@ -22,6 +24,7 @@ TakeoffLandTaskSpec takeoffLandTaskSpecFrom(const Config& c) {
   t.hold_s = c.getDouble("takeoff_land.hold_s");
   t.descent_mps = c.getDouble("takeoff_land.descent_mps");
   t.landing_speed_limit_mps = c.getDouble("takeoff_land.landing_speed_limit_mps");
+  t.landing_radius_m = c.getDouble("takeoff_land.landing_radius_m");
   t.touchdown_speed_scale_mps = c.getDouble("takeoff_land.touchdown_speed_scale_mps");
   t.proximity_scale_m = c.getDouble("takeoff_land.proximity_scale_m");
   t.takeoff_limit_s = c.getDouble("takeoff_land.takeoff_limit_s");
@@ -42,10 +45,12 @@ void TakeoffLandTask::begin(const sim::SimState& start) {
   target_ = spec_.hover_m;
   hold_s_ = 0;
   touchdown_mps_ = -1;
+  touchdown_offset_m_ = -1;
   finish_s_ = -1;
   proximity_s_ = 0;
   airborne_s_ = 0;
-  armed_on_ground_s_ = 0;
+  armed_s_ = 0;
+  took_off_ = false;
   spool_up_ = 0;
   touchdowns_at_begin_ = start.events.ground_touchdowns;
   distance_.reset();
@@ -58,9 +63,10 @@ hil::TaskVerdict TakeoffLandTask::onStep(const hil::TaskStep& step) {
   if (stage_ < Stage::Down) {
     proximity_s_ += std::max(0.0, 1.0 - d / spec_.proximity_scale_m) * step.dt_s;
     distance_.add(d, step.settled);
-    if (!s.events.on_ground) airborne_s_ += step.dt_s;
+    took_off_ = took_off_ || s.position_m.z() >= spec_.ground_z_m + kTakenOffM;
+    if (took_off_ && !s.events.on_ground) airborne_s_ += step.dt_s;
   }
-  if (airborne_s_ > 0) {
+  if (took_off_) {
     spool_up_ = 1;
   } else if (spec_.hover_rotor_speed_radps > 0) {
     double sq = 0;  // thrust goes with the square of rotor speed
@@ -80,17 +86,21 @@ hil::TaskVerdict TakeoffLandTask::onStep(const hil::TaskStep& step) {
         failure_ = "touched the ground before the landing";
         return hil::TaskVerdict::Failed;
       }
-      if (step.armed && s.events.on_ground && airborne_s_ == 0 &&
-          (armed_on_ground_s_ += step.dt_s) >= spec_.takeoff_limit_s) {
+      if (step.armed && !took_off_ && (armed_s_ += step.dt_s) >= spec_.takeoff_limit_s) {
         failure_ = "did not take off";
         return hil::TaskVerdict::Failed;
       }
       if (stage_ == Stage::Climb && d <= spec_.arrival_radius_m) stage_ = Stage::Hold;
-      if (stage_ == Stage::Hold && (hold_s_ += step.dt_s) >= spec_.hold_s) stage_ = Stage::Descend;
+      // the hold counts the time within the arrival radius, not the time since arriving
+      if (stage_ == Stage::Hold && d <= spec_.arrival_radius_m &&
+          (hold_s_ += step.dt_s) >= spec_.hold_s) {
+        stage_ = Stage::Descend;
+      }
       break;
     case Stage::Descend:
       if (touched) {
         touchdown_mps_ = s.events.max_impact_speed_mps;
+        touchdown_offset_m_ = (s.position_m - spec_.hover_m).head<2>().norm();
         stage_ = Stage::Down;  // AUX1 goes low at the next RC frame
         break;
       }
@@ -116,6 +126,7 @@ std::vector<TaskMeasure> TakeoffLandTask::measures() const {
           {"airborne_s", airborne_s_},
           {"spool_up", spool_up_},
           {"touchdown_speed_mps", touchdown_mps_},
+          {"touchdown_offset_m", touchdown_offset_m_},
           {"finish_s", finish_s_}};
 }
 
@@ -151,7 +162,8 @@ FitnessBreakdown TakeoffLandTask::score(const hil::SessionResult& r) const {
   t[8] = -static_cast<double>(e.deflection_events) * f.deflection_penalty;
   t[9] = -static_cast<double>(e.alignment_events) * f.alignment_penalty;
   for (std::size_t k = 0; k < kTakeoffLandFitnessTermNames.size(); ++k) b.total += t[k];
-  b.succeeded = b.completed && finished && touchdown_mps_ < spec_.landing_speed_limit_mps;
+  b.succeeded = b.completed && finished && touchdown_mps_ < spec_.landing_speed_limit_mps &&
+                touchdown_offset_m_ <= spec_.landing_radius_m;
   b.mean_distance_m = distance_.meanM();
   b.max_distance_m = distance_.maxM();
   b.final_distance_m = distance_.finalM();

@@ -44,9 +44,9 @@ std::string successRule(const TaskSpec& spec) {
                  },
                  [&](const TakeoffLandTaskSpec& t) {
                    std::snprintf(text, sizeof text,
-                                 "succeeded: took off, held, touched down below %.2f m/s and "
-                                 "disarmed",
-                                 t.landing_speed_limit_mps);
+                                 "succeeded: took off, held, touched down below %.2f m/s within "
+                                 "%.2f m of the pad, disarmed",
+                                 t.landing_speed_limit_mps, t.landing_radius_m);
                  }},
       spec);
   return text;

@@ -1,18 +1,18 @@
 // Take off, hold, land: the quad starts on the ground disarmed; once the FC has armed the pilot
-// climbs to the hover point, holds there for hold_s, then follows a target that sinks at
-// descent_mps to below the ground. At the touchdown the task lowers AUX1, the FC disarms, and the
-// episode is done. The touchdown's vertical speed is the score that matters: "landed" means
-// down, disarmed and slower than landing_speed_limit_mps. A touchdown before the descent, an
-// exit from the box, or still resting on the ground takeoff_limit_s after arming fails the
-// episode.
+// climbs to the hover point, holds there (hold_s in all within arrival_radius_m of it), then
+// follows a target that sinks at descent_mps to below the ground. At the touchdown the task
+// lowers AUX1, the FC disarms, and the episode is done. The touchdown's vertical speed is the
+// score that matters: "landed" means down, disarmed, slower than landing_speed_limit_mps and
+// within landing_radius_m of the pad (below the hover point). A touchdown before the descent, an
+// exit from the box, or not 0.2 m up takeoff_limit_s after arming fails the episode.
 //
 // A network that does not lift off changes nothing a flight measures, so selection would have
 // nothing to act on until one happens to: the spool_up term measures how near the rotors came to
-// lifting the quad while it rested (their thrust over its weight, at most 1; 1 once airborne).
+// lifting the quad while it rested (their thrust over its weight, at most 1; 1 once taken off).
 //
-// Terms (TA episode length, TF time in the air, a finished landing counting as flown to the end; P
-// the integral of max(0, 1 - d / proximity_scale) to the moving target, 1 after the finish; v the
-// touchdown speed):
+// Terms (TA episode length, TF time in the air after taking off, a finished landing counting as
+// flown to the end; P the integral of max(0, 1 - d / proximity_scale) to the moving target, 1 after
+// the finish; v the touchdown speed):
 //   flight_time  TF / TA * flight_time_reward     stages     climbed, held, touched down, disarmed:
 //   proximity    P / TA * proximity_reward                   stage_reward each
 //   spool_up     thrust / weight on the ground * spool_up_reward
@@ -38,6 +38,7 @@ struct TakeoffLandTaskSpec {
   double ground_z_m = 0.1;  // where the airframe rests (half its collision box): the target sinks
                             // to 0.3 m below it
   double landing_speed_limit_mps = 0.5;
+  double landing_radius_m = 0.5;
   double touchdown_speed_scale_mps = 1.5;
   double proximity_scale_m = 2.0;
   double takeoff_limit_s = 3;
@@ -77,10 +78,12 @@ class TakeoffLandTask final : public EpisodeTask {
   sim::Vec3 target_{0, 0, 0};
   double hold_s_ = 0;
   double touchdown_mps_ = -1;
+  double touchdown_offset_m_ = -1;  // horizontal, from the pad
   double finish_s_ = -1;
   double proximity_s_ = 0;
   double airborne_s_ = 0;  // before the touchdown
-  double armed_on_ground_s_ = 0;
+  double armed_s_ = 0;     // armed and not yet taken off
+  bool took_off_ = false;
   double spool_up_ = 0;
   std::uint32_t touchdowns_at_begin_ = 0;
   hil::DistanceTracker distance_;
