@@ -10,7 +10,9 @@ add_library(np_hil
   src/inav_setup.cpp
   src/biquad_lowpass.cpp
   src/inav_units.cpp
+  src/loopback_backend.cpp
   src/loopback_link.cpp
+  src/pilot_inputs.cpp
   src/estimate_agreement.cpp
   src/session.cpp
   src/task.cpp

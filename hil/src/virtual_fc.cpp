@@ -356,24 +356,16 @@ void VirtualFc::runOnboard(const msp::SimulatorRequest& req) {
   if (onboard_count_++ % onboard_every_ != 0) return;
   std::array<std::int16_t, 16> in{req.acc_millig[0],   req.acc_millig[1],   req.acc_millig[2],
                                   req.gyro_dps_x16[0], req.gyro_dps_x16[1], req.gyro_dps_x16[2]};
-  std::size_t k = 6;
-  // position inputs come from the GPS fix, as a real FC would have them
-  const bool fix = req.gps_fix_type >= 2;
-  const sim::Vec3 position = fix ? enuFromInavGps(req) : sim::Vec3::Zero();
-  const sim::Vec3 velocity = fix ? enuVelocityFromInavGps(req) : sim::Vec3::Zero();
-  auto cm = [](double m) { return saturateI16(m * 100.0); };
-  for (const auto e : onboard_->extras()) {
-    if (k + 3 > in.size()) break;
-    if (e == OnboardInput::TargetBody) {
-      const sim::Vec3 body = core_.attitude().conjugate() * (onboard_->target_m() - position);
-      for (int a = 0; a < 3; ++a) in[k++] = fix ? cm(body[a]) : 0;
-    } else if (e == OnboardInput::Velocity) {
-      for (int a = 0; a < 3; ++a) in[k++] = cm(velocity[a]);
-    } else if (e == OnboardInput::VelocityBody) {
-      const sim::Vec3 body = core_.attitude().conjugate() * velocity;
-      for (int a = 0; a < 3; ++a) in[k++] = cm(body[a]);
-    } else {
-      in[k++] = cm(position.z());
+  // position inputs come from the GPS fix, as a real FC would have them; without one they read 0
+  if (req.gps_fix_type >= 2) {
+    const sim::Vec3 position = enuFromInavGps(req);
+    const sim::Vec3 velocity = enuVelocityFromInavGps(req);
+    const sim::Vec3 target = onboard_->target_m();
+    const auto extras = onboard_->extras();
+    std::size_t values = 0;
+    for (const auto e : extras) values += static_cast<std::size_t>(extraInputValues(e));
+    if (6 + values <= in.size()) {
+      assembleFirmwareExtras(extras, {core_.attitude(), position, velocity, target}, &in[6]);
     }
   }
   onboard_->step(in.data(), onboard_rc_.data());

@@ -6,6 +6,7 @@
 #include "neatpilot/hil/baseline_pilot.hpp"
 #include "neatpilot/hil/inav_hitl_backend.hpp"
 #include "neatpilot/hil/inav_units.hpp"
+#include "neatpilot/hil/loopback_backend.hpp"
 #include "neatpilot/hil/loopback_link.hpp"
 #include "neatpilot/hil/session.hpp"
 #include "neatpilot/hil/virtual_fc.hpp"
@@ -18,18 +19,10 @@ struct Loopback {
   explicit Loopback(const sim::AirframeModel& m, const sim::EnvironmentSpec& e)
       : model(m),
         env(e),
-        fc_rt(hil::compileFcConfig({})),
-        fc(fc_rt, true),
-        link(fc),
-        backend(link, options()),
+        backend({}, {}),
+        fc(backend.fc()),
         sim(model, env),
-        pilot(fc_rt.config, model) {}
-  hil::InavHitlOptions options() {
-    hil::InavHitlOptions o;
-    o.lockstep = true;
-    o.period_s = fc_rt.dt_s;
-    return o;
-  }
+        pilot(backend.runtime().config, model) {}
   struct Flight {
     hil::SessionResult result;
     hil::DistanceTracker distance;
@@ -38,8 +31,7 @@ struct Loopback {
     sim::InitialPose ground;
     ground.position_m = {0, 0, model.spec.collision_box_m.z() / 2};
     sim.reset(ground, seed);
-    fc.reboot();
-    backend.start();
+    backend.start();  // reboots the virtual FC
     hil::SessionSpec spec;
     spec.duration_s = seconds;
     hil::HoldPoint task(target);
@@ -49,10 +41,8 @@ struct Loopback {
   }
   const sim::AirframeModel& model;
   const sim::EnvironmentSpec& env;
-  hil::VirtualFcRuntime fc_rt;
-  hil::VirtualFc fc;
-  hil::LoopbackLink link;
-  hil::InavHitlBackend backend;
+  hil::LoopbackBackend backend;
+  hil::VirtualFc& fc;
   sim::Simulator sim;
   hil::BaselinePilot pilot;
 };
@@ -70,6 +60,21 @@ TEST(LoopbackFlight, BaselineHoversTheX500) {
               r.events.max_tilt_deg, static_cast<unsigned long long>(r.fc_exchanges));
   EXPECT_FALSE(lb.fc.hitlActive());  // stop() left HITL
   EXPECT_FALSE(lb.fc.core().armed());
+}
+
+// start() powers the virtual FC up afresh: a second flight of the same seed repeats the first to
+// the bit, whatever the first left in the FC (its clock, estimator, arming latch)
+TEST(LoopbackFlight, StartRebootsSoTheSameSeedFliesTheSameFlight) {
+  const auto model = sim::compileAirframe(simtest::x500Spec(), 0.001);
+  const auto env = simtest::quietEnvironment();
+  Loopback lb(model, env);
+  const auto first = lb.fly(8, {0.5, 0, 1.2}, 3);
+  EXPECT_GT(lb.fc.clock(), 7.0);
+  const auto second = lb.fly(8, {0.5, 0, 1.2}, 3);
+  EXPECT_EQ(first.result.fc_exchanges, second.result.fc_exchanges);
+  EXPECT_EQ(first.distance.meanM(), second.distance.meanM());
+  EXPECT_EQ(first.distance.finalM(), second.distance.finalM());
+  EXPECT_EQ(first.result.events.max_tilt_deg, second.result.events.max_tilt_deg);
 }
 
 // passes the host's bytes on and keeps the last MSP_SIMULATOR request with sensor data in them

@@ -14,10 +14,10 @@ host::EpisodeOutcome flyLoopback(const host::Config& config, std::uint64_t seed)
   const auto conditions = host::episodeConditionsFrom(config);
   auto conn = host::openFc(host::parseFcAddress("loopback"), config, false);
   host::EpisodeFlier flier(conditions, *conn);
-  hil::BaselinePilot pilot(conn->vfc_runtime.config, conditions.model);
+  hil::BaselinePilot pilot(conn->loopback->runtime().config, conditions.model);
   auto o = flier.fly(pilot, seed, nullptr, nullptr, nullptr);
-  EXPECT_FALSE(conn->vfc->core().armed());  // stop() disarmed it
-  EXPECT_FALSE(conn->vfc->hitlActive());    // and left HITL
+  EXPECT_FALSE(conn->loopback->fc().core().armed());  // stop() disarmed it
+  EXPECT_FALSE(conn->loopback->fc().hitlActive());    // and left HITL
   return o;
 }
 

@@ -220,7 +220,7 @@ host::EpisodeOutcome flyBaseline(const std::vector<std::string>& settings, std::
   const auto conditions = host::episodeConditionsFrom(config);
   auto conn = host::openFc(host::parseFcAddress("loopback"), config, false);
   host::EpisodeFlier flier(conditions, *conn);
-  hil::BaselinePilot pilot(conn->vfc_runtime.config, flier.lastModel());
+  hil::BaselinePilot pilot(conn->loopback->runtime().config, flier.lastModel());
   return flier.fly(pilot, seed, nullptr, nullptr, nullptr);
 }
 

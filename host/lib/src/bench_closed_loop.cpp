@@ -17,7 +17,7 @@ ClosedLoopBenchResult benchClosedLoop(const Config& config, double sim_seconds) 
   const auto& spec = conditions.session;
   const auto conn = openFc(parseFcAddress("loopback"), config, false);
   EpisodeFlier flier(conditions, *conn);
-  hil::BaselinePilot pilot(conn->vfc_runtime.config, model);
+  hil::BaselinePilot pilot(conn->loopback->runtime().config, model);
   const int episodes = std::max(1, static_cast<int>(std::lround(sim_seconds / spec.duration_s)));
   ClosedLoopBenchResult r;
   r.sim_seconds = episodes * spec.duration_s;

@@ -70,10 +70,7 @@ EpisodeOutcome EpisodeFlier::fly(hil::Pilot& pilot, std::uint64_t seed,
     sim_ = std::make_unique<sim::Simulator>(varied_model_, varied_env_);
   }
   sim_->reset(startPose(sim_->model(), c_.start_z_m), seed);
-  if (fc_.vfc) {
-    fc_.vfc->reboot();  // every episode meets an FC fresh from power-on: determinism rests on it
-    fc_.vfc->setOnboardPilot(onboard_, onboard_every_);
-  }
+  if (fc_.loopback) fc_.loopback->fc().setOnboardPilot(onboard_, onboard_every_);
   auto& backend = *fc_.backend;
   StopOnExit guard{backend};
   backend.start();

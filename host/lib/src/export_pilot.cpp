@@ -23,10 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kPrefix = "np";
 
-std::int16_t centi(double v) {
-  return static_cast<std::int16_t>(std::clamp(std::lround(v * 100.0), -32767L, 32767L));
-}
-
 // the host pilot, recording what a firmware port would be given at each of its steps
 class RecordingPilot final : public hil::Pilot {
  public:
@@ -40,19 +36,10 @@ class RecordingPilot final : public hil::Pilot {
     raw.insert(raw.end(), acc.begin(), acc.end());
     raw.insert(raw.end(), gyro.begin(), gyro.end());
     const auto& s = *in.truth;
-    for (const auto e : io_.extras) {
-      if (e == ExtraInput::TargetBody) {
-        const sim::Vec3 b = s.attitude.conjugate() * (in.target_m - s.position_m);
-        for (int a = 0; a < 3; ++a) raw.push_back(centi(b[a]));
-      } else if (e == ExtraInput::Velocity) {
-        for (int a = 0; a < 3; ++a) raw.push_back(centi(s.velocity_mps[a]));
-      } else if (e == ExtraInput::VelocityBody) {
-        const sim::Vec3 b = s.attitude.conjugate() * s.velocity_mps;
-        for (int a = 0; a < 3; ++a) raw.push_back(centi(b[a]));
-      } else {
-        raw.push_back(centi(s.position_m.z()));
-      }
-    }
+    std::array<std::int16_t, kMaxPilotInputs> extras{};
+    const auto n = hil::assembleFirmwareExtras(
+        io_.extras, {s.attitude, s.position_m, s.velocity_mps, in.target_m}, extras.data());
+    raw.insert(raw.end(), extras.begin(), extras.begin() + static_cast<std::ptrdiff_t>(n));
     record_.push_back(std::move(raw));
     return inner_.act(in);
   }
@@ -115,9 +102,11 @@ fwexport::ExportSpec exportSpecFor(const PilotIo& io) {
   s.prefix = kPrefix;
   s.inputs = fwexport::imuInputs(io.acc_scale, io.gyro_scale);
   const auto names = io.inputNames();
-  for (std::size_t i = 6; i < names.size(); ++i) {
-    const bool velocity = names[i].rfind("velocity", 0) == 0;
-    s.inputs.push_back({names[i], velocity ? "cm/s" : "cm", 0.01, 1.0});
+  std::size_t i = 6;
+  for (const auto e : io.extras) {
+    for (int v = 0; v < hil::extraInputValues(e); ++v) {
+      s.inputs.push_back({names[i++], hil::extraInputFirmwareUnit(e), 0.01, 1.0});
+    }
   }
   s.rc_min_us = io.rc_min_us;
   s.rc_max_us = io.rc_max_us;
@@ -132,8 +121,7 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
         "export: this pilot leaves yaw centred (pilot.yaw = centred), which the "
         "generated code does not do yet; export a pilot with pilot.yaw = network");
   }
-  if (std::find(pilot.io.extras.begin(), pilot.io.extras.end(), ExtraInput::TargetIntegralBody) !=
-      pilot.io.extras.end()) {
+  if (!std::all_of(pilot.io.extras.begin(), pilot.io.extras.end(), hil::extraInputOnBoard)) {
     // the integrator would have to run in the firmware glue, which has no such state yet
     throw UsageError(
         "export: this pilot reads target_integral_body, which the generated code does not "
@@ -210,13 +198,10 @@ std::unique_ptr<ExportedOnboardPilot> loadExportedPilot(const std::string& dir,
                                                         bool accept_edited) {
   const auto p = readPilotFile((fs::path(dir) / "pilot.json").string());
   if (!accept_edited) checkExportedSources(dir, p);
-  std::vector<hil::OnboardInput> extras;
-  for (const auto e : p.io.extras) {
-    extras.push_back(e == ExtraInput::TargetBody     ? hil::OnboardInput::TargetBody
-                     : e == ExtraInput::Velocity     ? hil::OnboardInput::Velocity
-                     : e == ExtraInput::VelocityBody ? hil::OnboardInput::VelocityBody
-                                                     : hil::OnboardInput::Altitude);
+  if (!std::all_of(p.io.extras.begin(), p.io.extras.end(), hil::extraInputOnBoard)) {
+    throw UsageError(dir + "/pilot.json: its pilot reads an input the FC cannot compute");
   }
+  std::vector<hil::ExtraInput> extras(p.io.extras.begin(), p.io.extras.end());
   auto build = fwexport::HostBuild::compile(dir, kPrefix);
   if (build.inputs() != p.io.inputCount()) {
     throw UsageError(dir + ": the exported network's inputs do not match its pilot.json");

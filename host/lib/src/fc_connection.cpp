@@ -17,15 +17,12 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
   o.inav_acc_lpf_hz = config.getDouble("hitl.acc_lpf_hz");
   o.tune = inavTuneFrom(config);
   switch (address.kind) {
-    case FcAddress::Kind::Loopback:
-      c->vfc_runtime = hil::compileFcConfig(fcConfigFrom(config));
-      c->vfc = std::make_unique<hil::VirtualFc>(c->vfc_runtime, true);
-      c->transport = std::make_unique<hil::LoopbackLink>(*c->vfc);
-      o.lockstep = true;
-      o.period_s = c->vfc_runtime.dt_s;
-      o.client.measure_rtt = false;
-      o.client.stop = nullptr;
-      break;
+    case FcAddress::Kind::Loopback: {
+      auto loopback = std::make_unique<hil::LoopbackBackend>(fcConfigFrom(config), o);
+      c->loopback = loopback.get();
+      c->backend = std::move(loopback);
+      return c;
+    }
     case FcAddress::Kind::InavSitl:
       c->provisioned = prepareInavSitl(address, config, stop);
       c->transport = openMspTransport(address, config);

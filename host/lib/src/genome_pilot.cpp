@@ -6,56 +6,20 @@
 
 namespace host {
 
-const char* extraInputName(ExtraInput e) {
-  switch (e) {
-    case ExtraInput::TargetBody:
-      return "target_body";
-    case ExtraInput::Velocity:
-      return "velocity";
-    case ExtraInput::Altitude:
-      return "altitude";
-    case ExtraInput::VelocityBody:
-      return "velocity_body";
-    case ExtraInput::TargetIntegralBody:
-      return "target_integral_body";
-  }
-  return "?";
-}
-
-std::optional<ExtraInput> extraInputFromName(std::string_view name) {
-  for (const auto e : {ExtraInput::TargetBody, ExtraInput::Velocity, ExtraInput::Altitude,
-                       ExtraInput::VelocityBody, ExtraInput::TargetIntegralBody}) {
-    if (name == extraInputName(e)) return e;
-  }
-  return std::nullopt;
-}
-
 int PilotIo::inputCount() const {
   int n = 6;
-  for (const auto e : extras) n += e == ExtraInput::Altitude ? 1 : 3;
+  for (const auto e : extras) n += hil::extraInputValues(e);
   return n;
 }
 
 std::vector<std::string> PilotIo::inputNames() const {
   std::vector<std::string> names{"acc_x", "acc_y", "acc_z", "gyro_x", "gyro_y", "gyro_z"};
   for (const auto e : extras) {
-    switch (e) {
-      case ExtraInput::TargetBody:
-        names.insert(names.end(), {"target_body_x", "target_body_y", "target_body_z"});
-        break;
-      case ExtraInput::Velocity:
-        names.insert(names.end(), {"velocity_x", "velocity_y", "velocity_z"});
-        break;
-      case ExtraInput::Altitude:
-        names.push_back("altitude");
-        break;
-      case ExtraInput::VelocityBody:
-        names.insert(names.end(), {"velocity_body_x", "velocity_body_y", "velocity_body_z"});
-        break;
-      case ExtraInput::TargetIntegralBody:
-        names.insert(names.end(), {"target_integral_body_x", "target_integral_body_y",
-                                   "target_integral_body_z"});
-        break;
+    const std::string base = extraInputName(e);
+    if (hil::extraInputValues(e) == 1) {
+      names.push_back(base);
+    } else {
+      for (const char* axis : {"_x", "_y", "_z"}) names.push_back(base + axis);
     }
   }
   return names;
@@ -139,35 +103,11 @@ hil::Sticks GenomePilot::act(const hil::PilotInput& in) {
   for (int a = 0; a < 3; ++a) inputs_[k++] = imu.specific_force_mps2[a] * io_.acc_scale;
   for (int a = 0; a < 3; ++a) inputs_[k++] = imu.gyro_radps[a] * io_.gyro_scale;
   const auto& s = *in.truth;
-  const sim::Vec3 target_body = s.attitude.conjugate() * (in.target_m - s.position_m);
   // a step longer than 0.1 s is a pause in the stream, not time flown
   const double dt = last_time_s_ < 0 ? 0.0 : std::clamp(in.time_s - last_time_s_, 0.0, 0.1);
   last_time_s_ = in.time_s;
-  for (const auto e : io_.extras) {
-    switch (e) {
-      case ExtraInput::TargetBody:
-        for (int a = 0; a < 3; ++a) inputs_[k++] = target_body[a];
-        break;
-      case ExtraInput::TargetIntegralBody:
-        for (int a = 0; a < 3; ++a) {
-          target_integral_[a] = std::clamp(target_integral_[a] + target_body[a] * dt,
-                                           -kTargetIntegralLimit, kTargetIntegralLimit);
-          inputs_[k++] = target_integral_[a];
-        }
-        break;
-      case ExtraInput::Velocity:
-        for (int a = 0; a < 3; ++a) inputs_[k++] = s.velocity_mps[a];
-        break;
-      case ExtraInput::Altitude:
-        inputs_[k++] = s.position_m.z();
-        break;
-      case ExtraInput::VelocityBody: {
-        const sim::Vec3 body = s.attitude.conjugate() * s.velocity_mps;
-        for (int a = 0; a < 3; ++a) inputs_[k++] = body[a];
-        break;
-      }
-    }
-  }
+  k += hil::assembleExtras(io_.extras, {s.attitude, s.position_m, s.velocity_mps, in.target_m}, dt,
+                           target_integral_, &inputs_[k]);
   std::array<double, kPilotOutputs> out{};
   net_.activate(std::span<const double>(inputs_.data(), k), out);
   const double span = io_.rc_max_us - io_.rc_min_us;

@@ -6,26 +6,20 @@
 #include <cstdint>
 #include <span>
 
+#include "neatpilot/hil/pilot_inputs.hpp"
 #include "neatpilot/sim/frames.hpp"
 
 namespace hil {
-
-/// Inputs after the six IMU axes, from the frame's GPS fix and the FC's attitude estimate.
-enum class OnboardInput : std::uint8_t {
-  TargetBody,    // target minus position, body axes, 3 values in cm
-  Velocity,      // world ENU, 3 values in cm/s
-  Altitude,      // 1 value in cm
-  VelocityBody,  // body axes, 3 values in cm/s
-};
 
 class OnboardPilot {
  public:
   virtual ~OnboardPilot() = default;
   virtual void reset() = 0;
-  /// in: acc x, y, z in milli-g, gyro x, y, z in deg/s * 16, then the extras() in order.
+  /// in: acc x, y, z in milli-g, gyro x, y, z in deg/s * 16, then the extras() in order, in
+  /// firmware units (assembleFirmwareExtras) from the frame's GPS fix and the FC's attitude.
   /// rc_us: throttle, yaw, pitch, roll.
   virtual void step(const std::int16_t* in, std::int16_t* rc_us) = 0;
-  virtual std::span<const OnboardInput> extras() const { return {}; }
+  virtual std::span<const ExtraInput> extras() const { return {}; }
   /// The hover target relative to home, world ENU (for TargetBody).
   virtual sim::Vec3 target_m() const { return sim::Vec3::Zero(); }
 };

@@ -1,6 +1,7 @@
-// One episode, flown the same way by every caller (train, evaluate, fly): the episode's airframe
-// and surroundings drawn from its seed, a fresh simulator state, a rebooted virtual FC, the
-// backend started and stopped on every path, the session flown and scored.
+// One episode, flown the same way by every caller (train, evaluate, fly, export, bench): the
+// episode's airframe, surroundings and task drawn from its seed, a fresh simulator state, the
+// backend started (the loopback reboots its virtual FC) and stopped on every path, the session
+// flown and scored by the task.
 #pragma once
 
 #include <atomic>

@@ -28,17 +28,17 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
 /// An exported network compiled for this machine, run on board the virtual FC.
 class ExportedOnboardPilot final : public hil::OnboardPilot {
  public:
-  ExportedOnboardPilot(fwexport::HostBuild build, std::vector<hil::OnboardInput> extras,
+  ExportedOnboardPilot(fwexport::HostBuild build, std::vector<hil::ExtraInput> extras,
                        const sim::Vec3& target_m)
       : build_(std::move(build)), extras_(std::move(extras)), target_m_(target_m) {}
   void reset() override { build_.reset(); }
   void step(const std::int16_t* in, std::int16_t* rc_us) override;
-  std::span<const hil::OnboardInput> extras() const override { return extras_; }
+  std::span<const hil::ExtraInput> extras() const override { return extras_; }
   sim::Vec3 target_m() const override { return target_m_; }
 
  private:
   fwexport::HostBuild build_;
-  std::vector<hil::OnboardInput> extras_;
+  std::vector<hil::ExtraInput> extras_;
   sim::Vec3 target_m_;
 };
 

@@ -8,20 +8,18 @@
 #include "neatpilot/hil/betaflight_sitl_backend.hpp"
 #include "neatpilot/hil/fc_backend.hpp"
 #include "neatpilot/hil/inav_hitl_backend.hpp"
-#include "neatpilot/hil/loopback_link.hpp"
-#include "neatpilot/hil/virtual_fc.hpp"
+#include "neatpilot/hil/loopback_backend.hpp"
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/host/fc_address.hpp"
 
 namespace host {
 
-/// Everything one backend needs, owned together (the virtual FC and its link for the loopback).
+/// Everything one backend needs, owned together.
 struct FcConnection {
-  hil::VirtualFcRuntime vfc_runtime;  // loopback only
-  std::unique_ptr<hil::VirtualFc> vfc;
-  std::unique_ptr<msp::Transport> transport;
+  std::unique_ptr<msp::Transport> transport;  // INAV over serial or TCP
   std::unique_ptr<hil::FcBackend> backend;
-  std::vector<std::string> provisioned;  // inav-sitl: what was set on a fresh eeprom
+  hil::LoopbackBackend* loopback = nullptr;  // `backend` when it is the in-process loopback
+  std::vector<std::string> provisioned;      // inav-sitl: what was set on a fresh eeprom
 };
 
 /// Throws UsageError for backends this build cannot drive yet, TransportError when the port or

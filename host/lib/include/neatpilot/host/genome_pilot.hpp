@@ -11,25 +11,18 @@
 #include <vector>
 
 #include "neatpilot/hil/pilot.hpp"
+#include "neatpilot/hil/pilot_inputs.hpp"
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/neat/network.hpp"
 
 namespace host {
 
-/// Inputs a waypoint task may add. They read ground truth, standing in for the GPS or baro
-/// estimate a real FC would pass on. target_body and velocity_body turn with the quad, so a
-/// network that reads them flies the same whatever its heading (a gyro bias turns it slowly).
-/// target_integral_body is target_body integrated over the flight (m s, each axis clamped to
-/// +-kTargetIntegralLimit): the memory a pilot needs to trim out the steady tilt that an IMU
-/// bias leaves in the FC's level, which a feed-forward network cannot hold by itself.
-enum class ExtraInput { TargetBody, Velocity, Altitude, VelocityBody, TargetIntegralBody };
+// The extra inputs are hil's (pilot_inputs.hpp): one definition for host, recorder and FC.
+using hil::ExtraInput;
+using hil::extraInputFromName;
+using hil::extraInputName;
+using hil::kTargetIntegralLimit;
 
-inline constexpr double kTargetIntegralLimit = 1.0;  // m s
-
-/// "target_body", "velocity", "altitude", "velocity_body", "target_integral_body": the names in
-/// pilot.extra_inputs and pilot files.
-const char* extraInputName(ExtraInput e);
-std::optional<ExtraInput> extraInputFromName(std::string_view name);
 /// pilot.extra_inputs: a comma list of input names, each at most once; ConfigError otherwise.
 std::vector<ExtraInput> parseExtraInputs(std::string_view list);
 
