@@ -11,6 +11,7 @@ add_library(np_host_lib
   lib/src/fc_info.cpp
   lib/src/inav_sitl.cpp
   lib/src/machine_info.cpp
+  lib/src/settings_binding.cpp
   lib/src/settings_table.cpp
   lib/src/sim_config.cpp
   lib/src/telemetry_csv.cpp

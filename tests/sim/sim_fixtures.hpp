@@ -6,7 +6,8 @@
 
 namespace simtest {
 
-/// A 500 mm class quad with PX4's gz x500 numbers.
+/// A 500 mm class quad with PX4's gz x500 numbers, without drag, so that the physics tests'
+/// closed forms hold.
 inline sim::AirframeSpec x500Spec() {
   sim::AirframeSpec s;
   s.name = "x500";
@@ -20,6 +21,8 @@ inline sim::AirframeSpec x500Spec() {
   s.motor_tau_up_s = 0.0125;
   s.motor_tau_down_s = 0.025;
   s.collision_box_m = {0.5, 0.5, 0.2};
+  s.rotor_drag_coefficient = 0;
+  s.body_drag_coefficient = {0, 0, 0};
   return s;
 }
 

@@ -3,14 +3,58 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "neatpilot/host/settings_binding.hpp"
 #include "neatpilot/host/sim_config.hpp"
 #include "neatpilot/sim/rng.hpp"
 
 namespace host {
+namespace {
+
+constexpr FieldBinding<neat::NeatParams> kNeatFields[] = {
+    {"neat.population_size", &neat::NeatParams::population_size},
+    {"neat.per_node_activation", &neat::NeatParams::per_node_activation},
+    {"neat.mutate_activation_prob", &neat::NeatParams::mutate_activation_prob},
+    {"neat.recurrent", &neat::NeatParams::recurrent},
+    {"neat.excess_coefficient", &neat::NeatParams::excess_coefficient},
+    {"neat.disjoint_coefficient", &neat::NeatParams::disjoint_coefficient},
+    {"neat.weight_coefficient", &neat::NeatParams::weight_coefficient},
+    {"neat.compatibility_threshold", &neat::NeatParams::compatibility_threshold},
+    {"neat.target_species", &neat::NeatParams::target_species},
+    {"neat.threshold_step", &neat::NeatParams::threshold_step},
+    {"neat.threshold_min", &neat::NeatParams::threshold_min},
+    {"neat.normalise_below_genes", &neat::NeatParams::normalise_below_genes},
+    {"neat.stagnation_generations", &neat::NeatParams::stagnation_generations},
+    {"neat.protected_species", &neat::NeatParams::protected_species},
+    {"neat.ties_prefer_smaller", &neat::NeatParams::ties_prefer_smaller},
+    {"neat.population_stagnation_generations",
+     &neat::NeatParams::population_stagnation_generations},
+    {"neat.elitism_min_species_size", &neat::NeatParams::elitism_min_species_size},
+    {"neat.survival_threshold", &neat::NeatParams::survival_threshold},
+    {"neat.mutate_only_prob", &neat::NeatParams::mutate_only_prob},
+    {"neat.mate_only_prob", &neat::NeatParams::mate_only_prob},
+    {"neat.interspecies_mate_prob", &neat::NeatParams::interspecies_mate_prob},
+    {"neat.disable_inherit_prob", &neat::NeatParams::disable_inherit_prob},
+    {"neat.weight_mutate_prob", &neat::NeatParams::weight_mutate_prob},
+    {"neat.weight_perturb_prob", &neat::NeatParams::weight_perturb_prob},
+    {"neat.weight_connection_prob", &neat::NeatParams::weight_connection_prob},
+    {"neat.weight_perturb_power", &neat::NeatParams::weight_perturb_power},
+    {"neat.weight_init_range", &neat::NeatParams::weight_init_range},
+    {"neat.weight_max", &neat::NeatParams::weight_max},
+    {"neat.add_node_prob", &neat::NeatParams::add_node_prob},
+    {"neat.add_connection_prob", &neat::NeatParams::add_connection_prob},
+    {"neat.toggle_enable_prob", &neat::NeatParams::toggle_enable_prob},
+    {"neat.delete_connection_prob", &neat::NeatParams::delete_connection_prob},
+};
+
+}  // namespace
+
+void appendNeatBoundDefaults(std::vector<BoundDefault>& out) {
+  appendBoundDefaults<neat::NeatParams>(kNeatFields, out);
+}
 
 neat::NeatParams neatParamsFrom(const Config& c, int inputs) {
   neat::NeatParams p;
-  p.population_size = c.getInt("neat.population_size");
+  bindFields<neat::NeatParams>(c, kNeatFields, p);
   p.inputs = inputs;
   p.outputs = kPilotOutputs;
   const auto f = neat::activationFromName(c.getString("neat.activation"));
@@ -19,37 +63,6 @@ neat::NeatParams neatParamsFrom(const Config& c, int inputs) {
                       "' is not one of steepened_sigmoid, sigmoid, gaussian, tanh, relu, identity");
   }
   p.activation = *f;
-  p.per_node_activation = c.getBool("neat.per_node_activation");
-  p.mutate_activation_prob = c.getDouble("neat.mutate_activation_prob");
-  p.recurrent = c.getBool("neat.recurrent");
-  p.excess_coefficient = c.getDouble("neat.excess_coefficient");
-  p.disjoint_coefficient = c.getDouble("neat.disjoint_coefficient");
-  p.weight_coefficient = c.getDouble("neat.weight_coefficient");
-  p.compatibility_threshold = c.getDouble("neat.compatibility_threshold");
-  p.target_species = c.getInt("neat.target_species");
-  p.threshold_step = c.getDouble("neat.threshold_step");
-  p.threshold_min = c.getDouble("neat.threshold_min");
-  p.normalise_below_genes = c.getInt("neat.normalise_below_genes");
-  p.stagnation_generations = c.getInt("neat.stagnation_generations");
-  p.protected_species = c.getInt("neat.protected_species");
-  p.ties_prefer_smaller = c.getBool("neat.ties_prefer_smaller");
-  p.population_stagnation_generations = c.getInt("neat.population_stagnation_generations");
-  p.elitism_min_species_size = c.getInt("neat.elitism_min_species_size");
-  p.survival_threshold = c.getDouble("neat.survival_threshold");
-  p.mutate_only_prob = c.getDouble("neat.mutate_only_prob");
-  p.mate_only_prob = c.getDouble("neat.mate_only_prob");
-  p.interspecies_mate_prob = c.getDouble("neat.interspecies_mate_prob");
-  p.disable_inherit_prob = c.getDouble("neat.disable_inherit_prob");
-  p.weight_mutate_prob = c.getDouble("neat.weight_mutate_prob");
-  p.weight_perturb_prob = c.getDouble("neat.weight_perturb_prob");
-  p.weight_connection_prob = c.getDouble("neat.weight_connection_prob");
-  p.weight_perturb_power = c.getDouble("neat.weight_perturb_power");
-  p.weight_init_range = c.getDouble("neat.weight_init_range");
-  p.weight_max = c.getDouble("neat.weight_max");
-  p.add_node_prob = c.getDouble("neat.add_node_prob");
-  p.add_connection_prob = c.getDouble("neat.add_connection_prob");
-  p.toggle_enable_prob = c.getDouble("neat.toggle_enable_prob");
-  p.delete_connection_prob = c.getDouble("neat.delete_connection_prob");
   try {
     neat::validate(p);
   } catch (const std::invalid_argument& e) {

@@ -3,31 +3,48 @@
 #include <algorithm>
 #include <cmath>
 
+#include "neatpilot/host/settings_binding.hpp"
+
 namespace host {
+namespace {
+
+constexpr FieldBinding<FitnessSpec> kFitnessFields[] = {
+    {"fitness.flight_time_reward", &FitnessSpec::flight_time_reward},
+    {"fitness.survival_reward", &FitnessSpec::survival_reward},
+    {"fitness.altitude_time_reward", &FitnessSpec::altitude_time_reward},
+    {"fitness.hover_time_reward", &FitnessSpec::hover_time_reward},
+    {"fitness.proximity_reward", &FitnessSpec::proximity_reward},
+    {"fitness.final_position_reward", &FitnessSpec::final_position_reward},
+    {"fitness.level_reward", &FitnessSpec::level_reward},
+    {"fitness.crash_penalty", &FitnessSpec::crash_penalty},
+    {"fitness.boundary_penalty", &FitnessSpec::boundary_penalty},
+    {"fitness.deflection_penalty", &FitnessSpec::deflection_penalty},
+    {"fitness.alignment_penalty", &FitnessSpec::alignment_penalty},
+    {"fitness.hover_fraction", &FitnessSpec::hover_fraction},
+};
+constexpr FieldBinding<HoverTaskSpec> kHoverFields[] = {
+    {"scenario.hover_radius_m", &HoverTaskSpec::hover_radius_m},
+    {"scenario.proximity_scale_m", &HoverTaskSpec::proximity_scale_m},
+};
+
+}  // namespace
+
+void appendHoverBoundDefaults(std::vector<BoundDefault>& out) {
+  appendBoundDefaults<FitnessSpec>(kFitnessFields, out);
+  appendBoundDefaults<HoverTaskSpec>(kHoverFields, out);
+}
 
 FitnessSpec fitnessSpecFrom(const Config& c) {
   FitnessSpec f;
-  f.flight_time_reward = c.getDouble("fitness.flight_time_reward");
-  f.survival_reward = c.getDouble("fitness.survival_reward");
-  f.altitude_time_reward = c.getDouble("fitness.altitude_time_reward");
-  f.hover_time_reward = c.getDouble("fitness.hover_time_reward");
-  f.proximity_reward = c.getDouble("fitness.proximity_reward");
-  f.final_position_reward = c.getDouble("fitness.final_position_reward");
-  f.level_reward = c.getDouble("fitness.level_reward");
-  f.crash_penalty = c.getDouble("fitness.crash_penalty");
-  f.boundary_penalty = c.getDouble("fitness.boundary_penalty");
-  f.deflection_penalty = c.getDouble("fitness.deflection_penalty");
-  f.alignment_penalty = c.getDouble("fitness.alignment_penalty");
-  f.hover_fraction = c.getDouble("fitness.hover_fraction");
+  bindFields<FitnessSpec>(c, kFitnessFields, f);
   return f;
 }
 
 HoverTaskSpec hoverTaskSpecFrom(const Config& c) {
   HoverTaskSpec h;
+  bindFields<HoverTaskSpec>(c, kHoverFields, h);
   h.target_m = {c.getDouble("scenario.target_x_m"), c.getDouble("scenario.target_y_m"),
                 c.getDouble("scenario.target_z_m")};
-  h.hover_radius_m = c.getDouble("scenario.hover_radius_m");
-  h.proximity_scale_m = c.getDouble("scenario.proximity_scale_m");
   h.fitness = fitnessSpecFrom(c);
   return h;
 }

@@ -1,11 +1,38 @@
 #include "neatpilot/host/tasks/takeoff_land_task.hpp"
 
 #include <algorithm>
+
 #include <cmath>
+#include "neatpilot/host/settings_binding.hpp"
 
 #include "neatpilot/sim/units.hpp"
 
 namespace host {
+namespace {
+
+constexpr FieldBinding<TakeoffLandTaskSpec> kTakeoffLandFields[] = {
+    {"takeoff_land.arrival_radius_m", &TakeoffLandTaskSpec::arrival_radius_m},
+    {"takeoff_land.hold_s", &TakeoffLandTaskSpec::hold_s},
+    {"takeoff_land.descent_mps", &TakeoffLandTaskSpec::descent_mps},
+    {"takeoff_land.landing_speed_limit_mps", &TakeoffLandTaskSpec::landing_speed_limit_mps},
+    {"takeoff_land.landing_radius_m", &TakeoffLandTaskSpec::landing_radius_m},
+    {"takeoff_land.touchdown_speed_scale_mps", &TakeoffLandTaskSpec::touchdown_speed_scale_mps},
+    {"takeoff_land.proximity_scale_m", &TakeoffLandTaskSpec::proximity_scale_m},
+    {"takeoff_land.takeoff_limit_s", &TakeoffLandTaskSpec::takeoff_limit_s},
+    {"takeoff_land.flight_time_reward", &TakeoffLandTaskSpec::flight_time_reward},
+    {"takeoff_land.proximity_reward", &TakeoffLandTaskSpec::proximity_reward},
+    {"takeoff_land.stage_reward", &TakeoffLandTaskSpec::stage_reward},
+    {"takeoff_land.touchdown_reward", &TakeoffLandTaskSpec::touchdown_reward},
+    {"takeoff_land.level_reward", &TakeoffLandTaskSpec::level_reward},
+    {"takeoff_land.spool_up_reward", &TakeoffLandTaskSpec::spool_up_reward},
+};
+
+}  // namespace
+
+void appendTakeoffLandBoundDefaults(std::vector<BoundDefault>& out) {
+  appendBoundDefaults<TakeoffLandTaskSpec>(kTakeoffLandFields, out);
+}
+
 namespace {
 
 // the target sinks this far below the resting height, so the pilot keeps descending to contact
@@ -17,25 +44,12 @@ constexpr double kTakenOffM = 0.2;
 
 TakeoffLandTaskSpec takeoffLandTaskSpecFrom(const Config& c) {
   TakeoffLandTaskSpec t;
+  bindFields<TakeoffLandTaskSpec>(c, kTakeoffLandFields, t);
   t.hover_m = {c.getDouble("scenario.target_x_m"), c.getDouble("scenario.target_y_m"),
                c.getDouble("scenario.target_z_m")};
   t.ground_z_m = c.getDouble("airframe.collision_z_m") / 2;
-  t.arrival_radius_m = c.getDouble("takeoff_land.arrival_radius_m");
-  t.hold_s = c.getDouble("takeoff_land.hold_s");
-  t.descent_mps = c.getDouble("takeoff_land.descent_mps");
-  t.landing_speed_limit_mps = c.getDouble("takeoff_land.landing_speed_limit_mps");
-  t.landing_radius_m = c.getDouble("takeoff_land.landing_radius_m");
-  t.touchdown_speed_scale_mps = c.getDouble("takeoff_land.touchdown_speed_scale_mps");
-  t.proximity_scale_m = c.getDouble("takeoff_land.proximity_scale_m");
-  t.takeoff_limit_s = c.getDouble("takeoff_land.takeoff_limit_s");
   t.hover_rotor_speed_radps = std::sqrt(c.getDouble("airframe.mass_kg") * sim::kStandardGravity /
                                         (4 * c.getDouble("airframe.thrust_coefficient")));
-  t.flight_time_reward = c.getDouble("takeoff_land.flight_time_reward");
-  t.proximity_reward = c.getDouble("takeoff_land.proximity_reward");
-  t.stage_reward = c.getDouble("takeoff_land.stage_reward");
-  t.touchdown_reward = c.getDouble("takeoff_land.touchdown_reward");
-  t.level_reward = c.getDouble("takeoff_land.level_reward");
-  t.spool_up_reward = c.getDouble("takeoff_land.spool_up_reward");
   t.penalties = fitnessSpecFrom(c);
   return t;
 }
@@ -146,7 +160,10 @@ FitnessBreakdown TakeoffLandTask::score(const hil::SessionResult& r) const {
   b.left_box = e.boundary_exits > 0;
   b.completed = r.end == hil::SessionEnd::Completed && !b.crashed && !b.left_box;
   const double tilt = std::clamp(e.max_tilt_deg / session_.deflection_limit_deg, 0.0, 1.0);
-  const int stages = (stage_ >= Stage::Hold) + (stage_ >= Stage::Descend) + down + finished;
+  // the hold earns its share as it accumulates, so a pilot that holds longer scores more
+  const double held = stage_ >= Stage::Descend ? 1.0 : std::min(1.0, hold_s_ / spec_.hold_s);
+  const double stages =
+      (stage_ >= Stage::Hold ? 1.0 : 0.0) + held + (down ? 1.0 : 0.0) + (finished ? 1.0 : 0.0);
   const auto& f = spec_.penalties;
   auto& t = b.terms;
   t[0] = flown * spec_.flight_time_reward;

@@ -1,12 +1,37 @@
 #include "neatpilot/host/tasks/waypoint_task.hpp"
 
 #include <algorithm>
+
 #include <charconv>
 #include <cmath>
+#include "neatpilot/host/settings_binding.hpp"
 
 #include "neatpilot/sim/rng.hpp"
 
 namespace host {
+namespace {
+
+constexpr FieldBinding<WaypointTaskSpec> kWaypointFields[] = {
+    {"waypoints.jitter_m", &WaypointTaskSpec::jitter_m},
+    {"waypoints.arrival_radius_m", &WaypointTaskSpec::arrival_radius_m},
+    {"waypoints.dwell_s", &WaypointTaskSpec::dwell_s},
+    {"waypoints.lead_m", &WaypointTaskSpec::lead_m},
+    {"waypoints.proximity_scale_m", &WaypointTaskSpec::proximity_scale_m},
+    {"waypoints.path_error_scale_m", &WaypointTaskSpec::path_error_scale_m},
+    {"waypoints.flight_time_reward", &WaypointTaskSpec::flight_time_reward},
+    {"waypoints.arrival_reward", &WaypointTaskSpec::arrival_reward},
+    {"waypoints.course_time_reward", &WaypointTaskSpec::course_time_reward},
+    {"waypoints.proximity_reward", &WaypointTaskSpec::proximity_reward},
+    {"waypoints.level_reward", &WaypointTaskSpec::level_reward},
+    {"waypoints.path_error_penalty", &WaypointTaskSpec::path_error_penalty},
+};
+
+}  // namespace
+
+void appendWaypointBoundDefaults(std::vector<BoundDefault>& out) {
+  appendBoundDefaults<WaypointTaskSpec>(kWaypointFields, out);
+}
+
 namespace {
 
 std::string_view trimmed(std::string_view s) {
@@ -59,23 +84,12 @@ std::vector<sim::Vec3> parseCourse(std::string_view text) {
 
 WaypointTaskSpec waypointTaskSpecFrom(const Config& c) {
   WaypointTaskSpec w;
+  bindFields<WaypointTaskSpec>(c, kWaypointFields, w);
   try {
     w.course = parseCourse(c.getString("waypoints.course"));
   } catch (const ConfigError& e) {
     throw ConfigError(std::string("waypoints.course: ") + e.what());
   }
-  w.jitter_m = c.getDouble("waypoints.jitter_m");
-  w.arrival_radius_m = c.getDouble("waypoints.arrival_radius_m");
-  w.dwell_s = c.getDouble("waypoints.dwell_s");
-  w.lead_m = c.getDouble("waypoints.lead_m");
-  w.proximity_scale_m = c.getDouble("waypoints.proximity_scale_m");
-  w.path_error_scale_m = c.getDouble("waypoints.path_error_scale_m");
-  w.flight_time_reward = c.getDouble("waypoints.flight_time_reward");
-  w.arrival_reward = c.getDouble("waypoints.arrival_reward");
-  w.course_time_reward = c.getDouble("waypoints.course_time_reward");
-  w.proximity_reward = c.getDouble("waypoints.proximity_reward");
-  w.level_reward = c.getDouble("waypoints.level_reward");
-  w.path_error_penalty = c.getDouble("waypoints.path_error_penalty");
   w.penalties = fitnessSpecFrom(c);
   return w;
 }

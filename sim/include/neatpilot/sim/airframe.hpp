@@ -28,20 +28,21 @@ struct BatterySpec {
 
 struct AirframeSpec {
   std::string name = "unnamed";
-  double mass_kg = 1.0;
-  Vec3 inertia_kgm2{0.01, 0.01, 0.02};  // principal moments about body x, y, z
-  double rotor_x_m = 0.15;              // rotor hub offsets from the centre of mass (Quad X)
-  double rotor_y_m = 0.15;
+  // the defaults are the x500 of configs/airframes/x500.ini, as in neatpilot's settings table
+  double mass_kg = 2.0;
+  Vec3 inertia_kgm2{0.02167, 0.02167, 0.04};  // principal moments about body x, y, z
+  double rotor_x_m = 0.174;                   // rotor hub offsets from the centre of mass (Quad X)
+  double rotor_y_m = 0.174;
   double rotor_z_m = 0.0;
-  bool props_out = false;               // false: Betaflight's default "props in" spin directions
-  double thrust_coefficient = 1e-5;     // N / (rad/s)^2
-  double torque_coefficient = 1.6e-7;   // N m / (rad/s)^2, yaw reaction
-  double max_rotor_speed_radps = 1000;  // at command 1 and nominal voltage
-  double motor_tau_up_s = 0.0125;       // first-order lag while speeding up
-  double motor_tau_down_s = 0.025;      // and while slowing down
-  double rotor_drag_coefficient = 0.0;  // N / (m/s) / (rad/s): in-plane drag per rotor
-  Vec3 body_drag_coefficient{0, 0, 0};  // N / (m/s)^2 per body axis, quadratic
-  Vec3 collision_box_m{0.3, 0.3, 0.1};  // full extents of the collision box
+  bool props_out = false;                  // false: Betaflight's default "props in" spin directions
+  double thrust_coefficient = 8.54858e-6;  // N / (rad/s)^2
+  double torque_coefficient = 1.367773e-7;       // N m / (rad/s)^2, yaw reaction
+  double max_rotor_speed_radps = 1000;           // at command 1 and nominal voltage
+  double motor_tau_up_s = 0.0125;                // first-order lag while speeding up
+  double motor_tau_down_s = 0.025;               // and while slowing down
+  double rotor_drag_coefficient = 8.06428e-5;    // N / (m/s) / (rad/s): in-plane drag per rotor
+  Vec3 body_drag_coefficient{0.03, 0.03, 0.06};  // N / (m/s)^2 per body axis, quadratic
+  Vec3 collision_box_m{0.5, 0.5, 0.2};           // full extents of the collision box
   BatterySpec battery;
 };
 
