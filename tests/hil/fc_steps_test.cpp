@@ -1,0 +1,137 @@
+// The flight core's receiver, arming and rate PID on their own: plain state in, plain state out,
+// with no core to boot and arm first.
+#include <gtest/gtest.h>
+
+#include "neatpilot/hil/fc_steps.hpp"
+
+namespace {
+
+using namespace hil;
+namespace block = arming_block;
+
+const VirtualFcRuntime& runtime() {
+  static const VirtualFcRuntime rt = compileFcConfig({});
+  return rt;
+}
+
+TEST(RatePid, ProportionalIntegralAndLimits) {
+  const auto& rt = runtime();
+  const AxisCoefficients k{2.0, 100.0, 0.0, 0.0};
+  RatePidAxis s;
+  // P: gain times the error; I: ki * error * dt per loop while integrating
+  EXPECT_DOUBLE_EQ(ratePidStep(k, s, 10, 0, false, rt, 500), 20);
+  EXPECT_DOUBLE_EQ(s.iterm, 0);
+  const double out = ratePidStep(k, s, 10, 0, true, rt, 500);
+  EXPECT_DOUBLE_EQ(s.iterm, 100.0 * 10 * rt.dt_s);
+  EXPECT_DOUBLE_EQ(out, 20 + s.iterm);
+  // the I term stops at iterm_limit; not integrating resets it
+  for (int i = 0; i < 100000; ++i) ratePidStep(k, s, 10, 0, true, rt, 1e9);
+  EXPECT_DOUBLE_EQ(s.iterm, rt.config.iterm_limit);
+  ratePidStep(k, s, 10, 0, false, rt, 500);
+  EXPECT_DOUBLE_EQ(s.iterm, 0);
+  // the sum is clamped
+  EXPECT_DOUBLE_EQ(ratePidStep(k, s, 1e6, 0, false, rt, 500), 500);
+  EXPECT_DOUBLE_EQ(ratePidStep(k, s, -1e6, 0, false, rt, 400), -400);
+}
+
+TEST(RatePid, DerivativeOnMeasurementAndFeedForwardOnTheSetpoint) {
+  const auto& rt = runtime();
+  RatePidAxis s;
+  const AxisCoefficients d_only{0, 0, 0.5, 0};
+  // a gyro step: D opposes the measurement's rise, through the D-term low-pass
+  const double d = ratePidStep(d_only, s, 0, 100, false, rt, 1e9);
+  EXPECT_DOUBLE_EQ(d, -0.5 * rt.dterm_alpha * 100 * rt.config.loop_hz);
+  EXPECT_LT(d, 0);
+  // a setpoint step alone moves no D term
+  RatePidAxis t;
+  EXPECT_DOUBLE_EQ(ratePidStep(d_only, t, 100, 0, false, rt, 1e9), 0);
+  // F: gain times the setpoint's change per second, once
+  const AxisCoefficients f_only{0, 0, 0, 0.01};
+  RatePidAxis u;
+  EXPECT_DOUBLE_EQ(ratePidStep(f_only, u, 50, 0, false, rt, 1e9), 0.01 * 50 * rt.config.loop_hz);
+  EXPECT_DOUBLE_EQ(ratePidStep(f_only, u, 50, 0, false, rt, 1e9), 0);
+}
+
+std::array<std::uint16_t, 8> frame(std::uint16_t throttle, std::uint16_t aux1,
+                                   std::uint16_t roll = 1500) {
+  return {roll, 1500, throttle, 1500, aux1, 1000, 1000, 1000};
+}
+
+TEST(Receiver, InvalidChannelsHoldThenFailAndALostLinkDropsAnArmedQuad) {
+  const auto& c = runtime().config;
+  RxState rx;
+  EXPECT_TRUE(rx.rx_lost);  // power-on: no RC yet
+  double t = 1.0;
+  auto f = frame(1300, 1800, 1600);
+  receiveRcFrame(rx, f.data(), f.size(), t);
+  EXPECT_FALSE(updateRx(c, rx, true, t));
+  EXPECT_FALSE(rx.rx_lost);
+  EXPECT_DOUBLE_EQ(rx.channels[kRoll], 1600);
+  EXPECT_DOUBLE_EQ(rx.channels[kThrottle], 1300);  // AETR onto internal order
+  // an out-of-range roll holds its last value for invalid_hold_s, then centres
+  f = frame(1300, 1800, 2500);
+  receiveRcFrame(rx, f.data(), f.size(), t);
+  updateRx(c, rx, true, t);
+  EXPECT_DOUBLE_EQ(rx.channels[kRoll], 1600);
+  receiveRcFrame(rx, f.data(), f.size(), t + c.invalid_hold_s + 0.01);
+  updateRx(c, rx, true, t + c.invalid_hold_s + 0.01);
+  EXPECT_DOUBLE_EQ(rx.channels[kRoll], 1500);
+  EXPECT_TRUE(rx.rx_lost);  // a flight channel failed
+  // no frames: lost; throttle low, AUX held; stage 2 begins after the failsafe delay, once
+  RxState quiet;
+  f = frame(1300, 1800);
+  receiveRcFrame(quiet, f.data(), f.size(), t);
+  updateRx(c, quiet, true, t);
+  const double lost_at = t + c.rx_loss_s + 0.001;
+  EXPECT_FALSE(updateRx(c, quiet, true, lost_at));
+  EXPECT_TRUE(quiet.rx_lost);
+  EXPECT_DOUBLE_EQ(quiet.channels[kThrottle], c.rx_min_us);
+  EXPECT_DOUBLE_EQ(quiet.channels[kAux1], 1800);
+  EXPECT_FALSE(updateRx(c, quiet, true, lost_at + c.failsafe_delay_s - 0.01));
+  EXPECT_TRUE(updateRx(c, quiet, true, lost_at + c.failsafe_delay_s));
+  EXPECT_TRUE(quiet.failsafe_stage2);
+  // frames again: stage 2 ends after failsafe_recovery_s of valid RC
+  const double back = lost_at + 3;
+  receiveRcFrame(quiet, f.data(), f.size(), back);
+  updateRx(c, quiet, false, back);
+  EXPECT_TRUE(quiet.failsafe_stage2);
+  receiveRcFrame(quiet, f.data(), f.size(), back + c.failsafe_recovery_s);
+  updateRx(c, quiet, false, back + c.failsafe_recovery_s);
+  EXPECT_FALSE(quiet.failsafe_stage2);
+}
+
+TEST(Arming, BlockersAndTheSwitchLatch) {
+  const auto& rt = runtime();
+  const auto& c = rt.config;
+  RxState rx;
+  rx.rx_lost = false;
+  rx.rx_good_since_s = 0;
+  rx.channels[kThrottle] = 1000;
+  ArmingState a;
+  const double t = 2.0;
+  EXPECT_EQ(armingBlockers(c, rx, a, 1.0, rt.small_angle_cos, t), 0u);
+  EXPECT_TRUE(armingBlockers(c, rx, a, 1.0, rt.small_angle_cos, 0.0) & block::kCalibrating);
+  EXPECT_TRUE(armingBlockers(c, rx, a, 0.5, rt.small_angle_cos, t) & block::kAngle);
+  rx.channels[kThrottle] = 1500;
+  EXPECT_TRUE(armingBlockers(c, rx, a, 1.0, rt.small_angle_cos, t) & block::kThrottle);
+  a.msp_disabled = true;
+  EXPECT_TRUE(armingBlockers(c, rx, a, 1.0, rt.small_angle_cos, t) & block::kMsp);
+
+  ArmingState s;
+  // raised while blocked: latched, and it stays latched until lowered
+  EXPECT_FALSE(updateArmSwitch(s, block::kThrottle, true));
+  EXPECT_TRUE(s.flags & block::kArmSwitch);
+  EXPECT_FALSE(updateArmSwitch(s, 0, true));
+  EXPECT_FALSE(s.armed);
+  EXPECT_FALSE(updateArmSwitch(s, 0, false));
+  EXPECT_EQ(s.flags, 0u);
+  // a clean rise arms; lowering disarms; both report the change
+  EXPECT_TRUE(updateArmSwitch(s, 0, true));
+  EXPECT_TRUE(s.armed);
+  EXPECT_FALSE(updateArmSwitch(s, block::kThrottle, true));  // armed: blockers do not disarm
+  EXPECT_TRUE(s.armed);
+  EXPECT_TRUE(updateArmSwitch(s, 0, false));
+  EXPECT_FALSE(s.armed);
+}
+
+}  // namespace
