@@ -82,7 +82,7 @@ TEST_F(InavSitl, AFreshEepromIsProvisionedAndTheBaselineFliesIt) {
   r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "15", "--json"},
                          120);
   auto j = flown(r);
-  EXPECT_GT(j["events"]["time_near_target_s"].get<double>(), 0.0);
+  EXPECT_GT(j["task"]["measures"]["time_near_target_s"].get<double>(), 0.0);
   // provisioned, the same SITL flies over plain TCP too
   r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:5760", "--set",
                           "hitl.period_ms=2", "--duration", "10", "--json"},
@@ -104,7 +104,7 @@ TEST_F(InavSitl, ASitlFreshFromBootArmsAtTheRateOfAUsbBoard) {
       {NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:5760", "--duration", "15", "--json"}, 120);
   const auto j = flown(r);
   EXPECT_NEAR(j["link"]["exchange_hz"].get<double>(), 100, 5);
-  EXPECT_GT(j["events"]["time_near_target_s"].get<double>(), 0.0);
+  EXPECT_GT(j["task"]["measures"]["time_near_target_s"].get<double>(), 0.0);
 }
 
 // The path a USB board takes: INAV over a serial device (termios, not a socket), here a
@@ -123,7 +123,7 @@ TEST_F(InavSitl, TheSerialPathArmsFliesAndLeavesHitl) {
   r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", fc, "--duration", "15", "--json"}, 120);
   const auto j = flown(r);
   EXPECT_GT(j["link"]["exchanges"].get<int>(), 500);
-  EXPECT_GT(j["events"]["time_near_target_s"].get<double>(), 0.0);
+  EXPECT_GT(j["task"]["measures"]["time_near_target_s"].get<double>(), 0.0);
   r = nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", fc, "--json"}, 60);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto info = nlohmann::json::parse(r.out);

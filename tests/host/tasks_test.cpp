@@ -177,6 +177,8 @@ TEST(TakeoffLandTask, ClimbsHoldsDescendsAndDisarmsAtTheTouchdown) {
   const auto b = task.score(r);
   EXPECT_TRUE(b.succeeded);
   EXPECT_FALSE(b.crashed);  // the landing's touchdown is not a crash
+  r.events.ground_touchdowns = 2;  // nor a bounce after it
+  EXPECT_TRUE(task.score(r).succeeded);
   EXPECT_DOUBLE_EQ(b.terms[2], 4 * spec.stage_reward);
   EXPECT_NEAR(b.terms[3], (1 - 0.3 / spec.touchdown_speed_scale_mps) * spec.touchdown_reward, 1e-9);
 }
@@ -194,6 +196,10 @@ TEST(TakeoffLandTask, ATouchdownBeforeTheDescentFailsAndAHardLandingIsNoSuccess)
   bump.ground_touchdowns = 1;
   EXPECT_EQ(hold(task, {0, 0, 0.1}, t, 0.01, true, bump), hil::TaskVerdict::Failed);
   EXPECT_TRUE(task.armSwitchHigh());
+  hil::SessionResult crashed;
+  crashed.end = hil::SessionEnd::Crashed;
+  crashed.events.ground_touchdowns = 1;
+  EXPECT_TRUE(task.score(crashed).crashed);
 
   task.begin(at({0, 0, 0.1}, 0));
   t = 0;
@@ -208,6 +214,17 @@ TEST(TakeoffLandTask, ATouchdownBeforeTheDescentFailsAndAHardLandingIsNoSuccess)
   r.end = hil::SessionEnd::Completed;
   r.events.ground_touchdowns = 1;
   EXPECT_FALSE(task.score(r).succeeded);  // down and disarmed, but faster than 0.5 m/s
+
+  task.begin(at({0, 0, 0.1}, 0));
+  t = 0;
+  hold(task, spec.hover_m, t, 2);
+  hold(task, spec.hover_m, t, 10);
+  sim::ContactEvents soft;
+  soft.ground_touchdowns = 1;
+  soft.max_impact_speed_mps = 0.2;
+  hold(task, {0.8, 0, 0.1}, t, 0.01, true, soft);
+  hold(task, {0.8, 0, 0.1}, t, 0.01, false, soft);
+  EXPECT_FALSE(task.score(r).succeeded);  // gentle, but 0.8 m off the pad
 }
 
 // the baseline pilot flies both tasks on episodes with IMU noise and biases, gusts and a varied

@@ -63,6 +63,7 @@ void TakeoffLandTask::begin(const sim::SimState& start) {
   finish_s_ = -1;
   proximity_s_ = 0;
   airborne_s_ = 0;
+  touched_early_ = false;
   armed_s_ = 0;
   took_off_ = false;
   spool_up_ = 0;
@@ -97,6 +98,7 @@ hil::TaskVerdict TakeoffLandTask::onStep(const hil::TaskStep& step) {
     case Stage::Climb:
     case Stage::Hold:
       if (touched) {
+        touched_early_ = true;
         failure_ = "touched the ground before the landing";
         return hil::TaskVerdict::Failed;
       }
@@ -154,9 +156,8 @@ FitnessBreakdown TakeoffLandTask::score(const hil::SessionResult& r) const {
   // time in the air: sitting on the ground earns nothing; after the landing, all of it
   const double flown = std::clamp((airborne_s_ + after_finish_s) / ta, 0.0, 1.0);
   const bool down = stage_ >= Stage::Down;
-  // the landing's own touchdown is the task's, not a crash
-  const std::uint32_t unplanned_touchdowns = e.ground_touchdowns - (down ? 1u : 0u);
-  b.crashed = unplanned_touchdowns > 0 || r.end == hil::SessionEnd::Diverged;
+  // the landing's touchdown, and a bounce after it, are the task's, not a crash
+  b.crashed = touched_early_ || r.end == hil::SessionEnd::Diverged;
   b.left_box = e.boundary_exits > 0;
   b.completed = r.end == hil::SessionEnd::Completed && !b.crashed && !b.left_box;
   const double tilt = std::clamp(e.max_tilt_deg / session_.deflection_limit_deg, 0.0, 1.0);

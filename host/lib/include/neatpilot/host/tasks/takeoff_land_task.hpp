@@ -83,6 +83,7 @@ class TakeoffLandTask final : public EpisodeTask {
   double airborne_s_ = 0;  // before the touchdown
   double armed_s_ = 0;     // armed and not yet taken off
   bool took_off_ = false;
+  bool touched_early_ = false;  // before the descent: a crash
   double spool_up_ = 0;
   std::uint32_t touchdowns_at_begin_ = 0;
   hil::DistanceTracker distance_;
