@@ -19,6 +19,7 @@ add_library(np_host_lib
   lib/src/evaluation.cpp
   lib/src/generation_scoring.cpp
   lib/src/episode_runner.cpp
+  lib/src/evaluator_pool.cpp
   lib/src/export_pilot.cpp
   lib/src/genome_pilot.cpp
   lib/src/tasks/hover_task.cpp

@@ -2,7 +2,12 @@
 // held-out validation seeds, the aggregates, and validation picking among the best.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <mutex>
 #include <set>
+#include <stdexcept>
+#include <thread>
 
 #include "neatpilot/host/generation_scoring.hpp"
 #include "neatpilot/neat/population.hpp"
@@ -19,12 +24,6 @@ host::TrainingSetup smallSetup(std::vector<std::string> extra = {}) {
   return host::trainingSetupFrom(host::Config::load({}, overrides), "loopback");
 }
 
-host::Runners runners(const host::TrainingSetup& setup, int n) {
-  host::Runners r;
-  for (int i = 0; i < n; ++i) r.push_back(std::make_unique<host::EpisodeRunner>(setup));
-  return r;
-}
-
 TEST(RobustTraining, TheSameNetworkScoresTheSameWithinAGeneration) {
   const auto setup = smallSetup();
   neat::Population pop(setup.neat, 3);
@@ -32,7 +31,7 @@ TEST(RobustTraining, TheSameNetworkScoresTheSameWithinAGeneration) {
   auto twin = genomes[0];
   twin.id = 999;  // another genome id: the episodes must not depend on it
   genomes.push_back(twin);
-  auto one = runners(setup, 1);
+  host::EvaluatorPool one(setup, 1);
   const auto a = host::scoreGeneration(one, setup, genomes, 4, nullptr);
   ASSERT_FALSE(a.interrupted);
   EXPECT_EQ(a.fitness.front(), a.fitness.back());
@@ -42,7 +41,7 @@ TEST(RobustTraining, TheSameNetworkScoresTheSameWithinAGeneration) {
   const auto b = host::scoreGeneration(one, setup, genomes, 5, nullptr);
   EXPECT_NE(a.fitness[0], b.fitness[0]);
   // and the number of workers changes nothing
-  auto two = runners(setup, 2);
+  host::EvaluatorPool two(setup, 2);
   EXPECT_EQ(host::scoreGeneration(two, setup, genomes, 4, nullptr).fitness, a.fitness);
 }
 
@@ -76,7 +75,7 @@ TEST(RobustTraining, ValidationPicksAmongTheBestOnTraining) {
   const auto setup = smallSetup({"train.validation_episodes=3", "train.validation_top=2"});
   neat::Population pop(setup.neat, 3);
   auto genomes = pop.genomes();
-  auto pool = runners(setup, 2);
+  host::EvaluatorPool pool(setup, 2);
   const auto scores = host::scoreGeneration(pool, setup, genomes, 0, nullptr);
   for (std::size_t g = 0; g < genomes.size(); ++g) genomes[g].fitness = scores.fitness[g];
   const auto seeds = host::validationEpisodeSeeds(setup);
@@ -92,6 +91,39 @@ TEST(RobustTraining, ValidationPicksAmongTheBestOnTraining) {
   // flown again, the pick scores the same there: validation episodes are fixed
   EXPECT_EQ(host::validateBest(pool, setup, genomes, seeds, nullptr).score.fitness,
             v.score.fitness);
+}
+
+// the pool's threads live across batches: every job runs once per batch, on every worker, and a
+// job's exception ends its batch and reaches the caller without stopping the pool
+TEST(EvaluatorPool, RunsEveryJobOnceBatchAfterBatchAndPassesOnAnError) {
+  const auto setup = smallSetup();
+  host::EvaluatorPool pool(setup, 3);
+  ASSERT_EQ(pool.size(), 3u);
+  std::mutex m;
+  std::set<std::size_t> workers;
+  for (int batch = 0; batch < 20; ++batch) {
+    std::vector<std::atomic<int>> runs(200);
+    pool.run(runs.size(), [&](std::size_t w, std::size_t job) {
+      ++runs[job];
+      // long enough that every worker takes some jobs
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+      const std::lock_guard lock(m);
+      workers.insert(w);
+    });
+    for (const auto& r : runs) {
+      ASSERT_EQ(r.load(), 1) << "batch " << batch;
+    }
+  }
+  EXPECT_EQ(workers.size(), 3u);  // every worker took jobs
+  EXPECT_THROW(pool.run(50,
+                        [](std::size_t, std::size_t job) {
+                          if (job == 7) throw std::runtime_error("job 7");
+                        }),
+               std::runtime_error);
+  std::atomic<int> after{0};
+  pool.run(10, [&](std::size_t, std::size_t) { ++after; });
+  EXPECT_EQ(after.load(), 10);
+  pool.run(0, [](std::size_t, std::size_t) { FAIL() << "no jobs, no calls"; });
 }
 
 }  // namespace

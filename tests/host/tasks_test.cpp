@@ -176,7 +176,7 @@ TEST(TakeoffLandTask, ClimbsHoldsDescendsAndDisarmsAtTheTouchdown) {
   r.events.ground_touchdowns = 1;
   const auto b = task.score(r);
   EXPECT_TRUE(b.succeeded);
-  EXPECT_FALSE(b.crashed);  // the landing's touchdown is not a crash
+  EXPECT_FALSE(b.crashed);         // the landing's touchdown is not a crash
   r.events.ground_touchdowns = 2;  // nor a bounce after it
   EXPECT_TRUE(task.score(r).succeeded);
   EXPECT_DOUBLE_EQ(b.terms[2], 4 * spec.stage_reward);

@@ -1,8 +1,6 @@
 #include "neatpilot/host/generation_scoring.hpp"
 
 #include <algorithm>
-#include <exception>
-#include <thread>
 
 namespace host {
 namespace {
@@ -20,43 +18,24 @@ struct EpisodeScore {
   std::uint32_t deflection_events = 0, alignment_events = 0;
 };
 
-// every job flown on `runners.size()` threads; results by job index
-std::vector<EpisodeScore> flyAll(Runners& runners, std::span<const neat::Genome> genomes,
+// every job flown on the pool's workers; results by job index
+std::vector<EpisodeScore> flyAll(EvaluatorPool& pool, std::span<const neat::Genome> genomes,
                                  const std::vector<Job>& jobs, const std::atomic<bool>* stop) {
   std::vector<EpisodeScore> out(jobs.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::vector<std::exception_ptr> errors(runners.size());
-  auto work = [&](std::size_t w) {
-    try {
-      for (;;) {
-        if (failed.load() || (stop && stop->load())) return;
-        const std::size_t i = next.fetch_add(1);
-        if (i >= jobs.size()) return;
-        const auto o = runners[w]->fly(genomes[jobs[i].genome], jobs[i].seed, nullptr, stop);
-        if (o.session.end == hil::SessionEnd::Interrupted) return;
-        auto& r = out[i];
-        r.flown = true;
-        r.fitness = o.fitness.total;
-        r.completed = o.fitness.completed;
-        r.hovered = o.fitness.succeeded;
-        r.crashed = o.fitness.crashed;
-        r.left_box = o.fitness.left_box;
-        r.deflection_events = o.session.events.deflection_events;
-        r.alignment_events = o.session.events.alignment_events;
-      }
-    } catch (...) {
-      errors[w] = std::current_exception();
-      failed.store(true);
-    }
-  };
-  std::vector<std::thread> threads;
-  for (std::size_t w = 1; w < runners.size(); ++w) threads.emplace_back(work, w);
-  work(0);
-  for (auto& t : threads) t.join();
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  pool.run(jobs.size(), [&](std::size_t w, std::size_t i) {
+    if (stop && stop->load()) return;
+    const auto o = pool.runner(w).fly(genomes[jobs[i].genome], jobs[i].seed, nullptr, stop);
+    if (o.session.end == hil::SessionEnd::Interrupted) return;
+    auto& r = out[i];
+    r.flown = true;
+    r.fitness = o.fitness.total;
+    r.completed = o.fitness.completed;
+    r.hovered = o.fitness.succeeded;
+    r.crashed = o.fitness.crashed;
+    r.left_box = o.fitness.left_box;
+    r.deflection_events = o.session.events.deflection_events;
+    r.alignment_events = o.session.events.alignment_events;
+  });
   return out;
 }
 
@@ -77,7 +56,7 @@ std::vector<std::size_t> topGenomes(std::span<const neat::Genome> genomes, int c
 
 }  // namespace
 
-GenerationScores scoreGeneration(Runners& runners, const TrainingSetup& setup,
+GenerationScores scoreGeneration(EvaluatorPool& runners, const TrainingSetup& setup,
                                  std::span<const neat::Genome> genomes, int generation,
                                  const std::atomic<bool>* stop) {
   // common random numbers: the same K episodes for every genome of this generation
@@ -117,7 +96,7 @@ GenerationScores scoreGeneration(Runners& runners, const TrainingSetup& setup,
   return r;
 }
 
-ValidationResult validateBest(Runners& runners, const TrainingSetup& setup,
+ValidationResult validateBest(EvaluatorPool& runners, const TrainingSetup& setup,
                               std::span<const neat::Genome> genomes,
                               const std::vector<std::uint64_t>& seeds,
                               const std::atomic<bool>* stop) {

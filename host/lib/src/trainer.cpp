@@ -86,7 +86,8 @@ std::string speciesColumns(const neat::Population& pop) {
 // One generation's episodes on the runners: the task neat::evolve() runs
 class EpisodeEvaluator final : public neat::Evaluator {
  public:
-  EpisodeEvaluator(Runners& runners, const TrainingSetup& setup, const std::atomic<bool>* stop)
+  EpisodeEvaluator(EvaluatorPool& runners, const TrainingSetup& setup,
+                   const std::atomic<bool>* stop)
       : runners_(runners), setup_(setup), stop_(stop) {}
   bool evaluate(std::span<neat::Genome> genomes, int generation) override {
     started = clock_type::now();
@@ -102,7 +103,7 @@ class EpisodeEvaluator final : public neat::Evaluator {
   clock_type::time_point started;
 
  private:
-  Runners& runners_;
+  EvaluatorPool& runners_;
   const TrainingSetup& setup_;
   const std::atomic<bool>* stop_;
 };
@@ -255,8 +256,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     writeCheckpoint(checkpoint_path, *pop, champion, evaluations, config_ini);
   }
 
-  std::vector<std::unique_ptr<EpisodeRunner>> runners;
-  for (int t = 0; t < o.threads; ++t) runners.push_back(std::make_unique<EpisodeRunner>(setup));
+  EvaluatorPool runners(setup, o.threads);  // the workers' threads live as long as the run
 
   TrainResult result;
   const int every = config.getInt("train.checkpoint_every");
@@ -359,8 +359,8 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     const auto telemetry_path = dir / "champion_telemetry.csv";
     const auto telemetry_tmp = dir / "champion_telemetry.csv.tmp";
     TelemetryCsv telemetry(telemetry_tmp.string());
-    const auto replay = runners.front()->fly(champion.pilot.genome, champion.pilot.episode_seed,
-                                             &telemetry, o.stop);
+    const auto replay = runners.runner(0).fly(champion.pilot.genome, champion.pilot.episode_seed,
+                                              &telemetry, o.stop);
     try {
       telemetry.finish();
     } catch (const std::runtime_error&) {

@@ -1,5 +1,5 @@
-// Scoring one generation: every genome flies the generation's K common episodes (on as many
-// workers as there are runners), then the best few fly the run's held-out validation episodes.
+// Scoring one generation: every genome flies the generation's K common episodes (on the
+// pool's workers), then the best few fly the run's held-out validation episodes.
 // Results are by genome index, so the number of workers cannot change them.
 #pragma once
 
@@ -10,14 +10,12 @@
 #include <span>
 #include <vector>
 
-#include "neatpilot/host/episode_runner.hpp"
+#include "neatpilot/host/evaluator_pool.hpp"
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/host/training_setup.hpp"
 #include "neatpilot/neat/genome.hpp"
 
 namespace host {
-
-using Runners = std::vector<std::unique_ptr<EpisodeRunner>>;
 
 struct GenerationScores {
   bool interrupted = false;
@@ -27,7 +25,7 @@ struct GenerationScores {
   std::int64_t episodes = 0;
 };
 
-GenerationScores scoreGeneration(Runners& runners, const TrainingSetup& setup,
+GenerationScores scoreGeneration(EvaluatorPool& runners, const TrainingSetup& setup,
                                  std::span<const neat::Genome> genomes, int generation,
                                  const std::atomic<bool>* stop);
 
@@ -39,7 +37,7 @@ struct ValidationResult {
 };
 
 /// The `setup.validation_top` genomes with the best fitness fly every seed in `seeds`.
-ValidationResult validateBest(Runners& runners, const TrainingSetup& setup,
+ValidationResult validateBest(EvaluatorPool& runners, const TrainingSetup& setup,
                               std::span<const neat::Genome> genomes,
                               const std::vector<std::uint64_t>& seeds,
                               const std::atomic<bool>* stop);
