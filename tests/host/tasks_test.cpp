@@ -61,13 +61,20 @@ TEST(CourseSetting, ParsesWaypointsAndNamesWhatIsWrong) {
                host::ConfigError);
 }
 
-TEST(WaypointTask, ArrivesAfterTheDwellInTurnAndIsDoneAtTheLast) {
-  const auto spec = course();
+// the course() task, begun at the origin 1.5 m up, in 30 s episodes
+class WaypointTask : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    session.duration_s = 30;
+    task.prepare(1);
+    task.begin(at({0, 0, 1.5}, 0));
+  }
+  const host::WaypointTaskSpec spec = course();
   hil::SessionSpec session;
-  session.duration_s = 30;
-  host::WaypointTask task(spec, session);
-  task.prepare(1);
-  task.begin(at({0, 0, 1.5}, 0));
+  host::WaypointTask task{spec, session};
+};
+
+TEST_F(WaypointTask, ArrivesAfterTheDwellInTurnAndIsDoneAtTheLast) {
   // the pilot sees the first waypoint no farther than lead_m away, along the way to it
   EXPECT_NEAR((task.target() - sim::Vec3(1, 0, 1.5)).norm(), 0, 1e-12);
   double t = 0;
@@ -96,13 +103,7 @@ TEST(WaypointTask, ArrivesAfterTheDwellInTurnAndIsDoneAtTheLast) {
   EXPECT_EQ(b.term_names.size(), 10u);
 }
 
-TEST(WaypointTask, AnUnfinishedCourseScoresItsArrivalsAndACrashFails) {
-  const auto spec = course();
-  hil::SessionSpec session;
-  session.duration_s = 30;
-  host::WaypointTask task(spec, session);
-  task.prepare(1);
-  task.begin(at({0, 0, 1.5}, 0));
+TEST_F(WaypointTask, AnUnfinishedCourseScoresItsArrivalsAndACrashFails) {
   double t = 0;
   hold(task, {2, 0, 1.5}, t, 0.6);
   sim::ContactEvents crash;
@@ -121,7 +122,7 @@ TEST(WaypointTask, AnUnfinishedCourseScoresItsArrivalsAndACrashFails) {
   EXPECT_LT(b.total, spec.arrival_reward);
 }
 
-TEST(WaypointTask, EachEpisodeSeedMovesTheCourseTheSameWay) {
+TEST(WaypointCourse, EachEpisodeSeedMovesTheCourseTheSameWay) {
   auto spec = course();
   spec.jitter_m = 0.3;
   hil::SessionSpec session;
@@ -201,30 +202,25 @@ TEST(TakeoffLandTask, ATouchdownBeforeTheDescentFailsAndAHardLandingIsNoSuccess)
   crashed.events.ground_touchdowns = 1;
   EXPECT_TRUE(task.score(crashed).crashed);
 
-  task.begin(at({0, 0, 0.1}, 0));
-  t = 0;
-  hold(task, spec.hover_m, t, 2);
-  hold(task, spec.hover_m, t, 10);
-  sim::ContactEvents hard;
-  hard.ground_touchdowns = 1;
-  hard.max_impact_speed_mps = 0.9;
-  hold(task, {0, 0, 0.1}, t, 0.01, true, hard);
-  hold(task, {0, 0, 0.1}, t, 0.01, false, hard);
-  hil::SessionResult r;
-  r.end = hil::SessionEnd::Completed;
-  r.events.ground_touchdowns = 1;
-  EXPECT_FALSE(task.score(r).succeeded);  // down and disarmed, but faster than 0.5 m/s
-
-  task.begin(at({0, 0, 0.1}, 0));
-  t = 0;
-  hold(task, spec.hover_m, t, 2);
-  hold(task, spec.hover_m, t, 10);
-  sim::ContactEvents soft;
-  soft.ground_touchdowns = 1;
-  soft.max_impact_speed_mps = 0.2;
-  hold(task, {0.8, 0, 0.1}, t, 0.01, true, soft);
-  hold(task, {0.8, 0, 0.1}, t, 0.01, false, soft);
-  EXPECT_FALSE(task.score(r).succeeded);  // gentle, but 0.8 m off the pad
+  // a whole flight that touches down at `where` at `speed`, then disarms
+  auto landing = [&](const sim::Vec3& where, double speed) {
+    task.begin(at({0, 0, 0.1}, 0));
+    double time = 0;
+    hold(task, spec.hover_m, time, 2);
+    hold(task, spec.hover_m, time, 10);
+    sim::ContactEvents down;
+    down.ground_touchdowns = 1;
+    down.max_impact_speed_mps = speed;
+    hold(task, where, time, 0.01, true, down);
+    hold(task, where, time, 0.01, false, down);
+    hil::SessionResult r;
+    r.end = hil::SessionEnd::Completed;
+    r.events.ground_touchdowns = 1;
+    return task.score(r).succeeded;
+  };
+  EXPECT_TRUE(landing({0.2, 0, 0.1}, 0.3));
+  EXPECT_FALSE(landing({0, 0, 0.1}, 0.9));  // down and disarmed, but faster than 0.5 m/s
+  EXPECT_FALSE(landing({0.8, 0, 0.1}, 0.2));  // gentle, but 0.8 m off the pad
 }
 
 // the baseline pilot flies both tasks on episodes with IMU noise and biases, gusts and a varied
