@@ -28,6 +28,7 @@ add_library(np_host_lib
   lib/src/tasks/waypoint_task.cpp
   lib/src/pilot_file.cpp
   lib/src/trainer.cpp
+  lib/src/run_directory.cpp
   lib/src/run_lock.cpp
   lib/src/training_setup.cpp
   lib/src/bench_physics.cpp)

@@ -219,7 +219,7 @@ TEST(TakeoffLandTask, ATouchdownBeforeTheDescentFailsAndAHardLandingIsNoSuccess)
     return task.score(r).succeeded;
   };
   EXPECT_TRUE(landing({0.2, 0, 0.1}, 0.3));
-  EXPECT_FALSE(landing({0, 0, 0.1}, 0.9));  // down and disarmed, but faster than 0.5 m/s
+  EXPECT_FALSE(landing({0, 0, 0.1}, 0.9));    // down and disarmed, but faster than 0.5 m/s
   EXPECT_FALSE(landing({0.8, 0, 0.1}, 0.2));  // gentle, but 0.8 m off the pad
 }
 

@@ -2,6 +2,7 @@
 // SIGKILL and resumed, the champion replayed by `fly`, and the refusals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "neatpilot/host/run_directory.hpp"
 #include "run_process.hpp"
 
 namespace {
@@ -325,6 +327,27 @@ TEST_F(TrainTest, RefusesWhatItCannotUse) {
   EXPECT_EQ(read(fs::path(dir) / "checkpoint.json"), "{\"format\": 3");
   r = nptest::runProcess({NEATPILOT_EXE, "fly", "--pilot", "genome:" + dir + "/nothing.json"});
   EXPECT_NE(r.exit_code, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// a row and its header come from one column table: the same number of columns, validation
+// columns empty without validation
+TEST(RunDirectory, RowsHaveTheirHeadersColumns) {
+  auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
+  host::GenerationRow row;
+  row.species_sizes = "30 10";
+  row.species_ages = "4 1";
+  const auto plain = host::RunDirectory::format(row);
+  EXPECT_EQ(commas(plain), commas(host::RunDirectory::generationsHeader()));
+  EXPECT_NE(plain.find(",,,30 10,4 1"), std::string::npos) << plain;
+  row.validated = true;
+  row.validation_hovered = 7;
+  EXPECT_NE(host::RunDirectory::format(row).find(",7,0,30 10"), std::string::npos);
+  EXPECT_EQ(commas(host::RunDirectory::format(host::TimingRow{3, 1.5, 2})),
+            commas(host::RunDirectory::timingHeader()));
 }
 
 }  // namespace

@@ -312,7 +312,7 @@ constexpr std::array kSettings{
     SettingSpec{"takeoff_land.descent_mps", T::Double, "0.3", 0.05, 5, "m/s",
                 "takeoff_land: how fast the target sinks during the descent"},
     SettingSpec{"takeoff_land.flight_time_reward", T::Double, "200", 0, 1e6, "",
-                "takeoff_land: for the share of the episode flown"},
+                "takeoff_land: for the share of the episode in the air (a finished landing: all)"},
     SettingSpec{"takeoff_land.hold_s", T::Double, "5", 0, 3600, "s",
                 "takeoff_land: time within arrival_radius_m of the hover point before the descent"},
     SettingSpec{"takeoff_land.landing_radius_m", T::Double, "0.5", 0.01, 100, "m",

@@ -16,6 +16,7 @@
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/generation_scoring.hpp"
 #include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/run_directory.hpp"
 #include "neatpilot/host/run_lock.hpp"
 #include "neatpilot/host/telemetry_csv.hpp"
 #include "neatpilot/neat/evolve.hpp"
@@ -29,12 +30,6 @@ using clock_type = std::chrono::steady_clock;
 
 constexpr const char* kCheckpointFormat = "neatpilot-checkpoint";
 constexpr int kCheckpointVersion = 1;
-constexpr const char* kGenerationsHeader =
-    "generation,best_fitness,mean_fitness,median_fitness,completed,hovering,crashes,"
-    "boundary_exits,deflection_events,alignment_events,mean_complexity,best_complexity,species,"
-    "compatibility_threshold,evaluations,validation_fitness,validation_hovered,"
-    "validation_completed,species_sizes,species_ages";
-constexpr const char* kTimingHeader = "generation,wall_s,episodes_per_s";
 
 std::string readText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -44,31 +39,8 @@ std::string readText(const fs::path& p) {
   return ss.str();
 }
 
-void appendLine(const fs::path& p, const std::string& line) {
-  std::ofstream out(p, std::ios::app | std::ios::binary);
-  out << line << "\n";
-  out.flush();
-  if (!out) throw std::runtime_error("cannot write " + p.string());
-}
-
-// keeps the header and the rows of the first `done` generations (a resumed run rewrites the
-// rest); rows count generations from 1
-void truncateCsv(const fs::path& p, int done, const char* header) {
-  std::string kept = std::string(header) + "\n";
-  if (fs::exists(p)) {
-    std::istringstream in(readText(p));
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      if (std::stoi(line.substr(0, line.find(','))) <= done) kept += line + "\n";
-    }
-  }
-  writeFileAtomically(p.string(), kept);
-}
-
 // every species' member count and age in generations, largest first, space-separated
-std::string speciesColumns(const neat::Population& pop) {
+void speciesColumns(const neat::Population& pop, GenerationRow& row) {
   std::vector<std::pair<std::size_t, int>> size_age;
   for (const auto& sp : pop.species()) {
     size_age.emplace_back(sp.members.size(), pop.generation() - sp.created);
@@ -80,7 +52,8 @@ std::string speciesColumns(const neat::Population& pop) {
     sizes += (sizes.empty() ? "" : " ") + std::to_string(n);
     ages += (ages.empty() ? "" : " ") + std::to_string(age);
   }
-  return sizes + "," + ages;
+  row.species_sizes = sizes;
+  row.species_ages = ages;
 }
 
 // One generation's episodes on the runners: the task neat::evolve() runs
@@ -107,12 +80,6 @@ class EpisodeEvaluator final : public neat::Evaluator {
   const TrainingSetup& setup_;
   const std::atomic<bool>* stop_;
 };
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
 
 struct Champion {
   bool present = false;
@@ -204,10 +171,9 @@ Config runConfig(const std::string& dir) {
 TrainResult train(const Config& given, const TrainOptions& o) {
   const auto wall_start = clock_type::now();
   const fs::path dir(o.out_dir);
-  const fs::path checkpoint_path = dir / "checkpoint.json";
-  const fs::path generations_csv = dir / "generations.csv";
-  const fs::path timing_csv = dir / "timing.csv";
-  const fs::path champion_path = dir / "champion.json";
+  const RunDirectory run(dir);
+  const fs::path checkpoint_path = run.checkpoint();
+  const fs::path champion_path = run.champion();
   const Config config = o.resume ? runConfig(o.out_dir) : given;
   const std::string config_ini = config.toIni();
   const TrainingSetup setup = trainingSetupFrom(config, config.getString("train.fc"));
@@ -236,23 +202,21 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     pop = std::make_unique<neat::Population>(setup.neat, std::move(cp.population));
     champion = std::move(cp.champion);
     evaluations = cp.evaluations;
-    truncateCsv(generations_csv, pop->generation(), kGenerationsHeader);
-    truncateCsv(timing_csv, pop->generation(), kTimingHeader);
+    run.keepCsvRows(pop->generation());
   } else {
     if (fs::exists(checkpoint_path)) {
       throw UsageError(o.out_dir + " already holds a run; continue it with --resume " + o.out_dir +
                        " or choose another --out");
     }
-    writeFileAtomically((dir / "config.ini").string(), config_ini);
-    writeFileAtomically(generations_csv.string(), std::string(kGenerationsHeader) + "\n");
-    writeFileAtomically(timing_csv.string(), std::string(kTimingHeader) + "\n");
+    writeFileAtomically(run.config().string(), config_ini);
+    run.startCsvFiles();
     pop = std::make_unique<neat::Population>(setup.neat, setup.seed);
     std::string seeds = "index,seed\n";
     const auto held_out = validationEpisodeSeeds(setup);
     for (std::size_t i = 0; i < held_out.size(); ++i) {
       seeds += std::to_string(i) + "," + std::to_string(held_out[i]) + "\n";
     }
-    writeFileAtomically((dir / "validation_seeds.csv").string(), seeds);
+    writeFileAtomically(run.validationSeeds().string(), seeds);
     writeCheckpoint(checkpoint_path, *pop, champion, evaluations, config_ini);
   }
 
@@ -280,8 +244,8 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     r.alignment_events = scores.alignment_events;
     evaluations += scores.episodes;
 
+    GenerationRow row;
     // held-out validation of the generation's best: the champion is the best there
-    std::string validation_columns = ",,";
     ValidationResult validated;
     if (!validation_seeds.empty()) {
       validated = validateBest(runners, setup, genomes, validation_seeds, o.stop);
@@ -290,9 +254,10 @@ TrainResult train(const Config& given, const TrainOptions& o) {
         return false;
       }
       evaluations += validated.episodes;
-      const auto& v = validated.score;
-      validation_columns =
-          num(v.fitness) + "," + std::to_string(v.hovered) + "," + std::to_string(v.completed);
+      row.validated = true;
+      row.validation_fitness = validated.score.fitness;
+      row.validation_hovered = validated.score.hovered;
+      row.validation_completed = validated.score.completed;
     }
     const auto& best_validated = validated.best;
     const auto& best_score = validated.score;
@@ -321,18 +286,25 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     wall_sum += r.wall_s;
     ++timed;
     r.eta_s = wall_sum / timed * (total - gen - 1);
-    appendLine(generations_csv,
-               std::to_string(number) + "," + num(st.best_fitness) + "," + num(st.mean_fitness) +
-                   "," + num(st.median_fitness) + "," + std::to_string(r.completed) + "," +
-                   std::to_string(r.hovering) + "," + std::to_string(r.crashes) + "," +
-                   std::to_string(r.boundary_exits) + "," + std::to_string(r.deflection_events) +
-                   "," + std::to_string(r.alignment_events) + "," + num(st.mean_complexity) + "," +
-                   std::to_string(st.best_complexity) + "," + std::to_string(st.species) + "," +
-                   num(st.compatibility_threshold) + "," + std::to_string(evaluations) + "," +
-                   validation_columns + "," + speciesColumns(population));
-    appendLine(timing_csv,
-               std::to_string(number) + "," + num(r.wall_s) + "," +
-                   num(r.wall_s > 0 ? static_cast<double>(scores.episodes) / r.wall_s : 0.0));
+    row.generation = number;
+    row.best_fitness = st.best_fitness;
+    row.mean_fitness = st.mean_fitness;
+    row.median_fitness = st.median_fitness;
+    row.completed = r.completed;
+    row.hovering = r.hovering;
+    row.crashes = r.crashes;
+    row.boundary_exits = r.boundary_exits;
+    row.deflection_events = r.deflection_events;
+    row.alignment_events = r.alignment_events;
+    row.mean_complexity = st.mean_complexity;
+    row.best_complexity = st.best_complexity;
+    row.species = st.species;
+    row.compatibility_threshold = st.compatibility_threshold;
+    row.evaluations = evaluations;
+    speciesColumns(population, row);
+    run.append(row);
+    run.append(TimingRow{number, r.wall_s,
+                         r.wall_s > 0 ? static_cast<double>(scores.episodes) / r.wall_s : 0.0});
     result.last_hovering = r.hovering;
     if (o.on_generation) o.on_generation(r);
     return true;
@@ -356,8 +328,8 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   if (!result.interrupted && champion.present) {
     // the champion's own episode again, recorded (the first of its generation's training
     // episodes), through a temporary so that a full disk leaves no half file
-    const auto telemetry_path = dir / "champion_telemetry.csv";
-    const auto telemetry_tmp = dir / "champion_telemetry.csv.tmp";
+    const auto telemetry_path = run.championTelemetry();
+    const auto telemetry_tmp = fs::path(telemetry_path.string() + ".tmp");
     TelemetryCsv telemetry(telemetry_tmp.string());
     const auto replay = runners.runner(0).fly(champion.pilot.genome, champion.pilot.episode_seed,
                                               &telemetry, o.stop);
@@ -391,7 +363,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
                                  {"replay_mean_distance_m", replay.fitness.mean_distance_m},
                                  {"replay_max_distance_m", replay.fitness.max_distance_m},
                                  {"terms", terms}};
-    writeFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+    writeFileAtomically(run.summary().string(), summary.dump(2) + "\n");
   }
   result.wall_s = std::chrono::duration<double>(clock_type::now() - wall_start).count();
   return result;

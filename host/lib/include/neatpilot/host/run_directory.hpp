@@ -1,0 +1,66 @@
+// A training run's directory: where each file lives, and the two CSV files written a row per
+// generation. Each CSV's columns are one table of (name, value) so that its header and its rows
+// come from the same place. See README, "Run directory".
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace host {
+
+/// One row of generations.csv.
+struct GenerationRow {
+  int generation = 0;  // from 1
+  double best_fitness = 0, mean_fitness = 0, median_fitness = 0;
+  int completed = 0, hovering = 0;  // genomes that completed / succeeded in every episode
+  int crashes = 0, boundary_exits = 0, deflection_events = 0, alignment_events = 0;  // episodes
+  double mean_complexity = 0;
+  int best_complexity = 0, species = 0;
+  double compatibility_threshold = 0;
+  std::int64_t evaluations = 0;  // episodes flown so far
+  bool validated = false;        // the validation columns are empty without it
+  double validation_fitness = 0;
+  int validation_hovered = 0, validation_completed = 0;
+  std::string species_sizes, species_ages;  // space-separated, largest species first
+};
+
+/// One row of timing.csv (kept apart so that generations.csv does not depend on the machine).
+struct TimingRow {
+  int generation = 0;
+  double wall_s = 0;
+  double episodes_per_s = 0;
+};
+
+class RunDirectory {
+ public:
+  explicit RunDirectory(const std::filesystem::path& dir) : dir_(dir) {}
+
+  const std::filesystem::path& path() const { return dir_; }
+  std::filesystem::path config() const { return dir_ / "config.ini"; }
+  std::filesystem::path checkpoint() const { return dir_ / "checkpoint.json"; }
+  std::filesystem::path champion() const { return dir_ / "champion.json"; }
+  std::filesystem::path championTelemetry() const { return dir_ / "champion_telemetry.csv"; }
+  std::filesystem::path summary() const { return dir_ / "summary.json"; }
+  std::filesystem::path validationSeeds() const { return dir_ / "validation_seeds.csv"; }
+  std::filesystem::path generations() const { return dir_ / "generations.csv"; }
+  std::filesystem::path timing() const { return dir_ / "timing.csv"; }
+
+  /// A new run: both CSV files with their headers only.
+  void startCsvFiles() const;
+  /// A resumed run: both CSV files keep their header and the rows of the first `done`
+  /// generations; the rest are flown again.
+  void keepCsvRows(int done) const;
+  void append(const GenerationRow& row) const;
+  void append(const TimingRow& row) const;
+
+  static std::string generationsHeader();
+  static std::string timingHeader();
+  static std::string format(const GenerationRow& row);
+  static std::string format(const TimingRow& row);
+
+ private:
+  std::filesystem::path dir_;
+};
+
+}  // namespace host
