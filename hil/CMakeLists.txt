@@ -4,7 +4,6 @@ add_library(np_hil
   src/baseline_pilot.cpp
   src/betaflight_sitl_backend.cpp
   src/fc_config.cpp
-  src/fc_steps.cpp
   src/flight_core.cpp
   src/flight_math.cpp
   src/inav_hitl_backend.cpp
