@@ -17,6 +17,14 @@ constexpr int kVersion = 1;
 
 }  // namespace
 
+std::string readFileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   // a failed write (a full disk) leaves the old file as it was and no temporary behind

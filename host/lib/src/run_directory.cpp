@@ -78,14 +78,6 @@ std::string rowOf(const Column<Row> (&columns)[N], const Row& row) {
   return line;
 }
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + p.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 void appendLine(const fs::path& p, const std::string& line) {
   std::ofstream out(p, std::ios::app | std::ios::binary);
   out << line << "\n";
@@ -97,7 +89,7 @@ void appendLine(const fs::path& p, const std::string& line) {
 void keepRows(const fs::path& p, int done, const std::string& head) {
   std::string kept = head + "\n";
   if (fs::exists(p)) {
-    std::istringstream in(readText(p));
+    std::istringstream in(readFileText(p.string()));
     std::string line;
     std::getline(in, line);
     while (std::getline(in, line)) {

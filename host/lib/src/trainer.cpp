@@ -31,14 +31,6 @@ using clock_type = std::chrono::steady_clock;
 constexpr const char* kCheckpointFormat = "neatpilot-checkpoint";
 constexpr int kCheckpointVersion = 1;
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + p.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // every species' member count and age in generations, largest first, space-separated
 void speciesColumns(const neat::Population& pop, GenerationRow& row) {
   std::vector<std::pair<std::size_t, int>> size_age;
@@ -118,7 +110,7 @@ Checkpoint readCheckpoint(const fs::path& p, const PilotIo& io) {
   const std::string where = p.string();
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(readText(p));
+    j = nlohmann::json::parse(readFileText(p.string()));
   } catch (const nlohmann::json::parse_error& e) {
     throw neat::FormatError(where + ": not JSON (" + e.what() + ")");
   }

@@ -41,5 +41,7 @@ PilotFile readPilotFile(const std::string& path);
 /// Writes text to path through a temporary file and a rename, so a reader (or a resumed run)
 /// never sees half a file.
 void writeFileAtomically(const std::string& path, const std::string& text);
+/// The whole file as bytes; std::runtime_error naming it when it cannot be read.
+std::string readFileText(const std::string& path);
 
 }  // namespace host
