@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -17,9 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// the keys passed as literals to Config's getters anywhere in host/
+// the keys passed as literals to Config's getters anywhere in host/ (a plain scan: gcc 12 warns
+// inside std::regex in the sanitizer build)
 std::set<std::string> keysReadBySources() {
-  const std::regex get(R"re(get(Double|Int|Bool|String)\("([a-z_0-9]+\.[a-z_0-9]+)"\))re");
   std::set<std::string> keys;
   for (const auto& e : fs::recursive_directory_iterator(fs::path(NEATPILOT_SOURCE_DIR) / "host")) {
     if (e.path().extension() != ".cpp" && e.path().extension() != ".hpp") continue;
@@ -27,8 +26,17 @@ std::set<std::string> keysReadBySources() {
     std::stringstream text;
     text << in.rdbuf();
     const std::string s = text.str();
-    for (std::sregex_iterator m(s.begin(), s.end(), get), end; m != end; ++m) {
-      keys.insert((*m)[2].str());
+    for (const char* getter : {"getDouble(\"", "getInt(\"", "getBool(\"", "getString(\""}) {
+      const std::string g = getter;
+      for (auto at = s.find(g); at != std::string::npos; at = s.find(g, at + 1)) {
+        const auto begin = at + g.size();
+        const auto end = s.find("\")", begin);
+        if (end == std::string::npos) continue;
+        const std::string key = s.substr(begin, end - begin);
+        if (key.find('.') != std::string::npos && key.find('"') == std::string::npos) {
+          keys.insert(key);
+        }
+      }
     }
   }
   return keys;

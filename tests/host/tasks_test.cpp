@@ -55,6 +55,9 @@ TEST(CourseSetting, ParsesWaypointsAndNamesWhatIsWrong) {
       host::taskSpecFrom(host::Config::load({}, {"task.kind=waypoints", "waypoints.course=1 2"})),
       host::ConfigError);
   EXPECT_THROW(host::taskSpecFrom(host::Config::load({}, {"task.kind=orbit"})), host::ConfigError);
+  const host::WaypointTaskSpec no_course;
+  const hil::SessionSpec session;
+  EXPECT_THROW(host::WaypointTask(no_course, session), std::invalid_argument);
   // a landing task starts on the ground
   EXPECT_THROW(host::episodeConditionsFrom(
                    host::Config::load({}, {"task.kind=takeoff_land", "scenario.start_z_m=1.5"})),

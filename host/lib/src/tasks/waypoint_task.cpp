@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
 #include "neatpilot/host/settings_binding.hpp"
 
 #include "neatpilot/sim/rng.hpp"
@@ -96,6 +97,7 @@ WaypointTaskSpec waypointTaskSpecFrom(const Config& c) {
 
 WaypointTask::WaypointTask(const WaypointTaskSpec& spec, const hil::SessionSpec& session)
     : spec_(spec), session_(session), count_(std::min(spec.course.size(), kMaxWaypoints)) {
+  if (count_ == 0) throw std::invalid_argument("a waypoint course needs a waypoint");
   std::copy_n(spec.course.begin(), count_, course_.begin());
 }
 

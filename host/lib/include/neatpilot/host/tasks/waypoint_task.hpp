@@ -52,6 +52,7 @@ inline constexpr std::array<std::string_view, 10> kWaypointFitnessTermNames{
 
 class WaypointTask final : public EpisodeTask {
  public:
+  /// std::invalid_argument for a course without waypoints.
   WaypointTask(const WaypointTaskSpec& spec, const hil::SessionSpec& session);
   void prepare(std::uint64_t episode_seed) override;
   void begin(const sim::SimState& start) override;
