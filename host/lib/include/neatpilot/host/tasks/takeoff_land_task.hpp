@@ -10,14 +10,16 @@
 // nothing to act on until one happens to: the spool_up term measures how near the rotors came to
 // lifting the quad while it rested (their thrust over its weight, at most 1; 1 once taken off).
 //
-// Terms (TA episode length, TF time in the air after taking off, a finished landing counting as
-// flown to the end; P the integral of max(0, 1 - d / proximity_scale) to the moving target, 1 after
-// the finish; v the touchdown speed):
-//   flight_time  TF / TA * flight_time_reward     stages     climbed, held (its share so far),
-//   proximity    P / TA * proximity_reward                   touched down, disarmed: stage_reward
-//   each spool_up     thrust / weight on the ground * spool_up_reward touchdown    down * max(0, 1
-//   - v / touchdown_speed_scale_mps) * touchdown_reward level        (1 - tilt / limit) * TF / TA *
-//   level_reward crash, boundary, deflection, alignment: the penalties of [fitness]
+// Terms (TA episode length; TF time in the air after taking off, a finished landing counting
+// as flown to the end; P the integral of max(0, 1 - d / proximity_scale) to the moving target,
+// 1 after the finish; v the touchdown speed):
+// - flight_time: TF / TA * flight_time_reward
+// - proximity: P / TA * proximity_reward
+// - stages: stage_reward each for climbed, held (its share so far), touched down, disarmed
+// - touchdown: down * max(0, 1 - v / touchdown_speed_scale_mps) * touchdown_reward
+// - level: (1 - tilt / limit) * TF / TA * level_reward
+// - spool_up: thrust / weight while resting (1 once taken off) * spool_up_reward
+// - crash, boundary, deflection, alignment: the penalties of [fitness]
 #pragma once
 
 #include <array>

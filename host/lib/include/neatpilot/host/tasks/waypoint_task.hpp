@@ -4,16 +4,17 @@
 // learn one course by heart. The pilot steers to the active waypoint, seen no farther than
 // lead_m away: the target offset it reads stays in the range a hover pilot knows.
 //
-// Terms (TA episode length, TF time flown, a finished course counting as flown to the end; N
-// waypoints, A arrivals; P the integral of max(0, 1 - d / proximity_scale) to the active
-// waypoint, 1 after the finish; E the mean distance from the segment between the previous and
-// the active waypoint):
-//   flight_time  TF / TA * flight_time_reward        level       (1 - tilt / limit) * TF / TA *
-//   level_reward arrivals     A / N * arrival_reward              crash       -crash_penalty
-//   (fitness.) course_time  finished * (1 - T_finish / TA) * course_time_reward proximity    P / TA
-//   * proximity_reward           boundary    -boundary_penalty (fitness.) path_error   -min(1, E /
-//   path_error_scale_m) * path_error_penalty deflection, alignment: -events *
-//   fitness.deflection_penalty / alignment_penalty
+// Terms (TA episode length; TF time flown, a finished course counting as flown to the end;
+// N waypoints, A arrivals; P the integral of max(0, 1 - d / proximity_scale) to the active
+// waypoint, 1 after the finish; E the mean distance from the leg between the previous and the
+// active waypoint):
+// - flight_time: TF / TA * flight_time_reward
+// - arrivals: A / N * arrival_reward
+// - course_time: finished * (1 - T_finish / TA) * course_time_reward
+// - proximity: P / TA * proximity_reward
+// - path_error: -min(1, E / path_error_scale_m) * path_error_penalty
+// - level: (1 - tilt / limit) * TF / TA * level_reward
+// - crash, boundary, deflection, alignment: the penalties of [fitness]
 #pragma once
 
 #include <array>
