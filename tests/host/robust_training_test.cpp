@@ -4,10 +4,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <set>
 #include <stdexcept>
-#include <thread>
 
 #include "neatpilot/host/generation_scoring.hpp"
 #include "neatpilot/neat/population.hpp"
@@ -99,22 +99,29 @@ TEST(EvaluatorPool, RunsEveryJobOnceBatchAfterBatchAndPassesOnAnError) {
   const auto setup = smallSetup();
   host::EvaluatorPool pool(setup, 3);
   ASSERT_EQ(pool.size(), 3u);
-  std::mutex m;
-  std::set<std::size_t> workers;
   for (int batch = 0; batch < 20; ++batch) {
     std::vector<std::atomic<int>> runs(200);
-    pool.run(runs.size(), [&](std::size_t w, std::size_t job) {
-      ++runs[job];
-      // long enough that every worker takes some jobs
-      std::this_thread::sleep_for(std::chrono::microseconds(50));
-      const std::lock_guard lock(m);
-      workers.insert(w);
-    });
+    pool.run(runs.size(), [&](std::size_t, std::size_t job) { ++runs[job]; });
     for (const auto& r : runs) {
       ASSERT_EQ(r.load(), 1) << "batch " << batch;
     }
   }
-  EXPECT_EQ(workers.size(), 3u);  // every worker took jobs
+  // every worker takes part: each one's first job waits until all three are in one, so no
+  // worker can take the others' share, however busy the machine (a minute's limit, not a race)
+  std::mutex m;
+  std::condition_variable all_in;
+  std::set<std::size_t> workers;
+  bool waited_too_long = false;
+  pool.run(30, [&](std::size_t w, std::size_t) {
+    std::unique_lock lock(m);
+    if (!workers.insert(w).second) return;
+    all_in.notify_all();
+    if (!all_in.wait_for(lock, std::chrono::minutes(1), [&] { return workers.size() == 3; })) {
+      waited_too_long = true;
+    }
+  });
+  EXPECT_EQ(workers.size(), 3u);
+  EXPECT_FALSE(waited_too_long);
   EXPECT_THROW(pool.run(50,
                         [](std::size_t, std::size_t job) {
                           if (job == 7) throw std::runtime_error("job 7");
