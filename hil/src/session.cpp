@@ -280,8 +280,8 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, Task&
       telemetry->record({n.time_s, n.position_m, n.velocity_mps, e.roll_rad * kRadToDeg,
                          e.pitch_rad * kRadToDeg, e.yaw_rad * kRadToDeg, n.angular_velocity_radps,
                          n.imu.sample.specific_force_mps2, n.imu.sample.gyro_radps, sticks, aux1,
-                         out.motors, out.armed, out.mode, fc_roll_deg, fc_pitch_deg,
-                         fc_altitude_m});
+                         out.motors, out.armed, out.mode, fc_roll_deg, fc_pitch_deg, fc_altitude_m,
+                         task.target()});
     }
     if (failed) {
       result.end = SessionEnd::Crashed;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -77,23 +78,25 @@ TEST_F(TrainTest, OneAndTwoThreadsGiveByteIdenticalRuns) {
   EXPECT_NE(ra.out.find("(generation " + std::to_string(champion["generation"].get<int>()) + ")"),
             std::string::npos)
       << ra.out;
-  // every row lists its species' sizes (adding up to the population) and ages, as many as the
-  // species column counts
+  // every row lists its species' sizes (adding up to the population), ages and distinct ids, as
+  // many as the species column counts
   {
     std::istringstream rows(csv);
     std::string line;
     std::getline(rows, line);
-    EXPECT_TRUE(
-        line.ends_with(",species,compatibility_threshold,evaluations,validation_fitness,"
-                       "validation_hovered,validation_completed,species_sizes,species_ages"))
+    EXPECT_TRUE(line.ends_with(
+        ",species,compatibility_threshold,evaluations,validation_fitness,"
+        "validation_hovered,validation_completed,species_sizes,species_ages,species_ids"))
         << line;
     while (std::getline(rows, line)) {
       std::vector<std::string> cells;
       std::stringstream ss(line);
       for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
-      ASSERT_EQ(cells.size(), 20u) << line;
-      std::istringstream sizes(cells[18]), ages(cells[19]);
+      ASSERT_EQ(cells.size(), 21u) << line;
+      std::istringstream sizes(cells[18]), ages(cells[19]), ids(cells[20]);
       int total = 0, count = 0, ages_seen = 0;
+      std::set<int> distinct_ids;
+      for (int id = 0; ids >> id;) distinct_ids.insert(id);
       for (int n = 0; sizes >> n;) {
         total += n;
         ++count;
@@ -105,6 +108,7 @@ TEST_F(TrainTest, OneAndTwoThreadsGiveByteIdenticalRuns) {
       EXPECT_EQ(total, 12) << line;  // population_size in small.ini
       EXPECT_EQ(count, std::stoi(cells[12])) << line;
       EXPECT_EQ(ages_seen, count) << line;
+      EXPECT_EQ(static_cast<int>(distinct_ids.size()), count) << line;
     }
   }
   for (const char* f :
@@ -340,9 +344,10 @@ TEST(RunDirectory, RowsHaveTheirHeadersColumns) {
   host::GenerationRow row;
   row.species_sizes = "30 10";
   row.species_ages = "4 1";
+  row.species_ids = "2 5";
   const auto plain = host::RunDirectory::format(row);
   EXPECT_EQ(commas(plain), commas(host::RunDirectory::generationsHeader()));
-  EXPECT_NE(plain.find(",,,30 10,4 1"), std::string::npos) << plain;
+  EXPECT_NE(plain.find(",,,30 10,4 1,2 5"), std::string::npos) << plain;
   row.validated = true;
   row.validation_hovered = 7;
   EXPECT_NE(host::RunDirectory::format(row).find(",7,0,30 10"), std::string::npos);

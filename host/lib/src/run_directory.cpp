@@ -56,6 +56,7 @@ constexpr Column<GenerationRow> kGenerationColumns[] = {
      }},
     {"species_sizes", [](const GenerationRow& r) { return r.species_sizes; }},
     {"species_ages", [](const GenerationRow& r) { return r.species_ages; }},
+    {"species_ids", [](const GenerationRow& r) { return r.species_ids; }},
 };
 
 constexpr Column<TimingRow> kTimingColumns[] = {

@@ -31,21 +31,29 @@ using clock_type = std::chrono::steady_clock;
 constexpr const char* kCheckpointFormat = "neatpilot-checkpoint";
 constexpr int kCheckpointVersion = 1;
 
-// every species' member count and age in generations, largest first, space-separated
+// every species' member count, age in generations and id, largest first, space-separated
 void speciesColumns(const neat::Population& pop, GenerationRow& row) {
-  std::vector<std::pair<std::size_t, int>> size_age;
+  struct SpeciesCount {
+    std::size_t size;
+    int age;
+    std::int64_t id;
+  };
+  std::vector<SpeciesCount> counts;
   for (const auto& sp : pop.species()) {
-    size_age.emplace_back(sp.members.size(), pop.generation() - sp.created);
+    counts.push_back({sp.members.size(), pop.generation() - sp.created, sp.id});
   }
-  std::stable_sort(size_age.begin(), size_age.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::string sizes, ages;
-  for (const auto& [n, age] : size_age) {
-    sizes += (sizes.empty() ? "" : " ") + std::to_string(n);
-    ages += (ages.empty() ? "" : " ") + std::to_string(age);
+  std::stable_sort(counts.begin(), counts.end(),
+                   [](const auto& a, const auto& b) { return a.size > b.size; });
+  std::string sizes, ages, ids;
+  for (const auto& c : counts) {
+    const char* sep = sizes.empty() ? "" : " ";
+    sizes += sep + std::to_string(c.size);
+    ages += sep + std::to_string(c.age);
+    ids += sep + std::to_string(c.id);
   }
   row.species_sizes = sizes;
   row.species_ages = ages;
+  row.species_ids = ids;
 }
 
 // One generation's episodes on the runners: the task neat::evolve() runs

@@ -51,6 +51,7 @@ struct TelemetryRow {
   FcMode mode;
   // the FC's own estimates as it last reported them; NaN while it has reported none
   double fc_roll_deg, fc_pitch_deg, fc_altitude_m;
+  sim::Vec3 target_m;  // where the task steered the pilot at this step
 };
 
 class TelemetrySink {

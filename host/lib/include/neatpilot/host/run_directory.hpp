@@ -22,7 +22,8 @@ struct GenerationRow {
   bool validated = false;        // the validation columns are empty without it
   double validation_fitness = 0;
   int validation_hovered = 0, validation_completed = 0;
-  std::string species_sizes, species_ages;  // space-separated, largest species first
+  // space-separated, largest species first; the ids let a reader follow a species over time
+  std::string species_sizes, species_ages, species_ids;
 };
 
 /// One row of timing.csv (kept apart so that generations.csv does not depend on the machine).
