@@ -31,12 +31,15 @@ add_library(np_host_lib
   lib/src/run_directory.cpp
   lib/src/run_lock.cpp
   lib/src/training_setup.cpp
-  lib/src/bench_physics.cpp)
+  lib/src/bench_physics.cpp
+  lib/src/champion_flight.cpp)
 target_include_directories(np_host_lib PUBLIC lib/include)
 target_link_libraries(np_host_lib
   PUBLIC np_neat np_fwexport np_sim np_hil np_msp np_msp_serial nlohmann_json::nlohmann_json spdlog::spdlog
          Threads::Threads
   PRIVATE np_warnings)
+
+add_subdirectory(report)
 
 add_executable(neatpilot
   app/main.cpp
@@ -51,7 +54,9 @@ add_executable(neatpilot
   app/cmd_train.cpp
   app/cmd_vfc.cpp
   app/interrupt.cpp
-  app/cmd_ports.cpp)
-target_link_libraries(neatpilot PRIVATE np_host_lib np_fwexport Boost::program_options np_warnings)
+  app/cmd_ports.cpp
+  app/cmd_report.cpp
+  app/cmd_serve.cpp)
+target_link_libraries(neatpilot PRIVATE np_host_lib np_report np_fwexport Boost::program_options np_warnings)
 set_target_properties(neatpilot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS neatpilot RUNTIME DESTINATION bin)

@@ -65,6 +65,15 @@ if(NEATPILOT_TESTS)
   target_compile_definitions(test_host PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
                                                NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_host neatpilot)
+  np_add_test(test_report SOURCES host/report_test.cpp LIBS np_report PkgConfig::HTTPLIB)
+  # the page in headless Chromium (skipped, exit 77, where there is none); it writes the README's
+  # screenshots to build/<preset>/report_page/screenshots
+  add_test(NAME ReportPage.InChromium
+    COMMAND ${NP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_page_test.cjs
+            --neatpilot $<TARGET_FILE:neatpilot> --source ${PROJECT_SOURCE_DIR}
+            --work ${CMAKE_BINARY_DIR}/report_page)
+  set_tests_properties(ReportPage.InChromium PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
   # real firmware peers (skip unless NEATPILOT_BETAFLIGHT_SITL / NEATPILOT_INAV_SITL name the
   # binaries); both SITLs listen on TCP 5760/5761, so their tests never run at the same time
   add_executable(test_sitl host/betaflight_sitl_test.cpp host/inav_sitl_test.cpp)

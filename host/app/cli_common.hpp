@@ -47,5 +47,7 @@ int runTrain(int argc, char** argv);
 int runExport(int argc, char** argv);
 int runVfc(int argc, char** argv);
 int runEvaluate(int argc, char** argv);
+int runReport(int argc, char** argv);
+int runServe(int argc, char** argv);
 
 }  // namespace cli

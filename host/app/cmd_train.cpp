@@ -2,13 +2,16 @@
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "cli_common.hpp"
 #include "interrupt.hpp"
+#include "live_report.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/trainer.hpp"
+#include "report_options.hpp"
 
 namespace cli {
 namespace {
@@ -25,10 +28,12 @@ std::string minutesSeconds(double s) {
 int runTrain(int argc, char** argv) {
   CommonOptions common;
   std::string out, resume, fc;
-  int threads = 0, generations = 0;
+  int threads = 0, generations = 0, serve = -1;
   std::int64_t seed = -1;
+  report::ReportSources report_sources;
   po::options_description desc("train options");
   addCommonOptions(desc, common);
+  addReportOptions(desc, report_sources);
   desc.add_options()("out", po::value(&out), "run directory to create")(
       "resume", po::value(&resume), "continue the run in this directory from its checkpoint")(
       "seed", po::value(&seed), "run seed (train.seed): decides the whole run")(
@@ -36,19 +41,27 @@ int runTrain(int argc, char** argv) {
       "worker threads (default: all cores); results do not depend on it")(
       "generations", po::value(&generations),
       "generations in total (train.generations); with --resume it may extend the run")(
-      "fc", po::value(&fc), "FC backend of every episode (train.fc, default loopback)");
+      "fc", po::value(&fc), "FC backend of every episode (train.fc, default loopback)")(
+      "serve", po::value(&serve),
+      "serve the live report page on 127.0.0.1:PORT while training (0: any free port)");
   const auto vm = parse(argc, argv, desc);
   if (common.help) {
     printHelp(
         "usage: neatpilot train --config configs/experiments/FILE.ini --out DIR [--seed N] "
         "[--threads N] [--generations N]\n"
-        "       neatpilot train --resume DIR [--threads N] [--generations N]",
+        "       neatpilot train --resume DIR [--threads N] [--generations N]\n"
+        "  --serve PORT: watch it at http://127.0.0.1:PORT/ (the champion replayed in 3-D)",
         desc);
     return 0;
   }
   requireGiven(vm, "seed", seed >= 0, "0 or more");
   requireGiven(vm, "threads", threads >= 1, "at least 1");
   requireGiven(vm, "generations", generations >= 1, "at least 1");
+  requireGiven(vm, "serve", serve >= 0 && serve <= 65535, "0 .. 65535");
+  checkReportOptions(vm, report_sources);
+  if (serve < 0 && (vm.count("telemetry") || vm.count("title"))) {
+    throw host::UsageError("--telemetry and --title belong to --serve");
+  }
   if (out.empty() == resume.empty()) {
     throw host::UsageError("give either --out DIR (a new run) or --resume DIR");
   }
@@ -89,6 +102,14 @@ int runTrain(int argc, char** argv) {
                  minutesSeconds(r.eta_s).c_str());
   };
   spdlog::info("train: {} with {} threads{}", o.out_dir, o.threads, o.resume ? " (resuming)" : "");
+  std::unique_ptr<LiveReport> live;
+  if (serve >= 0) {
+    report::LiveServerOptions live_options;
+    live_options.port = serve;
+    live_options.sources = report_sources;
+    live_options.sources.run_dirs = {o.out_dir};
+    live = std::make_unique<LiveReport>(live_options, o.stop);
+  }
   const auto r = host::train(config, o);
   const nlohmann::json j{{"dir", o.out_dir},
                          {"interrupted", r.interrupted},

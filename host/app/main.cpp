@@ -33,6 +33,9 @@ constexpr Subcommand kSubcommands[] = {
      "run the virtual FC as an MSP device: --pty prints its path, --tcp PORT listens"},
     {"ports", cli::runPorts, "list serial ports, optionally probe each for an MSP FC"},
     {"bench", cli::runBench, "measure throughput and print JSON"},
+    {"report", cli::runReport,
+     "write one HTML page of run directories: figures, network, flight, 3-D replay"},
+    {"serve", cli::runServe, "serve the report page on 127.0.0.1, following runs as they train"},
     {"dump-config", cli::runDumpConfig,
      "print the effective configuration as INI, with every key documented"},
 };

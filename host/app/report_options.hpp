@@ -1,0 +1,24 @@
+// The options `report`, `serve` and `train --serve` share: which flights the page holds and how
+// finely.
+#pragma once
+
+#include "cli_common.hpp"
+#include "neatpilot/report/report_data.hpp"
+
+namespace cli {
+
+inline void addReportOptions(po::options_description& desc, report::ReportSources& s) {
+  desc.add_options()("telemetry", po::value(&s.telemetry_files)->composing(),
+                     "a telemetry CSV (fly --telemetry) to replay besides the champions' "
+                     "(repeatable)")(
+      "telemetry-hz", po::value(&s.telemetry_hz)->default_value(50),
+      "telemetry rows kept per second of flight (the files hold 100)")(
+      "title", po::value(&s.title), "the page's title (default: the runs' names)");
+}
+
+inline void checkReportOptions(const po::variables_map& vm, const report::ReportSources& s) {
+  requireGiven(vm, "telemetry-hz", s.telemetry_hz > 0 && s.telemetry_hz <= 1000,
+               "above 0 and at most 1000");
+}
+
+}  // namespace cli

@@ -1,0 +1,72 @@
+// The page's charts, each a uPlot instance kept by name so that a reader (or the page test) can
+// compare what is drawn with the run's files.
+import uPlot from 'uplot';
+
+export const palette = [
+  '#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf',
+  '#bcbd22', '#7f7f7f',
+];
+
+export function colour(i) {
+  return palette[i % palette.length];
+}
+
+function widthOf(el) {
+  return Math.max(320, Math.min(el.clientWidth || 640, 900) - 10);
+}
+
+// one chart: x and any number of series, an optional second y axis for counts
+export function lineChart(el, { title, xLabel, yLabel, y2Label, x, series, bands, height }) {
+  const hasY2 = series.some((s) => s.scale === 'y2');
+  const opts = {
+    title,
+    width: widthOf(el),
+    height: height || 260,
+    scales: { x: { time: false }, ...(hasY2 ? { y2: { auto: true } } : {}) },
+    series: [{ label: xLabel }, ...series.map((s) => ({
+      label: s.label,
+      stroke: s.stroke,
+      width: s.width ?? 1.5,
+      fill: s.fill,
+      dash: s.dash,
+      scale: s.scale || 'y',
+      points: { show: false },
+      spanGaps: false,
+    }))],
+    axes: [
+      { label: xLabel },
+      { label: yLabel, scale: 'y' },
+      ...(hasY2 ? [{ label: y2Label, scale: 'y2', side: 1, grid: { show: false } }] : []),
+    ],
+    bands: bands || [],
+    legend: { live: true },
+  };
+  const box = document.createElement('div');
+  box.className = 'chart';
+  el.appendChild(box);
+  return new uPlot(opts, [x, ...series.map((s) => s.values)], box);
+}
+
+// stacked areas: the last layer on top; drawn top first so that each lower one covers it
+export function stackedChart(el, { title, xLabel, yLabel, x, layers }) {
+  const cumulative = [];
+  let running = new Array(x.length).fill(0);
+  for (const layer of layers) {
+    running = running.map((v, i) => v + (layer.values[i] || 0));
+    cumulative.push(running.slice());
+  }
+  const order = layers.map((_, i) => layers.length - 1 - i);
+  return lineChart(el, {
+    title,
+    xLabel,
+    yLabel,
+    x,
+    series: order.map((i) => ({
+      label: layers[i].label,
+      stroke: layers[i].colour,
+      fill: layers[i].colour + 'cc',
+      width: 0.5,
+      values: cumulative[i],
+    })),
+  });
+}

@@ -1,0 +1,235 @@
+// The report page in headless Chromium: a report of small real runs loads with no console
+// errors and no network requests, its plots hold the runs' numbers, the replay's quad moves when
+// played, and the live page of `train --serve` updates as generations finish.
+//
+//   node report_page_test.cjs --neatpilot BIN --source SRC_DIR --work DIR [--screenshots DIR]
+//
+// Exits 77 (ctest: skipped) with the reason when there is no Chromium.
+'use strict';
+const { execFileSync, spawn } = require('node:child_process');
+const fs = require('node:fs');
+const path = require('node:path');
+
+const args = {};
+for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
+const chromium = process.env.NEATPILOT_CHROMIUM || '/usr/bin/chromium';
+if (!fs.existsSync(chromium)) {
+  console.log(`SKIP: no Chromium at ${chromium} (install Debian's chromium, or set NEATPILOT_CHROMIUM)`);
+  process.exit(77);
+}
+const puppeteer = require(path.join(args.source, 'host/report/web/node_modules/puppeteer-core'));
+const work = args.work;
+fs.rmSync(work, { recursive: true, force: true });
+fs.mkdirSync(work, { recursive: true });
+const shots = args.screenshots || path.join(work, 'screenshots');
+fs.mkdirSync(shots, { recursive: true });
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures += 1;
+}
+function near(a, b) {
+  return typeof a === 'number' && typeof b === 'number' && Math.abs(a - b) <= 1e-6 * Math.max(1, Math.abs(b));
+}
+function sameSeries(drawn, expected) {
+  return drawn.length === expected.length && drawn.every((v, i) => (expected[i] === null ? v === null : near(v, expected[i])));
+}
+
+function csvColumns(file) {
+  const lines = fs.readFileSync(file, 'utf8').split('\n').filter(Boolean);
+  const names = lines[0].split(',');
+  const cols = Object.fromEntries(names.map((n) => [n, []]));
+  for (const line of lines.slice(1)) {
+    const cells = line.split(',');
+    names.forEach((n, k) => cols[n].push(cells[k] === '' || cells[k] === undefined ? null : Number.isNaN(Number(cells[k])) ? cells[k] : Number(cells[k])));
+  }
+  return cols;
+}
+
+const small = [
+  '--config', path.join(args.source, 'configs/experiments/quick_hover.ini'),
+  '--set', 'neat.population_size=12', '--set', 'scenario.duration_s=8',
+  '--set', 'train.validation_episodes=2', '--set', 'train.validation_top=2', '--threads', '2',
+];
+function train(dir, extra) {
+  execFileSync(args.neatpilot, ['train', ...small, '--generations', '4', '--out', dir, ...extra], { stdio: 'inherit' });
+}
+
+async function launch() {
+  return puppeteer.launch({
+    executablePath: chromium,
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--no-first-run', '--disable-quic', `--user-data-dir=${path.join(work, 'profile')}`],
+  });
+}
+
+// every console error, page error and request of a page
+function watch(page) {
+  const seen = { errors: [], requests: [] };
+  page.on('console', (m) => { if (m.type() === 'error') seen.errors.push(m.text()); });
+  page.on('pageerror', (e) => seen.errors.push(e.message));
+  page.on('request', (r) => seen.requests.push(r.url()));
+  return seen;
+}
+
+async function staticReport(browser) {
+  const a = path.join(work, 'run_a'), b = path.join(work, 'run_b'), c = path.join(work, 'run_c');
+  train(a, ['--seed', '1']);
+  train(b, ['--seed', '2']);
+  train(c, ['--seed', '1', '--set', 'neat.activation=sigmoid']);
+  const html = path.join(work, 'report.html');
+  execFileSync(args.neatpilot, ['report', a, b, c, '-o', html, '--telemetry', path.join(a, 'champion_telemetry.csv')], { stdio: 'inherit' });
+
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1200, height: 900 });
+  const seen = watch(page);
+  await page.goto(`file://${html}`);
+  await page.waitForFunction('window.neatpilotReport && window.neatpilotReport.ready', { timeout: 30000 });
+  const drawn = await page.evaluate(() => {
+    const r = window.neatpilotReport;
+    const plots = Object.fromEntries(Object.entries(r.plots).map(([k, p]) => [k, { data: p.data, labels: p.series.map((s) => s.label) }]));
+    return {
+      plots, network: r.network, species: r.speciesCount, series: r.series.map((s) => ({ label: s.label, runs: s.runs.map((x) => x.name) })),
+      svgNodes: document.querySelectorAll('svg.network circle.node').length,
+      svgEdges: document.querySelectorAll('svg.network path.edge').length,
+      flights: r.flights.map((f) => f.name),
+    };
+  });
+  const gens = csvColumns(path.join(a, 'generations.csv'));
+  const p = drawn.plots;
+  check(sameSeries(p.fitness.data[0], gens.generation), 'fitness plot: one point per generation of generations.csv');
+  check(sameSeries(p.fitness.data[1], gens.best_fitness), 'fitness plot: best fitness as in generations.csv');
+  check(sameSeries(p.fitness.data[2], gens.mean_fitness), 'fitness plot: mean fitness as in generations.csv');
+  check(sameSeries(p.fitness.data[4], gens.hovering), 'fitness plot: hovering agents as in generations.csv');
+  check(sameSeries(p.events.data[1], gens.crashes) && sameSeries(p.events.data[2], gens.boundary_exits) &&
+        sameSeries(p.events.data[3], gens.deflection_events) && sameSeries(p.events.data[4], gens.alignment_events),
+  'events plot: crashes, boundary exits, deflection and alignment events as in generations.csv');
+  check(sameSeries(p.events.data[5], gens.mean_complexity), 'events plot: mean complexity as in generations.csv');
+  const ids = new Set(gens.species_ids.flatMap((s) => String(s).split(' ')));
+  check(drawn.species === ids.size && p.species.data.length === ids.size + 1, `species plot: one layer per species id (${ids.size})`);
+  const totals = gens.species_sizes.map((s) => String(s).split(' ').map(Number).reduce((x, y) => x + y, 0));
+  check(sameSeries(p.species.data[1], totals) && totals.every((t) => t === 12), 'species plot: the stack adds up to the population in every generation');
+  check(p.validation && sameSeries(p.validation.data[1], gens.validation_fitness), 'validation plot: validation fitness as in generations.csv');
+
+  const champion = JSON.parse(fs.readFileSync(path.join(a, 'champion.json'), 'utf8'));
+  const enabled = champion.genome.connections.filter((x) => x.enabled).length;
+  check(drawn.svgNodes === champion.genome.nodes.length && drawn.svgEdges === enabled,
+    `network: ${champion.genome.nodes.length} nodes and ${enabled} enabled connections drawn`);
+
+  const tel = csvColumns(path.join(a, 'champion_telemetry.csv'));
+  const ft = p.flight_position.data[0];
+  check(near(ft[0], tel.time_s[0]) && near(ft.at(-1), tel.time_s.at(-1)), 'flight plot: from the first to the last row of champion_telemetry.csv');
+  const expectedRows = Math.floor(tel.time_s.at(-1) * 50);
+  check(Math.abs(ft.length - expectedRows) <= 3, `flight plot: thinned to 50 rows a second (${ft.length} for ${tel.time_s.at(-1)} s)`);
+  const row = tel.time_s.indexOf(ft[10]);
+  check(row >= 0 && near(p.flight_position.data[3][10], tel.z_m[row]) && near(p.flight_position.data[6][10], tel.target_z_m[row]),
+    'flight plot: height and target height as in champion_telemetry.csv');
+
+  check(drawn.series.length === 2 && drawn.series.some((s) => s.runs.length === 2), `series: two, one with both seeds (${JSON.stringify(drawn.series)})`);
+  const gb = csvColumns(path.join(b, 'generations.csv'));
+  const mean = gens.best_fitness.map((v, i) => (v + gb.best_fitness[i]) / 2);
+  const twoSeeds = drawn.series.findIndex((s) => s.runs.length === 2);
+  const sb = p.series_best_fitness.data;
+  check(sameSeries(sb[1 + 3 * twoSeeds], mean) &&
+        sameSeries(sb[3 + 3 * twoSeeds], gens.best_fitness.map((v, i) => Math.min(v, gb.best_fitness[i]))),
+  'series plot: mean and lowest best fitness across the two seeds');
+  check(drawn.flights.length === 4 && drawn.flights.includes('champion_telemetry.csv'), 'replay: the three champions and the extra telemetry file');
+
+  await page.screenshot({ path: path.join(shots, 'report_series.png'), clip: { x: 0, y: 0, width: 1200, height: 1400 } });
+  for (const [name, selector] of [['report_network', 'svg.network']]) {
+    const el = await page.$(selector);
+    await el.screenshot({ path: path.join(shots, `${name}.png`) });
+  }
+  // the single-run figures and flight: the section of the first run
+  const runSection = await page.$$('section');
+  for (const s of runSection) {
+    const title = await s.$eval('h2', (h) => h.textContent);
+    if (title.startsWith('Run ')) await s.screenshot({ path: path.join(shots, 'report_run.png') });
+    if (title.startsWith('Champion flight')) await s.screenshot({ path: path.join(shots, 'report_flight.png') });
+  }
+
+  // the replay: play moves the quad, pause stops it, the slider scrubs
+  const before = await page.evaluate(() => window.neatpilotReport.replay.state());
+  check(before.webgl, 'replay: WebGL is there');
+  await page.select('#replay-speed', '2');
+  await page.click('#replay-play');
+  await page.waitForFunction('window.neatpilotReport.replay.state().time > 2', { timeout: 20000 });
+  await page.click('#replay-play');
+  const after = await page.evaluate(() => window.neatpilotReport.replay.state());
+  const moved = Math.hypot(...after.position.map((v, i) => v - before.position[i]));
+  check(after.index > before.index && moved > 1e-4, `replay: the quad moved ${moved.toFixed(4)} m in ${after.time.toFixed(2)} s of flight`);
+  const at = tel.time_s.indexOf(ft[after.index]);
+  check(after.flight === 'champion of run_a' && at >= 0 && after.position.every((v, i) => near(v, tel[['x_m', 'y_m', 'z_m'][i]][at])),
+    'replay: the quad stands where its telemetry row says');
+  const paused = await page.evaluate(() => window.neatpilotReport.replay.state());
+  await new Promise((r) => setTimeout(r, 300));
+  const still = await page.evaluate(() => window.neatpilotReport.replay.state());
+  check(!paused.playing && still.time === paused.time, 'replay: pause holds the quad');
+  await page.$eval('#replay-scrub', (s) => { s.value = '20'; s.dispatchEvent(new Event('input')); });
+  const scrubbed = await page.evaluate(() => window.neatpilotReport.replay.state());
+  check(scrubbed.index === 20 && near(scrubbed.time, ft[20]), 'replay: the slider moves to its row');
+  await page.$eval('#replay-scrub', (s) => { s.value = String(Math.floor(Number(s.max) * 0.6)); s.dispatchEvent(new Event('input')); });
+  const el = await page.$('#replay');
+  await el.screenshot({ path: path.join(shots, 'report_replay.png') });
+
+  const foreign = seen.requests.filter((u) => u !== `file://${html}` && !u.startsWith('data:') && !u.startsWith('blob:'));
+  check(foreign.length === 0, `no network requests (${foreign.length ? foreign.join(' ') : 'only the page itself'})`);
+  check(seen.errors.length === 0, `no console errors${seen.errors.length ? ': ' + seen.errors.join(' | ') : ''}`);
+  await page.close();
+}
+
+async function livePage(browser) {
+  const dir = path.join(work, 'live');
+  const trainer = spawn(args.neatpilot, ['train', ...small, '--set', 'scenario.duration_s=20', '--generations', '400', '--seed', '3', '--out', dir, '--serve', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let stderr = '';
+  const url = await new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`no "serving" line: ${stderr}`)), 30000);
+    trainer.stderr.on('data', (d) => {
+      stderr += d;
+      const m = stderr.match(/serving (http:\/\/127\.0\.0\.1:\d+\/)/);
+      if (m) { clearTimeout(timer); resolve(m[1]); }
+    });
+    trainer.on('exit', (code) => reject(new Error(`train exited ${code}: ${stderr}`)));
+  });
+  check(true, `live: train --serve listens at ${url}`);
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1200, height: 900 });
+  const seen = watch(page);
+  await page.goto(url);
+  await page.waitForFunction('window.neatpilotReport && window.neatpilotReport.ready', { timeout: 30000 });
+  const first = await page.evaluate(() => window.neatpilotReport.generationsShown);
+  await page.waitForFunction((n) => window.neatpilotReport.generationsShown > n + 1 && window.neatpilotReport.updates >= 2, { timeout: 60000 }, first);
+  const shown = await page.evaluate(() => ({ n: window.neatpilotReport.generationsShown, x: window.neatpilotReport.plots.fitness.data[0], best: window.neatpilotReport.plots.fitness.data[1] }));
+  const rows = csvColumns(path.join(dir, 'generations.csv'));
+  check(shown.n > first && rows.generation.length >= shown.n && sameSeries(shown.best, rows.best_fitness.slice(0, shown.x.length)),
+    `live: the page went from ${first} to ${shown.n} generations as they finished, with generations.csv's numbers`);
+  await page.waitForFunction(() => (window.neatpilotReport.liveFlights || 0) >= 1 && window.neatpilotReport.replay.state().time > 0.5, { timeout: 60000 });
+  const live = await page.evaluate(() => window.neatpilotReport.replay.state());
+  check(live.flight === 'live: champion so far' && live.playing, `live: the champion's flight plays in 3-D (at ${live.time.toFixed(2)} s)`);
+  await page.screenshot({ path: path.join(shots, 'live.png'), clip: { x: 0, y: 0, width: 1200, height: 900 } });
+  const foreign = seen.requests.filter((u) => !u.startsWith(url));
+  check(foreign.length === 0, `live: requests to the server only (${foreign.join(' ') || 'none elsewhere'})`);
+  check(seen.errors.length === 0, `live: no console errors${seen.errors.length ? ': ' + seen.errors.join(' | ') : ''}`);
+  await page.close();
+  trainer.kill('SIGINT');
+  const code = await new Promise((resolve) => trainer.on('exit', (c) => resolve(c)));
+  check(code === 130 && fs.existsSync(path.join(dir, 'checkpoint.json')), `live: Ctrl-C ends train --serve with its checkpoint (exit ${code})`);
+}
+
+(async () => {
+  const browser = await launch();
+  try {
+    await staticReport(browser);
+    await livePage(browser);
+  } finally {
+    await browser.close();
+  }
+  console.log(failures === 0 ? 'report page: all checks passed' : `report page: ${failures} checks failed`);
+  process.exit(failures === 0 ? 0 : 1);
+})().catch((e) => {
+  console.error(e);
+  process.exit(1);
+});
