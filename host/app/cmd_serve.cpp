@@ -1,6 +1,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -36,7 +37,12 @@ int runServe(int argc, char** argv) {
   checkReportOptions(vm, options.sources);
   requireGiven(vm, "port", options.port >= 0 && options.port <= 65535, "0 .. 65535");
   if (options.sources.run_dirs.empty()) throw host::UsageError("serve: give a run directory");
-  for (const auto& dir : options.sources.run_dirs) report::runJson(dir, 1);  // refuses non-runs
+  // a directory may wait for its run (serve first, train after); one that holds something else
+  // is refused now rather than on the page
+  for (const auto& dir : options.sources.run_dirs) {
+    if (!std::filesystem::is_directory(dir)) throw host::UsageError(dir + ": no such directory");
+    if (report::generationsWritten(dir) > 0) report::runJson(dir, 1);
+  }
   const auto& stop = interruptFlag();
   LiveReport live(options, &stop);
   while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/report/live_server.hpp"
 #include "neatpilot/report/report_data.hpp"

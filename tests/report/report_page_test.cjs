@@ -2,7 +2,8 @@
 // errors and no network requests, its plots hold the runs' numbers, the replay's quad moves when
 // played, and the live page of `train --serve` updates as generations finish.
 //
-//   node report_page_test.cjs --neatpilot BIN --source SRC_DIR --work DIR [--screenshots DIR]
+//   node report_page_test.cjs --neatpilot BIN --source SRC_DIR --work DIR
+//        [--screenshots DIR] [--showcase "RUN_DIR RUN_DIR ..."]
 //
 // Exits 77 (ctest: skipped) with the reason when there is no Chromium.
 'use strict';
@@ -23,6 +24,8 @@ fs.rmSync(work, { recursive: true, force: true });
 fs.mkdirSync(work, { recursive: true });
 const shots = args.screenshots || path.join(work, 'screenshots');
 fs.mkdirSync(shots, { recursive: true });
+// --showcase "DIR DIR ...": also screenshot a report of these runs into --screenshots
+const showcaseDirs = args.showcase ? args.showcase.split(' ').filter(Boolean) : [];
 
 let failures = 0;
 function check(ok, what) {
@@ -73,6 +76,40 @@ function watch(page) {
   page.on('pageerror', (e) => seen.errors.push(e.message));
   page.on('request', (r) => seen.requests.push(r.url()));
   return seen;
+}
+
+// each view of a loaded report page as a PNG: the series overlay (where the page has one), the
+// first run's figures, its network and flight, and the replay part-way through the flight
+async function takeScreenshots(page, dir) {
+  fs.mkdirSync(dir, { recursive: true });
+  for (const s of await page.$$('section')) {
+    const title = await s.$eval('h2', (h) => h.textContent);
+    const name = title.startsWith('Series') ? 'report_series' : title.startsWith('Run ') ? 'report_run'
+      : title.startsWith('Champion network') ? 'report_network' : title.startsWith('Champion flight') ? 'report_flight' : null;
+    if (!name) continue;
+    // a long section (the overlay's five charts) to its first screenful
+    await page.evaluate(() => window.scrollTo(0, 0));  // then the box is in page coordinates
+    const box = await s.boundingBox();
+    if (box.height > 1100) await page.screenshot({ path: path.join(dir, `${name}.png`), clip: { x: box.x, y: box.y, width: box.width, height: 1100 }, captureBeyondViewport: true });
+    else await s.screenshot({ path: path.join(dir, `${name}.png`) });
+  }
+  await page.$eval('#replay-scrub', (s) => { s.value = String(Math.floor(Number(s.max) * 0.3)); s.dispatchEvent(new Event('input')); });
+  await new Promise((r) => setTimeout(r, 200));
+  await (await page.$('#replay')).screenshot({ path: path.join(dir, 'report_replay.png') });
+}
+
+// the README's pictures: a report of run directories the caller names, in the same browser
+async function showcase(browser, dirs) {
+  const html = path.join(work, 'showcase.html');
+  execFileSync(args.neatpilot, ['report', ...dirs, '-o', html], { stdio: 'inherit' });
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1200, height: 900 });
+  const seen = watch(page);
+  await page.goto(`file://${html}`);
+  await page.waitForFunction('window.neatpilotReport && window.neatpilotReport.ready', { timeout: 60000 });
+  await takeScreenshots(page, shots);
+  check(seen.errors.length === 0, `showcase report: no console errors${seen.errors.length ? ': ' + seen.errors.join(' | ') : ''}`);
+  await page.close();
 }
 
 async function staticReport(browser) {
@@ -138,25 +175,15 @@ async function staticReport(browser) {
   'series plot: mean and lowest best fitness across the two seeds');
   check(drawn.flights.length === 4 && drawn.flights.includes('champion_telemetry.csv'), 'replay: the three champions and the extra telemetry file');
 
-  await page.screenshot({ path: path.join(shots, 'report_series.png'), clip: { x: 0, y: 0, width: 1200, height: 1400 } });
-  for (const [name, selector] of [['report_network', 'svg.network']]) {
-    const el = await page.$(selector);
-    await el.screenshot({ path: path.join(shots, `${name}.png`) });
-  }
-  // the single-run figures and flight: the section of the first run
-  const runSection = await page.$$('section');
-  for (const s of runSection) {
-    const title = await s.$eval('h2', (h) => h.textContent);
-    if (title.startsWith('Run ')) await s.screenshot({ path: path.join(shots, 'report_run.png') });
-    if (title.startsWith('Champion flight')) await s.screenshot({ path: path.join(shots, 'report_flight.png') });
-  }
+  await takeScreenshots(page, path.join(work, 'screenshots'));
+  await page.$eval('#replay-scrub', (s) => { s.value = '0'; s.dispatchEvent(new Event('input')); });
 
   // the replay: play moves the quad, pause stops it, the slider scrubs
   const before = await page.evaluate(() => window.neatpilotReport.replay.state());
   check(before.webgl, 'replay: WebGL is there');
   await page.select('#replay-speed', '2');
   await page.click('#replay-play');
-  await page.waitForFunction('window.neatpilotReport.replay.state().time > 2', { timeout: 20000 });
+  await page.waitForFunction('window.neatpilotReport.replay.state().time > Math.min(2, window.neatpilotReport.replay.duration() / 2)', { timeout: 20000 });
   await page.click('#replay-play');
   const after = await page.evaluate(() => window.neatpilotReport.replay.state());
   const moved = Math.hypot(...after.position.map((v, i) => v - before.position[i]));
@@ -171,9 +198,6 @@ async function staticReport(browser) {
   await page.$eval('#replay-scrub', (s) => { s.value = '20'; s.dispatchEvent(new Event('input')); });
   const scrubbed = await page.evaluate(() => window.neatpilotReport.replay.state());
   check(scrubbed.index === 20 && near(scrubbed.time, ft[20]), 'replay: the slider moves to its row');
-  await page.$eval('#replay-scrub', (s) => { s.value = String(Math.floor(Number(s.max) * 0.6)); s.dispatchEvent(new Event('input')); });
-  const el = await page.$('#replay');
-  await el.screenshot({ path: path.join(shots, 'report_replay.png') });
 
   const foreign = seen.requests.filter((u) => u !== `file://${html}` && !u.startsWith('data:') && !u.startsWith('blob:'));
   check(foreign.length === 0, `no network requests (${foreign.length ? foreign.join(' ') : 'only the page itself'})`);
@@ -210,6 +234,7 @@ async function livePage(browser) {
   const live = await page.evaluate(() => window.neatpilotReport.replay.state());
   check(live.flight === 'live: champion so far' && live.playing, `live: the champion's flight plays in 3-D (at ${live.time.toFixed(2)} s)`);
   await page.screenshot({ path: path.join(shots, 'live.png'), clip: { x: 0, y: 0, width: 1200, height: 900 } });
+  await (await page.$('#replay')).screenshot({ path: path.join(shots, 'live_replay.png') });
   const foreign = seen.requests.filter((u) => !u.startsWith(url));
   check(foreign.length === 0, `live: requests to the server only (${foreign.join(' ') || 'none elsewhere'})`);
   check(seen.errors.length === 0, `live: no console errors${seen.errors.length ? ': ' + seen.errors.join(' | ') : ''}`);
@@ -224,6 +249,7 @@ async function livePage(browser) {
   try {
     await staticReport(browser);
     await livePage(browser);
+    if (showcaseDirs.length) await showcase(browser, showcaseDirs);
   } finally {
     await browser.close();
   }

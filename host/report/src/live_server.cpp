@@ -80,8 +80,8 @@ struct LiveServer::State {
     std::lock_guard lock(mutex);
     if (version > 0 && version != flown_version) {
       const auto& dir = options.sources.run_dirs.front();
-      flown_csv = thinTelemetry(flier(dir), options.sources.telemetry_hz, dir + " (live flight)");
       flown_generation = host::readPilotFile(championFile().string()).generation;
+      flown_csv = thinTelemetry(flier(dir), options.sources.telemetry_hz, dir + " (live flight)");
       flown_version = version;
     }
     return {

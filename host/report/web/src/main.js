@@ -3,7 +3,7 @@
 // page updating while a run trains.
 import { parseCsv } from './csv.js';
 import { drawNetwork } from './network.js';
-import { colour, lineChart, stackedChart } from './plots.js';
+import { colour, lineChart, stackedSpec } from './plots.js';
 import { Replay } from './replay.js';
 import { groupRuns, loadRun, speciesSeries, spread } from './runs.js';
 
@@ -58,14 +58,17 @@ function renderSeries(root) {
     'Each series is the runs whose settings differ only in the seed; the line is their mean per ' +
     'generation, the band their lowest to highest.');
   const table = document.createElement('table');
-  table.innerHTML = '<tr><th>series</th><th>runs</th><th>final best fitness (mean, range)</th>' +
-    '<th>final hovering agents (mean)</th><th>training wall per run</th></tr>';
+  table.innerHTML = '<tr><th>series</th><th>runs</th><th>best fitness reached (mean, range)</th>' +
+    '<th>final best fitness (mean, range)</th><th>final hovering agents (mean)</th>' +
+    '<th>training wall per run</th></tr>';
   report.series.forEach((g) => {
+    const reached = g.runs.map((r) => column(r, 'best_so_far').at(-1));
     const finals = g.runs.map((r) => column(r, 'best_fitness').at(-1));
     const hover = g.runs.map((r) => column(r, 'hovering').at(-1));
     const walls = g.runs.map(trainingWall);
     const tr = document.createElement('tr');
     tr.innerHTML = `<td>${g.label}</td><td>${g.runs.map((r) => r.name).join(', ')}</td>` +
+      `<td>${fmt(sum(reached) / reached.length)} (${fmt(Math.min(...reached))}-${fmt(Math.max(...reached))})</td>` +
       `<td>${fmt(sum(finals) / finals.length)} (${fmt(Math.min(...finals))}-${fmt(Math.max(...finals))})</td>` +
       `<td>${fmt(sum(hover) / hover.length)}</td>` +
       `<td>${minutes(Math.min(...walls))}-${minutes(Math.max(...walls))}</td>`;
@@ -73,6 +76,7 @@ function renderSeries(root) {
   });
   s.appendChild(table);
   for (const [name, columnName, yLabel] of [
+    ['series_best_so_far', 'best_so_far', 'best fitness so far'],
     ['series_best_fitness', 'best_fitness', 'best fitness'],
     ['series_mean_fitness', 'mean_fitness', 'mean fitness'],
     ['series_hovering', 'hovering', 'hovering agents'],
@@ -94,10 +98,11 @@ function renderSeries(root) {
   }
 }
 
-function renderRun(root, run) {
-  const s = section(root, `Run ${run.name}`, run.dir);
+// the run's figures as chart specs: created once, and in a live page given new data in place
+function runChartSpecs(run) {
   const x = generationAxis(run);
-  report.plots.fitness = lineChart(s, {
+  const specs = [];
+  specs.push(['fitness', {
     title: 'Fitness and hovering agents per generation (paper Figures 5 and 7)',
     xLabel: 'generation', yLabel: 'fitness', y2Label: 'agents', x,
     series: [
@@ -106,8 +111,8 @@ function renderRun(root, run) {
       { label: 'median', stroke: colour(7), dash: [4, 3], values: column(run, 'median_fitness') },
       { label: 'hovering agents', stroke: colour(3), scale: 'y2', values: column(run, 'hovering') },
     ],
-  });
-  report.plots.events = lineChart(s, {
+  }]);
+  specs.push(['events', {
     title: 'Events and mean complexity per generation (paper Figures 6 and 8)',
     xLabel: 'generation', yLabel: 'episodes with the event', y2Label: 'nodes + connections', x,
     series: [
@@ -117,17 +122,15 @@ function renderRun(root, run) {
       { label: 'alignment events', stroke: colour(5), values: column(run, 'alignment_events') },
       { label: 'mean complexity', stroke: colour(0), width: 2, scale: 'y2', values: column(run, 'mean_complexity') },
     ],
-  });
-  const species = speciesSeries(run);
-  const layers = [...species.entries()].map(([id, values], i) => ({
+  }]);
+  const layers = [...speciesSeries(run).entries()].map(([id, values], i) => ({
     label: /^\d+$/.test(id) ? `species ${id}` : id, values, colour: colour(i),
   }));
-  report.plots.species = stackedChart(s, {
+  specs.push(['species', stackedSpec({
     title: 'Species sizes per generation (stacked)', xLabel: 'generation', yLabel: 'genomes', x, layers,
-  });
-  report.speciesCount = layers.length;
+  })]);
   if (column(run, 'validation_fitness').some((v) => typeof v === 'number')) {
-    report.plots.validation = lineChart(s, {
+    specs.push(['validation', {
       title: 'Validation: the generation\'s best on held-out episodes',
       xLabel: 'generation', yLabel: 'fitness', y2Label: 'episodes', x,
       series: [
@@ -135,16 +138,45 @@ function renderRun(root, run) {
         { label: 'hovered', stroke: colour(3), scale: 'y2', values: column(run, 'validation_hovered') },
         { label: 'completed', stroke: colour(2), scale: 'y2', values: column(run, 'validation_completed') },
       ],
-    });
-  } else {
-    delete report.plots.validation;
+    }]);
   }
+  return specs;
+}
+
+// what a run's page shows apart from the charts' numbers: when it changes, the page is rebuilt
+function runShape(run) {
+  return JSON.stringify({
+    specs: runChartSpecs(run).map(([name, spec]) => [name, spec.series.length]),
+    champion: run.champion ? run.champion.generation : null,
+    flight: run.telemetry ? run.telemetry.rows : 0,
+  });
+}
+
+function renderRun(root, run) {
+  const s = section(root, `Run ${run.name}`, run.dir);
+  for (const [name, spec] of runChartSpecs(run)) report.plots[name] = lineChart(s, spec);
+  report.speciesCount = speciesSeries(run).size;
   if (run.champion && run.champion.genome) {
     const n = section(root, 'Champion network',
       `generation ${run.champion.generation}, fitness ${fmt(run.champion.genome.fitness)}`);
     report.network = drawNetwork(n, run.champion);
   }
   if (run.telemetry && run.telemetry.rows > 0) renderFlight(root, run.telemetry, `Champion flight (${run.name})`);
+}
+
+// a live page's new numbers into the charts it has; false when the page must be rebuilt
+function updateInPlace(data) {
+  const runs = data.runs.map(loadRun);
+  if (runs.length !== 1 || report.runs.length !== 1 || runs[0].name !== report.runs[0].name) return false;
+  if (runShape(runs[0]) !== runShape(report.runs[0])) return false;
+  report.runs = runs;
+  report.series = groupRuns(runs);
+  report.generationsShown = runs[0].generations.rows;
+  for (const [name, spec] of runChartSpecs(runs[0])) {
+    report.plots[name].setData([spec.x, ...spec.series.map((x) => x.values)]);
+  }
+  $('summary').textContent = `${runs[0].name}: ${runs[0].generations.rows} generations`;
+  return true;
 }
 
 function renderFlight(root, telemetry, title) {
@@ -220,7 +252,10 @@ function renderReplay(root) {
   controls.play.addEventListener('click', () => replay.setPlaying(!replay.playing));
   controls.scrub.addEventListener('input', () => replay.show(Number(controls.scrub.value)));
   $('replay-speed').addEventListener('change', (e) => { replay.speed = Number(e.target.value); });
-  $('replay-follow').addEventListener('change', (e) => { replay.follow = e.target.checked; });
+  $('replay-follow').addEventListener('change', (e) => {
+    replay.follow = e.target.checked;
+    replay.dirty = true;
+  });
   $('replay-flight').addEventListener('change', (e) => replay.load(report.flights[Number(e.target.value)]));
   $('replay-file').addEventListener('change', async (e) => {
     const file = e.target.files[0];
@@ -260,8 +295,11 @@ function render(data) {
   report.series = groupRuns(report.runs);
   report.generationsShown = sum(report.runs.map((r) => r.generations.rows));
   const header = $('summary');
-  header.textContent = report.runs.length === 0 ? 'no runs yet' :
-    report.runs.map((r) => `${r.name}: ${r.generations.rows} generations`).join(' | ');
+  const lengths = [...new Set(report.runs.map((r) => r.generations.rows))];
+  header.textContent = report.runs.length === 0 ? 'no runs yet' : report.runs.length <= 3 ?
+    report.runs.map((r) => `${r.name}: ${r.generations.rows} generations`).join(' | ') :
+    `${report.runs.length} runs in ${report.series.length} series, ` +
+    `${lengths.length === 1 ? lengths[0] : `${Math.min(...lengths)}-${Math.max(...lengths)}`} generations each`;
   if (report.runs.length > 1) renderSeries(root);
   const picker = $('run-picker');
   picker.textContent = '';
@@ -315,13 +353,18 @@ async function live(data) {
       (status.flight_generation > 0 ? `; replaying the champion of generation ${status.flight_generation}` : '');
     if (status.generations !== shownGenerations) {
       const fresh = await (await fetch('/api/data', { cache: 'no-store' })).json();
-      render(fresh);
+      if (!updateInPlace(fresh)) render(fresh);
       shownGenerations = report.generationsShown;
       report.updates += 1;
     }
     if (status.flight !== shownFlight && status.flight > 0) {
       const flight = await (await fetch('/api/flight', { cache: 'no-store' })).json();
       shownFlight = status.flight;
+      if (flight.error) {
+        banner.textContent += ` (the champion's flight failed: ${flight.error})`;
+        setTimeout(poll, 1000);
+        return;
+      }
       const cfg = report.runs[0] ? report.runs[0].config : null;
       const current = report.replay.flight;
       const follow = !current || current.name.startsWith('live');

@@ -16,7 +16,7 @@ function widthOf(el) {
 }
 
 // one chart: x and any number of series, an optional second y axis for counts
-export function lineChart(el, { title, xLabel, yLabel, y2Label, x, series, bands, height }) {
+export function lineChart(el, { title, xLabel, yLabel, y2Label, x, series, bands, height, legend }) {
   const hasY2 = series.some((s) => s.scale === 'y2');
   const opts = {
     title,
@@ -34,12 +34,13 @@ export function lineChart(el, { title, xLabel, yLabel, y2Label, x, series, bands
       spanGaps: false,
     }))],
     axes: [
-      { label: xLabel },
+      // generations are whole numbers: no tick between two of them
+      xLabel === 'generation' ? { label: xLabel, incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000] } : { label: xLabel },
       { label: yLabel, scale: 'y' },
       ...(hasY2 ? [{ label: y2Label, scale: 'y2', side: 1, grid: { show: false } }] : []),
     ],
     bands: bands || [],
-    legend: { live: true },
+    legend: { live: true, show: legend !== false },
   };
   const box = document.createElement('div');
   box.className = 'chart';
@@ -47,8 +48,9 @@ export function lineChart(el, { title, xLabel, yLabel, y2Label, x, series, bands
   return new uPlot(opts, [x, ...series.map((s) => s.values)], box);
 }
 
-// stacked areas: the last layer on top; drawn top first so that each lower one covers it
-export function stackedChart(el, { title, xLabel, yLabel, x, layers }) {
+// stacked areas as a line chart's spec: the last layer on top, drawn top first so that each
+// lower one covers it
+export function stackedSpec({ title, xLabel, yLabel, x, layers }) {
   const cumulative = [];
   let running = new Array(x.length).fill(0);
   for (const layer of layers) {
@@ -56,11 +58,12 @@ export function stackedChart(el, { title, xLabel, yLabel, x, layers }) {
     cumulative.push(running.slice());
   }
   const order = layers.map((_, i) => layers.length - 1 - i);
-  return lineChart(el, {
+  return {
     title,
     xLabel,
     yLabel,
     x,
+    legend: layers.length <= 16,
     series: order.map((i) => ({
       label: layers[i].label,
       stroke: layers[i].colour,
@@ -68,5 +71,5 @@ export function stackedChart(el, { title, xLabel, yLabel, x, layers }) {
       width: 0.5,
       values: cumulative[i],
     })),
-  });
+  };
 }

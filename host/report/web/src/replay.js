@@ -61,15 +61,16 @@ export class Replay {
     this.playing = false;
     this.speed = 1;
     this.follow = true;
+    this.dirty = true;  // drawn only when something changed: an idle page costs no CPU
     this.azimuth = -2.2;
     this.elevation = 0.45;
-    this.distance = 4.5;
+    this.distance = 3;
     this.scene = new Scene();
     this.scene.background = new Color(0xf4f6f8);
     this.camera = new PerspectiveCamera(50, 16 / 9, 0.02, 200);
     this.camera.up.set(0, 0, 1);
     try {
-      this.renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+      this.renderer = new WebGLRenderer({ antialias: false });
     } catch (e) {
       this.renderer = null;
       container.textContent = `3-D replay unavailable: this browser gives no WebGL (${e.message})`;
@@ -94,10 +95,14 @@ export class Replay {
     this.bindMouse();
     this.resize();
     window.addEventListener('resize', () => this.resize());
+    // 30 frames a second at most: the telemetry has 50 or 100 rows a second, and a page left
+    // open beside a training run should take little from it
     this.last = performance.now();
     const frame = (now) => {
-      this.tick((now - this.last) / 1000);
-      this.last = now;
+      if (now - this.last >= 1000 / 30 - 1) {
+        this.tick((now - this.last) / 1000);
+        this.last = now;
+      }
       requestAnimationFrame(frame);
     };
     requestAnimationFrame(frame);
@@ -110,6 +115,7 @@ export class Replay {
     this.renderer.setSize(w, h);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    this.dirty = true;
   }
 
   bindMouse() {
@@ -122,10 +128,12 @@ export class Replay {
       this.azimuth -= (e.clientX - drag[0]) * 0.01;
       this.elevation = Math.max(-0.2, Math.min(1.5, this.elevation + (e.clientY - drag[1]) * 0.01));
       drag = [e.clientX, e.clientY];
+      this.dirty = true;
     });
     canvas.addEventListener('wheel', (e) => {
       e.preventDefault();
       this.distance = Math.max(0.5, Math.min(60, this.distance * Math.exp(e.deltaY * 0.001)));
+      this.dirty = true;
     }, { passive: false });
   }
 
@@ -139,7 +147,7 @@ export class Replay {
     const t = flight.telemetry.columns;
     const n = flight.telemetry.rows;
     if (flight.bounds) this.world.add(boxLines(flight.bounds));
-    const targetMaterial = new MeshLambertMaterial({ color: 0x2ca02c, transparent: true, opacity: 0.35 });
+    const targetMaterial = new MeshLambertMaterial({ color: 0x2ca02c, transparent: true, opacity: 0.18, depthWrite: false });
     for (const w of flight.waypoints || []) {
       const s = new Mesh(new SphereGeometry(flight.hoverRadius || 0.3, 20, 14), targetMaterial);
       s.position.set(...w);
@@ -193,6 +201,7 @@ export class Replay {
     const t = this.flight.telemetry.columns;
     this.index = index;
     this.time = t.time_s[index];
+    this.dirty = true;
     if (!this.renderer) return;
     const deg = Math.PI / 180;
     this.quad.position.set(t.x_m[index], t.y_m[index], t.z_m[index]);
@@ -205,7 +214,8 @@ export class Replay {
   }
 
   tick(dt) {
-    if (!this.renderer || !this.flight) return;
+    if (!this.renderer || !this.flight || !(this.playing || this.dirty)) return;
+    this.dirty = false;
     const t = this.flight.telemetry.columns;
     if (this.playing) {
       const next = this.time + dt * this.speed;

@@ -8,6 +8,13 @@ const notPartOfSeries = new Set(['train.seed', 'train.threads']);
 
 export function loadRun(raw) {
   const generations = parseCsv(raw.generations_csv);
+  // the best fitness any generation has reached so far: the curve the paper's figures read as
+  // progress, where each generation's best flies its own episodes
+  let best = -Infinity;
+  generations.columns.best_so_far = (generations.columns.best_fitness || []).map((v) => {
+    if (typeof v === 'number') best = Math.max(best, v);
+    return Number.isFinite(best) ? best : null;
+  });
   return {
     name: raw.name,
     dir: raw.dir,
