@@ -242,7 +242,16 @@ TEST(Fly, KillingTheFcEndsTheFlightWithinHalfASecondAndKeepsTelemetry) {
   nptest::BackgroundProcess fly(
       {NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(), "--telemetry", csv},
       fs::temp_directory_path().string(), log);
-  std::this_thread::sleep_for(3s);
+  // killed once the flight has flown 2 s by its own clock (the file is flushed every 0.1 s), so
+  // that a slow start on a loaded machine does not shorten the flight the test expects
+  double seen_s = 0;
+  for (int i = 0; i < 600 && seen_s < 2.0; ++i) {
+    std::this_thread::sleep_for(50ms);
+    const auto so_far = readCsv(csv);
+    // the last line may be half written
+    if (so_far.size() > 1) seen_s = so_far[so_far.size() - 2][0];
+  }
+  ASSERT_GE(seen_s, 2.0) << "the flight never got going";
   const auto killed_at = std::chrono::steady_clock::now();
   vfc.process().signal(SIGKILL);
   const int code = fly.waitExit(5);
@@ -255,8 +264,8 @@ TEST(Fly, KillingTheFcEndsTheFlightWithinHalfASecondAndKeepsTelemetry) {
   EXPECT_NE(out.find("telemetry kept"), std::string::npos) << out;
   const auto rows = readCsv(csv);
   ASSERT_FALSE(rows.empty());
-  EXPECT_GT(rows.back()[0], 2.5);  // rows up to the moment the FC vanished
-  EXPECT_LT(rows.back()[0], 4.0);
+  EXPECT_GE(rows.back()[0], seen_s);  // rows up to the moment the FC vanished
+  EXPECT_LT(rows.back()[0], seen_s + 1.0);
   fs::remove(csv);
   fs::remove(log);
 }
