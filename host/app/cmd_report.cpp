@@ -34,7 +34,7 @@ int runReport(int argc, char** argv) {
   }
   setUp(common);
   checkReportOptions(vm, sources);
-  if (sources.run_dirs.empty()) throw host::UsageError("report: give at least one run directory");
+  if (sources.run_dirs.empty()) throw host::UsageError("give at least one run directory");
   if (out.empty()) out = (std::filesystem::path(sources.run_dirs.front()) / "report.html").string();
   const auto data = report::reportJson(sources, false);
   host::writeFileAtomically(out, report::renderPage(data));

@@ -36,7 +36,7 @@ int runServe(int argc, char** argv) {
   setUp(common);
   checkReportOptions(vm, options.sources);
   requireGiven(vm, "port", options.port >= 0 && options.port <= 65535, "0 .. 65535");
-  if (options.sources.run_dirs.empty()) throw host::UsageError("serve: give a run directory");
+  if (options.sources.run_dirs.empty()) throw host::UsageError("give at least one run directory");
   // a directory may wait for its run (serve first, train after); one that holds something else
   // is refused now rather than on the page
   for (const auto& dir : options.sources.run_dirs) {
