@@ -34,6 +34,12 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of exported sources
+# training over MPI processes (train --mpi): on where Open MPI is installed
+find_package(MPI COMPONENTS CXX QUIET)
+option(NEATPILOT_MPI "Build the MPI evaluation backend" ${MPI_CXX_FOUND})
+if(NEATPILOT_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "NEATPILOT_MPI is on but no MPI was found (install libopenmpi-dev)")
+endif()
 
 add_subdirectory(msp)
 add_subdirectory(sim)

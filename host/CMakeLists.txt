@@ -20,6 +20,7 @@ add_library(np_host_lib
   lib/src/generation_scoring.cpp
   lib/src/episode_runner.cpp
   lib/src/evaluator_pool.cpp
+  lib/src/episode_farm.cpp
   lib/src/export_pilot.cpp
   lib/src/genome_pilot.cpp
   lib/src/tasks/hover_task.cpp
@@ -40,6 +41,9 @@ target_link_libraries(np_host_lib
   PRIVATE np_warnings)
 
 add_subdirectory(report)
+if(NEATPILOT_MPI)
+  add_subdirectory(mpi)
+endif()
 
 add_executable(neatpilot
   app/main.cpp
@@ -58,5 +62,9 @@ add_executable(neatpilot
   app/cmd_report.cpp
   app/cmd_serve.cpp)
 target_link_libraries(neatpilot PRIVATE np_host_lib np_report np_fwexport Boost::program_options np_warnings)
+if(NEATPILOT_MPI)
+  target_link_libraries(neatpilot PRIVATE np_host_mpi)
+  target_compile_definitions(neatpilot PRIVATE NEATPILOT_HAVE_MPI=1)
+endif()
 set_target_properties(neatpilot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS neatpilot RUNTIME DESTINATION bin)

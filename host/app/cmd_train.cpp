@@ -13,6 +13,10 @@
 #include "neatpilot/host/trainer.hpp"
 #include "report_options.hpp"
 
+#ifdef NEATPILOT_HAVE_MPI
+#include "neatpilot/mpi/mpi_farm.hpp"
+#endif
+
 namespace cli {
 namespace {
 
@@ -29,6 +33,8 @@ int runTrain(int argc, char** argv) {
   CommonOptions common;
   std::string out, resume, fc;
   int threads = 0, generations = 0, serve = -1;
+  bool mpi = false;
+  double mpi_deadline_s = 300;
   std::int64_t seed = -1;
   report::ReportSources report_sources;
   po::options_description desc("train options");
@@ -43,14 +49,19 @@ int runTrain(int argc, char** argv) {
       "generations in total (train.generations); with --resume it may extend the run")(
       "fc", po::value(&fc), "FC backend of every episode (train.fc, default loopback)")(
       "serve", po::value(&serve),
-      "serve the live report page on 127.0.0.1:PORT while training (0: any free port)");
+      "serve the live report page on 127.0.0.1:PORT while training (0: any free port)")(
+      "mpi", po::bool_switch(&mpi),
+      "spread the episodes over the processes of mpirun or srun; rank 0 trains, writes the run")(
+      "mpi-deadline", po::value(&mpi_deadline_s),
+      "seconds a worker process may take for its part of a batch before it is dropped (300)");
   const auto vm = parse(argc, argv, desc);
   if (common.help) {
     printHelp(
         "usage: neatpilot train --config configs/experiments/FILE.ini --out DIR [--seed N] "
         "[--threads N] [--generations N]\n"
         "       neatpilot train --resume DIR [--threads N] [--generations N]\n"
-        "  --serve PORT: watch it at http://127.0.0.1:PORT/ (the champion replayed in 3-D)",
+        "  --serve PORT: watch it at http://127.0.0.1:PORT/ (the champion replayed in 3-D)\n"
+        "  mpirun -n N neatpilot train ... --mpi: the same run, its episodes on N processes",
         desc);
     return 0;
   }
@@ -58,6 +69,7 @@ int runTrain(int argc, char** argv) {
   requireGiven(vm, "threads", threads >= 1, "at least 1");
   requireGiven(vm, "generations", generations >= 1, "at least 1");
   requireGiven(vm, "serve", serve >= 0 && serve <= 65535, "0 .. 65535");
+  requireGiven(vm, "mpi-deadline", mpi_deadline_s > 0, "above 0");
   checkReportOptions(vm, report_sources);
   if (serve < 0 && (vm.count("telemetry") || vm.count("title"))) {
     throw host::UsageError("--telemetry and --title belong to --serve");
@@ -101,6 +113,32 @@ int runTrain(int argc, char** argv) {
                  r.completed, s.species, s.mean_complexity, r.wall_s,
                  minutesSeconds(r.eta_s).c_str());
   };
+  if (mpi) {
+    // every rank reads the same arguments, so each refuses this alike before MPI starts
+    const auto fc_name =
+        o.resume ? host::runConfig(o.out_dir).getString("train.fc") : config.getString("train.fc");
+    if (fc_name != "loopback") {
+      throw host::UsageError("--mpi flies its episodes on the loopback; train.fc is " + fc_name);
+    }
+  }
+#ifdef NEATPILOT_HAVE_MPI
+  std::unique_ptr<npmpi::MpiSession> session;
+  if (mpi) {
+    session = std::make_unique<npmpi::MpiSession>(argc, argv);
+    // the other ranks only fly: the configuration comes from rank 0 with the first message
+    if (session->rank() > 0) return npmpi::runWorker(*session, o.threads, o.stop);
+    o.make_farm = [mpi_deadline_s, s = session.get()](host::EvaluatorPool& pool,
+                                                      const std::string& ini) {
+      return std::make_unique<npmpi::MpiFarm>(*s, pool, ini, npmpi::MpiFarmOptions{mpi_deadline_s});
+    };
+  }
+#else
+  if (mpi) {
+    throw host::UsageError(
+        "this neatpilot was built without MPI: install libopenmpi-dev (bash .ci/install-deps) "
+        "and build again");
+  }
+#endif
   spdlog::info("train: {} with {} threads{}", o.out_dir, o.threads, o.resume ? " (resuming)" : "");
   std::unique_ptr<LiveReport> live;
   if (serve >= 0) {
@@ -110,7 +148,19 @@ int runTrain(int argc, char** argv) {
     live_options.sources.run_dirs = {o.out_dir};
     live = std::make_unique<LiveReport>(live_options, o.stop);
   }
+#ifdef NEATPILOT_HAVE_MPI
+  host::TrainResult r;
+  try {
+    r = host::train(config, o);
+  } catch (const std::exception& e) {
+    // the worker ranks wait for rank 0: without it they would wait for ever
+    if (!session) throw;
+    std::cerr << "neatpilot train: " << e.what() << std::endl;
+    npmpi::MpiSession::abortAll(1);
+  }
+#else
   const auto r = host::train(config, o);
+#endif
   const nlohmann::json j{{"dir", o.out_dir},
                          {"interrupted", r.interrupted},
                          {"generations", r.generations_done},

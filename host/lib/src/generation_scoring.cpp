@@ -5,40 +5,6 @@
 namespace host {
 namespace {
 
-// one episode of one genome
-struct Job {
-  std::size_t genome;
-  std::uint64_t seed;
-};
-
-struct EpisodeScore {
-  double fitness = 0;
-  bool flown = false;  // false: the run was stopped first
-  bool completed = false, hovered = false, crashed = false, left_box = false;
-  std::uint32_t deflection_events = 0, alignment_events = 0;
-};
-
-// every job flown on the pool's workers; results by job index
-std::vector<EpisodeScore> flyAll(EvaluatorPool& pool, std::span<const neat::Genome> genomes,
-                                 const std::vector<Job>& jobs, const std::atomic<bool>* stop) {
-  std::vector<EpisodeScore> out(jobs.size());
-  pool.run(jobs.size(), [&](std::size_t w, std::size_t i) {
-    if (stop && stop->load()) return;
-    const auto o = pool.runner(w).fly(genomes[jobs[i].genome], jobs[i].seed, nullptr, stop);
-    if (o.session.end == hil::SessionEnd::Interrupted) return;
-    auto& r = out[i];
-    r.flown = true;
-    r.fitness = o.fitness.total;
-    r.completed = o.fitness.completed;
-    r.hovered = o.fitness.succeeded;
-    r.crashed = o.fitness.crashed;
-    r.left_box = o.fitness.left_box;
-    r.deflection_events = o.session.events.deflection_events;
-    r.alignment_events = o.session.events.alignment_events;
-  });
-  return out;
-}
-
 bool allFlown(const std::vector<EpisodeScore>& scores) {
   return std::all_of(scores.begin(), scores.end(), [](const EpisodeScore& s) { return s.flown; });
 }
@@ -56,19 +22,20 @@ std::vector<std::size_t> topGenomes(std::span<const neat::Genome> genomes, int c
 
 }  // namespace
 
-GenerationScores scoreGeneration(EvaluatorPool& runners, const TrainingSetup& setup,
+GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
                                  std::span<const neat::Genome> genomes, int generation,
                                  const std::atomic<bool>* stop) {
   // common random numbers: the same K episodes for every genome of this generation
   const auto k = static_cast<std::size_t>(setup.trials);
-  std::vector<Job> jobs;
+  std::vector<EpisodeJob> jobs;
   jobs.reserve(genomes.size() * k);
   for (std::size_t g = 0; g < genomes.size(); ++g) {
     for (std::size_t t = 0; t < k; ++t) {
-      jobs.push_back({g, trainingEpisodeSeed(setup.seed, generation, static_cast<int>(t))});
+      jobs.push_back({static_cast<std::uint32_t>(g),
+                      trainingEpisodeSeed(setup.seed, generation, static_cast<int>(t))});
     }
   }
-  const auto scores = flyAll(runners, genomes, jobs, stop);
+  const auto scores = farm.fly(genomes, jobs, stop);
   GenerationScores r;
   if (!allFlown(scores)) {
     r.interrupted = true;
@@ -96,18 +63,18 @@ GenerationScores scoreGeneration(EvaluatorPool& runners, const TrainingSetup& se
   return r;
 }
 
-ValidationResult validateBest(EvaluatorPool& runners, const TrainingSetup& setup,
+ValidationResult validateBest(EpisodeFarm& farm, const TrainingSetup& setup,
                               std::span<const neat::Genome> genomes,
                               const std::vector<std::uint64_t>& seeds,
                               const std::atomic<bool>* stop) {
   ValidationResult r;
   if (seeds.empty()) return r;
   const auto top = topGenomes(genomes, setup.validation_top);
-  std::vector<Job> jobs;
+  std::vector<EpisodeJob> jobs;
   for (const auto g : top) {
-    for (const auto seed : seeds) jobs.push_back({g, seed});
+    for (const auto seed : seeds) jobs.push_back({static_cast<std::uint32_t>(g), seed});
   }
-  const auto scores = flyAll(runners, genomes, jobs, stop);
+  const auto scores = farm.fly(genomes, jobs, stop);
   if (!allFlown(scores)) {
     r.interrupted = true;
     return r;

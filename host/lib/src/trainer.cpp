@@ -59,12 +59,11 @@ void speciesColumns(const neat::Population& pop, GenerationRow& row) {
 // One generation's episodes on the runners: the task neat::evolve() runs
 class EpisodeEvaluator final : public neat::Evaluator {
  public:
-  EpisodeEvaluator(EvaluatorPool& runners, const TrainingSetup& setup,
-                   const std::atomic<bool>* stop)
-      : runners_(runners), setup_(setup), stop_(stop) {}
+  EpisodeEvaluator(EpisodeFarm& farm, const TrainingSetup& setup, const std::atomic<bool>* stop)
+      : farm_(farm), setup_(setup), stop_(stop) {}
   bool evaluate(std::span<neat::Genome> genomes, int generation) override {
     started = clock_type::now();
-    scores = scoreGeneration(runners_, setup_, genomes, generation, stop_);
+    scores = scoreGeneration(farm_, setup_, genomes, generation, stop_);
     if (scores.interrupted) return false;
     for (std::size_t g = 0; g < genomes.size(); ++g) {
       genomes[g].fitness = scores.fitness[g];
@@ -76,7 +75,7 @@ class EpisodeEvaluator final : public neat::Evaluator {
   clock_type::time_point started;
 
  private:
-  EvaluatorPool& runners_;
+  EpisodeFarm& farm_;
   const TrainingSetup& setup_;
   const std::atomic<bool>* stop_;
 };
@@ -221,13 +220,15 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   }
 
   EvaluatorPool runners(setup, o.threads);  // the workers' threads live as long as the run
+  const std::unique_ptr<EpisodeFarm> farm =
+      o.make_farm ? o.make_farm(runners, config_ini) : std::make_unique<LocalFarm>(runners);
 
   TrainResult result;
   const int every = config.getInt("train.checkpoint_every");
   const auto validation_seeds = validationEpisodeSeeds(setup);
   double wall_sum = 0;
   int timed = 0;
-  EpisodeEvaluator episodes(runners, setup, o.stop);
+  EpisodeEvaluator episodes(*farm, setup, o.stop);
   neat::EvolveCallbacks each;
   each.on_generation = [&](const neat::Population& population, const neat::GenerationStats& st) {
     const int gen = population.generation();  // from 0 here; files and the console count from 1
@@ -248,7 +249,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     // held-out validation of the generation's best: the champion is the best there
     ValidationResult validated;
     if (!validation_seeds.empty()) {
-      validated = validateBest(runners, setup, genomes, validation_seeds, o.stop);
+      validated = validateBest(*farm, setup, genomes, validation_seeds, o.stop);
       if (validated.interrupted) {
         result.interrupted = true;
         return false;

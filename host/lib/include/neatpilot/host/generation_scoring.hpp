@@ -1,6 +1,7 @@
 // Scoring one generation: every genome flies the generation's K common episodes (on the
-// pool's workers), then the best few fly the run's held-out validation episodes.
-// Results are by genome index, so the number of workers cannot change them.
+// farm: this process's workers, or other processes too), then the best few fly the run's
+// held-out validation episodes. Results are by genome index, so the number of workers or
+// processes cannot change them.
 #pragma once
 
 #include <atomic>
@@ -10,7 +11,7 @@
 #include <span>
 #include <vector>
 
-#include "neatpilot/host/evaluator_pool.hpp"
+#include "neatpilot/host/episode_farm.hpp"
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/host/training_setup.hpp"
 #include "neatpilot/neat/genome.hpp"
@@ -25,7 +26,7 @@ struct GenerationScores {
   std::int64_t episodes = 0;
 };
 
-GenerationScores scoreGeneration(EvaluatorPool& runners, const TrainingSetup& setup,
+GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
                                  std::span<const neat::Genome> genomes, int generation,
                                  const std::atomic<bool>* stop);
 
@@ -37,9 +38,24 @@ struct ValidationResult {
 };
 
 /// The `setup.validation_top` genomes with the best fitness fly every seed in `seeds`.
-ValidationResult validateBest(EvaluatorPool& runners, const TrainingSetup& setup,
+ValidationResult validateBest(EpisodeFarm& farm, const TrainingSetup& setup,
                               std::span<const neat::Genome> genomes,
                               const std::vector<std::uint64_t>& seeds,
                               const std::atomic<bool>* stop);
+
+/// The same on this process's workers alone.
+inline GenerationScores scoreGeneration(EvaluatorPool& pool, const TrainingSetup& setup,
+                                        std::span<const neat::Genome> genomes, int generation,
+                                        const std::atomic<bool>* stop) {
+  LocalFarm farm(pool);
+  return scoreGeneration(farm, setup, genomes, generation, stop);
+}
+inline ValidationResult validateBest(EvaluatorPool& pool, const TrainingSetup& setup,
+                                     std::span<const neat::Genome> genomes,
+                                     const std::vector<std::uint64_t>& seeds,
+                                     const std::atomic<bool>* stop) {
+  LocalFarm farm(pool);
+  return validateBest(farm, setup, genomes, seeds, stop);
+}
 
 }  // namespace host

@@ -11,9 +11,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "neatpilot/host/config.hpp"
+#include "neatpilot/host/episode_farm.hpp"
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
 #include "neatpilot/neat/population.hpp"
@@ -40,6 +42,10 @@ struct TrainOptions {
   int generations = 0;  // 0: train.generations; on resume it may extend the run
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const GenerationReport&)> on_generation;
+  /// Where the episodes fly, given the run's own workers and its configuration as INI text
+  /// (MPI hands it to the other processes); empty: on the run's workers alone.
+  std::function<std::unique_ptr<EpisodeFarm>(EvaluatorPool&, const std::string& config_ini)>
+      make_farm;
 };
 
 struct TrainResult {

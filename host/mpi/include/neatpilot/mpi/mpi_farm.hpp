@@ -1,0 +1,64 @@
+// Episodes flown by several processes under MPI: rank 0 runs NEAT and hands out chunks of a
+// batch's (genome, episode seed) jobs; every rank, rank 0 included, flies chunks on its own
+// worker threads, and each chunk's scores go back by job index, so the number of ranks and
+// threads cannot change a run. A worker that does not answer within the deadline has its chunk
+// flown elsewhere and is sent nothing more. Only whole batches cross the network, never a step.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "neatpilot/host/episode_farm.hpp"
+
+namespace npmpi {
+
+/// MPI for the life of the process (MPI_Init_thread .. MPI_Finalize).
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv);
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  /// Ends every rank at once (an error on rank 0 before the workers were released).
+  [[noreturn]] static void abortAll(int code);
+  /// After a process has died, MPI_Finalize would wait for it for ever: the survivors leave
+  /// without it.
+  void leaveWithoutFinalize() { finalize_ = false; }
+
+ private:
+  int rank_ = 0, size_ = 1;
+  bool finalize_ = true;
+};
+
+struct MpiFarmOptions {
+  double deadline_s = 300;      // a chunk not answered within this drops its worker
+  int chunks_per_process = 16;  // a batch is cut into about this many chunks per process
+};
+
+/// Rank 0's side. Hands the run's configuration to the workers when made, and tells them to
+/// stop when destroyed (and `session` not to finalize when a worker was lost).
+class MpiFarm final : public host::EpisodeFarm {
+ public:
+  MpiFarm(MpiSession& session, host::EvaluatorPool& local, const std::string& config_ini,
+          MpiFarmOptions options);
+  ~MpiFarm() override;
+  std::vector<host::EpisodeScore> fly(std::span<const neat::Genome> genomes,
+                                      std::span<const host::EpisodeJob> jobs,
+                                      const std::atomic<bool>* stop) override;
+  int workersAnswering() const;
+  /// True once a worker has been dropped (then no rank may call MPI_Finalize).
+  bool lostAWorker() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+/// A worker rank's whole life: the configuration from rank 0, then chunks until rank 0 says
+/// stop (0) or the process is interrupted (130). Tells `session` when rank 0 lost a worker.
+int runWorker(MpiSession& session, int threads, const std::atomic<bool>* stop);
+
+}  // namespace npmpi

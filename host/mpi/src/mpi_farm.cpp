@@ -1,0 +1,348 @@
+#include "neatpilot/mpi/mpi_farm.hpp"
+
+#include <mpi.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+#include <type_traits>
+
+#include "neatpilot/host/config.hpp"
+#include "neatpilot/host/training_setup.hpp"
+#include "neatpilot/neat/genome_json.hpp"
+
+namespace npmpi {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+constexpr int kTagChunk = 1;   // rank 0 -> worker: JSON {id, genomes, jobs}
+constexpr int kTagResult = 2;  // worker -> rank 0: chunk id, then its EpisodeScores
+constexpr int kTagStop = 3;    // rank 0 -> worker: no more chunks
+
+static_assert(std::is_trivially_copyable_v<host::EpisodeScore>,
+              "scores cross between processes as bytes");
+
+void check(int code, const char* what) {
+  if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+
+void broadcastText(std::string& text) {
+  auto length = static_cast<std::uint64_t>(text.size());
+  check(MPI_Bcast(&length, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "broadcasting the config");
+  text.resize(length);
+  check(MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, 0, MPI_COMM_WORLD),
+        "broadcasting the config");
+}
+
+// the jobs of one chunk with only the genomes they fly; each genome's JSON is made once a
+// batch (`encoded`, by genome index), however many chunks carry it
+std::string chunkText(std::uint64_t id, std::span<const neat::Genome> genomes,
+                      std::span<const host::EpisodeJob> jobs, std::vector<std::string>& encoded) {
+  std::map<std::uint32_t, bool> used;
+  for (const auto& j : jobs) used[j.genome] = true;
+  std::string text = "{\"id\":" + std::to_string(id) + ",\"genomes\":[";
+  bool first = true;
+  for (const auto& [index, _] : used) {
+    auto& json = encoded[index];
+    if (json.empty()) json = neat::genomeToJson(genomes[index]).dump();
+    text += (first ? "[" : ",[") + std::to_string(index) + "," + json + "]";
+    first = false;
+  }
+  nlohmann::json js = nlohmann::json::array();
+  for (const auto& j : jobs) js.push_back({j.genome, std::to_string(j.seed)});
+  return text + "],\"jobs\":" + js.dump() + "}";
+}
+
+}  // namespace
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  int provided = 0;
+  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided), "MPI_Init_thread");
+  if (provided < MPI_THREAD_SERIALIZED) {
+    MPI_Finalize();
+    throw std::runtime_error("MPI: this MPI library cannot be called from a second thread");
+  }
+  // a worker that dies must not take rank 0 with it: errors come back as codes
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiSession::~MpiSession() {
+  if (finalize_) MPI_Finalize();
+}
+
+void MpiSession::abortAll(int code) {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::abort();  // MPI_Abort does not return
+}
+
+struct MpiFarm::State {
+  MpiSession& session;
+  host::EvaluatorPool& local;
+  MpiFarmOptions options;
+  int size = 1;
+  std::vector<char> answering;  // by rank; rank 0 is this process
+};
+
+MpiFarm::MpiFarm(MpiSession& session, host::EvaluatorPool& local, const std::string& config_ini,
+                 MpiFarmOptions options)
+    : state_(std::make_unique<State>(State{session, local, options, 1, {}})) {
+  MPI_Comm_size(MPI_COMM_WORLD, &state_->size);
+  state_->answering.assign(static_cast<std::size_t>(state_->size), 1);
+  std::string text = config_ini;
+  broadcastText(text);
+  spdlog::info("mpi: {} processes, {} threads here", state_->size, local.size());
+}
+
+MpiFarm::~MpiFarm() {
+  // every worker, answering or not (one that was only slow must still end); a dead one's
+  // message goes nowhere. The byte says whether one was lost: then nobody finalizes.
+  static const char lost[2] = {0, 1};
+  const char* flag = lostAWorker() ? &lost[1] : &lost[0];
+  if (lostAWorker()) state_->session.leaveWithoutFinalize();
+  for (int r = 1; r < state_->size; ++r) {
+    MPI_Request request;
+    if (MPI_Isend(flag, 1, MPI_CHAR, r, kTagStop, MPI_COMM_WORLD, &request) == MPI_SUCCESS) {
+      MPI_Request_free(&request);
+    }
+  }
+}
+
+bool MpiFarm::lostAWorker() const {
+  return workersAnswering() + 1 < state_->size;
+}
+
+int MpiFarm::workersAnswering() const {
+  int n = 0;
+  for (int r = 1; r < state_->size; ++r) n += state_->answering[static_cast<std::size_t>(r)];
+  return n;
+}
+
+std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genomes,
+                                             std::span<const host::EpisodeJob> jobs,
+                                             const std::atomic<bool>* stop) {
+  auto& s = *state_;
+  const std::size_t n = jobs.size();
+  std::vector<host::EpisodeScore> out(n);
+  if (n == 0) return out;
+  const auto processes = static_cast<std::size_t>(1 + workersAnswering());
+  const std::size_t chunks =
+      std::min(n, processes * static_cast<std::size_t>(std::max(1, s.options.chunks_per_process)));
+  auto begin = [&](std::size_t c) { return c * n / chunks; };
+
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<std::size_t> pending;
+  for (std::size_t c = 0; c < chunks; ++c) pending.push_back(c);
+  std::vector<char> finished(chunks, 0);
+  std::size_t done = 0;
+  auto take = [&]() -> std::optional<std::size_t> {
+    std::lock_guard lock(mutex);
+    if (pending.empty()) return std::nullopt;
+    const auto c = pending.front();
+    pending.pop_front();
+    return c;
+  };
+  auto finish = [&](std::size_t c) {
+    std::lock_guard lock(mutex);
+    if (!finished[c]) {
+      finished[c] = 1;
+      ++done;
+    }
+    changed.notify_all();
+  };
+  auto allDone = [&] {
+    std::lock_guard lock(mutex);
+    return done >= chunks;
+  };
+
+  // the only thread that calls MPI while a batch flies
+  std::exception_ptr comm_error;
+  std::size_t bytes_out = 0, bytes_back = 0, remote_chunks = 0;
+  std::thread comm([&] {
+    try {
+      struct Busy {
+        long chunk = -1;
+        clock_type::time_point since;
+        std::string text;
+        MPI_Request request = MPI_REQUEST_NULL;
+      };
+      std::vector<Busy> busy(static_cast<std::size_t>(s.size));
+      std::vector<char> buffer;
+      std::vector<std::string> encoded(genomes.size());
+      std::optional<clock_type::time_point> stopped_at;
+      while (!allDone()) {
+        bool idle = true;
+        const bool stopping = stop && stop->load();
+        if (stopping && !stopped_at) {
+          stopped_at = clock_type::now();
+          // nothing more is handed out: what is left counts as not flown
+          while (const auto c = take()) finish(*c);
+        }
+        for (int r = 1; r < s.size && !stopping; ++r) {
+          auto& b = busy[static_cast<std::size_t>(r)];
+          if (!s.answering[static_cast<std::size_t>(r)] || b.chunk >= 0) continue;
+          const auto c = take();
+          if (!c) break;
+          b.chunk = static_cast<long>(*c);
+          b.since = clock_type::now();
+          b.text =
+              chunkText(*c, genomes, jobs.subspan(begin(*c), begin(*c + 1) - begin(*c)), encoded);
+          bytes_out += b.text.size();
+          ++remote_chunks;
+          check(MPI_Isend(b.text.data(), static_cast<int>(b.text.size()), MPI_CHAR, r, kTagChunk,
+                          MPI_COMM_WORLD, &b.request),
+                "sending a chunk");
+          idle = false;
+        }
+        int flag = 0;
+        MPI_Status status;
+        check(MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &status),
+              "waiting for results");
+        if (flag) {
+          idle = false;
+          int bytes = 0;
+          MPI_Get_count(&status, MPI_BYTE, &bytes);
+          buffer.resize(static_cast<std::size_t>(bytes));
+          bytes_back += buffer.size();
+          check(MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, kTagResult,
+                         MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+                "receiving results");
+          const auto r = static_cast<std::size_t>(status.MPI_SOURCE);
+          std::uint64_t id = 0;
+          if (buffer.size() >= sizeof id) std::memcpy(&id, buffer.data(), sizeof id);
+          auto& b = busy[r];
+          // a dropped worker's late answer, or one for another batch, is not used
+          if (s.answering[r] && b.chunk == static_cast<long>(id)) {
+            const auto first = begin(id), count = begin(id + 1) - first;
+            if (buffer.size() != sizeof id + count * sizeof(host::EpisodeScore)) {
+              throw std::runtime_error("MPI: rank " + std::to_string(r) +
+                                       " answered a chunk with the wrong size");
+            }
+            std::memcpy(out.data() + first, buffer.data() + sizeof id,
+                        count * sizeof(host::EpisodeScore));
+            MPI_Wait(&b.request, MPI_STATUS_IGNORE);
+            b.chunk = -1;
+            finish(id);
+          }
+        }
+        const auto now = clock_type::now();
+        for (int r = 1; r < s.size; ++r) {
+          auto& b = busy[static_cast<std::size_t>(r)];
+          if (b.chunk < 0) continue;
+          const double waited = std::chrono::duration<double>(now - b.since).count();
+          const bool late = waited > s.options.deadline_s;
+          const bool given_up = stopped_at && now - *stopped_at > std::chrono::seconds(2);
+          if (!late && !given_up) continue;
+          if (late) {
+            spdlog::warn(
+                "mpi: rank {} has not answered for {:.0f} s; its episodes fly elsewhere "
+                "and it gets no more",
+                r, waited);
+            s.answering[static_cast<std::size_t>(r)] = 0;
+            std::lock_guard lock(mutex);
+            pending.push_front(static_cast<std::size_t>(b.chunk));
+            changed.notify_all();
+          } else {
+            finish(static_cast<std::size_t>(b.chunk));  // stopped: counts as not flown
+          }
+          b.chunk = -1;
+        }
+        // rank 0's own threads fly meanwhile: this thread keeps out of their way
+        if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    } catch (...) {
+      comm_error = std::current_exception();
+      std::lock_guard lock(mutex);
+      while (!pending.empty()) pending.pop_front();
+      done = chunks;
+      changed.notify_all();
+    }
+  });
+
+  // this process flies chunks too, until none is left; a chunk put back (its worker dropped)
+  // brings it back here
+  for (;;) {
+    s.local.run(s.local.size(), [&](std::size_t w, std::size_t) {
+      while (const auto c = take()) {
+        for (std::size_t i = begin(*c); i < begin(*c + 1); ++i) {
+          out[i] = host::flyEpisode(s.local.runner(w), genomes[jobs[i].genome], jobs[i].seed, stop);
+        }
+        finish(*c);
+      }
+    });
+    std::unique_lock lock(mutex);
+    changed.wait(lock, [&] { return done >= chunks || !pending.empty(); });
+    if (done >= chunks) break;
+  }
+  comm.join();
+  if (comm_error) std::rethrow_exception(comm_error);
+  spdlog::debug("mpi: {} jobs in {} chunks, {} to other ranks: {} bytes out, {} back", n, chunks,
+                remote_chunks, bytes_out, bytes_back);
+  return out;
+}
+
+int runWorker(MpiSession& session, int threads, const std::atomic<bool>* stop) {
+  std::string ini;
+  broadcastText(ini);
+  host::Config config;
+  config.mergeIniText(ini, "the configuration from rank 0");
+  const host::TrainingSetup setup = host::trainingSetupFrom(config, config.getString("train.fc"));
+  host::EvaluatorPool pool(setup, threads);
+  std::string text;
+  std::vector<char> reply;
+  for (;;) {
+    int flag = 0;
+    MPI_Status status;
+    check(MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status), "waiting for rank 0");
+    if (!flag) {
+      if (stop && stop->load()) return 130;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      continue;
+    }
+    int count = 0;
+    MPI_Get_count(&status, MPI_CHAR, &count);
+    text.resize(static_cast<std::size_t>(count));
+    check(MPI_Recv(text.data(), count, MPI_CHAR, 0, status.MPI_TAG, MPI_COMM_WORLD,
+                   MPI_STATUS_IGNORE),
+          "receiving from rank 0");
+    if (status.MPI_TAG == kTagStop) {
+      if (!text.empty() && text[0] == 1) session.leaveWithoutFinalize();
+      return 0;
+    }
+    if (status.MPI_TAG != kTagChunk) continue;
+    const auto j = nlohmann::json::parse(text);
+    const auto id = j.at("id").get<std::uint64_t>();
+    std::vector<neat::Genome> genomes;
+    std::map<std::uint32_t, std::uint32_t> local_index;
+    for (const auto& g : j.at("genomes")) {
+      local_index[g.at(0).get<std::uint32_t>()] = static_cast<std::uint32_t>(genomes.size());
+      genomes.push_back(neat::genomeFromJson(g.at(1), "chunk genome"));
+    }
+    std::vector<host::EpisodeJob> jobs;
+    for (const auto& job : j.at("jobs")) {
+      jobs.push_back({local_index.at(job.at(0).get<std::uint32_t>()),
+                      std::stoull(job.at(1).get<std::string>())});
+    }
+    const auto scores = host::flyOnPool(pool, genomes, jobs, stop);
+    reply.resize(sizeof id + scores.size() * sizeof(host::EpisodeScore));
+    std::memcpy(reply.data(), &id, sizeof id);
+    std::memcpy(reply.data() + sizeof id, scores.data(),
+                scores.size() * sizeof(host::EpisodeScore));
+    check(MPI_Send(reply.data(), static_cast<int>(reply.size()), MPI_BYTE, 0, kTagResult,
+                   MPI_COMM_WORLD),
+          "sending results");
+  }
+}
+
+}  // namespace npmpi

@@ -1,0 +1,157 @@
+// `train --mpi` under mpirun on this machine: any number of ranks and threads gives the
+// single-process run byte for byte, and a worker rank killed mid-run is survived with the same
+// result. Skipped where neatpilot was built without MPI or mpirun is missing.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include "run_process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const char* kMpirun = "/usr/bin/mpirun";
+
+std::string fileText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path freshDir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("np_mpi_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// a run small enough for a test, with trials and validation so that both batch kinds cross
+std::vector<std::string> trainArgs(const fs::path& out, int generations, int threads) {
+  return {
+      NEATPILOT_EXE,   "train",
+      "--config",      std::string(NEATPILOT_SOURCE_DIR) + "/configs/experiments/quick_hover.ini",
+      "--set",         "neat.population_size=16",
+      "--set",         "scenario.duration_s=8",
+      "--set",         "train.trials=2",
+      "--set",         "train.validation_episodes=3",
+      "--generations", std::to_string(generations),
+      "--seed",        "4",
+      "--threads",     std::to_string(threads),
+      "--out",         out.string()};
+}
+
+std::vector<std::string> underMpirun(int ranks, std::vector<std::string> args,
+                                     std::vector<std::string> mpirun_options = {}) {
+  std::vector<std::string> v = {kMpirun, "--oversubscribe", "-n", std::to_string(ranks)};
+  v.insert(v.end(), mpirun_options.begin(), mpirun_options.end());
+  v.insert(v.end(), args.begin(), args.end());
+  v.push_back("--mpi");
+  return v;
+}
+
+class MpiTrain : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#ifndef NEATPILOT_HAVE_MPI
+    GTEST_SKIP() << "neatpilot was built without MPI (libopenmpi-dev not installed)";
+#endif
+    if (!fs::exists(kMpirun)) GTEST_SKIP() << "no " << kMpirun << " (Debian's openmpi-bin)";
+    // Open MPI refuses root unless told; CI runs as root
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    // in the sanitizer build the ranks keep ASan and UBSan but not leak checking: Open MPI's
+    // components leave allocations at exit from code it has unloaded, which LeakSanitizer can
+    // neither name nor suppress
+    if (const char* asan = std::getenv("ASAN_OPTIONS")) {
+      ::setenv("ASAN_OPTIONS", (std::string(asan) + ":detect_leaks=0").c_str(), 1);
+    }
+  }
+
+  void expectSameRun(const fs::path& a, const fs::path& b) {
+    for (const char* f :
+         {"generations.csv", "champion.json", "champion_telemetry.csv", "validation_seeds.csv"}) {
+      EXPECT_EQ(fileText(a / f), fileText(b / f)) << f << " differs between " << a << " and " << b;
+    }
+    EXPECT_FALSE(fileText(a / "generations.csv").empty());
+  }
+};
+
+TEST_F(MpiTrain, TwoAndThreeRanksGiveTheSingleProcessRun) {
+  const auto single = freshDir("single"), two = freshDir("two"), three = freshDir("three");
+  auto r = nptest::runProcess(trainArgs(single, 5, 1), 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = nptest::runProcess(underMpirun(2, trainArgs(two, 5, 1)), 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("mpi: 2 processes"), std::string::npos) << r.err;
+  r = nptest::runProcess(underMpirun(3, trainArgs(three, 5, 2)), 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expectSameRun(single, two);
+  expectSameRun(single, three);
+  // only rank 0 writes a run directory: the workers leave nothing behind
+  EXPECT_TRUE(fs::exists(three / "checkpoint.json"));
+  for (const auto& d : {single, two, three}) fs::remove_all(d);
+}
+
+// the process of `rank` among those running with `marker` on their command line
+int pidOfRank(int rank, const std::string& marker) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const auto name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const auto cmdline = fileText(e.path() / "cmdline");
+    if (cmdline.find(marker) == std::string::npos || cmdline.rfind("/usr/bin/mpirun", 0) == 0) {
+      continue;
+    }
+    const auto environ = fileText(e.path() / "environ");
+    if (environ.find("OMPI_COMM_WORLD_RANK=" + std::to_string(rank) + '\0') != std::string::npos) {
+      return std::stoi(name);
+    }
+  }
+  return -1;
+}
+
+int generationsWritten(const fs::path& run) {
+  std::ifstream in(run / "generations.csv");
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  return lines - 1;
+}
+
+TEST_F(MpiTrain, AKilledWorkerIsSurvivedWithTheSameResult) {
+  const auto single = freshDir("ref"), survived = freshDir("survived");
+  auto r = nptest::runProcess(trainArgs(single, 12, 1), 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto log = fs::temp_directory_path() / ("np_mpi_kill_" + std::to_string(::getpid()));
+  auto args = trainArgs(survived, 12, 1);
+  args.insert(args.end(), {"--mpi-deadline", "2"});  // the dead rank is given up on soon
+  {
+    // --enable-recovery: Open MPI keeps the other ranks when one dies
+    nptest::BackgroundProcess run(underMpirun(3, args, {"--enable-recovery"}),
+                                  fs::temp_directory_path().string(), log.string());
+    for (int i = 0; i < 1200 && generationsWritten(survived) < 2; ++i)
+      std::this_thread::sleep_for(50ms);
+    ASSERT_GE(generationsWritten(survived), 2) << fileText(log);
+    const int worker = pidOfRank(1, survived.string());
+    ASSERT_GT(worker, 0) << "rank 1 not found";
+    ASSERT_EQ(::kill(worker, SIGKILL), 0);
+    EXPECT_EQ(run.waitExit(300), 0) << fileText(log);
+  }
+  EXPECT_NE(fileText(log).find("rank 1 has not answered"), std::string::npos) << fileText(log);
+  expectSameRun(single, survived);
+  fs::remove_all(single);
+  fs::remove_all(survived);
+  fs::remove(log);
+}
+
+}  // namespace
