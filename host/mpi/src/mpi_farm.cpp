@@ -91,12 +91,13 @@ struct MpiFarm::State {
   host::EvaluatorPool& local;
   MpiFarmOptions options;
   int size = 1;
-  std::vector<char> answering;  // by rank; rank 0 is this process
+  std::vector<char> answering;                // by rank; rank 0 is this process
+  std::vector<std::string> unanswered_sends;  // chunks sent to ranks given up on
 };
 
 MpiFarm::MpiFarm(MpiSession& session, host::EvaluatorPool& local, const std::string& config_ini,
                  MpiFarmOptions options)
-    : state_(std::make_unique<State>(State{session, local, options, 1, {}})) {
+    : state_(std::make_unique<State>(State{session, local, options, 1, {}, {}})) {
   MPI_Comm_size(MPI_COMM_WORLD, &state_->size);
   state_->answering.assign(static_cast<std::size_t>(state_->size), 1);
   std::string text = config_ini;
@@ -256,6 +257,9 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
           } else {
             finish(static_cast<std::size_t>(b.chunk));  // stopped: counts as not flown
           }
+          // the send may still be under way: its bytes must outlive this batch
+          if (b.request != MPI_REQUEST_NULL) MPI_Request_free(&b.request);
+          s.unanswered_sends.push_back(std::move(b.text));
           b.chunk = -1;
         }
         // rank 0's own threads fly meanwhile: this thread keeps out of their way
