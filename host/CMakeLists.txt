@@ -21,6 +21,7 @@ add_library(np_host_lib
   lib/src/episode_runner.cpp
   lib/src/evaluator_pool.cpp
   lib/src/episode_farm.cpp
+  lib/src/reflight.cpp
   lib/src/export_pilot.cpp
   lib/src/genome_pilot.cpp
   lib/src/tasks/hover_task.cpp

@@ -94,6 +94,13 @@ void InavHitlBackend::start() {
   const auto& c = options_.client;
   client_.setWaits(c.timeout, c.retries, c.stop);  // as they were before a stop()
   firmware_ = client_.get<msp::FcVariant>().code;
+  if (options_.reboot_each_start) {
+    if (firmware_ != kVirtualFcVariant) {
+      throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
+                       "' runs on its own clock; hitl.lockstep is for neatpilot vfc --lockstep");
+    }
+    client_.request(msp::id::kReboot);
+  }
   const auto version = client_.get<msp::FcVersion>();
   if (firmware_ == "INAV") {
     if (version.major < 6) {

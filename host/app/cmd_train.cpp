@@ -47,7 +47,9 @@ int runTrain(int argc, char** argv) {
       "worker threads (default: all cores); results do not depend on it")(
       "generations", po::value(&generations),
       "generations in total (train.generations); with --resume it may extend the run")(
-      "fc", po::value(&fc), "FC backend of every episode (train.fc, default loopback)")(
+      "fc", po::value(&fc),
+      "FC backend of every episode (train.fc, default loopback); a comma-separated list is a "
+      "bench: one worker per FC, --threads aside")(
       "serve", po::value(&serve),
       "serve the live report page on 127.0.0.1:PORT while training (0: any free port)")(
       "mpi", po::bool_switch(&mpi),
@@ -112,6 +114,11 @@ int runTrain(int argc, char** argv) {
                  s.generation + 1, r.generations_total, s.best_fitness, s.mean_fitness, r.hovering,
                  r.completed, s.species, s.mean_complexity, r.wall_s,
                  minutesSeconds(r.eta_s).c_str());
+    if (!r.reflights.empty()) {
+      const auto& best = r.reflights.front();
+      std::fprintf(stderr, "          re-flown on the bench: best %8.1f there (loopback %8.1f)\n",
+                   best.bench_fitness, best.loopback_fitness);
+    }
   };
   if (mpi) {
     // every rank reads the same arguments, so each refuses this alike before MPI starts
@@ -139,7 +146,15 @@ int runTrain(int argc, char** argv) {
         "and build again");
   }
 #endif
-  spdlog::info("train: {} with {} threads{}", o.out_dir, o.threads, o.resume ? " (resuming)" : "");
+  const auto run_config = o.resume ? host::runConfig(o.out_dir) : config;
+  const auto fcs = host::parseFcList(run_config.getString("train.fc"));
+  if (fcs.front().kind != host::FcAddress::Kind::Loopback) {
+    spdlog::info("train: {} on a bench of {} FC{}, one episode on each at a time{}", o.out_dir,
+                 fcs.size(), fcs.size() == 1 ? "" : "s", o.resume ? " (resuming)" : "");
+  } else {
+    spdlog::info("train: {} with {} threads{}", o.out_dir, o.threads,
+                 o.resume ? " (resuming)" : "");
+  }
   std::unique_ptr<LiveReport> live;
   if (serve >= 0) {
     report::LiveServerOptions live_options;

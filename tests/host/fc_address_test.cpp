@@ -36,6 +36,34 @@ TEST(FcAddress, RejectsMalformedNames) {
   }
 }
 
+TEST(FcAddress, ListsABenchOfSeveralFcs) {
+  const auto bench =
+      host::parseFcList("serial:/dev/ttyACM0,tcp:127.0.0.1:5762,betaflight-sitl:10.0.0.2");
+  ASSERT_EQ(bench.size(), 3u);
+  EXPECT_EQ(bench[0].path, "/dev/ttyACM0");
+  EXPECT_EQ(bench[1].port, 5762);
+  EXPECT_EQ(bench[2].kind, Kind::BetaflightSitl);
+  EXPECT_EQ(bench[2].host, "10.0.0.2");
+  ASSERT_EQ(host::parseFcList("loopback").size(), 1u);
+}
+
+TEST(FcAddress, RefusesABenchListItCannotFly) {
+  auto refusal = [](const char* list) {
+    try {
+      host::parseFcList(list);
+    } catch (const host::UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("serial:/dev/ttyACM0,serial:/dev/ttyACM0").find("listed twice"),
+            std::string::npos);
+  EXPECT_NE(refusal("loopback,serial:/dev/ttyACM0").find("loopback stands alone"),
+            std::string::npos);
+  EXPECT_NE(refusal("serial:/dev/ttyACM0,").find("empty entry"), std::string::npos);
+  EXPECT_NE(refusal("serial:/dev/ttyACM0,usb1").find("unknown backend"), std::string::npos);
+}
+
 TEST(FcAddress, LoopbackHasNoMspPort) {
   EXPECT_THROW(host::openMspTransport(host::parseFcAddress("loopback"), host::Config{}),
                host::UsageError);

@@ -19,7 +19,7 @@ std::string flyChampionAgain(const std::string& run_dir, const std::atomic<bool>
   }
   const PilotFile champion = readPilotFile(run.champion().string());
   const TrainingSetup setup = trainingSetupFrom(runConfig(run_dir), "loopback");
-  EpisodeRunner runner(setup);
+  EpisodeRunner runner(setup, setup.fcs.front());
   TelemetryText telemetry;
   runner.fly(champion.genome, champion.episode_seed, &telemetry, stop);
   return telemetry.text();

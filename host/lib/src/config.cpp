@@ -65,7 +65,8 @@ std::string stringProblem(std::string_view key, std::string_view value) {
   if (key == "train.aggregate") return oneOf(value, {"mean", "min", "quantile"});
   try {
     if (key == "pilot.extra_inputs") (void)parseExtraInputs(value);
-    if (key == "train.fc") (void)parseFcAddress(std::string(value));
+    if (key == "train.fc") (void)parseFcList(value);
+    if (key == "train.reflight_fc" && !value.empty()) (void)parseFcList(value);
   } catch (const std::exception& e) {
     return e.what();
   }

@@ -2,9 +2,9 @@
 
 namespace host {
 
-EpisodeRunner::EpisodeRunner(const TrainingSetup& setup)
+EpisodeRunner::EpisodeRunner(const TrainingSetup& setup, const FcAddress& fc)
     : setup_(setup),
-      fc_(openFc(setup.fc, setup.config, false)),
+      fc_(openFc(fc, setup.config, false)),
       flier_(std::make_unique<EpisodeFlier>(setup.conditions, *fc_)) {}
 
 EpisodeRunner::~EpisodeRunner() = default;

@@ -1,12 +1,21 @@
 #include "neatpilot/host/evaluator_pool.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace host {
 
 EvaluatorPool::EvaluatorPool(const TrainingSetup& setup, int workers) {
   const auto n = static_cast<std::size_t>(std::max(1, workers));
-  for (std::size_t w = 0; w < n; ++w) runners_.push_back(std::make_unique<EpisodeRunner>(setup));
+  if (fliesOnBench(setup) && n != setup.fcs.size()) {
+    throw std::invalid_argument("a bench of " + std::to_string(setup.fcs.size()) +
+                                " FCs has one worker each, not " + std::to_string(n));
+  }
+  for (std::size_t w = 0; w < n; ++w) {
+    runners_.push_back(
+        std::make_unique<EpisodeRunner>(setup, setup.fcs[fliesOnBench(setup) ? w : 0]));
+  }
   errors_.resize(n);
   for (std::size_t w = 1; w < n; ++w) threads_.emplace_back([this, w] { workerLoop(w); });
 }

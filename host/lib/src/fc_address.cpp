@@ -58,6 +58,37 @@ FcAddress parseFcAddress(std::string_view text) {
   return a;
 }
 
+std::vector<FcAddress> parseFcList(std::string_view text) {
+  std::vector<FcAddress> list;
+  for (std::size_t begin = 0;;) {
+    const auto comma = text.find(',', begin);
+    const auto item =
+        text.substr(begin, comma == std::string_view::npos ? text.npos : comma - begin);
+    if (item.empty()) {
+      throw UsageError("--fc " + std::string(text) + ": an empty entry in the list");
+    }
+    list.push_back(parseFcAddress(item));
+    if (comma == std::string_view::npos) break;
+    begin = comma + 1;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list.size() > 1 && list[i].kind == FcAddress::Kind::Loopback) {
+      throw UsageError("--fc " + std::string(text) +
+                       ": loopback stands alone (its workers are --threads); list only FCs "
+                       "outside this process");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const bool same = list[i].kind == list[j].kind && list[i].path == list[j].path &&
+                        list[i].host == list[j].host && list[i].port == list[j].port;
+      if (same) {
+        throw UsageError("--fc " + std::string(text) + ": " + list[i].text +
+                         " is listed twice; one episode at a time flies on each FC");
+      }
+    }
+  }
+  return list;
+}
+
 msp::ClientOptions clientOptionsFrom(const Config& config, const std::atomic<bool>* stop) {
   msp::ClientOptions o;
   o.stop = stop;

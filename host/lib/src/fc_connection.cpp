@@ -32,8 +32,15 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
     case FcAddress::Kind::Serial:
     case FcAddress::Kind::Tcp:
       c->transport = openMspTransport(address, config);
-      o.lockstep = false;
-      o.period_s = config.getDouble("hitl.period_ms") / 1000.0;
+      o.lockstep = config.getBool("hitl.lockstep");
+      if (o.lockstep) {
+        // as the loopback: one exchange per FC loop, no clock, a fresh FC each episode
+        o.reboot_each_start = true;
+        o.period_s = 1.0 / config.getDouble("fc.loop_hz");
+        o.client.measure_rtt = false;
+      } else {
+        o.period_s = config.getDouble("hitl.period_ms") / 1000.0;
+      }
       break;
     case FcAddress::Kind::BetaflightSitl: {
       hil::BetaflightSitlOptions b;

@@ -65,6 +65,18 @@ constexpr Column<TimingRow> kTimingColumns[] = {
     {"episodes_per_s", [](const TimingRow& r) { return num(r.episodes_per_s); }},
 };
 
+constexpr Column<ReflightRow> kReflightColumns[] = {
+    {"generation", [](const ReflightRow& r) { return std::to_string(r.generation); }},
+    {"rank", [](const ReflightRow& r) { return std::to_string(r.rank); }},
+    {"genome_id", [](const ReflightRow& r) { return std::to_string(r.genome_id); }},
+    {"loopback_fitness", [](const ReflightRow& r) { return num(r.loopback_fitness); }},
+    {"bench_fitness", [](const ReflightRow& r) { return num(r.bench_fitness); }},
+    {"gap", [](const ReflightRow& r) { return num(r.bench_fitness - r.loopback_fitness); }},
+    {"episodes", [](const ReflightRow& r) { return std::to_string(r.episodes); }},
+    {"bench_completed", [](const ReflightRow& r) { return std::to_string(r.bench_completed); }},
+    {"bench_hovered", [](const ReflightRow& r) { return std::to_string(r.bench_hovered); }},
+};
+
 template <class Row, std::size_t N>
 std::string headerOf(const Column<Row> (&columns)[N]) {
   std::string line;
@@ -111,6 +123,14 @@ std::string RunDirectory::timingHeader() {
   return headerOf(kTimingColumns);
 }
 
+std::string RunDirectory::reflightsHeader() {
+  return headerOf(kReflightColumns);
+}
+
+std::string RunDirectory::format(const ReflightRow& row) {
+  return rowOf(kReflightColumns, row);
+}
+
 std::string RunDirectory::format(const GenerationRow& row) {
   return rowOf(kGenerationColumns, row);
 }
@@ -119,14 +139,16 @@ std::string RunDirectory::format(const TimingRow& row) {
   return rowOf(kTimingColumns, row);
 }
 
-void RunDirectory::startCsvFiles() const {
+void RunDirectory::startCsvFiles(bool with_reflights) const {
   writeFileAtomically(generations().string(), generationsHeader() + "\n");
   writeFileAtomically(timing().string(), timingHeader() + "\n");
+  if (with_reflights) writeFileAtomically(reflights().string(), reflightsHeader() + "\n");
 }
 
-void RunDirectory::keepCsvRows(int done) const {
+void RunDirectory::keepCsvRows(int done, bool with_reflights) const {
   keepRows(generations(), done, generationsHeader());
   keepRows(timing(), done, timingHeader());
+  if (with_reflights) keepRows(reflights(), done, reflightsHeader());
 }
 
 void RunDirectory::append(const GenerationRow& row) const {
@@ -135,6 +157,10 @@ void RunDirectory::append(const GenerationRow& row) const {
 
 void RunDirectory::append(const TimingRow& row) const {
   appendLine(timing(), format(row));
+}
+
+void RunDirectory::append(const ReflightRow& row) const {
+  appendLine(reflights(), format(row));
 }
 
 }  // namespace host

@@ -138,6 +138,10 @@ constexpr std::array kSettings{
     SettingSpec{"hitl.gps", T::Bool, "false", 0, 0, "",
                 "a GPS fix from truth in every MSP_SIMULATOR frame (INAV's GPS modes need it; "
                 "on by itself for an on-board pilot with position inputs)"},
+    SettingSpec{
+        "hitl.lockstep", T::Bool, "false", 0, 0, "",
+        "serial: and tcp: FCs run one loop per MSP_SIMULATOR frame and power up afresh "
+        "for each episode (neatpilot vfc --lockstep only): a bench run equals the loopback's"},
     SettingSpec{"hitl.period_ms", T::Double, "10", 1, 100, "ms",
                 "exchange period with a real-time FC (USB INAV, the vfc device): 10 ms = 100 Hz"},
     SettingSpec{"imu.acc_bias_sigma", T::Double, "0.196", 0, 10, "m/s^2",
@@ -346,9 +350,15 @@ constexpr std::array kSettings{
     SettingSpec{"train.end_on_crash", T::Bool, "true", 0, 0, "",
                 "end an episode at its first touchdown or boundary exit (the rest scores nothing)"},
     SettingSpec{"train.fc", T::String, "loopback", 0, 0, "",
-                "FC backend the episodes fly against (loopback: in process, lockstep)"},
+                "FC backend the episodes fly against (loopback: in process, lockstep); a "
+                "comma-separated list of FCs is a bench, one episode on each at a time"},
     SettingSpec{"train.generations", T::Int, "100", 1, 1000000, "generations",
                 "generations to evolve (the quadcopter paper: 100)"},
+    SettingSpec{"train.reflight_fc", T::String, "", 0, 0, "",
+                "hybrid: FCs (a list as train.fc) that re-fly the best genomes of each "
+                "loopback generation, logged in reflights.csv (empty: none)"},
+    SettingSpec{"train.reflight_top", T::Int, "1", 1, 100000, "genomes",
+                "hybrid: how many of each generation's best genomes re-fly on train.reflight_fc"},
     SettingSpec{"train.seed", T::Int, "1", 0, 2147483647, "",
                 "decides the whole run: initial genomes, breeding and every episode's noise"},
     SettingSpec{"train.trials", T::Int, "1", 1, 1000, "episodes",

@@ -16,6 +16,7 @@
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/generation_scoring.hpp"
 #include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/reflight.hpp"
 #include "neatpilot/host/run_directory.hpp"
 #include "neatpilot/host/run_lock.hpp"
 #include "neatpilot/host/telemetry_csv.hpp"
@@ -178,6 +179,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   const TrainingSetup setup = trainingSetupFrom(config, config.getString("train.fc"));
   const int total = o.generations > 0 ? o.generations : config.getInt("train.generations");
   if (o.threads < 1) throw UsageError("--threads must be at least 1");
+  const bool hybrid = !setup.reflight_fcs.empty();
 
   // two trains on one directory would interleave their rows: the second is refused
   if (!o.resume) fs::create_directories(dir);
@@ -201,14 +203,14 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     pop = std::make_unique<neat::Population>(setup.neat, std::move(cp.population));
     champion = std::move(cp.champion);
     evaluations = cp.evaluations;
-    run.keepCsvRows(pop->generation());
+    run.keepCsvRows(pop->generation(), hybrid);
   } else {
     if (fs::exists(checkpoint_path)) {
       throw UsageError(o.out_dir + " already holds a run; continue it with --resume " + o.out_dir +
                        " or choose another --out");
     }
     writeFileAtomically(run.config().string(), config_ini);
-    run.startCsvFiles();
+    run.startCsvFiles(hybrid);
     pop = std::make_unique<neat::Population>(setup.neat, setup.seed);
     std::string seeds = "index,seed\n";
     const auto held_out = validationEpisodeSeeds(setup);
@@ -219,7 +221,16 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     writeCheckpoint(checkpoint_path, *pop, champion, evaluations, config_ini);
   }
 
-  EvaluatorPool runners(setup, o.threads);  // the workers' threads live as long as the run
+  // the workers' threads live as long as the run
+  EvaluatorPool runners(setup, workersFor(setup, o.threads));
+  // hybrid: a bench of its own for the re-flights, its setup alive as long as its workers
+  const TrainingSetup reflight_setup = withFcs(setup, setup.reflight_fcs);
+  std::unique_ptr<EvaluatorPool> reflight_pool;
+  std::unique_ptr<EpisodeFarm> reflight_farm;
+  if (hybrid) {
+    reflight_pool = std::make_unique<EvaluatorPool>(reflight_setup, workersFor(reflight_setup, 1));
+    reflight_farm = std::make_unique<LocalFarm>(*reflight_pool);
+  }
   const std::unique_ptr<EpisodeFarm> farm =
       o.make_farm ? o.make_farm(runners, config_ini) : std::make_unique<LocalFarm>(runners);
 
@@ -259,6 +270,14 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       row.validation_fitness = validated.score.fitness;
       row.validation_hovered = validated.score.hovered;
       row.validation_completed = validated.score.completed;
+    }
+    if (hybrid) {
+      auto reflown = reflyBest(*reflight_farm, setup, genomes, gen, o.stop);
+      if (reflown.interrupted) {
+        result.interrupted = true;
+        return false;
+      }
+      r.reflights = std::move(reflown.rows);
     }
     const auto& best_validated = validated.best;
     const auto& best_score = validated.score;
@@ -304,6 +323,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     row.evaluations = evaluations;
     speciesColumns(population, row);
     run.append(row);
+    for (const auto& reflight : r.reflights) run.append(reflight);
     run.append(TimingRow{number, r.wall_s,
                          r.wall_s > 0 ? static_cast<double>(scores.episodes) / r.wall_s : 0.0});
     result.last_hovering = r.hovering;

@@ -78,7 +78,23 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
   s.conditions.session.end_on_crash = c.getBool("train.end_on_crash");
   s.io = pilotIoFrom(c);
   s.neat = neatParamsFrom(c, s.io.inputCount());
-  s.fc = parseFcAddress(fc);
+  try {
+    s.fcs = parseFcList(fc);
+    const auto reflight = c.getString("train.reflight_fc");
+    if (!reflight.empty()) s.reflight_fcs = parseFcList(reflight);
+  } catch (const UsageError& e) {
+    throw ConfigError(e.what());
+  }
+  s.reflight_top = c.getInt("train.reflight_top");
+  if (!s.reflight_fcs.empty() && s.reflight_fcs.front().kind == FcAddress::Kind::Loopback) {
+    throw ConfigError(
+        "train.reflight_fc: the re-flights go to FCs outside the loopback (serial:, tcp:, "
+        "betaflight-sitl, inav-sitl)");
+  }
+  if (!s.reflight_fcs.empty() && fliesOnBench(s)) {
+    throw ConfigError("train.reflight_fc re-flies loopback training on a bench; train.fc is " + fc +
+                      ", already a bench");
+  }
   s.trials = c.getInt("train.trials");
   const std::string aggregate = c.getString("train.aggregate");
   if (aggregate == "mean") {
@@ -99,6 +115,21 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
   s.seed = static_cast<std::uint64_t>(c.getInt("train.seed"));
   (void)fcConfigFrom(c);  // reject a bad [fc] tune before any episode
   return s;
+}
+
+bool fliesOnBench(const TrainingSetup& s) {
+  return !s.fcs.empty() && s.fcs.front().kind != FcAddress::Kind::Loopback;
+}
+
+int workersFor(const TrainingSetup& s, int threads) {
+  return fliesOnBench(s) ? static_cast<int>(s.fcs.size()) : std::max(1, threads);
+}
+
+TrainingSetup withFcs(const TrainingSetup& s, std::vector<FcAddress> fcs) {
+  TrainingSetup t = s;
+  t.fcs = std::move(fcs);
+  t.reflight_fcs.clear();
+  return t;
 }
 
 double aggregateFitness(std::span<const double> episodes, const AggregateSpec& a) {

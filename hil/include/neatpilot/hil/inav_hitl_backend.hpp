@@ -16,6 +16,10 @@ namespace hil {
 
 struct InavHitlOptions {
   bool lockstep = false;
+  // neatpilot's virtual FC over a port in lockstep: MSP_REBOOT before each episode, so that it
+  // meets an FC fresh from power-on as the in-process loopback does (a real board would drop
+  // its USB port; start() refuses anything but the virtual FC)
+  bool reboot_each_start = false;
   double period_s = 0.01;  // 100 Hz: about what an F4 board's serial task serves
   msp::ClientOptions client{};
   int motor_min_us = 1000;  // MSP_MOTOR value of a stopped motor and of full power

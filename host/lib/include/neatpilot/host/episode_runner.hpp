@@ -13,7 +13,8 @@ namespace host {
 
 class EpisodeRunner {
  public:
-  explicit EpisodeRunner(const TrainingSetup& setup);
+  /// Flies on `fc`, one of setup.fcs.
+  EpisodeRunner(const TrainingSetup& setup, const FcAddress& fc);
   ~EpisodeRunner();
   EpisodeRunner(const EpisodeRunner&) = delete;
   EpisodeRunner& operator=(const EpisodeRunner&) = delete;

@@ -1,6 +1,7 @@
 // The training workers, kept for the whole run: one EpisodeRunner per worker (its own FC
 // connection, simulator and task), the threads started once and handed one batch of episodes
-// at a time. The caller's thread is worker 0, so one worker means no thread at all.
+// at a time. The caller's thread is worker 0, so one worker means no thread at all. On a bench
+// (several FCs outside the process) worker w flies on setup.fcs[w]: one episode per FC at a time.
 #pragma once
 
 #include <atomic>
@@ -19,6 +20,7 @@ namespace host {
 
 class EvaluatorPool {
  public:
+  /// `workers` on the loopback; on a bench it must be the number of FCs (workersFor).
   EvaluatorPool(const TrainingSetup& setup, int workers);
   ~EvaluatorPool();
   EvaluatorPool(const EvaluatorPool&) = delete;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/msp/client.hpp"
@@ -31,6 +32,10 @@ class UsageError : public std::runtime_error {
 /// `inav-sitl[:HOST]`.
 /// Throws UsageError saying which forms exist.
 FcAddress parseFcAddress(std::string_view text);
+
+/// A comma-separated list of FCs, each as parseFcAddress takes it, for a bench of several:
+/// `serial:/dev/ttyACM0,serial:/dev/ttyACM1`. `loopback` stands alone; no FC twice.
+std::vector<FcAddress> parseFcList(std::string_view text);
 
 /// Betaflight SITL serves MSP on UART1 = TCP 5761.
 inline constexpr std::uint16_t kBetaflightSitlMspPort = 5761;

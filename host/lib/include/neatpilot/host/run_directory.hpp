@@ -1,4 +1,4 @@
-// A training run's directory: where each file lives, and the two CSV files written a row per
+// A training run's directory: where each file lives, and the CSV files written a row per
 // generation. Each CSV's columns are one table of (name, value) so that its header and its rows
 // come from the same place. See README, "Run directory".
 #pragma once
@@ -33,6 +33,16 @@ struct TimingRow {
   double episodes_per_s = 0;
 };
 
+/// One row of reflights.csv (hybrid runs): a genome flown again on the bench FCs.
+struct ReflightRow {
+  int generation = 0;  // from 1
+  int rank = 0;        // 1: the generation's best by loopback fitness
+  std::int64_t genome_id = 0;
+  double loopback_fitness = 0;  // as training scored it
+  double bench_fitness = 0;     // the same episodes on the bench, aggregated alike
+  int episodes = 0, bench_completed = 0, bench_hovered = 0;
+};
+
 class RunDirectory {
  public:
   explicit RunDirectory(const std::filesystem::path& dir) : dir_(dir) {}
@@ -46,19 +56,23 @@ class RunDirectory {
   std::filesystem::path validationSeeds() const { return dir_ / "validation_seeds.csv"; }
   std::filesystem::path generations() const { return dir_ / "generations.csv"; }
   std::filesystem::path timing() const { return dir_ / "timing.csv"; }
+  std::filesystem::path reflights() const { return dir_ / "reflights.csv"; }
 
-  /// A new run: both CSV files with their headers only.
-  void startCsvFiles() const;
-  /// A resumed run: both CSV files keep their header and the rows of the first `done`
+  /// A new run: its CSV files with their headers only (reflights.csv in a hybrid run).
+  void startCsvFiles(bool reflights) const;
+  /// A resumed run: its CSV files keep their header and the rows of the first `done`
   /// generations; the rest are flown again.
-  void keepCsvRows(int done) const;
+  void keepCsvRows(int done, bool reflights) const;
   void append(const GenerationRow& row) const;
   void append(const TimingRow& row) const;
+  void append(const ReflightRow& row) const;
 
   static std::string generationsHeader();
   static std::string timingHeader();
+  static std::string reflightsHeader();
   static std::string format(const GenerationRow& row);
   static std::string format(const TimingRow& row);
+  static std::string format(const ReflightRow& row);
 
  private:
   std::filesystem::path dir_;

@@ -13,10 +13,12 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/host/episode_farm.hpp"
 #include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/run_directory.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
 #include "neatpilot/neat/population.hpp"
 
@@ -33,12 +35,13 @@ struct GenerationReport {
   ValidationScore validation_best;      // this generation's best on validation
   double wall_s = 0;                    // this generation
   double eta_s = 0;
+  std::vector<ReflightRow> reflights;  // hybrid: the best genomes flown again on the bench
 };
 
 struct TrainOptions {
   std::string out_dir;
   bool resume = false;  // continue out_dir from its checkpoint; its config.ini is the config
-  int threads = 1;
+  int threads = 1;      // on the loopback; a bench has one worker per FC
   int generations = 0;  // 0: train.generations; on resume it may extend the run
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const GenerationReport&)> on_generation;

@@ -31,7 +31,12 @@ struct TrainingSetup {
   EpisodeConditions conditions;
   PilotIo io;
   neat::NeatParams neat;
-  FcAddress fc;
+  // `loopback` alone, or a bench: one worker per FC, each flying one episode at a time
+  std::vector<FcAddress> fcs;
+  // hybrid: the best `reflight_top` genomes of each generation fly its training episodes again
+  // on these FCs (empty: none), so that the loopback's and the firmware's fitness stand together
+  std::vector<FcAddress> reflight_fcs;
+  int reflight_top = 0;
   // common random numbers: every genome of a generation flies the same `trials` episodes
   int trials = 1;
   AggregateSpec aggregate;
@@ -42,8 +47,15 @@ struct TrainingSetup {
   std::uint64_t seed = 1;
 };
 
-/// Throws ConfigError for anything the run could not use.
+/// Throws ConfigError for anything the run could not use. `fc` is an FC list (parseFcList).
 TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc);
+
+/// True when the episodes fly on FCs outside this process (a bench), each its own worker.
+bool fliesOnBench(const TrainingSetup& s);
+/// Workers of a pool for `s`: `threads` on the loopback, one per FC on a bench.
+int workersFor(const TrainingSetup& s, int threads);
+/// The same run's setup with its episodes on `fcs` (the re-flights' bench).
+TrainingSetup withFcs(const TrainingSetup& s, std::vector<FcAddress> fcs);
 /// The NEAT parameters of [neat], sized for `inputs` network inputs and the four sticks.
 neat::NeatParams neatParamsFrom(const Config& c, int inputs);
 

@@ -1,0 +1,210 @@
+// Training on a bench of several FCs: `neatpilot vfc` devices on their own pseudo-terminals,
+// one episode on each at a time. In lockstep the bench run equals the loopback run byte for
+// byte; in real time both devices are kept busy; a hybrid run re-flies its best genomes on the
+// bench and logs both fitness values side by side.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include "run_process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+fs::path scratch(const std::string& name) {
+  const auto d =
+      fs::temp_directory_path() / ("np_bench_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string fileText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// what every process of a test runs with: the virtual FCs must be tuned as the run's loopback
+std::vector<std::string> configArgs() {
+  return {"--config", std::string(NEATPILOT_SOURCE_DIR) + "/configs/experiments/quick_hover.ini",
+          "--set", "scenario.duration_s=3"};
+}
+
+// a virtual FC in its own process on a fresh pty
+class VfcDevice {
+ public:
+  VfcDevice(const fs::path& dir, const std::string& name, bool lockstep) : log_(dir / name) {
+    std::vector<std::string> argv = {NEATPILOT_EXE, "vfc", "--pty"};
+    if (lockstep) argv.push_back("--lockstep");
+    for (const auto& a : configArgs()) argv.push_back(a);
+    proc_ = std::make_unique<nptest::BackgroundProcess>(argv, dir.string(), log_.string());
+    for (int i = 0; i < 500 && path_.empty(); ++i) {
+      std::this_thread::sleep_for(10ms);
+      std::ifstream in(log_);
+      for (std::string line; std::getline(in, line);) {
+        if (line.rfind("/dev/pts/", 0) == 0) path_ = line;
+      }
+    }
+  }
+  const std::string& path() const { return path_; }
+  std::string fc() const { return "serial:" + path_; }
+
+  /// Stops the device; the MSP_SIMULATOR frames it served, from its closing log line.
+  long stopAndCountFrames() {
+    proc_->signal(SIGINT);
+    if (proc_->waitExit(10) < 0) return -1;
+    const std::string log = fileText(log_);
+    const auto at = log.rfind(" MSP_SIMULATOR frames");
+    if (at == std::string::npos) return -1;
+    const auto begin = log.rfind(' ', at - 1) + 1;
+    return std::stol(log.substr(begin, at - begin));
+  }
+
+ private:
+  fs::path log_;
+  std::string path_;
+  std::unique_ptr<nptest::BackgroundProcess> proc_;
+};
+
+std::vector<std::string> trainArgs(const fs::path& out, std::vector<std::string> extra) {
+  std::vector<std::string> v = {NEATPILOT_EXE, "train"};
+  for (const auto& a : configArgs()) v.push_back(a);
+  for (const auto& a : {"--set", "neat.population_size=8", "--set", "train.trials=2", "--set",
+                        "train.validation_episodes=2", "--set", "hitl.lockstep=true",
+                        "--generations", "2", "--seed", "4", "--out"}) {
+    v.emplace_back(a);
+  }
+  v.push_back(out.string());
+  v.insert(v.end(), extra.begin(), extra.end());
+  return v;
+}
+
+void expectSameFiles(const fs::path& a, const fs::path& b) {
+  for (const char* f :
+       {"generations.csv", "champion.json", "champion_telemetry.csv", "validation_seeds.csv"}) {
+    ASSERT_TRUE(fs::exists(a / f)) << a / f;
+    EXPECT_EQ(fileText(a / f), fileText(b / f)) << f << " differs between " << a << " and " << b;
+  }
+}
+
+std::vector<std::vector<std::string>> csvRows(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(TrainBench, TwoLockstepDevicesGiveTheLoopbackRunAndAreBothKeptBusy) {
+  const auto dir = scratch("lockstep");
+  VfcDevice a(dir, "a.log", true), b(dir, "b.log", true);
+  ASSERT_FALSE(a.path().empty() || b.path().empty()) << "a vfc printed no pty path";
+
+  const auto bench =
+      nptest::runProcess(trainArgs(dir / "bench", {"--fc", a.fc() + "," + b.fc(), "--json"}), 300);
+  ASSERT_EQ(bench.exit_code, 0) << bench.err;
+  EXPECT_NE(bench.err.find("a bench of 2 FCs"), std::string::npos) << bench.err;
+  const auto loop = nptest::runProcess(trainArgs(dir / "loop", {"--threads", "1"}), 300);
+  ASSERT_EQ(loop.exit_code, 0) << loop.err;
+  expectSameFiles(dir / "bench", dir / "loop");
+
+  // 8 genomes x 2 episodes + 2 x 5 validation a generation, and the replay: each device flew a
+  // good share of them (every episode is at least a second of 1 kHz frames before it can crash)
+  const long frames_a = a.stopAndCountFrames(), frames_b = b.stopAndCountFrames();
+  EXPECT_GT(frames_a, 10 * 1000) << "device a was left idle";
+  EXPECT_GT(frames_b, 10 * 1000) << "device b was left idle";
+  fs::remove_all(dir);
+}
+
+TEST(TrainBench, HybridRunReflightsLogBothFitnessesAndLeaveTrainingAsItWas) {
+  const auto dir = scratch("hybrid");
+  VfcDevice a(dir, "a.log", true), b(dir, "b.log", true);
+  ASSERT_FALSE(a.path().empty() || b.path().empty()) << "a vfc printed no pty path";
+  const auto hybrid = nptest::runProcess(
+      trainArgs(dir / "hybrid", {"--set", "train.reflight_fc=" + a.fc() + "," + b.fc(), "--set",
+                                 "train.reflight_top=3", "--threads", "2"}),
+      300);
+  ASSERT_EQ(hybrid.exit_code, 0) << hybrid.err;
+  EXPECT_NE(hybrid.err.find("re-flown on the bench"), std::string::npos) << hybrid.err;
+  const auto plain = nptest::runProcess(trainArgs(dir / "plain", {"--threads", "2"}), 300);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  expectSameFiles(dir / "hybrid", dir / "plain");
+  EXPECT_FALSE(fs::exists(dir / "plain" / "reflights.csv"));
+
+  const auto rows = csvRows(dir / "hybrid" / "reflights.csv");
+  ASSERT_EQ(rows.size(), 1u + 2 * 3) << "a header and 3 genomes for each of 2 generations";
+  EXPECT_EQ(rows[0][0], "generation");
+  ASSERT_EQ(rows[0].size(), 9u);
+  EXPECT_EQ(rows[0][3], "loopback_fitness");
+  EXPECT_EQ(rows[0][4], "bench_fitness");
+  const auto generations = csvRows(dir / "plain" / "generations.csv");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    EXPECT_EQ(r[0], std::to_string((i - 1) / 3 + 1));
+    EXPECT_EQ(r[1], std::to_string((i - 1) % 3 + 1));
+    EXPECT_EQ(r[6], "2") << "each genome re-flies its generation's 2 training episodes";
+    // the lockstep virtual FC over a pty is the loopback's FC: the gap is nothing
+    EXPECT_EQ(r[3], r[4]) << "row " << i;
+    EXPECT_EQ(r[5], "0.000000") << "row " << i;
+    if (r[1] == "1") {
+      EXPECT_EQ(r[3], generations[std::stoul(r[0])][1]) << "rank 1 is the best";
+    }
+  }
+  EXPECT_GT(a.stopAndCountFrames(), 1000);
+  EXPECT_GT(b.stopAndCountFrames(), 1000);
+  fs::remove_all(dir);
+}
+
+// In real time the pty path promises what a USB bench does: every FC flies, the run ends, the
+// re-flights are logged. The fitness there depends on the machine's load.
+TEST(TrainBench, RealTimeDevicesBothFlyTheReflights) {
+  const auto dir = scratch("realtime");
+  VfcDevice a(dir, "a.log", false), b(dir, "b.log", false);
+  ASSERT_FALSE(a.path().empty() || b.path().empty()) << "a vfc printed no pty path";
+  auto args = trainArgs(dir / "run",
+                        {"--set", "train.reflight_fc=" + a.fc() + "," + b.fc(), "--set",
+                         "train.reflight_top=2", "--set", "hitl.lockstep=false", "--threads", "2"});
+  const auto run = nptest::runProcess(args, 300);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto rows = csvRows(dir / "run" / "reflights.csv");
+  ASSERT_EQ(rows.size(), 1u + 2 * 2);
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(rows[i][6], "2");
+  EXPECT_GT(a.stopAndCountFrames(), 50) << "device a flew nothing";
+  EXPECT_GT(b.stopAndCountFrames(), 50) << "device b flew nothing";
+  fs::remove_all(dir);
+}
+
+TEST(TrainBench, RefusesABenchItCannotFlyBeforeAnythingFlies) {
+  const auto dir = scratch("refusals");
+  const auto twice = nptest::runProcess(
+      trainArgs(dir / "twice", {"--fc", "serial:/dev/ttyS0,serial:/dev/ttyS0"}), 60);
+  EXPECT_EQ(twice.exit_code, 2) << twice.err;
+  EXPECT_NE(twice.err.find("listed twice"), std::string::npos) << twice.err;
+  EXPECT_FALSE(fs::exists(dir / "twice" / "generations.csv"));
+  const auto bench_hybrid = nptest::runProcess(
+      trainArgs(dir / "bh",
+                {"--fc", "serial:/dev/ttyS0", "--set", "train.reflight_fc=serial:/dev/ttyS1"}),
+      60);
+  EXPECT_NE(bench_hybrid.exit_code, 0);
+  EXPECT_NE(bench_hybrid.err.find("already a bench"), std::string::npos) << bench_hybrid.err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
