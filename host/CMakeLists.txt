@@ -5,6 +5,7 @@ add_library(np_host_lib
   lib/src/bench_closed_loop.cpp
   lib/src/bench_msp.cpp
   lib/src/bench_neat.cpp
+  lib/src/bench_mpi.cpp
   lib/src/config.cpp
   lib/src/fc_address.cpp
   lib/src/fc_connection.cpp

@@ -43,7 +43,29 @@ struct MotorPacket {
   float motor_speed[4];
 };
 
-int udpSocket(std::uint16_t bind_port) {
+// The address of this machine that packets to `host` leave from: SITL sends its motors back
+// to it, and two SITLs on two hosts (network namespaces, containers) each reach their own socket.
+in_addr localAddressFacing(const std::string& host, std::uint16_t port) {
+  in_addr local{};
+  local.s_addr = htonl(INADDR_LOOPBACK);
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return local;
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(port);
+  sockaddr_in from{};
+  socklen_t len = sizeof from;
+  // connect() on UDP sends nothing: it only picks the route and with it the source address
+  if (::inet_pton(AF_INET, host.c_str(), &to.sin_addr) == 1 &&
+      ::connect(fd, reinterpret_cast<sockaddr*>(&to), sizeof to) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&from), &len) == 0) {
+    local = from.sin_addr;
+  }
+  ::close(fd);
+  return local;
+}
+
+int udpSocket(std::uint16_t bind_port, in_addr bind_address = {htonl(INADDR_LOOPBACK)}) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd < 0)
     throw msp::TransportError(msp::TransportErrorKind::Io,
@@ -53,7 +75,7 @@ int udpSocket(std::uint16_t bind_port) {
     ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     sockaddr_in a{};
     a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_addr = bind_address;
     a.sin_port = htons(bind_port);
     if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
       ::close(fd);
@@ -150,7 +172,8 @@ void BetaflightSitlBackend::start() {
   closeLinks();  // a backend flies episode after episode (evaluate); each starts afresh
   fdm_socket_ = udpSocket(0);
   rc_socket_ = udpSocket(0);
-  motor_socket_ = udpSocket(options_.motor_port);
+  motor_socket_ =
+      udpSocket(options_.motor_port, localAddressFacing(options_.host, options_.fdm_port));
   const auto now = std::chrono::steady_clock::now();
   stamps_.start(now, 1.0);
   last_motor_packet_ = now;

@@ -1,11 +1,15 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <charconv>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
 #include "cli_common.hpp"
+#include "neatpilot/fwexport/run_program.hpp"
 #include "neatpilot/host/bench_closed_loop.hpp"
+#include "neatpilot/host/bench_mpi.hpp"
 #include "neatpilot/host/bench_msp.hpp"
 #include "neatpilot/host/bench_neat.hpp"
 #include "neatpilot/host/bench_physics.hpp"
@@ -17,16 +21,48 @@
 
 namespace cli {
 
+namespace {
+
+// "1,2,4" (from 1, rising); empty: 1 up to the cores
+std::vector<int> mpiRanks(const std::string& text, int cores) {
+  std::vector<int> ranks;
+  if (text.empty()) {
+    for (int n = 1; n <= std::max(2, cores); ++n) ranks.push_back(n);
+    return ranks;
+  }
+  for (std::size_t pos = 0; pos <= text.size();) {
+    const auto comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    pos = comma + 1;
+    int n = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), n);
+    if (ec != std::errc() || end != item.data() + item.size() || n < 1 ||
+        (!ranks.empty() && n <= ranks.back())) {
+      throw host::UsageError("--mpi-ranks " + text + ": give rising process counts, e.g. 1,2,4");
+    }
+    ranks.push_back(n);
+  }
+  if (ranks.front() != 1) {
+    throw host::UsageError("--mpi-ranks " + text +
+                           ": start from 1, the count efficiency is against");
+  }
+  return ranks;
+}
+
+}  // namespace
+
 int runBench(int argc, char** argv) {
   CommonOptions common;
   bool quick = false;
-  std::string only;
+  std::string only, mpi_ranks;
   po::options_description desc("bench options");
   addCommonOptions(desc, common);
   desc.add_options()("quick", po::bool_switch(&quick),
                      "a short pass (a tenth of the work) for smoke tests")(
       "only", po::value(&only),
-      "comma list of parts to run: msp, physics, closed_loop, network, xor, export, train");
+      "comma list of parts to run: msp, physics, closed_loop, network, xor, export, train, mpi")(
+      "mpi-ranks", po::value(&mpi_ranks),
+      "mpi: the process counts to compare, from 1 (default 1 up to the cores)");
   parse(argc, argv, desc);
   if (common.help) {
     printHelp(
@@ -35,7 +71,7 @@ int runBench(int argc, char** argv) {
     return 0;
   }
   static constexpr const char* kParts[] = {"msp", "physics", "closed_loop", "network",
-                                           "xor", "export",  "train"};
+                                           "xor", "export",  "train",       "mpi"};
   for (std::size_t pos = 0; pos < only.size();) {
     const auto comma = std::min(only.find(',', pos), only.size());
     const std::string part = only.substr(pos, comma - pos);
@@ -43,9 +79,11 @@ int runBench(int argc, char** argv) {
     if (std::find(std::begin(kParts), std::end(kParts), part) == std::end(kParts)) {
       throw host::UsageError("--only " + only + ": '" + part +
                              "' is not a part; use msp, physics, closed_loop, network, xor, "
-                             "export, train");
+                             "export, train, mpi");
     }
   }
+  const unsigned hardware_threads = std::thread::hardware_concurrency();
+  const auto ranks = mpiRanks(mpi_ranks, static_cast<int>(std::max(1u, hardware_threads)));
   auto config = setUp(common);
   const double scale = quick ? 0.1 : 1.0;
   const auto frames = std::max<std::uint64_t>(
@@ -107,18 +145,36 @@ int runBench(int argc, char** argv) {
   const unsigned cores = std::thread::hardware_concurrency();
   const int threads = static_cast<int>(cores > 0 ? cores : 1);
   const int generations = quick ? 5 : 100;
-  spdlog::info("bench: training, population {}, {} generations, {} threads",
-               config.getInt("neat.population_size"), generations, threads);
   if (wanted("export")) {
     spdlog::info("bench: export of a 30-hidden-node, 200-connection network");
     out.update(host::benchExport());
   }
   if (wanted("train")) {
+    spdlog::info("bench: training, population {}, {} generations, {} threads",
+                 config.getInt("neat.population_size"), generations, threads);
     const auto training = host::benchTraining(config, generations, threads);
     out.update(training);
     if (!quick && config.getInt("neat.population_size") == 40) {
       out["train_paper_run_s"] = training["train_run_s"];
     }
+  }
+  if (wanted("mpi")) {
+    host::MpiScalingOptions m;
+    m.neatpilot = std::filesystem::read_symlink("/proc/self/exe").string();
+    m.generations = quick ? 2 : 12;
+    m.rounds = quick ? 1 : 2;
+    m.ranks = ranks;
+#ifdef NEATPILOT_HAVE_MPI
+    if (!fwexport::onPath(m.mpirun)) {
+      out["mpi_skipped"] = "no mpirun on PATH (Debian's openmpi-bin)";
+    } else {
+      spdlog::info("bench: train --mpi, population {}, {} generations, {} rounds of 1..{} ranks",
+                   config.getInt("neat.population_size"), m.generations, m.rounds, ranks.back());
+      out.update(host::benchMpiScaling(config, m));
+    }
+#else
+    out["mpi_skipped"] = "built without MPI (libopenmpi-dev)";
+#endif
   }
   out["peak_rss_mb"] = host::peakRssMb();
   std::cout << out.dump(2) << "\n";

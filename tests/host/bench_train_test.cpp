@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -205,6 +206,89 @@ TEST(TrainBench, RefusesABenchItCannotFlyBeforeAnythingFlies) {
   EXPECT_NE(bench_hybrid.exit_code, 0);
   EXPECT_NE(bench_hybrid.err.find("already a bench"), std::string::npos) << bench_hybrid.err;
   fs::remove_all(dir);
+}
+
+// Betaflight SITL's UDP and TCP ports are fixed in its source, so two instances need two
+// network namespaces: each here gets its own, joined to this one by a veth pair, and neatpilot
+// reaches them as betaflight-sitl:ADDRESS. Needs NEATPILOT_BETAFLIGHT_SITL and root (ip netns).
+class TwoBetaflightSitls : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* bin = std::getenv("NEATPILOT_BETAFLIGHT_SITL");
+    if (!bin || !*bin) {
+      GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL to run";
+    }
+    ASSERT_TRUE(fs::exists(bin)) << bin;
+    dir_ = scratch("bf_sitls");
+    const std::string tag = std::to_string(::getpid() % 100000);
+    for (int k = 1; k <= 2; ++k) {
+      const std::string ns = "npbf" + tag + "n" + std::to_string(k);
+      const std::string outside = "npbf" + tag + "h" + std::to_string(k);
+      const std::string inside = "npbf" + tag + "s" + std::to_string(k);
+      const std::string subnet = "10.213." + std::to_string(k) + ".";
+      if (nptest::runProcess({kIp, "netns", "add", ns}, 10).exit_code != 0) {
+        GTEST_SKIP() << "cannot create a network namespace (needs root and iproute2): each "
+                        "Betaflight SITL needs its own, as its ports are fixed";
+      }
+      namespaces_.push_back(ns);
+      links_.push_back(outside);
+      const std::vector<std::vector<std::string>> steps = {
+          {kIp, "link", "add", outside, "type", "veth", "peer", "name", inside},
+          {kIp, "link", "set", inside, "netns", ns},
+          {kIp, "addr", "add", subnet + "1/24", "dev", outside},
+          {kIp, "link", "set", outside, "up"},
+          {kIp, "netns", "exec", ns, kIp, "addr", "add", subnet + "2/24", "dev", inside},
+          {kIp, "netns", "exec", ns, kIp, "link", "set", inside, "up"},
+          {kIp, "netns", "exec", ns, kIp, "link", "set", "lo", "up"}};
+      for (const auto& step : steps) {
+        const auto r = nptest::runProcess(step, 10);
+        ASSERT_EQ(r.exit_code, 0) << step[1] << " " << step[2] << ": " << r.err;
+      }
+      const auto home = dir_ / ("sitl" + std::to_string(k));  // its eeprom.bin
+      fs::create_directories(home);
+      logs_.push_back(home / "sitl.log");
+      sitls_.push_back(std::make_unique<nptest::BackgroundProcess>(
+          std::vector<std::string>{kIp, "netns", "exec", ns, bin, "--ip", subnet + "1"},
+          home.string(), logs_.back().string()));
+      fcs_ += (fcs_.empty() ? "" : ",") + ("betaflight-sitl:" + subnet + "2");
+    }
+  }
+  void TearDown() override {
+    sitls_.clear();
+    // the pair's end here first: a namespace's deletion frees its links only some time later
+    for (const auto& link : links_) nptest::runProcess({kIp, "link", "del", link}, 10);
+    for (const auto& ns : namespaces_) nptest::runProcess({kIp, "netns", "del", ns}, 10);
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+
+  static constexpr const char* kIp = "/usr/sbin/ip";
+  fs::path dir_;
+  std::vector<std::string> namespaces_, links_;
+  std::vector<fs::path> logs_;
+  std::vector<std::unique_ptr<nptest::BackgroundProcess>> sitls_;
+  std::string fcs_;
+};
+
+TEST_F(TwoBetaflightSitls, TrainOnBothAtOnce) {
+  const auto run = nptest::runProcess(
+      {NEATPILOT_EXE, "train", "--config",
+       std::string(NEATPILOT_SOURCE_DIR) + "/configs/experiments/quick_hover.ini", "--set",
+       "scenario.duration_s=3", "--set", "neat.population_size=4", "--generations", "2", "--seed",
+       "4", "--fc", fcs_, "--out", (dir_ / "run").string()},
+      300);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("a bench of 2 FCs"), std::string::npos) << run.err;
+  EXPECT_EQ(csvRows(dir_ / "run" / "generations.csv").size(), 3u);
+  // each episode opens a new MSP connection: 8 episodes and the replay on the two
+  for (const auto& log : logs_) {
+    const std::string text = fileText(log);
+    std::size_t connections = 0;
+    for (auto at = text.find("New connection"); at != std::string::npos;
+         at = text.find("New connection", at + 1)) {
+      ++connections;
+    }
+    EXPECT_GE(connections, 2u) << log << " flew too little of the run";
+  }
 }
 
 }  // namespace

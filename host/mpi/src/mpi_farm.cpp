@@ -123,6 +123,16 @@ bool MpiFarm::lostAWorker() const {
   return workersAnswering() + 1 < state_->size;
 }
 
+std::vector<std::size_t> chunkStarts(std::size_t jobs, std::size_t processes) {
+  std::vector<std::size_t> starts{0};
+  const std::size_t divisor = 2 * std::max<std::size_t>(1, processes);
+  for (std::size_t at = 0; at < jobs;) {
+    at += std::max<std::size_t>(1, (jobs - at + divisor - 1) / divisor);
+    starts.push_back(at);
+  }
+  return starts;
+}
+
 int MpiFarm::workersAnswering() const {
   int n = 0;
   for (int r = 1; r < state_->size; ++r) n += state_->answering[static_cast<std::size_t>(r)];
@@ -137,9 +147,9 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
   std::vector<host::EpisodeScore> out(n);
   if (n == 0) return out;
   const auto processes = static_cast<std::size_t>(1 + workersAnswering());
-  const std::size_t chunks =
-      std::min(n, processes * static_cast<std::size_t>(std::max(1, s.options.chunks_per_process)));
-  auto begin = [&](std::size_t c) { return c * n / chunks; };
+  const auto starts = chunkStarts(n, processes);
+  const std::size_t chunks = starts.size() - 1;
+  auto begin = [&](std::size_t c) { return starts[c]; };
 
   std::mutex mutex;
   std::condition_variable changed;

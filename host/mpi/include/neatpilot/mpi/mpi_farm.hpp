@@ -34,9 +34,13 @@ class MpiSession {
 };
 
 struct MpiFarmOptions {
-  double deadline_s = 300;      // a chunk not answered within this drops its worker
-  int chunks_per_process = 16;  // a batch is cut into about this many chunks per process
+  double deadline_s = 300;  // a chunk not answered within this drops its worker
 };
+
+/// Where each chunk of a batch of `jobs` begins, and `jobs` last: each chunk takes a
+/// 2 x `processes`-th of the jobs still left, so the first are large (few messages) and the last
+/// single episodes (a batch's tail waits for one episode, not for a large chunk).
+std::vector<std::size_t> chunkStarts(std::size_t jobs, std::size_t processes);
 
 /// Rank 0's side. Hands the run's configuration to the workers when made, and tells them to
 /// stop when destroyed (and `session` not to finalize when a worker was lost).
