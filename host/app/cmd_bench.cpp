@@ -162,7 +162,7 @@ int runBench(int argc, char** argv) {
     host::MpiScalingOptions m;
     m.neatpilot = std::filesystem::read_symlink("/proc/self/exe").string();
     m.generations = quick ? 2 : 12;
-    m.rounds = quick ? 1 : 2;
+    m.rounds = quick ? 1 : 3;
     m.ranks = ranks;
 #ifdef NEATPILOT_HAVE_MPI
     if (!fwexport::onPath(m.mpirun)) {

@@ -179,14 +179,18 @@ TEST(TrainBench, RealTimeDevicesBothFlyTheReflights) {
   const auto dir = scratch("realtime");
   VfcDevice a(dir, "a.log", false), b(dir, "b.log", false);
   ASSERT_FALSE(a.path().empty() || b.path().empty()) << "a vfc printed no pty path";
-  auto args = trainArgs(dir / "run",
-                        {"--set", "train.reflight_fc=" + a.fc() + "," + b.fc(), "--set",
-                         "train.reflight_top=2", "--set", "hitl.lockstep=false", "--threads", "2"});
+  auto args =
+      trainArgs(dir / "run", {"--set", "train.reflight_fc=" + a.fc() + "," + b.fc(), "--set",
+                              "train.reflight_top=2", "--set", "train.reflight_every=2", "--set",
+                              "hitl.lockstep=false", "--threads", "2"});
   const auto run = nptest::runProcess(args, 300);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto rows = csvRows(dir / "run" / "reflights.csv");
-  ASSERT_EQ(rows.size(), 1u + 2 * 2);
-  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(rows[i][6], "2");
+  ASSERT_EQ(rows.size(), 1u + 2) << "every second generation: the 2nd alone";
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i][0], "2");
+    EXPECT_EQ(rows[i][6], "2");
+  }
   EXPECT_GT(a.stopAndCountFrames(), 50) << "device a flew nothing";
   EXPECT_GT(b.stopAndCountFrames(), 50) << "device b flew nothing";
   fs::remove_all(dir);

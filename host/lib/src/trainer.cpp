@@ -271,7 +271,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       row.validation_hovered = validated.score.hovered;
       row.validation_completed = validated.score.completed;
     }
-    if (hybrid) {
+    if (hybrid && number % setup.reflight_every == 0) {
       auto reflown = reflyBest(*reflight_farm, setup, genomes, gen, o.stop);
       if (reflown.interrupted) {
         result.interrupted = true;

@@ -86,6 +86,7 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
     throw ConfigError(e.what());
   }
   s.reflight_top = c.getInt("train.reflight_top");
+  s.reflight_every = c.getInt("train.reflight_every");
   if (!s.reflight_fcs.empty() && s.reflight_fcs.front().kind == FcAddress::Kind::Loopback) {
     throw ConfigError(
         "train.reflight_fc: the re-flights go to FCs outside the loopback (serial:, tcp:, "

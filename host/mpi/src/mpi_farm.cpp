@@ -182,16 +182,35 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
   std::size_t bytes_out = 0, bytes_back = 0, remote_chunks = 0;
   std::thread comm([&] {
     try {
-      struct Busy {
-        long chunk = -1;
-        clock_type::time_point since;
+      // chunks sent to a rank and not yet answered, oldest first: the next one waits at the
+      // rank while it flies the first, so that it never idles for a round trip to rank 0
+      struct Sent {
+        std::size_t chunk = 0;
+        clock_type::time_point since;  // when the rank could begin it (its turn came)
         std::string text;
         MPI_Request request = MPI_REQUEST_NULL;
       };
-      std::vector<Busy> busy(static_cast<std::size_t>(s.size));
+      constexpr std::size_t kAhead = 2;
+      std::vector<std::deque<Sent>> sent(static_cast<std::size_t>(s.size));
       std::vector<char> buffer;
       std::vector<std::string> encoded(genomes.size());
       std::optional<clock_type::time_point> stopped_at;
+      // a rank given up on: its chunks (when `requeue`) go back to the others; a send may still
+      // be under way, so its bytes must outlive this batch
+      auto abandon = [&](std::size_t r, bool requeue) {
+        for (auto& c : sent[r]) {
+          if (requeue) {
+            std::lock_guard lock(mutex);
+            pending.push_front(c.chunk);
+            changed.notify_all();
+          } else {
+            finish(c.chunk);  // stopped: counts as not flown
+          }
+          if (c.request != MPI_REQUEST_NULL) MPI_Request_free(&c.request);
+          s.unanswered_sends.push_back(std::move(c.text));
+        }
+        sent[r].clear();
+      };
       while (!allDone()) {
         bool idle = true;
         const bool stopping = stop && stop->load();
@@ -201,20 +220,22 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
           while (const auto c = take()) finish(*c);
         }
         for (int r = 1; r < s.size && !stopping; ++r) {
-          auto& b = busy[static_cast<std::size_t>(r)];
-          if (!s.answering[static_cast<std::size_t>(r)] || b.chunk >= 0) continue;
-          const auto c = take();
-          if (!c) break;
-          b.chunk = static_cast<long>(*c);
-          b.since = clock_type::now();
-          b.text =
-              chunkText(*c, genomes, jobs.subspan(begin(*c), begin(*c + 1) - begin(*c)), encoded);
-          bytes_out += b.text.size();
-          ++remote_chunks;
-          check(MPI_Isend(b.text.data(), static_cast<int>(b.text.size()), MPI_CHAR, r, kTagChunk,
-                          MPI_COMM_WORLD, &b.request),
-                "sending a chunk");
-          idle = false;
+          auto& queue = sent[static_cast<std::size_t>(r)];
+          while (s.answering[static_cast<std::size_t>(r)] && queue.size() < kAhead) {
+            const auto c = take();
+            if (!c) break;
+            Sent& x = queue.emplace_back();
+            x.chunk = *c;
+            x.since = clock_type::now();
+            x.text =
+                chunkText(*c, genomes, jobs.subspan(begin(*c), begin(*c + 1) - begin(*c)), encoded);
+            bytes_out += x.text.size();
+            ++remote_chunks;
+            check(MPI_Isend(x.text.data(), static_cast<int>(x.text.size()), MPI_CHAR, r, kTagChunk,
+                            MPI_COMM_WORLD, &x.request),
+                  "sending a chunk");
+            idle = false;
+          }
         }
         int flag = 0;
         MPI_Status status;
@@ -232,9 +253,10 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
           const auto r = static_cast<std::size_t>(status.MPI_SOURCE);
           std::uint64_t id = 0;
           if (buffer.size() >= sizeof id) std::memcpy(&id, buffer.data(), sizeof id);
-          auto& b = busy[r];
-          // a dropped worker's late answer, or one for another batch, is not used
-          if (s.answering[r] && b.chunk == static_cast<long>(id)) {
+          auto& queue = sent[r];
+          // a rank answers its chunks in order; a dropped rank's late answer, or one for
+          // another batch, is not used
+          if (s.answering[r] && !queue.empty() && queue.front().chunk == id) {
             const auto first = begin(id), count = begin(id + 1) - first;
             if (buffer.size() != sizeof id + count * sizeof(host::EpisodeScore)) {
               throw std::runtime_error("MPI: rank " + std::to_string(r) +
@@ -242,16 +264,17 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
             }
             std::memcpy(out.data() + first, buffer.data() + sizeof id,
                         count * sizeof(host::EpisodeScore));
-            MPI_Wait(&b.request, MPI_STATUS_IGNORE);
-            b.chunk = -1;
+            MPI_Wait(&queue.front().request, MPI_STATUS_IGNORE);
+            queue.pop_front();
+            if (!queue.empty()) queue.front().since = clock_type::now();
             finish(id);
           }
         }
         const auto now = clock_type::now();
         for (int r = 1; r < s.size; ++r) {
-          auto& b = busy[static_cast<std::size_t>(r)];
-          if (b.chunk < 0) continue;
-          const double waited = std::chrono::duration<double>(now - b.since).count();
+          auto& queue = sent[static_cast<std::size_t>(r)];
+          if (queue.empty()) continue;
+          const double waited = std::chrono::duration<double>(now - queue.front().since).count();
           const bool late = waited > s.options.deadline_s;
           const bool given_up = stopped_at && now - *stopped_at > std::chrono::seconds(2);
           if (!late && !given_up) continue;
@@ -261,16 +284,8 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
                 "and it gets no more",
                 r, waited);
             s.answering[static_cast<std::size_t>(r)] = 0;
-            std::lock_guard lock(mutex);
-            pending.push_front(static_cast<std::size_t>(b.chunk));
-            changed.notify_all();
-          } else {
-            finish(static_cast<std::size_t>(b.chunk));  // stopped: counts as not flown
           }
-          // the send may still be under way: its bytes must outlive this batch
-          if (b.request != MPI_REQUEST_NULL) MPI_Request_free(&b.request);
-          s.unanswered_sends.push_back(std::move(b.text));
-          b.chunk = -1;
+          abandon(static_cast<std::size_t>(r), late);
         }
         // rank 0's own threads fly meanwhile: this thread keeps out of their way
         if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));

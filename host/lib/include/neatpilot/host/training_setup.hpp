@@ -37,6 +37,7 @@ struct TrainingSetup {
   // on these FCs (empty: none), so that the loopback's and the firmware's fitness stand together
   std::vector<FcAddress> reflight_fcs;
   int reflight_top = 0;
+  int reflight_every = 1;  // generations
   // common random numbers: every genome of a generation flies the same `trials` episodes
   int trials = 1;
   AggregateSpec aggregate;
