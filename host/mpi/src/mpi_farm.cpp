@@ -172,6 +172,10 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
     }
     changed.notify_all();
   };
+  auto pendingCount = [&] {
+    std::lock_guard lock(mutex);
+    return pending.size();
+  };
   auto allDone = [&] {
     std::lock_guard lock(mutex);
     return done >= chunks;
@@ -195,6 +199,7 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
       std::vector<char> buffer;
       std::vector<std::string> encoded(genomes.size());
       std::optional<clock_type::time_point> stopped_at;
+      int idle_polls = 0;
       // a rank given up on: its chunks (when `requeue`) go back to the others; a send may still
       // be under way, so its bytes must outlive this batch
       auto abandon = [&](std::size_t r, bool requeue) {
@@ -222,6 +227,9 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
         for (int r = 1; r < s.size && !stopping; ++r) {
           auto& queue = sent[static_cast<std::size_t>(r)];
           while (s.answering[static_cast<std::size_t>(r)] && queue.size() < kAhead) {
+            // a second chunk only while plenty are left: at a batch's end a chunk waiting at a
+            // busy rank would keep the others idle
+            if (!queue.empty() && pendingCount() < processes) break;
             const auto c = take();
             if (!c) break;
             Sent& x = queue.emplace_back();
@@ -287,8 +295,16 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
           }
           abandon(static_cast<std::size_t>(r), late);
         }
-        // rank 0's own threads fly meanwhile: this thread keeps out of their way
-        if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        // rank 0's own threads fly meanwhile: this thread keeps out of their way. Each poll
+        // costs the core it shares with a flier (Open MPI binds a rank to a core), and every
+        // worker has its next chunk already, so an idle poll waits twice as long as the last,
+        // from 0.25 ms up to 2 ms
+        if (idle) {
+          std::this_thread::sleep_for(std::chrono::microseconds(250 << idle_polls));
+          idle_polls = std::min(idle_polls + 1, 3);
+        } else {
+          idle_polls = 0;
+        }
       }
     } catch (...) {
       comm_error = std::current_exception();
