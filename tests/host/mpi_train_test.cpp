@@ -74,9 +74,9 @@ class MpiTrain : public ::testing::Test {
     // in the sanitizer build the ranks keep ASan and UBSan but not leak checking: Open MPI's
     // components leave allocations at exit from code it has unloaded, which LeakSanitizer can
     // neither name nor suppress
-    if (const char* asan = std::getenv("ASAN_OPTIONS")) {
-      ::setenv("ASAN_OPTIONS", (std::string(asan) + ":detect_leaks=0").c_str(), 1);
-    }
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    const std::string options = asan && *asan ? std::string(asan) + ":" : std::string();
+    ::setenv("ASAN_OPTIONS", (options + "detect_leaks=0").c_str(), 1);
   }
 
   void expectSameRun(const fs::path& a, const fs::path& b) {

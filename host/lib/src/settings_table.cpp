@@ -354,12 +354,12 @@ constexpr std::array kSettings{
                 "comma-separated list of FCs is a bench, one episode on each at a time"},
     SettingSpec{"train.generations", T::Int, "100", 1, 1000000, "generations",
                 "generations to evolve (the quadcopter paper: 100)"},
-    SettingSpec{"train.reflight_fc", T::String, "", 0, 0, "",
-                "hybrid: FCs (a list as train.fc) that re-fly the best genomes of each "
-                "loopback generation, logged in reflights.csv (empty: none)"},
     SettingSpec{"train.reflight_every", T::Int, "1", 1, 100000, "generations",
                 "hybrid: re-fly on the bench every this many generations (real-time flights are "
                 "slow: 45 s episodes at 1x)"},
+    SettingSpec{"train.reflight_fc", T::String, "", 0, 0, "",
+                "hybrid: FCs (a list as train.fc) that re-fly the best genomes of each "
+                "loopback generation, logged in reflights.csv (empty: none)"},
     SettingSpec{"train.reflight_top", T::Int, "1", 1, 100000, "genomes",
                 "hybrid: how many of each generation's best genomes re-fly on train.reflight_fc"},
     SettingSpec{"train.seed", T::Int, "1", 0, 2147483647, "",
