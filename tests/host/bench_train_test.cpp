@@ -168,6 +168,15 @@ TEST(TrainBench, HybridRunReflightsLogBothFitnessesAndLeaveTrainingAsItWas) {
       EXPECT_EQ(r[3], generations[std::stoul(r[0])][1]) << "rank 1 is the best";
     }
   }
+
+  // resumed for a third generation: the first two generations' rows stay, once each
+  auto more = nptest::runProcess(
+      {NEATPILOT_EXE, "train", "--resume", (dir / "hybrid").string(), "--generations", "3"}, 300);
+  ASSERT_EQ(more.exit_code, 0) << more.err;
+  const auto resumed = csvRows(dir / "hybrid" / "reflights.csv");
+  ASSERT_EQ(resumed.size(), 1u + 3 * 3);
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(resumed[i], rows[i]) << "row " << i;
+  EXPECT_EQ(resumed.back()[0], "3");
   EXPECT_GT(a.stopAndCountFrames(), 1000);
   EXPECT_GT(b.stopAndCountFrames(), 1000);
   fs::remove_all(dir);

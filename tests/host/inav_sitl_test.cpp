@@ -71,6 +71,19 @@ TEST_F(InavSitl, FcInfoNamesAFreshSitl) {
   }
 }
 
+// lockstep reboots the FC before each episode: only neatpilot's virtual FC may be driven so
+TEST_F(InavSitl, LockstepIsRefusedForAnFcOnItsOwnClock) {
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:5760", "--set",
+                                     "hitl.lockstep=true", "--duration", "5", "--json"},
+                                    60);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("runs on its own clock"), std::string::npos) << r.err;
+  // nothing was changed: the SITL still answers as fresh from boot
+  const auto info = nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", "inav-sitl", "--json"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_FALSE(nlohmann::json::parse(info.out)["armed"].get<bool>());
+}
+
 TEST_F(InavSitl, AFreshEepromIsProvisionedAndTheBaselineFliesIt) {
   // a fresh eeprom has no mixer and a serial receiver: tcp: refuses it and says what to do
   auto r = nptest::runProcess(

@@ -59,6 +59,22 @@ function train(dir, extra) {
   execFileSync(args.neatpilot, ['train', ...small, '--generations', '4', '--out', dir, ...extra], { stdio: 'inherit' });
 }
 
+// a lockstep virtual FC device on a pty, tuned as `small` tunes the runs: a hybrid run's bench
+async function startVfc() {
+  const settings = small.filter((a, i) => a !== '--threads' && small[i - 1] !== '--threads');
+  const proc = spawn(args.neatpilot, ['vfc', '--pty', '--lockstep', ...settings], { stdio: ['ignore', 'pipe', 'ignore'] });
+  const pty = await new Promise((resolve, reject) => {
+    let out = '';
+    const timer = setTimeout(() => reject(new Error('vfc printed no pty path')), 10000);
+    proc.stdout.on('data', (d) => {
+      out += d;
+      const line = out.split('\n').find((l) => l.startsWith('/dev/'));
+      if (line) { clearTimeout(timer); resolve(line.trim()); }
+    });
+  });
+  return { proc, pty };
+}
+
 async function launch() {
   return puppeteer.launch({
     executablePath: chromium,
@@ -116,7 +132,11 @@ async function staticReport(browser) {
   const a = path.join(work, 'run_a'), b = path.join(work, 'run_b'), c = path.join(work, 'run_c');
   train(a, ['--seed', '1']);
   train(b, ['--seed', '2']);
-  train(c, ['--seed', '1', '--set', 'neat.activation=sigmoid']);
+  // run c is a hybrid run: its best two of each generation re-fly on a lockstep device
+  const vfc = await startVfc();
+  train(c, ['--seed', '1', '--set', 'neat.activation=sigmoid', '--set', `train.reflight_fc=serial:${vfc.pty}`,
+    '--set', 'hitl.lockstep=true', '--set', 'train.reflight_top=2']);
+  vfc.proc.kill('SIGINT');
   const html = path.join(work, 'report.html');
   execFileSync(args.neatpilot, ['report', a, b, c, '-o', html, '--telemetry', path.join(a, 'champion_telemetry.csv')], { stdio: 'inherit' });
 
@@ -198,6 +218,19 @@ async function staticReport(browser) {
   await page.$eval('#replay-scrub', (s) => { s.value = '20'; s.dispatchEvent(new Event('input')); });
   const scrubbed = await page.evaluate(() => window.neatpilotReport.replay.state());
   check(scrubbed.index === 20 && near(scrubbed.time, ft[20]), 'replay: the slider moves to its row');
+
+  // run c's re-flights: the picker shows its charts, the bench's numbers are reflights.csv's
+  await page.select('#run-picker', '2');
+  const reflown = await page.evaluate(() => {
+    const p = window.neatpilotReport.plots.reflights;
+    return p ? p.data : null;
+  });
+  const rc = csvColumns(path.join(c, 'reflights.csv'));
+  const best = (name) => rc[name].filter((_, i) => rc.rank[i] === 1);
+  check(reflown && sameSeries(reflown[0], [1, 2, 3, 4]) && sameSeries(reflown[1], best('loopback_fitness')) &&
+        sameSeries(reflown[2], best('bench_fitness')) && sameSeries(reflown[3], best('bench_hovered')),
+  'reflights plot: the best genome\'s loopback and bench fitness per generation as in reflights.csv');
+  check(reflown && sameSeries(reflown[1], reflown[2]), 'reflights plot: on a lockstep device the bench gives the loopback\'s fitness');
 
   const foreign = seen.requests.filter((u) => u !== `file://${html}` && !u.startsWith('data:') && !u.startsWith('blob:'));
   check(foreign.length === 0, `no network requests (${foreign.length ? foreign.join(' ') : 'only the page itself'})`);

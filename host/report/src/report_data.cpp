@@ -85,6 +85,9 @@ nlohmann::json runJson(const std::string& dir, double telemetry_hz) {
   }
   j["generations_csv"] = generations;
   j["timing_csv"] = fs::exists(run.timing()) ? host::readFileText(run.timing().string()) : "";
+  // a hybrid run's re-flights on its bench FCs
+  j["reflights_csv"] =
+      fs::exists(run.reflights()) ? host::readFileText(run.reflights().string()) : "";
   j["champion"] = fs::exists(run.champion()) ? jsonFile(run.champion()) : nlohmann::json();
   j["summary"] = fs::exists(run.summary()) ? jsonFile(run.summary()) : nlohmann::json();
   const auto telemetry = run.championTelemetry();

@@ -140,7 +140,30 @@ function runChartSpecs(run) {
       ],
     }]);
   }
+  const reflown = reflightColumns(run, x);
+  if (reflown) {
+    specs.push(['reflights', {
+      title: 'Re-flown on the bench: the generation\'s best on the loopback and on the bench FCs',
+      xLabel: 'generation', yLabel: 'fitness', y2Label: 'episodes', x,
+      series: [
+        { label: 'loopback fitness', stroke: colour(0), width: 2, points: true, values: reflown.loopback },
+        { label: 'bench fitness', stroke: colour(1), width: 2, points: true, values: reflown.bench },
+        { label: 'hovered on the bench', stroke: colour(3), scale: 'y2', points: true, values: reflown.hovered },
+      ],
+    }]);
+  }
   return specs;
+}
+
+// reflights.csv's rank-1 rows on the generation axis (null where a generation was not re-flown)
+function reflightColumns(run, x) {
+  const r = run.reflights;
+  if (!r || r.rows === 0) return null;
+  const c = r.columns;
+  const at = new Map();
+  c.generation.forEach((g, i) => { if (c.rank[i] === 1) at.set(g, i); });
+  const pick = (name) => x.map((g) => (at.has(g) ? c[name][at.get(g)] : null));
+  return { loopback: pick('loopback_fitness'), bench: pick('bench_fitness'), hovered: pick('bench_hovered') };
 }
 
 // what a run's page shows apart from the charts' numbers: when it changes, the page is rebuilt

@@ -30,7 +30,7 @@ export function lineChart(el, { title, xLabel, yLabel, y2Label, x, series, bands
       fill: s.fill,
       dash: s.dash,
       scale: s.scale || 'y',
-      points: { show: false },
+      points: { show: s.points ?? false },
       spanGaps: false,
     }))],
     axes: [

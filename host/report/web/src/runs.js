@@ -21,6 +21,7 @@ export function loadRun(raw) {
     config: parseIni(raw.config_ini),
     generations,
     timing: parseCsv(raw.timing_csv),
+    reflights: raw.reflights_csv ? parseCsv(raw.reflights_csv) : null,
     champion: raw.champion || null,
     summary: raw.summary || null,
     telemetry: raw.telemetry_csv ? parseCsv(raw.telemetry_csv) : null,
