@@ -139,201 +139,236 @@ int MpiFarm::workersAnswering() const {
   return n;
 }
 
+// A batch's chunks: which are waiting to be flown (here or at a worker), which are done. Shared
+// by rank 0's fliers and its comms thread.
+class MpiFarm::ChunkQueue {
+ public:
+  ChunkQueue(std::size_t jobs, std::size_t processes) : starts_(chunkStarts(jobs, processes)) {
+    for (std::size_t c = 0; c < chunks(); ++c) pending_.push_back(c);
+    finished_.assign(chunks(), 0);
+  }
+  std::size_t chunks() const { return starts_.size() - 1; }
+  std::size_t begin(std::size_t c) const { return starts_[c]; }
+  std::size_t end(std::size_t c) const { return starts_[c + 1]; }
+
+  std::optional<std::size_t> take() {
+    const std::lock_guard lock(mutex_);
+    if (pending_.empty()) return std::nullopt;
+    const auto c = pending_.front();
+    pending_.pop_front();
+    return c;
+  }
+  /// A chunk whose worker was dropped: the next to fly, wherever.
+  void putBack(std::size_t c) {
+    const std::lock_guard lock(mutex_);
+    pending_.push_front(c);
+    changed_.notify_all();
+  }
+  void finish(std::size_t c) {
+    const std::lock_guard lock(mutex_);
+    if (!finished_[c]) {
+      finished_[c] = 1;
+      ++done_;
+    }
+    changed_.notify_all();
+  }
+  /// Ends the batch at once (an MPI error): nothing more is flown.
+  void abandonAll() {
+    const std::lock_guard lock(mutex_);
+    pending_.clear();
+    done_ = chunks();
+    changed_.notify_all();
+  }
+  std::size_t pendingCount() {
+    const std::lock_guard lock(mutex_);
+    return pending_.size();
+  }
+  bool allDone() {
+    const std::lock_guard lock(mutex_);
+    return done_ >= chunks();
+  }
+  /// Waits until a chunk is pending (true) or all are done (false).
+  bool waitForWork() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return done_ >= chunks() || !pending_.empty(); });
+    return done_ < chunks();
+  }
+
+ private:
+  std::vector<std::size_t> starts_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::size_t> pending_;
+  std::vector<char> finished_;
+  std::size_t done_ = 0;
+};
+
+struct MpiFarm::BatchTraffic {
+  std::size_t bytes_out = 0, bytes_back = 0, remote_chunks = 0;
+};
+
+// Rank 0's comms thread during a batch, the only thread that calls MPI then: it keeps every
+// answering worker two chunks deep, files their answers by job index, and drops a worker that
+// misses the deadline (its chunks go back to the queue).
+void MpiFarm::serveWorkers(ChunkQueue& queue, std::span<const neat::Genome> genomes,
+                           std::span<const host::EpisodeJob> jobs,
+                           std::vector<host::EpisodeScore>& out, const std::atomic<bool>* stop,
+                           BatchTraffic& traffic) {
+  auto& s = *state_;
+  const auto processes = static_cast<std::size_t>(1 + workersAnswering());
+  // chunks sent to a rank and not yet answered, oldest first: the next one waits at the rank
+  // while it flies the first, so that it never idles for a round trip to rank 0
+  struct Sent {
+    std::size_t chunk = 0;
+    clock_type::time_point since;  // when the rank could begin it (its turn came)
+    std::string text;
+    MPI_Request request = MPI_REQUEST_NULL;
+  };
+  constexpr std::size_t kAhead = 2;
+  std::vector<std::deque<Sent>> sent(static_cast<std::size_t>(s.size));
+  std::vector<char> buffer;
+  std::vector<std::string> encoded(genomes.size());
+  std::optional<clock_type::time_point> stopped_at;
+  int idle_polls = 0;
+  // a rank given up on: its chunks (when `requeue`) go back to the others; a send may still be
+  // under way, so its bytes must outlive this batch
+  auto abandon = [&](std::size_t r, bool requeue) {
+    for (auto& c : sent[r]) {
+      if (requeue) {
+        queue.putBack(c.chunk);
+      } else {
+        queue.finish(c.chunk);  // stopped: counts as not flown
+      }
+      if (c.request != MPI_REQUEST_NULL) MPI_Request_free(&c.request);
+      s.unanswered_sends.push_back(std::move(c.text));
+    }
+    sent[r].clear();
+  };
+  while (!queue.allDone()) {
+    bool idle = true;
+    const bool stopping = stop && stop->load();
+    if (stopping && !stopped_at) {
+      stopped_at = clock_type::now();
+      // nothing more is handed out: what is left counts as not flown
+      while (const auto c = queue.take()) queue.finish(*c);
+    }
+    for (int r = 1; r < s.size && !stopping; ++r) {
+      auto& at_rank = sent[static_cast<std::size_t>(r)];
+      while (s.answering[static_cast<std::size_t>(r)] && at_rank.size() < kAhead) {
+        // a second chunk only while plenty are left: at a batch's end a chunk waiting at a
+        // busy rank would keep the others idle
+        if (!at_rank.empty() && queue.pendingCount() < processes) break;
+        const auto c = queue.take();
+        if (!c) break;
+        Sent& x = at_rank.emplace_back();
+        x.chunk = *c;
+        x.since = clock_type::now();
+        x.text = chunkText(*c, genomes,
+                           jobs.subspan(queue.begin(*c), queue.end(*c) - queue.begin(*c)), encoded);
+        traffic.bytes_out += x.text.size();
+        ++traffic.remote_chunks;
+        check(MPI_Isend(x.text.data(), static_cast<int>(x.text.size()), MPI_CHAR, r, kTagChunk,
+                        MPI_COMM_WORLD, &x.request),
+              "sending a chunk");
+        idle = false;
+      }
+    }
+    int flag = 0;
+    MPI_Status status;
+    check(MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &status),
+          "waiting for results");
+    if (flag) {
+      idle = false;
+      int bytes = 0;
+      MPI_Get_count(&status, MPI_BYTE, &bytes);
+      buffer.resize(static_cast<std::size_t>(bytes));
+      traffic.bytes_back += buffer.size();
+      check(MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, kTagResult, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE),
+            "receiving results");
+      const auto r = static_cast<std::size_t>(status.MPI_SOURCE);
+      std::uint64_t id = 0;
+      if (buffer.size() >= sizeof id) std::memcpy(&id, buffer.data(), sizeof id);
+      auto& at_rank = sent[r];
+      // a rank answers its chunks in order; a dropped rank's late answer, or one for another
+      // batch, is not used
+      if (s.answering[r] && !at_rank.empty() && at_rank.front().chunk == id) {
+        const auto first = queue.begin(id), count = queue.end(id) - first;
+        if (buffer.size() != sizeof id + count * sizeof(host::EpisodeScore)) {
+          throw std::runtime_error("MPI: rank " + std::to_string(r) +
+                                   " answered a chunk with the wrong size");
+        }
+        std::memcpy(out.data() + first, buffer.data() + sizeof id,
+                    count * sizeof(host::EpisodeScore));
+        MPI_Wait(&at_rank.front().request, MPI_STATUS_IGNORE);
+        at_rank.pop_front();
+        if (!at_rank.empty()) at_rank.front().since = clock_type::now();
+        queue.finish(id);
+      }
+    }
+    const auto now = clock_type::now();
+    for (int r = 1; r < s.size; ++r) {
+      auto& at_rank = sent[static_cast<std::size_t>(r)];
+      if (at_rank.empty()) continue;
+      const double waited = std::chrono::duration<double>(now - at_rank.front().since).count();
+      const bool late = waited > s.options.deadline_s;
+      const bool given_up = stopped_at && now - *stopped_at > std::chrono::seconds(2);
+      if (!late && !given_up) continue;
+      if (late) {
+        spdlog::warn(
+            "mpi: rank {} has not answered for {:.0f} s; its episodes fly elsewhere and it gets "
+            "no more",
+            r, waited);
+        s.answering[static_cast<std::size_t>(r)] = 0;
+      }
+      abandon(static_cast<std::size_t>(r), late);
+    }
+    // rank 0's own threads fly meanwhile: this thread keeps out of their way. Each poll costs
+    // the core it shares with a flier (Open MPI binds a rank to a core), and every worker has
+    // its next chunk already, so an idle poll waits twice as long as the last, from 0.25 ms up
+    // to 2 ms
+    if (idle) {
+      std::this_thread::sleep_for(std::chrono::microseconds(250 << idle_polls));
+      idle_polls = std::min(idle_polls + 1, 3);
+    } else {
+      idle_polls = 0;
+    }
+  }
+}
+
 std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genomes,
                                              std::span<const host::EpisodeJob> jobs,
                                              const std::atomic<bool>* stop) {
   auto& s = *state_;
-  const std::size_t n = jobs.size();
-  std::vector<host::EpisodeScore> out(n);
-  if (n == 0) return out;
-  const auto processes = static_cast<std::size_t>(1 + workersAnswering());
-  const auto starts = chunkStarts(n, processes);
-  const std::size_t chunks = starts.size() - 1;
-  auto begin = [&](std::size_t c) { return starts[c]; };
-
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::deque<std::size_t> pending;
-  for (std::size_t c = 0; c < chunks; ++c) pending.push_back(c);
-  std::vector<char> finished(chunks, 0);
-  std::size_t done = 0;
-  auto take = [&]() -> std::optional<std::size_t> {
-    std::lock_guard lock(mutex);
-    if (pending.empty()) return std::nullopt;
-    const auto c = pending.front();
-    pending.pop_front();
-    return c;
-  };
-  auto finish = [&](std::size_t c) {
-    std::lock_guard lock(mutex);
-    if (!finished[c]) {
-      finished[c] = 1;
-      ++done;
-    }
-    changed.notify_all();
-  };
-  auto pendingCount = [&] {
-    std::lock_guard lock(mutex);
-    return pending.size();
-  };
-  auto allDone = [&] {
-    std::lock_guard lock(mutex);
-    return done >= chunks;
-  };
-
-  // the only thread that calls MPI while a batch flies
+  std::vector<host::EpisodeScore> out(jobs.size());
+  if (jobs.empty()) return out;
+  ChunkQueue queue(jobs.size(), static_cast<std::size_t>(1 + workersAnswering()));
+  BatchTraffic traffic;
   std::exception_ptr comm_error;
-  std::size_t bytes_out = 0, bytes_back = 0, remote_chunks = 0;
   std::thread comm([&] {
     try {
-      // chunks sent to a rank and not yet answered, oldest first: the next one waits at the
-      // rank while it flies the first, so that it never idles for a round trip to rank 0
-      struct Sent {
-        std::size_t chunk = 0;
-        clock_type::time_point since;  // when the rank could begin it (its turn came)
-        std::string text;
-        MPI_Request request = MPI_REQUEST_NULL;
-      };
-      constexpr std::size_t kAhead = 2;
-      std::vector<std::deque<Sent>> sent(static_cast<std::size_t>(s.size));
-      std::vector<char> buffer;
-      std::vector<std::string> encoded(genomes.size());
-      std::optional<clock_type::time_point> stopped_at;
-      int idle_polls = 0;
-      // a rank given up on: its chunks (when `requeue`) go back to the others; a send may still
-      // be under way, so its bytes must outlive this batch
-      auto abandon = [&](std::size_t r, bool requeue) {
-        for (auto& c : sent[r]) {
-          if (requeue) {
-            std::lock_guard lock(mutex);
-            pending.push_front(c.chunk);
-            changed.notify_all();
-          } else {
-            finish(c.chunk);  // stopped: counts as not flown
-          }
-          if (c.request != MPI_REQUEST_NULL) MPI_Request_free(&c.request);
-          s.unanswered_sends.push_back(std::move(c.text));
-        }
-        sent[r].clear();
-      };
-      while (!allDone()) {
-        bool idle = true;
-        const bool stopping = stop && stop->load();
-        if (stopping && !stopped_at) {
-          stopped_at = clock_type::now();
-          // nothing more is handed out: what is left counts as not flown
-          while (const auto c = take()) finish(*c);
-        }
-        for (int r = 1; r < s.size && !stopping; ++r) {
-          auto& queue = sent[static_cast<std::size_t>(r)];
-          while (s.answering[static_cast<std::size_t>(r)] && queue.size() < kAhead) {
-            // a second chunk only while plenty are left: at a batch's end a chunk waiting at a
-            // busy rank would keep the others idle
-            if (!queue.empty() && pendingCount() < processes) break;
-            const auto c = take();
-            if (!c) break;
-            Sent& x = queue.emplace_back();
-            x.chunk = *c;
-            x.since = clock_type::now();
-            x.text =
-                chunkText(*c, genomes, jobs.subspan(begin(*c), begin(*c + 1) - begin(*c)), encoded);
-            bytes_out += x.text.size();
-            ++remote_chunks;
-            check(MPI_Isend(x.text.data(), static_cast<int>(x.text.size()), MPI_CHAR, r, kTagChunk,
-                            MPI_COMM_WORLD, &x.request),
-                  "sending a chunk");
-            idle = false;
-          }
-        }
-        int flag = 0;
-        MPI_Status status;
-        check(MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &status),
-              "waiting for results");
-        if (flag) {
-          idle = false;
-          int bytes = 0;
-          MPI_Get_count(&status, MPI_BYTE, &bytes);
-          buffer.resize(static_cast<std::size_t>(bytes));
-          bytes_back += buffer.size();
-          check(MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, kTagResult,
-                         MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-                "receiving results");
-          const auto r = static_cast<std::size_t>(status.MPI_SOURCE);
-          std::uint64_t id = 0;
-          if (buffer.size() >= sizeof id) std::memcpy(&id, buffer.data(), sizeof id);
-          auto& queue = sent[r];
-          // a rank answers its chunks in order; a dropped rank's late answer, or one for
-          // another batch, is not used
-          if (s.answering[r] && !queue.empty() && queue.front().chunk == id) {
-            const auto first = begin(id), count = begin(id + 1) - first;
-            if (buffer.size() != sizeof id + count * sizeof(host::EpisodeScore)) {
-              throw std::runtime_error("MPI: rank " + std::to_string(r) +
-                                       " answered a chunk with the wrong size");
-            }
-            std::memcpy(out.data() + first, buffer.data() + sizeof id,
-                        count * sizeof(host::EpisodeScore));
-            MPI_Wait(&queue.front().request, MPI_STATUS_IGNORE);
-            queue.pop_front();
-            if (!queue.empty()) queue.front().since = clock_type::now();
-            finish(id);
-          }
-        }
-        const auto now = clock_type::now();
-        for (int r = 1; r < s.size; ++r) {
-          auto& queue = sent[static_cast<std::size_t>(r)];
-          if (queue.empty()) continue;
-          const double waited = std::chrono::duration<double>(now - queue.front().since).count();
-          const bool late = waited > s.options.deadline_s;
-          const bool given_up = stopped_at && now - *stopped_at > std::chrono::seconds(2);
-          if (!late && !given_up) continue;
-          if (late) {
-            spdlog::warn(
-                "mpi: rank {} has not answered for {:.0f} s; its episodes fly elsewhere "
-                "and it gets no more",
-                r, waited);
-            s.answering[static_cast<std::size_t>(r)] = 0;
-          }
-          abandon(static_cast<std::size_t>(r), late);
-        }
-        // rank 0's own threads fly meanwhile: this thread keeps out of their way. Each poll
-        // costs the core it shares with a flier (Open MPI binds a rank to a core), and every
-        // worker has its next chunk already, so an idle poll waits twice as long as the last,
-        // from 0.25 ms up to 2 ms
-        if (idle) {
-          std::this_thread::sleep_for(std::chrono::microseconds(250 << idle_polls));
-          idle_polls = std::min(idle_polls + 1, 3);
-        } else {
-          idle_polls = 0;
-        }
-      }
+      serveWorkers(queue, genomes, jobs, out, stop, traffic);
     } catch (...) {
       comm_error = std::current_exception();
-      std::lock_guard lock(mutex);
-      while (!pending.empty()) pending.pop_front();
-      done = chunks;
-      changed.notify_all();
+      queue.abandonAll();
     }
   });
-
   // this process flies chunks too, until none is left; a chunk put back (its worker dropped)
   // brings it back here
-  for (;;) {
+  do {
     s.local.run(s.local.size(), [&](std::size_t w, std::size_t) {
-      while (const auto c = take()) {
-        for (std::size_t i = begin(*c); i < begin(*c + 1); ++i) {
+      while (const auto c = queue.take()) {
+        for (std::size_t i = queue.begin(*c); i < queue.end(*c); ++i) {
           out[i] = host::flyEpisode(s.local.runner(w), genomes[jobs[i].genome], jobs[i].seed, stop);
         }
-        finish(*c);
+        queue.finish(*c);
       }
     });
-    std::unique_lock lock(mutex);
-    changed.wait(lock, [&] { return done >= chunks || !pending.empty(); });
-    if (done >= chunks) break;
-  }
+  } while (queue.waitForWork());
   comm.join();
   if (comm_error) std::rethrow_exception(comm_error);
-  spdlog::debug("mpi: {} jobs in {} chunks, {} to other ranks: {} bytes out, {} back", n, chunks,
-                remote_chunks, bytes_out, bytes_back);
+  spdlog::debug("mpi: {} jobs in {} chunks, {} to other ranks: {} bytes out, {} back", jobs.size(),
+                queue.chunks(), traffic.remote_chunks, traffic.bytes_out, traffic.bytes_back);
   return out;
 }
 

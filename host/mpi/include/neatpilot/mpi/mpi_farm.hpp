@@ -58,6 +58,12 @@ class MpiFarm final : public host::EpisodeFarm {
 
  private:
   struct State;
+  class ChunkQueue;
+  struct BatchTraffic;
+  void serveWorkers(ChunkQueue& queue, std::span<const neat::Genome> genomes,
+                    std::span<const host::EpisodeJob> jobs, std::vector<host::EpisodeScore>& out,
+                    const std::atomic<bool>* stop, BatchTraffic& traffic);
+
   std::unique_ptr<State> state_;
 };
 
