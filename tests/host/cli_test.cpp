@@ -227,6 +227,11 @@ TEST(Cli, OutOfRangeNumbersAreRefusedNotReplaced) {
   const auto bench = neatpilot({"bench", "--only", "msp,bogus"});
   EXPECT_EQ(bench.exit_code, 2);
   EXPECT_NE(bench.err.find("bogus"), std::string::npos) << bench.err;
+  for (const char* ranks : {"2,1", "2,4", "1,x", "1,,2"}) {
+    const auto r = neatpilot({"bench", "--only", "mpi", "--mpi-ranks", ranks});
+    EXPECT_EQ(r.exit_code, 2) << ranks;
+    EXPECT_NE(r.err.find("--mpi-ranks"), std::string::npos) << r.err;
+  }
   const auto dir = neatpilot({"dump-config", "--config", NEATPILOT_SOURCE_DIR});
   EXPECT_EQ(dir.exit_code, 2);
   EXPECT_NE(dir.err.find("directory"), std::string::npos) << dir.err;

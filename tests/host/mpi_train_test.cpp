@@ -15,6 +15,8 @@
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "run_process.hpp"
 
 namespace {
@@ -152,6 +154,29 @@ TEST_F(MpiTrain, AKilledWorkerIsSurvivedWithTheSameResult) {
   fs::remove_all(single);
   fs::remove_all(survived);
   fs::remove(log);
+}
+
+// `bench --only mpi`: the same short run under 1 and 2 processes, each timed and compared
+TEST_F(MpiTrain, BenchTimesTheSameRunForEachProcessCount) {
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "bench", "--quick", "--only", "mpi", "--mpi-ranks", "1,2", "--config",
+       std::string(NEATPILOT_SOURCE_DIR) + "/configs/experiments/quick_hover.ini", "--set",
+       "neat.population_size=8", "--set", "scenario.duration_s=4", "--log-level", "warn"},
+      300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("mpi_runs")) << r.out;
+  const auto& runs = j["mpi_runs"];
+  ASSERT_EQ(runs.size(), 2u) << "one quick round of 1 and 2 processes";
+  EXPECT_EQ(runs[0]["ranks"], 1);
+  EXPECT_EQ(runs[1]["ranks"], 2);
+  // the same run whatever the count: the same episodes flown
+  EXPECT_EQ(runs[0]["episodes"], runs[1]["episodes"]);
+  EXPECT_GT(runs[0]["episodes"].get<double>(), 0);
+  for (const auto& run : runs) EXPECT_GT(run["episodes_per_s"].get<double>(), 0);
+  EXPECT_DOUBLE_EQ(j["mpi_efficiency_1_ranks"].get<double>(), 1.0);
+  const double rate1 = j["mpi_episodes_per_s_1_ranks"], rate2 = j["mpi_episodes_per_s_2_ranks"];
+  EXPECT_NEAR(j["mpi_efficiency_2_ranks"].get<double>(), rate2 / (2 * rate1), 1e-9);
 }
 
 }  // namespace
