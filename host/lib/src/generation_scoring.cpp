@@ -9,8 +9,9 @@ bool allFlown(const std::vector<EpisodeScore>& scores) {
   return std::all_of(scores.begin(), scores.end(), [](const EpisodeScore& s) { return s.flown; });
 }
 
-// the `count` genomes with the best fitness, best first (ties: the lower index)
-std::vector<std::size_t> topGenomes(std::span<const neat::Genome> genomes, int count) {
+}  // namespace
+
+std::vector<std::size_t> bestGenomes(std::span<const neat::Genome> genomes, int count) {
   std::vector<std::size_t> order(genomes.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -20,7 +21,19 @@ std::vector<std::size_t> topGenomes(std::span<const neat::Genome> genomes, int c
   return order;
 }
 
-}  // namespace
+ValidationScore scoreEpisodes(std::span<const EpisodeScore> episodes, const AggregateSpec& a) {
+  ValidationScore score;
+  score.episodes = static_cast<int>(episodes.size());
+  std::vector<double> fitness;
+  fitness.reserve(episodes.size());
+  for (const auto& e : episodes) {
+    fitness.push_back(e.fitness);
+    score.hovered += e.hovered;
+    score.completed += e.completed;
+  }
+  score.fitness = aggregateFitness(fitness, a);
+  return score;
+}
 
 GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
                                  std::span<const neat::Genome> genomes, int generation,
@@ -69,7 +82,7 @@ ValidationResult validateBest(EpisodeFarm& farm, const TrainingSetup& setup,
                               const std::atomic<bool>* stop) {
   ValidationResult r;
   if (seeds.empty()) return r;
-  const auto top = topGenomes(genomes, setup.validation_top);
+  const auto top = bestGenomes(genomes, setup.validation_top);
   std::vector<EpisodeJob> jobs;
   for (const auto g : top) {
     for (const auto seed : seeds) jobs.push_back({static_cast<std::uint32_t>(g), seed});
@@ -81,17 +94,8 @@ ValidationResult validateBest(EpisodeFarm& farm, const TrainingSetup& setup,
   }
   r.episodes = static_cast<std::int64_t>(jobs.size());
   const std::size_t v = seeds.size();
-  std::vector<double> fitness(v);
   for (std::size_t i = 0; i < top.size(); ++i) {
-    ValidationScore score;
-    score.episodes = static_cast<int>(v);
-    for (std::size_t j = 0; j < v; ++j) {
-      const auto& e = scores[i * v + j];
-      fitness[j] = e.fitness;
-      score.hovered += e.hovered;
-      score.completed += e.completed;
-    }
-    score.fitness = aggregateFitness(fitness, setup.aggregate);
+    const auto score = scoreEpisodes(std::span(scores).subspan(i * v, v), setup.aggregate);
     if (!r.best || score.better(r.score)) {
       r.best = top[i];
       r.score = score;

@@ -2,18 +2,15 @@
 
 #include <algorithm>
 
+#include "neatpilot/host/generation_scoring.hpp"
+
 namespace host {
 
 ReflightResult reflyBest(EpisodeFarm& bench, const TrainingSetup& setup,
                          std::span<const neat::Genome> genomes, int generation,
                          const std::atomic<bool>* stop) {
   ReflightResult r;
-  std::vector<std::size_t> order(genomes.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return genomes[a].fitness > genomes[b].fitness;
-  });
-  order.resize(std::min(order.size(), static_cast<std::size_t>(std::max(setup.reflight_top, 0))));
+  const auto order = bestGenomes(genomes, setup.reflight_top);
   const auto k = static_cast<std::size_t>(setup.trials);
   std::vector<EpisodeJob> jobs;
   for (const auto g : order) {
@@ -28,21 +25,17 @@ ReflightResult reflyBest(EpisodeFarm& bench, const TrainingSetup& setup,
     return r;
   }
   r.episodes = static_cast<std::int64_t>(jobs.size());
-  std::vector<double> fitness(k);
   for (std::size_t i = 0; i < order.size(); ++i) {
+    const auto there = scoreEpisodes(std::span(scores).subspan(i * k, k), setup.aggregate);
     ReflightRow row;
     row.generation = generation + 1;
     row.rank = static_cast<int>(i) + 1;
     row.genome_id = genomes[order[i]].id;
     row.loopback_fitness = genomes[order[i]].fitness;
-    row.episodes = static_cast<int>(k);
-    for (std::size_t t = 0; t < k; ++t) {
-      const auto& e = scores[i * k + t];
-      fitness[t] = e.fitness;
-      row.bench_completed += e.completed;
-      row.bench_hovered += e.hovered;
-    }
-    row.bench_fitness = aggregateFitness(fitness, setup.aggregate);
+    row.bench_fitness = there.fitness;
+    row.episodes = there.episodes;
+    row.bench_completed = there.completed;
+    row.bench_hovered = there.hovered;
     r.rows.push_back(row);
   }
   return r;

@@ -37,6 +37,13 @@ struct ValidationResult {
   std::int64_t episodes = 0;
 };
 
+/// The `count` genomes with the best fitness, best first (ties: the lower index).
+std::vector<std::size_t> bestGenomes(std::span<const neat::Genome> genomes, int count);
+
+/// One genome's episodes as one score: how many hovered and completed, and their fitness
+/// aggregated as training aggregates.
+ValidationScore scoreEpisodes(std::span<const EpisodeScore> episodes, const AggregateSpec& a);
+
 /// The `setup.validation_top` genomes with the best fitness fly every seed in `seeds`.
 ValidationResult validateBest(EpisodeFarm& farm, const TrainingSetup& setup,
                               std::span<const neat::Genome> genomes,
