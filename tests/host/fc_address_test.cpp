@@ -62,6 +62,8 @@ TEST(FcAddress, RefusesABenchListItCannotFly) {
             std::string::npos);
   EXPECT_NE(refusal("serial:/dev/ttyACM0,").find("empty entry"), std::string::npos);
   EXPECT_NE(refusal("serial:/dev/ttyACM0,usb1").find("unknown backend"), std::string::npos);
+  // one FC where a command flies one: a list is refused, not taken as a strange path
+  EXPECT_THROW(host::parseFcAddress("serial:/dev/ttyACM0,serial:/dev/ttyACM1"), host::UsageError);
 }
 
 TEST(FcAddress, LoopbackHasNoMspPort) {

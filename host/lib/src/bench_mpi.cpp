@@ -64,6 +64,14 @@ nlohmann::json benchMpiScaling(const Config& config, const MpiScalingOptions& o)
       fs::temp_directory_path() / ("neatpilot_bench_mpi_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  // the runs' directories go whatever happens
+  struct RemoveAfter {
+    fs::path dir;
+    ~RemoveAfter() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  } const remove_after{dir};
   const fs::path ini = dir / "config.ini";
   std::ofstream(ini) << config.toIni();
   nlohmann::json runs = nlohmann::json::array();
@@ -89,7 +97,6 @@ nlohmann::json benchMpiScaling(const Config& config, const MpiScalingOptions& o)
                                              out.string()};
       std::string log;
       if (fwexport::runProgram(argv, log, 3600) != 0) {
-        fs::remove_all(dir);
         throw std::runtime_error("bench mpi: mpirun -n " + std::to_string(n) + " failed:\n" +
                                  log.substr(0, 2000));
       }
@@ -103,7 +110,6 @@ nlohmann::json benchMpiScaling(const Config& config, const MpiScalingOptions& o)
                       {"episodes_per_s", rate}});
     }
   }
-  fs::remove_all(dir);
   nlohmann::json j{{"mpi_runs", runs},
                    {"mpi_generations", o.generations},
                    {"mpi_population", config.getInt("neat.population_size")}};

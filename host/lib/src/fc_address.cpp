@@ -26,6 +26,10 @@ std::uint16_t parsePort(std::string_view s, std::string_view whole) {
 FcAddress parseFcAddress(std::string_view text) {
   FcAddress a;
   a.text = std::string(text);
+  if (text.find(',') != std::string_view::npos) {
+    throw UsageError("--fc " + a.text +
+                     ": a list of FCs is a bench for train; this command flies on one");
+  }
   if (text == "loopback") {
     a.kind = FcAddress::Kind::Loopback;
   } else if (text.starts_with("serial:")) {
