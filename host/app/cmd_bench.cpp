@@ -23,11 +23,12 @@ namespace cli {
 
 namespace {
 
-// "1,2,4" (from 1, rising); empty: 1 up to the cores
+// "1,2,4" (from 1, rising); empty: the powers of two below the cores, and the cores (at least 2)
 std::vector<int> mpiRanks(const std::string& text, int cores) {
   std::vector<int> ranks;
   if (text.empty()) {
-    for (int n = 1; n <= std::max(2, cores); ++n) ranks.push_back(n);
+    for (int n = 1; n < std::max(2, cores); n *= 2) ranks.push_back(n);
+    ranks.push_back(std::max(2, cores));
     return ranks;
   }
   for (std::size_t pos = 0; pos <= text.size();) {
@@ -62,7 +63,7 @@ int runBench(int argc, char** argv) {
       "only", po::value(&only),
       "comma list of parts to run: msp, physics, closed_loop, network, xor, export, train, mpi")(
       "mpi-ranks", po::value(&mpi_ranks),
-      "mpi: the process counts to compare, from 1 (default 1 up to the cores)");
+      "mpi: the process counts to compare, from 1 (default 1, 2, 4, ... and the cores)");
   parse(argc, argv, desc);
   if (common.help) {
     printHelp(
