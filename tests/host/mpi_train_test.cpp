@@ -156,6 +156,34 @@ TEST_F(MpiTrain, AKilledWorkerIsSurvivedWithTheSameResult) {
   fs::remove(log);
 }
 
+// rank 0 killed: the job ends, and the run resumes from its last checkpoint to the same result
+TEST_F(MpiTrain, AKilledRankZeroLeavesACheckpointToResumeFrom) {
+  const auto single = freshDir("ref0"), resumed = freshDir("resumed");
+  auto r = nptest::runProcess(trainArgs(single, 12, 1), 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto log = fs::temp_directory_path() / ("np_mpi_kill0_" + std::to_string(::getpid()));
+  {
+    nptest::BackgroundProcess run(underMpirun(2, trainArgs(resumed, 12, 1)),
+                                  fs::temp_directory_path().string(), log.string());
+    for (int i = 0; i < 1200 && generationsWritten(resumed) < 3; ++i)
+      std::this_thread::sleep_for(50ms);
+    ASSERT_GE(generationsWritten(resumed), 3) << fileText(log);
+    const int rank0 = pidOfRank(0, resumed.string());
+    ASSERT_GT(rank0, 0) << "rank 0 not found";
+    ASSERT_EQ(::kill(rank0, SIGKILL), 0);
+    EXPECT_NE(run.waitExit(60), 0) << "mpirun ends the job when rank 0 dies";
+  }
+  ASSERT_LT(generationsWritten(resumed), 12) << "rank 0 was killed after the run had ended";
+  auto more =
+      underMpirun(2, {NEATPILOT_EXE, "train", "--resume", resumed.string(), "--threads", "1"});
+  r = nptest::runProcess(more, 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expectSameRun(single, resumed);
+  fs::remove_all(single);
+  fs::remove_all(resumed);
+  fs::remove(log);
+}
+
 // `bench --only mpi`: the same short run under 1 and 2 processes, each timed and compared
 TEST_F(MpiTrain, BenchTimesTheSameRunForEachProcessCount) {
   const auto r = nptest::runProcess(
