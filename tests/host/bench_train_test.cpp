@@ -152,7 +152,8 @@ TEST(TrainBench, HybridRunReflightsLogBothFitnessesAndLeaveTrainingAsItWas) {
   const auto rows = csvRows(dir / "hybrid" / "reflights.csv");
   ASSERT_EQ(rows.size(), 1u + 2 * 3) << "a header and 3 genomes for each of 2 generations";
   EXPECT_EQ(rows[0][0], "generation");
-  ASSERT_EQ(rows[0].size(), 9u);
+  ASSERT_EQ(rows[0].size(), 10u);
+  EXPECT_EQ(rows[0][9], "bench_fcs");
   EXPECT_EQ(rows[0][3], "loopback_fitness");
   EXPECT_EQ(rows[0][4], "bench_fitness");
   const auto generations = csvRows(dir / "plain" / "generations.csv");
@@ -161,6 +162,10 @@ TEST(TrainBench, HybridRunReflightsLogBothFitnessesAndLeaveTrainingAsItWas) {
     EXPECT_EQ(r[0], std::to_string((i - 1) / 3 + 1));
     EXPECT_EQ(r[1], std::to_string((i - 1) % 3 + 1));
     EXPECT_EQ(r[6], "2") << "each genome re-flies its generation's 2 training episodes";
+    // which FC of the two flew each of them
+    ASSERT_EQ(r.size(), 10u);
+    ASSERT_EQ(r[9].size(), 3u) << r[9];
+    for (const char fc : {r[9][0], r[9][2]}) EXPECT_TRUE(fc == '1' || fc == '2') << r[9];
     // the lockstep virtual FC over a pty is the loopback's FC: the gap is nothing
     EXPECT_EQ(r[3], r[4]) << "row " << i;
     EXPECT_EQ(r[5], "0.000000") << "row " << i;
@@ -196,10 +201,16 @@ TEST(TrainBench, RealTimeDevicesBothFlyTheReflights) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto rows = csvRows(dir / "run" / "reflights.csv");
   ASSERT_EQ(rows.size(), 1u + 2) << "every second generation: the 2nd alone";
+  std::string flown_on;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     EXPECT_EQ(rows[i][0], "2");
     EXPECT_EQ(rows[i][6], "2");
+    ASSERT_EQ(rows[i].size(), 10u);
+    flown_on += rows[i][9] + " ";
   }
+  // four episodes of at least a second each in real time: both FCs took some
+  EXPECT_NE(flown_on.find('1'), std::string::npos) << flown_on;
+  EXPECT_NE(flown_on.find('2'), std::string::npos) << flown_on;
   EXPECT_GT(a.stopAndCountFrames(), 50) << "device a flew nothing";
   EXPECT_GT(b.stopAndCountFrames(), 50) << "device b flew nothing";
   fs::remove_all(dir);

@@ -25,6 +25,7 @@ std::vector<EpisodeScore> flyOnPool(EvaluatorPool& pool, std::span<const neat::G
   std::vector<EpisodeScore> out(jobs.size());
   pool.run(jobs.size(), [&](std::size_t w, std::size_t i) {
     out[i] = flyEpisode(pool.runner(w), genomes[jobs[i].genome], jobs[i].seed, stop);
+    out[i].worker = static_cast<std::uint16_t>(w);
   });
   return out;
 }

@@ -1,6 +1,7 @@
 #include "neatpilot/host/reflight.hpp"
 
 #include <algorithm>
+#include <string>
 
 #include "neatpilot/host/generation_scoring.hpp"
 
@@ -36,6 +37,9 @@ ReflightResult reflyBest(EpisodeFarm& bench, const TrainingSetup& setup,
     row.episodes = there.episodes;
     row.bench_completed = there.completed;
     row.bench_hovered = there.hovered;
+    for (std::size_t t = 0; t < k; ++t) {
+      row.bench_fcs += (t ? " " : "") + std::to_string(scores[i * k + t].worker + 1);
+    }
     r.rows.push_back(row);
   }
   return r;

@@ -75,6 +75,7 @@ constexpr Column<ReflightRow> kReflightColumns[] = {
     {"episodes", [](const ReflightRow& r) { return std::to_string(r.episodes); }},
     {"bench_completed", [](const ReflightRow& r) { return std::to_string(r.bench_completed); }},
     {"bench_hovered", [](const ReflightRow& r) { return std::to_string(r.bench_hovered); }},
+    {"bench_fcs", [](const ReflightRow& r) { return r.bench_fcs; }},
 };
 
 template <class Row, std::size_t N>

@@ -41,6 +41,7 @@ struct ReflightRow {
   double loopback_fitness = 0;  // as training scored it
   double bench_fitness = 0;     // the same episodes on the bench, aggregated alike
   int episodes = 0, bench_completed = 0, bench_hovered = 0;
+  std::string bench_fcs;  // each episode's FC, its place in train.reflight_fc from 1: "1 2 1"
 };
 
 class RunDirectory {
