@@ -5,7 +5,7 @@ if(NEATPILOT_TESTS)
 
   # shared test helpers: capture file reader, replaying MSP peers
   add_library(np_test_support STATIC support/capture.cpp support/replay_fc.cpp support/run_process.cpp
-    support/pty_tcp_bridge.cpp)
+    support/vfc_device.cpp support/pty_tcp_bridge.cpp)
   target_include_directories(np_test_support PUBLIC support)
   target_link_libraries(np_test_support PUBLIC np_msp GTest::gtest PRIVATE np_warnings)
   target_compile_definitions(np_test_support PUBLIC

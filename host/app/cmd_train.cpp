@@ -120,10 +120,10 @@ int runTrain(int argc, char** argv) {
                    best.bench_fitness, best.loopback_fitness);
     }
   };
+  const auto run_config = o.resume ? host::runConfig(o.out_dir) : config;
   if (mpi) {
     // every rank reads the same arguments, so each refuses this alike before MPI starts
-    const auto fc_name =
-        o.resume ? host::runConfig(o.out_dir).getString("train.fc") : config.getString("train.fc");
+    const auto fc_name = run_config.getString("train.fc");
     if (fc_name != "loopback") {
       throw host::UsageError("--mpi flies its episodes on the loopback; train.fc is " + fc_name);
     }
@@ -146,7 +146,6 @@ int runTrain(int argc, char** argv) {
         "and build again");
   }
 #endif
-  const auto run_config = o.resume ? host::runConfig(o.out_dir) : config;
   const auto fcs = host::parseFcList(run_config.getString("train.fc"));
   if (fcs.front().kind != host::FcAddress::Kind::Loopback) {
     spdlog::info("train: {} on a bench of {} FC{}, one episode on each at a time{}", o.out_dir,

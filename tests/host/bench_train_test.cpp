@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "run_process.hpp"
+#include "vfc_device.hpp"
 
 namespace {
 
@@ -44,41 +45,13 @@ std::vector<std::string> configArgs() {
           "--set", "scenario.duration_s=3"};
 }
 
-// a virtual FC in its own process on a fresh pty
-class VfcDevice {
- public:
-  VfcDevice(const fs::path& dir, const std::string& name, bool lockstep) : log_(dir / name) {
-    std::vector<std::string> argv = {NEATPILOT_EXE, "vfc", "--pty"};
-    if (lockstep) argv.push_back("--lockstep");
-    for (const auto& a : configArgs()) argv.push_back(a);
-    proc_ = std::make_unique<nptest::BackgroundProcess>(argv, dir.string(), log_.string());
-    for (int i = 0; i < 500 && path_.empty(); ++i) {
-      std::this_thread::sleep_for(10ms);
-      std::ifstream in(log_);
-      for (std::string line; std::getline(in, line);) {
-        if (line.rfind("/dev/pts/", 0) == 0) path_ = line;
-      }
-    }
-  }
-  const std::string& path() const { return path_; }
-  std::string fc() const { return "serial:" + path_; }
-
-  /// Stops the device; the MSP_SIMULATOR frames it served, from its closing log line.
-  long stopAndCountFrames() {
-    proc_->signal(SIGINT);
-    if (proc_->waitExit(10) < 0) return -1;
-    const std::string log = fileText(log_);
-    const auto at = log.rfind(" MSP_SIMULATOR frames");
-    if (at == std::string::npos) return -1;
-    const auto begin = log.rfind(' ', at - 1) + 1;
-    return std::stol(log.substr(begin, at - begin));
-  }
-
- private:
-  fs::path log_;
-  std::string path_;
-  std::unique_ptr<nptest::BackgroundProcess> proc_;
-};
+// a virtual FC in its own process on a fresh pty, tuned as the runs are
+nptest::VfcDevice startVfc(const fs::path& dir, const std::string& log, bool lockstep) {
+  std::vector<std::string> argv = {NEATPILOT_EXE, "vfc", "--pty"};
+  if (lockstep) argv.push_back("--lockstep");
+  for (const auto& a : configArgs()) argv.push_back(a);
+  return nptest::VfcDevice(argv, dir.string(), (dir / log).string());
+}
 
 std::vector<std::string> trainArgs(const fs::path& out, std::vector<std::string> extra) {
   std::vector<std::string> v = {NEATPILOT_EXE, "train"};
@@ -115,7 +88,7 @@ std::vector<std::vector<std::string>> csvRows(const fs::path& p) {
 
 TEST(TrainBench, TwoLockstepDevicesGiveTheLoopbackRunAndAreBothKeptBusy) {
   const auto dir = scratch("lockstep");
-  VfcDevice a(dir, "a.log", true), b(dir, "b.log", true);
+  auto a = startVfc(dir, "a.log", true), b = startVfc(dir, "b.log", true);
   ASSERT_FALSE(a.path().empty() || b.path().empty()) << "a vfc printed no pty path";
 
   const auto bench =
@@ -136,7 +109,7 @@ TEST(TrainBench, TwoLockstepDevicesGiveTheLoopbackRunAndAreBothKeptBusy) {
 
 TEST(TrainBench, HybridRunReflightsLogBothFitnessesAndLeaveTrainingAsItWas) {
   const auto dir = scratch("hybrid");
-  VfcDevice a(dir, "a.log", true), b(dir, "b.log", true);
+  auto a = startVfc(dir, "a.log", true), b = startVfc(dir, "b.log", true);
   ASSERT_FALSE(a.path().empty() || b.path().empty()) << "a vfc printed no pty path";
   const auto hybrid = nptest::runProcess(
       trainArgs(dir / "hybrid", {"--set", "train.reflight_fc=" + a.fc() + "," + b.fc(), "--set",
@@ -191,7 +164,7 @@ TEST(TrainBench, HybridRunReflightsLogBothFitnessesAndLeaveTrainingAsItWas) {
 // re-flights are logged. The fitness there depends on the machine's load.
 TEST(TrainBench, RealTimeDevicesBothFlyTheReflights) {
   const auto dir = scratch("realtime");
-  VfcDevice a(dir, "a.log", false), b(dir, "b.log", false);
+  auto a = startVfc(dir, "a.log", false), b = startVfc(dir, "b.log", false);
   ASSERT_FALSE(a.path().empty() || b.path().empty()) << "a vfc printed no pty path";
   auto args =
       trainArgs(dir / "run", {"--set", "train.reflight_fc=" + a.fc() + "," + b.fc(), "--set",

@@ -14,6 +14,7 @@
 
 #include "replay_fc.hpp"
 #include "run_process.hpp"
+#include "vfc_device.hpp"
 
 namespace {
 
@@ -26,27 +27,11 @@ std::string tempPath(const std::string& name) {
 }
 
 // a virtual FC in its own process on a fresh pty
-class VfcProcess {
+class VfcProcess : public nptest::VfcDevice {
  public:
-  VfcProcess() : log_(tempPath("vfc.log")) {
-    proc_ = std::make_unique<nptest::BackgroundProcess>(
-        std::vector<std::string>{NEATPILOT_EXE, "vfc", "--pty"}, fs::temp_directory_path().string(),
-        log_);
-    for (int i = 0; i < 200 && path_.empty(); ++i) {
-      std::this_thread::sleep_for(10ms);
-      std::ifstream in(log_);
-      for (std::string line; std::getline(in, line);) {
-        if (line.rfind("/dev/pts/", 0) == 0) path_ = line;
-      }
-    }
-  }
-  const std::string& path() const { return path_; }
-  nptest::BackgroundProcess& process() { return *proc_; }
-
- private:
-  std::string log_;
-  std::string path_;
-  std::unique_ptr<nptest::BackgroundProcess> proc_;
+  VfcProcess()
+      : VfcDevice({NEATPILOT_EXE, "vfc", "--pty"}, fs::temp_directory_path().string(),
+                  tempPath("vfc.log")) {}
 };
 
 std::vector<std::vector<double>> readCsv(const std::string& path) {

@@ -130,6 +130,16 @@ int generationsWritten(const fs::path& run) {
   return lines - 1;
 }
 
+// once `run` has written `generations` generations, SIGKILL its rank `rank`
+void killRankAfter(const fs::path& run, int generations, int rank, const fs::path& log) {
+  for (int i = 0; i < 1200 && generationsWritten(run) < generations; ++i)
+    std::this_thread::sleep_for(50ms);
+  ASSERT_GE(generationsWritten(run), generations) << fileText(log);
+  const int pid = pidOfRank(rank, run.string());
+  ASSERT_GT(pid, 0) << "rank " << rank << " not found";
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+}
+
 TEST_F(MpiTrain, AKilledWorkerIsSurvivedWithTheSameResult) {
   const auto single = freshDir("ref"), survived = freshDir("survived");
   auto r = nptest::runProcess(trainArgs(single, 12, 1), 300);
@@ -141,12 +151,8 @@ TEST_F(MpiTrain, AKilledWorkerIsSurvivedWithTheSameResult) {
     // --enable-recovery: Open MPI keeps the other ranks when one dies
     nptest::BackgroundProcess run(underMpirun(3, args, {"--enable-recovery"}),
                                   fs::temp_directory_path().string(), log.string());
-    for (int i = 0; i < 1200 && generationsWritten(survived) < 2; ++i)
-      std::this_thread::sleep_for(50ms);
-    ASSERT_GE(generationsWritten(survived), 2) << fileText(log);
-    const int worker = pidOfRank(1, survived.string());
-    ASSERT_GT(worker, 0) << "rank 1 not found";
-    ASSERT_EQ(::kill(worker, SIGKILL), 0);
+    killRankAfter(survived, 2, 1, log);
+    if (HasFatalFailure()) return;
     EXPECT_EQ(run.waitExit(300), 0) << fileText(log);
   }
   EXPECT_NE(fileText(log).find("rank 1 has not answered"), std::string::npos) << fileText(log);
@@ -165,12 +171,8 @@ TEST_F(MpiTrain, AKilledRankZeroLeavesACheckpointToResumeFrom) {
   {
     nptest::BackgroundProcess run(underMpirun(2, trainArgs(resumed, 12, 1)),
                                   fs::temp_directory_path().string(), log.string());
-    for (int i = 0; i < 1200 && generationsWritten(resumed) < 3; ++i)
-      std::this_thread::sleep_for(50ms);
-    ASSERT_GE(generationsWritten(resumed), 3) << fileText(log);
-    const int rank0 = pidOfRank(0, resumed.string());
-    ASSERT_GT(rank0, 0) << "rank 0 not found";
-    ASSERT_EQ(::kill(rank0, SIGKILL), 0);
+    killRankAfter(resumed, 3, 0, log);
+    if (HasFatalFailure()) return;
     EXPECT_NE(run.waitExit(60), 0) << "mpirun ends the job when rank 0 dies";
   }
   ASSERT_LT(generationsWritten(resumed), 12) << "rank 0 was killed after the run had ended";
