@@ -54,6 +54,7 @@ add_executable(neatpilot
   app/cmd_dump_config.cpp
   app/cmd_fc_info.cpp
   app/cmd_export.cpp
+  app/cmd_firmware.cpp
   app/cmd_evaluate.cpp
   app/cmd_fly.cpp
   app/pilot_choice.cpp

@@ -54,7 +54,8 @@ if(NEATPILOT_TESTS)
               -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/neat/consumer_test.cmake)
     set_tests_properties(NeatConsumer.BuildsAgainstTheInstalledLibrary PROPERTIES TIMEOUT 300)
   endif()
-  np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp fwexport/codegen_test.cpp LIBS np_fwexport)
+  np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp fwexport/codegen_test.cpp
+            fwexport/firmware_tree_test.cpp LIBS np_fwexport)
   np_add_test(test_host
     SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp
             host/airframes_test.cpp host/loopback_hover_test.cpp

@@ -242,6 +242,11 @@ GeneratedCode generateC(const neat::Network& net, const ExportSpec& spec) {
   c << "  /* outputs: [0, 1] to " << rc_min << ".." << rc_max << " us */\n";
   const auto outs = net.outputSlots();
   for (std::size_t k = 0; k < outs.size(); ++k) {
+    if (k == 1 && spec.yaw_centred) {
+      c << "  rc_us[1] = " << (rc_min + rc_max) / 2
+        << "; /* yaw centred: the FC holds the heading */\n";
+      continue;
+    }
     c << "  y = v[" << outs[k] << "];\n  if (y < 0) y = 0;\n  if (y > 65536) y = 65536;\n"
       << "  rc_us[" << k << "] = (int16_t)(" << rc_min << " + (int32_t)(((int64_t)y * " << span
       << " + 32768) >> 16));\n";

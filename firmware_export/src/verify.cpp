@@ -26,6 +26,7 @@ std::array<double, 4> floatSticks(neat::Network& net, const ExportSpec& spec, co
   net.activate(std::span<const double>(x.data(), spec.inputs.size()), out);
   const double span = spec.rc_max_us - spec.rc_min_us;
   for (auto& o : out) o = spec.rc_min_us + std::clamp(o, 0.0, 1.0) * span;
+  if (spec.yaw_centred) out[1] = std::floor((spec.rc_min_us + spec.rc_max_us) / 2);
   return out;
 }
 

@@ -41,11 +41,12 @@ int extraInputValues(ExtraInput e) {
 }
 
 const char* extraInputFirmwareUnit(ExtraInput e) {
+  if (e == ExtraInput::TargetIntegralBody) return "mm s";
   return e == ExtraInput::Velocity || e == ExtraInput::VelocityBody ? "cm/s" : "cm";
 }
 
-bool extraInputOnBoard(ExtraInput e) {
-  return e != ExtraInput::TargetIntegralBody;
+double extraInputSiPerFirmwareUnit(ExtraInput e) {
+  return e == ExtraInput::TargetIntegralBody ? 0.001 : 0.01;
 }
 
 std::size_t assembleExtras(std::span<const ExtraInput> extras, const PilotObservation& o,
@@ -81,7 +82,7 @@ std::size_t assembleExtras(std::span<const ExtraInput> extras, const PilotObserv
 }
 
 std::size_t assembleFirmwareExtras(std::span<const ExtraInput> extras, const PilotObservation& o,
-                                   std::int16_t* out) {
+                                   double dt_s, sim::Vec3& integral, std::int16_t* out) {
   std::size_t k = 0;
   for (const auto e : extras) {
     switch (e) {
@@ -90,9 +91,15 @@ std::size_t assembleFirmwareExtras(std::span<const ExtraInput> extras, const Pil
         for (int a = 0; a < 3; ++a) out[k++] = centi(body[a]);
         break;
       }
-      case ExtraInput::TargetIntegralBody:
-        for (int a = 0; a < 3; ++a) out[k++] = 0;
+      case ExtraInput::TargetIntegralBody: {
+        const sim::Vec3 body = o.attitude.conjugate() * (o.target_m - o.position_m);
+        for (int a = 0; a < 3; ++a) {
+          integral[a] =
+              std::clamp(integral[a] + body[a] * dt_s, -kTargetIntegralLimit, kTargetIntegralLimit);
+          out[k++] = saturateI16(integral[a] * 1000.0);
+        }
         break;
+      }
       case ExtraInput::Velocity:
         for (int a = 0; a < 3; ++a) out[k++] = centi(o.velocity_mps[a]);
         break;

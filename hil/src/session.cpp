@@ -32,13 +32,13 @@ std::uint16_t us(double v) {
   return static_cast<std::uint16_t>(std::lround(std::clamp(v, 1000.0, 2000.0)));
 }
 
-std::array<std::uint16_t, 8> rcFrame(const Sticks& sticks, double throttle, bool aux1) {
+std::array<std::uint16_t, 8> rcFrame(const Sticks& sticks, double throttle, bool aux1, bool aux2) {
   return {us(sticks.roll_us),
           us(sticks.pitch_us),
           us(throttle),
           us(sticks.yaw_us),
           static_cast<std::uint16_t>(aux1 ? 2000 : 1000),
-          1000,
+          static_cast<std::uint16_t>(aux2 ? 2000 : 1000),
           1000,
           1000};
 }
@@ -73,7 +73,7 @@ bool holdUntilArmed(const sim::Simulator& sim, FcBackend& fc, const SessionSpec&
     const bool fc_due = fc_clock.tick();
     if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
     if (pilot_due) {
-      fc.sendRc(rcFrame(Sticks{}, 1000.0, t >= spec.arm_at_s && fc.mayRaiseArmSwitch()));
+      fc.sendRc(rcFrame(Sticks{}, 1000.0, t >= spec.arm_at_s && fc.mayRaiseArmSwitch(), false));
     }
     if (fc_due) {
       out = fc.exchange(sensors);
@@ -196,7 +196,8 @@ SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, Task&
                (out.armed || result.was_armed || (t >= spec.arm_at_s && fc.mayRaiseArmSwitch()));
         // arming needs the throttle low: the pilot gets it once the FC says it is armed
         const double throttle = out.armed ? sticks.throttle_us : 1000.0;
-        fc.sendRc(rcFrame(sticks, throttle, aux1));
+        // AUX2 hands the sticks to a network in the firmware, once armed (it sets the throttle)
+        fc.sendRc(rcFrame(sticks, throttle, aux1, sticks.firmware_network && out.armed));
       }
       if (fc_due) {
         FcSensors sensors{average_imu ? imu_average.take(s.imu.sample) : s.imu.sample,

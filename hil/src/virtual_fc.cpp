@@ -50,6 +50,7 @@ void VirtualFc::setOnboardPilot(OnboardPilot* pilot, int every_loops) {
   onboard_every_ = std::max(1, every_loops);
   onboard_count_ = 0;
   onboard_was_armed_ = false;
+  onboard_integral_.setZero();
   if (onboard_) onboard_->reset();
 }
 
@@ -350,9 +351,11 @@ void VirtualFc::runOnboard(const msp::SimulatorRequest& req) {
     if (onboard_was_armed_) onboard_->reset();
     onboard_was_armed_ = false;
     onboard_count_ = 0;
+    onboard_integral_.setZero();
     return;
   }
   onboard_was_armed_ = true;
+  const bool first_step = onboard_count_ == 0;
   if (onboard_count_++ % onboard_every_ != 0) return;
   std::array<std::int16_t, 16> in{req.acc_millig[0],   req.acc_millig[1],   req.acc_millig[2],
                                   req.gyro_dps_x16[0], req.gyro_dps_x16[1], req.gyro_dps_x16[2]};
@@ -365,7 +368,10 @@ void VirtualFc::runOnboard(const msp::SimulatorRequest& req) {
     std::size_t values = 0;
     for (const auto e : extras) values += static_cast<std::size_t>(extraInputValues(e));
     if (6 + values <= in.size()) {
-      assembleFirmwareExtras(extras, {core_.attitude(), position, velocity, target}, &in[6]);
+      // the glue integrates from its second step on, as the host pilot does from its first dt
+      const double dt_s = first_step ? 0.0 : onboard_every_ / rt_.config.loop_hz;
+      assembleFirmwareExtras(extras, {core_.attitude(), position, velocity, target}, dt_s,
+                             onboard_integral_, &in[6]);
     }
   }
   onboard_->step(in.data(), onboard_rc_.data());

@@ -45,6 +45,7 @@ int runDumpConfig(int argc, char** argv);
 int runFly(int argc, char** argv);
 int runTrain(int argc, char** argv);
 int runExport(int argc, char** argv);
+int runFirmware(int argc, char** argv);
 int runVfc(int argc, char** argv);
 int runEvaluate(int argc, char** argv);
 int runReport(int argc, char** argv);

@@ -128,8 +128,10 @@ int runEvaluate(int argc, char** argv) {
   bool no_reference = false, provision = false, props_off = false, accept_edited = false;
   po::options_description desc("evaluate options");
   addCommonOptions(desc, common);
-  desc.add_options()("pilot", po::value(&pilot_name),
-                     "baseline, genome:FILE (a champion.json of train) or exported:DIR")(
+  desc.add_options()(
+      "pilot", po::value(&pilot_name),
+      "baseline, genome:FILE (a champion.json of train), exported:DIR or firmware (the "
+      "network built into the FC by neatpilot firmware build)")(
       "fc", po::value(&fc)->default_value("loopback"),
       "loopback, serial:PATH, tcp:HOST:PORT, betaflight-sitl[:HOST]")(
       "episodes", po::value(&episodes)->default_value(20), "episodes per row")(

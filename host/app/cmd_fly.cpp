@@ -85,7 +85,8 @@ int runFly(int argc, char** argv) {
   desc.add_options()("fc", po::value(&fc)->default_value("loopback"),
                      "loopback, serial:PATH or tcp:HOST:PORT (INAV HITL), betaflight-sitl[:HOST]")(
       "pilot", po::value(&pilot_name)->default_value("baseline"),
-      "baseline, genome:FILE (a champion.json of train), or exported:DIR (neatpilot export)")(
+      "baseline, genome:FILE (a champion.json of train), exported:DIR (neatpilot export) or "
+      "firmware (the network built into the FC by neatpilot firmware build)")(
       "duration", po::value(&duration), "seconds to fly (default scenario.duration_s)")(
       "seed", po::value(&seed_text)->default_value("1"),
       "seed of the episode's randomness, 0 .. 2^64 - 1")("telemetry", po::value(&telemetry_path),

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "cli_common.hpp"
+#include "neatpilot/fwexport/firmware_tree.hpp"
 #include "neatpilot/fwexport/host_build.hpp"
 #include "neatpilot/hil/inav_hitl_backend.hpp"
 #include "neatpilot/host/fc_address.hpp"
@@ -26,6 +27,8 @@ constexpr Subcommand kSubcommands[] = {
     {"fc-info", cli::runFcInfo,
      "identify an FC over MSP: firmware, board, sensors, arming blockers"},
     {"export", cli::runExport, "generate fixed-point C for an evolved pilot and verify it"},
+    {"firmware", cli::runFirmware,
+     "build an exported pilot into a Betaflight or INAV checkout (patch, build, sizes, revert)"},
     {"evaluate", cli::runEvaluate,
      "fly one pilot over many fresh episodes (and sweeps); prints a robustness table"},
     {"fly", cli::runFly, "fly one pilot against one FC backend; prints the flight summary"},
@@ -81,6 +84,9 @@ int main(int argc, char** argv) {
     } catch (const host::ConfigError& e) {
       std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
       return 2;
+    } catch (const fwexport::TreeError& e) {
+      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      return 1;
     } catch (const fwexport::BuildError& e) {
       std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
       return 1;

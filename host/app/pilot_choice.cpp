@@ -38,12 +38,23 @@ PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Co
         static_cast<int>(std::lround(host::fcConfigFrom(config).loop_hz / spec.pilot_hz));
     // the network flies on board; the host only arms
     c.make = [] { return std::make_unique<hil::CentredSticksPilot>(); };
+  } else if (name == "firmware") {
+    if (fc == "loopback") {
+      throw host::UsageError(
+          "--pilot firmware flies the network built into the FC's firmware (neatpilot firmware "
+          "build); the virtual FC has none: fly an export on board it with --pilot exported:DIR");
+    }
+    // a network in INAV may read the GPS fix that HITL supplies; Betaflight SITL ignores it
+    config.set("hitl.gps", "true", "the firmware's network may read the GPS fix");
+    // the host arms and raises AUX2; the firmware's network flies
+    c.make = [] { return std::make_unique<hil::FirmwareNetworkPilot>(); };
   } else if (name == "baseline") {
     const auto fc_config = host::fcConfigFrom(config);
     const auto model = host::airframeModelFrom(config);
     c.make = [fc_config, model] { return std::make_unique<hil::BaselinePilot>(fc_config, model); };
   } else {
-    throw host::UsageError("--pilot " + name + ": use baseline, genome:FILE or exported:DIR");
+    throw host::UsageError("--pilot " + name +
+                           ": use baseline, genome:FILE, exported:DIR or firmware");
   }
   return c;
 }

@@ -1,4 +1,5 @@
-// The --pilot argument of fly and evaluate: baseline, genome:FILE or exported:DIR, turned into
+// The --pilot argument of fly and evaluate: baseline, genome:FILE, exported:DIR or firmware (a
+// network built into the FC's firmware), turned into
 // a factory of per-episode pilots (and, for an exported network, the pilot on board the FC).
 #pragma once
 

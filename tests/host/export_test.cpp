@@ -278,4 +278,40 @@ TEST_F(ExportTest, ExportedPilotFliesOnBoardTheVirtualFcLikeTheHostPilot) {
   EXPECT_NE(r.exit_code, 0);
 }
 
+TEST_F(ExportTest, TheRobustPresetsPilotExportsWithItsIntegralAndCentredYaw) {
+  // hover_robust's pilot integrates the target offset and leaves yaw centred: on board the
+  // integral is kept beside the network, as the firmware glue keeps it
+  const auto genome = genomePath("hover_robust.json");
+  const auto preset = presetPath("hover_robust.ini");
+  const auto dir = (root_ / "robust").string();
+  auto r = nptest::runProcess({NEATPILOT_EXE, "export", genome, "--out", dir, "--config", preset,
+                               "--no-cortex-m", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_LT(report["worst_error_us_flight"].get<double>(), 1.0);
+  const std::string code = read(fs::path(dir) / "np_net.c");
+  EXPECT_NE(code.find("rc_us[1] = 1500;"), std::string::npos);
+  const std::string glue = read(fs::path(dir) / "inav_rx_neatpilot.c");
+  EXPECT_NE(glue.find("npIntegral"), std::string::npos);
+  EXPECT_NE(glue.find("gpsSol.llh.lat"), std::string::npos);
+  // Betaflight has no GPS fix for it: its glue stops the build
+  EXPECT_NE(read(fs::path(dir) / "betaflight_rx_neatpilot.c").find("#error"), std::string::npos);
+  auto fly = [&](const std::string& pilot) {
+    const auto p = nptest::runProcess(
+        {NEATPILOT_EXE, "fly", "--pilot", pilot, "--config", preset, "--seed", "101", "--json"});
+    EXPECT_EQ(p.exit_code, 0) << p.err;
+    return nlohmann::json::parse(p.out);
+  };
+  const auto on_host = fly("genome:" + genome);
+  const auto on_board = fly("exported:" + dir);
+  EXPECT_TRUE(on_host["fitness"]["hovered"].get<bool>());
+  EXPECT_TRUE(on_board["fitness"]["hovered"].get<bool>());
+  const double fh = on_host["fitness"]["total"], fb = on_board["fitness"]["total"];
+  EXPECT_NEAR(fb, fh, 0.02 * std::abs(fh));
+  // a pilot flown by firmware needs a firmware: the virtual FC has no network built in
+  r = nptest::runProcess({NEATPILOT_EXE, "fly", "--pilot", "firmware"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("firmware build"), std::string::npos) << r.err;
+}
+
 }  // namespace

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "neatpilot/fwexport/codegen.hpp"
+#include "neatpilot/fwexport/firmware_glue.hpp"
 #include "neatpilot/fwexport/source_digest.hpp"
 #include "neatpilot/fwexport/target_files.hpp"
 #include "neatpilot/fwexport/verify.hpp"
@@ -16,6 +17,7 @@
 #include "neatpilot/host/fc_connection.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
 #include "neatpilot/host/sim_config.hpp"
+#include "neatpilot/host/tasks/task_spec.hpp"
 
 namespace host {
 namespace {
@@ -28,7 +30,11 @@ class RecordingPilot final : public hil::Pilot {
  public:
   RecordingPilot(GenomePilot& inner, const PilotIo& io, std::vector<fwexport::RawInputs>& record)
       : inner_(inner), io_(io), record_(record) {}
-  void reset() override { inner_.reset(); }
+  void reset() override {
+    inner_.reset();
+    integral_.setZero();
+    last_time_s_ = -1;
+  }
   hil::Sticks act(const hil::PilotInput& in) override {
     fwexport::RawInputs raw;
     const auto acc = hil::inavAccMilliG(in.imu->specific_force_mps2);
@@ -37,8 +43,12 @@ class RecordingPilot final : public hil::Pilot {
     raw.insert(raw.end(), gyro.begin(), gyro.end());
     const auto& s = *in.truth;
     std::array<std::int16_t, kMaxPilotInputs> extras{};
+    // the integral advances as the host pilot's does: by the time since its last step
+    const double dt = last_time_s_ < 0 ? 0.0 : std::clamp(in.time_s - last_time_s_, 0.0, 0.1);
+    last_time_s_ = in.time_s;
     const auto n = hil::assembleFirmwareExtras(
-        io_.extras, {s.attitude, s.position_m, s.velocity_mps, in.target_m}, extras.data());
+        io_.extras, {s.attitude, s.position_m, s.velocity_mps, in.target_m}, dt, integral_,
+        extras.data());
     raw.insert(raw.end(), extras.begin(), extras.begin() + static_cast<std::ptrdiff_t>(n));
     record_.push_back(std::move(raw));
     return inner_.act(in);
@@ -48,6 +58,8 @@ class RecordingPilot final : public hil::Pilot {
   GenomePilot& inner_;
   const PilotIo& io_;
   std::vector<fwexport::RawInputs>& record_;
+  sim::Vec3 integral_ = sim::Vec3::Zero();
+  double last_time_s_ = -1;
 };
 
 std::vector<fwexport::RawInputs> recordFlight(const Config& config, const PilotFile& p) {
@@ -105,28 +117,18 @@ fwexport::ExportSpec exportSpecFor(const PilotIo& io) {
   std::size_t i = 6;
   for (const auto e : io.extras) {
     for (int v = 0; v < hil::extraInputValues(e); ++v) {
-      s.inputs.push_back({names[i++], hil::extraInputFirmwareUnit(e), 0.01, 1.0});
+      s.inputs.push_back(
+          {names[i++], hil::extraInputFirmwareUnit(e), hil::extraInputSiPerFirmwareUnit(e), 1.0});
     }
   }
   s.rc_min_us = io.rc_min_us;
   s.rc_max_us = io.rc_max_us;
+  s.yaw_centred = io.yaw_centred;
   return s;
 }
 
 nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const std::string& dir,
                            bool cortex_m) {
-  if (pilot.io.yaw_centred) {
-    // the generated code and its firmware glue drive all four sticks from the network
-    throw UsageError(
-        "export: this pilot leaves yaw centred (pilot.yaw = centred), which the "
-        "generated code does not do yet; export a pilot with pilot.yaw = network");
-  }
-  if (!std::all_of(pilot.io.extras.begin(), pilot.io.extras.end(), hil::extraInputOnBoard)) {
-    // the integrator would have to run in the firmware glue, which has no such state yet
-    throw UsageError(
-        "export: this pilot reads target_integral_body, which the generated code does not "
-        "compute yet; export a pilot without it");
-  }
   const auto spec = exportSpecFor(pilot.io);
   neat::Network net(pilot.genome, pilot.io.network);
   const auto code = fwexport::generateC(net, spec);
@@ -151,7 +153,14 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
                                         flight.begin() + std::min<std::size_t>(500, flight.size()));
   test.insert(test.end(), vectors.begin(), vectors.begin() + 500);
   fwexport::writeTestProgram(dir, kPrefix, build, test);
-  fwexport::writeFirmwareGlue(dir, kPrefix);
+  fwexport::GlueSpec glue;
+  glue.prefix = kPrefix;
+  for (const auto e : pilot.io.extras) glue.extras.emplace_back(hil::extraInputName(e));
+  const auto target = firstTarget(taskSpecFrom(config));
+  glue.target_m = {target.x(), target.y(), target.z()};
+  glue.pilot_hz = sessionSpecFrom(config).pilot_hz;
+  glue.integral_limit_m_s = hil::kTargetIntegralLimit;
+  fwexport::writeFirmwareGlue(dir, glue);
 
   nlohmann::json report{{"genome_id", pilot.genome.id},
                         {"generation", pilot.generation},
@@ -198,9 +207,6 @@ std::unique_ptr<ExportedOnboardPilot> loadExportedPilot(const std::string& dir,
                                                         bool accept_edited) {
   const auto p = readPilotFile((fs::path(dir) / "pilot.json").string());
   if (!accept_edited) checkExportedSources(dir, p);
-  if (!std::all_of(p.io.extras.begin(), p.io.extras.end(), hil::extraInputOnBoard)) {
-    throw UsageError(dir + "/pilot.json: its pilot reads an input the FC cannot compute");
-  }
   std::vector<hil::ExtraInput> extras(p.io.extras.begin(), p.io.extras.end());
   auto build = fwexport::HostBuild::compile(dir, kPrefix);
   if (build.inputs() != p.io.inputCount()) {

@@ -18,6 +18,9 @@ struct ExportSpec {
   std::string prefix = "np";  // C identifier prefix
   std::vector<InputSpec> inputs;
   double rc_min_us = 1000, rc_max_us = 2000;
+  // the yaw stick stays at the range's centre (the FC holds the heading); the network's yaw
+  // output is left unused
+  bool yaw_centred = false;
 };
 
 /// The six IMU axes in the units of INAV's MSP_SIMULATOR frame (specific force in milli-g,

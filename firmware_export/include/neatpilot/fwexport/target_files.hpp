@@ -1,15 +1,11 @@
-// Files written beside the generated network: firmware glue for Betaflight and INAV, and the
-// Cortex-M4 check (built with arm-none-eabi-gcc, run under qemu-system-arm on mps2-an386).
+// The Cortex-M4 check of an export (built with arm-none-eabi-gcc, run under qemu-system-arm on
+// mps2-an386).
 #pragma once
 
 #include <optional>
 #include <string>
 
 namespace fwexport {
-
-/// betaflight_rx_neatpilot.c and inav_rx_neatpilot.c: RX-provider style sources that feed the
-/// network's sticks in place of the receiver (see README, "Export").
-void writeFirmwareGlue(const std::string& dir, const std::string& prefix);
 
 struct CortexM4Result {
   bool ran = false;  // false: toolchain or QEMU missing

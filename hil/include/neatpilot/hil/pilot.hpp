@@ -19,6 +19,8 @@ struct Sticks {
   double pitch_us = 1500;
   double yaw_us = 1500;
   double throttle_us = 1000;
+  // AUX2 high once the FC has armed: a network built into the firmware takes the sticks
+  bool firmware_network = false;
 };
 
 class Pilot {
@@ -32,6 +34,18 @@ class Pilot {
 class CentredSticksPilot final : public Pilot {
  public:
   Sticks act(const PilotInput&) override { return Sticks{}; }
+};
+
+/// The host's part when the network is built into the FC's firmware (neatpilot firmware
+/// build): it arms with the sticks centred and the throttle low, then raises AUX2, which hands
+/// the sticks to the network.
+class FirmwareNetworkPilot final : public Pilot {
+ public:
+  Sticks act(const PilotInput&) override {
+    Sticks s;
+    s.firmware_network = true;
+    return s;
+  }
 };
 
 }  // namespace hil

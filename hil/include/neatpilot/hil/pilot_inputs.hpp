@@ -37,10 +37,10 @@ const char* extraInputName(ExtraInput e);
 std::optional<ExtraInput> extraInputFromName(std::string_view name);
 /// 1 for the altitude, 3 for the vectors.
 int extraInputValues(ExtraInput e);
-/// "cm" or "cm/s": the unit of the input in firmware.
+/// "cm", "cm/s" or "mm s" (the integral): the unit of the input in firmware.
 const char* extraInputFirmwareUnit(ExtraInput e);
-/// Whether a network compiled into the FC can read it (the integral needs state it lacks).
-bool extraInputOnBoard(ExtraInput e);
+/// The SI value of one firmware unit (0.01 or 0.001).
+double extraInputSiPerFirmwareUnit(ExtraInput e);
 
 /// Where the quad is and where it should go, world ENU, as the pilot knows it.
 struct PilotObservation {
@@ -54,8 +54,9 @@ struct PilotObservation {
 /// caller's target_integral_body state, advanced by `dt_s`.
 std::size_t assembleExtras(std::span<const ExtraInput> extras, const PilotObservation& o,
                            double dt_s, sim::Vec3& integral, double* out);
-/// The same in firmware units (cm, cm/s, saturated to int16); the integral reads as zero.
+/// The same in firmware units (cm, cm/s, mm s, saturated to int16), as the firmware glue
+/// computes them on board.
 std::size_t assembleFirmwareExtras(std::span<const ExtraInput> extras, const PilotObservation& o,
-                                   std::int16_t* out);
+                                   double dt_s, sim::Vec3& integral, std::int16_t* out);
 
 }  // namespace hil

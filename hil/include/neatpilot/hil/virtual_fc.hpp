@@ -86,6 +86,7 @@ class VirtualFc {
   OnboardPilot* onboard_ = nullptr;
   int onboard_every_ = 1, onboard_count_ = 0;
   bool onboard_was_armed_ = false;
+  sim::Vec3 onboard_integral_ = sim::Vec3::Zero();  // target_integral_body, as the glue keeps it
   std::array<std::uint16_t, 8> host_rc_ = kSafeRcFrameUs;
   std::array<std::int16_t, 4> onboard_rc_{1000, 1500, 1500, 1500};  // throttle, yaw, pitch, roll
   int arm_min_us_, arm_max_us_;  // the saved ARM range on AUX1; min >= max: none

@@ -1,0 +1,160 @@
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "cli_common.hpp"
+#include "neatpilot/fwexport/firmware_tree.hpp"
+#include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/pilot_file.hpp"
+
+namespace cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json sizesJson(const fwexport::ImageSizes& s) {
+  return {
+      {"text", s.text}, {"data", s.data}, {"bss", s.bss}, {"flash", s.flash()}, {"ram", s.ram()}};
+}
+
+// an image's flash and RAM, the unmodified build's beside it when there is one
+void printSizes(const fwexport::TargetBuild& patched, const fwexport::TargetBuild* unmodified) {
+  std::cout << "image      " << patched.elf << (patched.hex.empty() ? "" : "\n           ")
+            << patched.hex << "\n"
+            << "size       flash " << patched.sizes.flash() << " B, RAM " << patched.sizes.ram()
+            << " B";
+  if (unmodified) {
+    std::cout << "; the pilot adds " << patched.sizes.flash() - unmodified->sizes.flash()
+              << " B flash and " << patched.sizes.ram() - unmodified->sizes.ram()
+              << " B RAM to the unmodified build (" << unmodified->sizes.flash() << " / "
+              << unmodified->sizes.ram() << " B)";
+  }
+  std::cout << "\n";
+}
+
+}  // namespace
+
+int runFirmware(int argc, char** argv) {
+  CommonOptions common;
+  std::string action, tree, firmware_name, target, pilot, out;
+  bool no_baseline = false;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  po::options_description desc("firmware options");
+  addCommonOptions(desc, common);
+  desc.add_options()("action", po::value(&action), "build, patch or revert (positional)")(
+      "tree", po::value(&tree), "a git checkout of Betaflight (2025.12 on) or INAV 9.x")(
+      "firmware", po::value(&firmware_name), "betaflight or inav")(
+      "target", po::value(&target)->default_value("SITL"),
+      "SITL, or a board target (Betaflight STM32F405, INAV MATEKF405, ...)")(
+      "pilot", po::value(&pilot), "exported:DIR, a directory neatpilot export wrote")(
+      "out", po::value(&out),
+      "where build copies the images, the patch, the build log and sizes.json "
+      "(default firmware_<firmware>_<target>)")(
+      "no-baseline", po::bool_switch(&no_baseline),
+      "skip the unmodified build that the sizes are compared with")(
+      "jobs", po::value(&jobs), "parallel build jobs (default: the cores)");
+  po::positional_options_description pos;
+  pos.add("action", 1);
+  parse(argc, argv, desc, &pos);
+  if (common.help) {
+    printHelp(
+        "usage: neatpilot firmware build|patch|revert --tree PATH --firmware betaflight|inav\n"
+        "                          [--target SITL|BOARD] [--pilot exported:DIR] [--out DIR]\n\n"
+        "build: checks that the tree is clean and of a known version, builds it unmodified,\n"
+        "copies the exported network and its glue into src/main/neatpilot/, applies the\n"
+        "integration (three edits: the build's source list, rx/rx.c's include and its call\n"
+        "at the end of rxInit), prints that patch, builds the target again and reports what\n"
+        "the pilot adds to flash and RAM. The tree stays patched; revert restores it.\n"
+        "patch: the integration and its patch alone. In flight the network takes the sticks\n"
+        "while AUX2 is high (fly --pilot firmware raises it once the FC has armed).",
+        desc);
+    return 0;
+  }
+  if (action != "build" && action != "patch" && action != "revert") {
+    throw host::UsageError("give build, patch or revert (neatpilot firmware --help)");
+  }
+  if (tree.empty()) throw host::UsageError("give --tree PATH (a firmware checkout)");
+  const auto firmware = fwexport::firmwareFromName(firmware_name);
+  if (!firmware) throw host::UsageError("--firmware " + firmware_name + ": use betaflight or inav");
+  setUp(common);
+  if (action == "revert") {
+    fwexport::inspectTree(tree, *firmware, false);
+    const auto done = fwexport::revertIntegration(tree, *firmware);
+    if (done.empty()) {
+      std::cout << "nothing to revert: " << tree << " holds no neatpilot integration\n";
+    }
+    for (const auto& p : done) std::cout << "restored   " << p << "\n";
+    return 0;
+  }
+  if (pilot.rfind("exported:", 0) != 0) {
+    throw host::UsageError("give --pilot exported:DIR (neatpilot export writes DIR)");
+  }
+  const std::string export_dir = pilot.substr(9);
+  const auto exported = host::readPilotFile((fs::path(export_dir) / "pilot.json").string());
+  if (*firmware == fwexport::Firmware::Betaflight && !exported.io.extras.empty()) {
+    throw host::UsageError(
+        "this pilot reads position inputs, and Betaflight gives it no GPS fix: build it into "
+        "INAV (--firmware inav)");
+  }
+  const auto info = fwexport::inspectTree(tree, *firmware);
+  if (info.integrated) {
+    throw host::UsageError(tree +
+                           " already holds a neatpilot integration: neatpilot firmware "
+                           "revert --tree " +
+                           tree + " --firmware " + firmware_name + " first");
+  }
+  std::cout << "tree       " << tree << ": " << firmware_name << " " << info.version << " at "
+            << info.commit << "\n";
+  if (out.empty()) out = "firmware_" + firmware_name + "_" + target;
+  fs::create_directories(out);
+  const std::string log = (fs::path(out) / "build.log").string();
+  std::ofstream(log, std::ios::trunc).close();
+  nlohmann::json report{{"firmware", firmware_name},
+                        {"version", info.version},
+                        {"commit", info.commit},
+                        {"target", target},
+                        {"pilot", export_dir}};
+  std::optional<fwexport::TargetBuild> unmodified;
+  if (action == "build" && !no_baseline) {
+    std::cout << "building   " << target << ", unmodified (log: " << log << ")\n";
+    unmodified = fwexport::buildTarget(tree, *firmware, target, jobs, log);
+    report["unmodified"] = sizesJson(unmodified->sizes);
+    fs::copy_file(unmodified->elf, fs::path(out) / ("unmodified_" + target + ".elf"),
+                  fs::copy_options::overwrite_existing);
+  }
+  const auto integration = fwexport::integrate(tree, *firmware, export_dir, "np");
+  host::writeFileAtomically((fs::path(out) / "integration.patch").string(), integration.patch);
+  std::cout << integration.patch << "patched    " << integration.edited.size() << " files edited, "
+            << integration.added.size() << " added (the patch: " << out
+            << "/integration.patch; undo: neatpilot firmware revert --tree " << tree
+            << " --firmware " << firmware_name << ")\n";
+  if (action == "patch") return 0;
+  std::cout << "building   " << target << " with the pilot\n";
+  const auto patched = fwexport::buildTarget(tree, *firmware, target, jobs, log);
+  const std::string image = (fs::path(out) / (fs::path(patched.elf).filename())).string();
+  fs::copy_file(patched.elf, image, fs::copy_options::overwrite_existing);
+  if (!patched.hex.empty()) {
+    fs::copy_file(patched.hex, fs::path(out) / fs::path(patched.hex).filename(),
+                  fs::copy_options::overwrite_existing);
+  }
+  report["patched"] = sizesJson(patched.sizes);
+  report["elf"] = image;
+  report["hex"] =
+      patched.hex.empty() ? "" : (fs::path(out) / fs::path(patched.hex).filename()).string();
+  report["build_seconds"] = patched.seconds;
+  if (unmodified) {
+    report["added_flash"] = patched.sizes.flash() - unmodified->sizes.flash();
+    report["added_ram"] = patched.sizes.ram() - unmodified->sizes.ram();
+  }
+  host::writeFileAtomically((fs::path(out) / "sizes.json").string(), report.dump(2) + "\n");
+  if (common.json) {
+    std::cout << report.dump(2) << "\n";
+    return 0;
+  }
+  printSizes(patched, unmodified ? &*unmodified : nullptr);
+  return 0;
+}
+
+}  // namespace cli
