@@ -82,14 +82,19 @@ if(NEATPILOT_TESTS)
   set_tests_properties(ReportPage.InChromium PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
   # real firmware peers (skip unless NEATPILOT_BETAFLIGHT_SITL / NEATPILOT_INAV_SITL name the
-  # binaries); both SITLs listen on TCP 5760/5761, so their tests never run at the same time
-  add_executable(test_sitl host/betaflight_sitl_test.cpp host/inav_sitl_test.cpp)
-  target_link_libraries(test_sitl PRIVATE np_test_support GTest::gtest_main np_warnings)
+  # binaries) and the firmware builds (NEATPILOT_BETAFLIGHT_TREE / NEATPILOT_INAV_TREE name
+  # checkouts: a build from scratch takes minutes); both SITLs listen on TCP 5760/5761, so
+  # their tests never run at the same time
+  add_executable(test_sitl host/betaflight_sitl_test.cpp host/inav_sitl_test.cpp
+                           host/firmware_build_test.cpp)
+  target_link_libraries(test_sitl PRIVATE np_test_support np_fwexport GTest::gtest_main
+                                          np_warnings)
   target_compile_definitions(test_sitl PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
-                                               NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                                               NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               NEATPILOT_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/tests/testdata")
   add_dependencies(test_sitl neatpilot)
   gtest_discover_tests(test_sitl DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300 RESOURCE_LOCK sitl_tcp_ports)
+                       PROPERTIES TIMEOUT 1800 RESOURCE_LOCK sitl_tcp_ports)
 endif()
 
 if(NEATPILOT_FUZZ)

@@ -109,12 +109,21 @@ static int16_t npSaturate(float v)
 constexpr const char* kBetaflightInputs = R"(
 static void npResetInputs(void) {}
 
-/* milli-g and deg/s * 16 in body axes (x forward, y left, z up), the units of the network */
+/* milli-g and deg/s * 16 in body axes (x forward, y left, z up), the units of the network. The
+ * accelerometer's latest sample is aligned as Betaflight aligns it, before its calibration
+ * trims and its 25 Hz filter, and the gyro is the unfiltered gyro.gyroADC: the network was
+ * trained on unfiltered samples with their turn-on biases. */
 static void npInputs(int16_t *in, bool first)
 {
     UNUSED(first);
+    vector3_t a = {{acc.dev.ADCRaw[X], acc.dev.ADCRaw[Y], acc.dev.ADCRaw[Z]}};
+    if (acc.dev.accAlign == ALIGN_CUSTOM) {
+        alignSensorViaMatrix(&a, &acc.dev.rotationMatrix);
+    } else {
+        alignSensorViaRotation(&a, acc.dev.accAlign);
+    }
     for (int axis = 0; axis < 3; axis++) {
-        in[axis] = npSaturate(acc.accADC.v[axis] * 1000.0f / acc.dev.acc_1G);
+        in[axis] = npSaturate(a.v[axis] * 1000.0f / acc.dev.acc_1G);
         in[3 + axis] = npSaturate(gyro.gyroADC[axis] * 16.0f);
     }
 }
@@ -127,7 +136,7 @@ constexpr const char* kBetaflightHead =
  * wraps the receiver's read and frame-status functions: every channel still comes from the
  * receiver; while AUX2 is above 1700 us the network's sticks replace roll, pitch, throttle and
  * yaw, one network step per complete frame, from the unfiltered gyro (gyro.gyroADC) and the
- * accelerometer (acc.accADC). Failsafe, arming and the angle limit stay Betaflight's: a lost
+ * accelerometer's aligned sample. Failsafe, arming and the angle limit stay Betaflight's: a lost
  * receiver is still lost, and AUX2 low hands the sticks straight back.
  */
 #include <math.h>
@@ -142,6 +151,7 @@ constexpr const char* kBetaflightHead =
 #include "pg/rx.h"
 #include "rx/rx.h"
 #include "sensors/acceleration.h"
+#include "sensors/boardalignment.h"
 #include "sensors/gyro.h"
 
 #include "PREFIX_net.h"
@@ -194,8 +204,11 @@ constexpr const char* kInavHead =
 )";
 
 // INAV's input assembly: the IMU always, then each extra in the pilot's order, in the units
-// neatpilot's on-board pilot uses (cm, cm/s, mm s), computed from the GPS fix relative to home
-// at 0 N 0 E, as neatpilot's HITL frames place it
+// neatpilot's on-board pilot uses (cm, cm/s, mm s). Positions are the GPS fix's offset from the
+// fix where the network took over, added to the episodes' start: anywhere on Earth the network
+// sees what it trained on (a hover target relative to where it started), and in neatpilot's
+// HITL, whose home is 0 N 0 E and whose quad is at the start when AUX2 rises, the same values
+// as the fix itself
 std::string inavInputs(const GlueSpec& spec) {
   std::ostringstream c;
   c << std::fixed << std::setprecision(9);
@@ -206,20 +219,26 @@ std::string inavInputs(const GlueSpec& spec) {
     }
     return false;
   }();
-  if (integral) {
-    c << "\nstatic float npIntegral[3]; /* target_body integrated (m s) */\n"
-      << "static void npResetInputs(void) { npIntegral[0] = npIntegral[1] = npIntegral[2] = 0; "
-         "}\n";
-  } else {
-    c << "\nstatic void npResetInputs(void) {}\n";
-  }
+  if (integral) c << "\nstatic float npIntegral[3]; /* target_body integrated (m s) */\n";
   if (position) {
-    c << "\n/* a GPS fix near 0 N 0 E, where a degree of latitude and of longitude are alike */\n"
+    c << "/* the fix where the network took over: positions are taken from there, as the "
+         "training\n * episodes' start */\n"
+      << "static bool npHaveOrigin;\nstatic int32_t npOriginLat, npOriginLon, npOriginAlt;\n";
+  }
+  c << "\nstatic void npResetInputs(void)\n{\n";
+  if (integral) c << "    npIntegral[0] = npIntegral[1] = npIntegral[2] = 0;\n";
+  if (position) c << "    npHaveOrigin = false;\n";
+  c << "}\n";
+  if (position) {
+    c << "\n/* metres per 1e-7 degree of latitude (of longitude: times the cosine of the "
+         "latitude) */\n"
       << "#define NP_M_PER_E7_DEG " << 6371000.0 * 3.14159265358979323846 / 180.0 * 1e-7 << "\n"
       << "#define NP_PILOT_PERIOD_S " << 1.0 / spec.pilot_hz << "f\n"
       << "#define NP_INTEGRAL_LIMIT " << spec.integral_limit_m_s << "f\n"
       << "static const float npTarget[3] = {" << spec.target_m[0] << "f, " << spec.target_m[1]
-      << "f, " << spec.target_m[2] << "f}; /* hover target, east north up from home (m) */\n"
+      << "f, " << spec.target_m[2] << "f}; /* hover target, east north up (m) */\n"
+      << "static const float npStart[3] = {" << spec.start_m[0] << "f, " << spec.start_m[1] << "f, "
+      << spec.start_m[2] << "f}; /* where the episodes started (m) */\n"
       << R"(
 /* world (east, north, up) into body axes (x forward, y left, z up) by INAV's attitude: roll and
  * pitch as Z-Y-X Euler angles of that frame, yaw from the compass heading */
@@ -248,9 +267,17 @@ static void npWorldToBody(const float *w, float *b)
       << "    float pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0}, body[3];\n"
       << "    const bool fix = gpsSol.fixType >= GPS_FIX_3D;\n"
       << "    if (fix) {\n"
-      << "        pos[0] = gpsSol.llh.lon * NP_M_PER_E7_DEG;\n"
-      << "        pos[1] = gpsSol.llh.lat * NP_M_PER_E7_DEG;\n"
-      << "        pos[2] = gpsSol.llh.alt / 100.0f;\n"
+      << "        if (!npHaveOrigin) {\n"
+      << "            npOriginLat = gpsSol.llh.lat;\n"
+      << "            npOriginLon = gpsSol.llh.lon;\n"
+      << "            npOriginAlt = gpsSol.llh.alt;\n"
+      << "            npHaveOrigin = true;\n"
+      << "        }\n"
+      << "        const float cosLat = cosf(gpsSol.llh.lat * 1e-7f * (M_PIf / 180.0f));\n"
+      << "        pos[0] = (gpsSol.llh.lon - npOriginLon) * NP_M_PER_E7_DEG * cosLat + "
+         "npStart[0];\n"
+      << "        pos[1] = (gpsSol.llh.lat - npOriginLat) * NP_M_PER_E7_DEG + npStart[1];\n"
+      << "        pos[2] = (gpsSol.llh.alt - npOriginAlt) / 100.0f + npStart[2];\n"
       << "        vel[0] = gpsSol.velNED[1] / 100.0f;\n"
       << "        vel[1] = gpsSol.velNED[0] / 100.0f;\n"
       << "        vel[2] = -gpsSol.velNED[2] / 100.0f;\n"

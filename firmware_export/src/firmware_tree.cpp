@@ -203,6 +203,12 @@ TreeInfo inspectTree(const std::string& tree, Firmware firmware, bool require_cl
                     " is not a git checkout (neatpilot needs git to see that the tree is "
                     "clean and to revert its edits)");
   }
+  // git status paths are the top directory's: a subdirectory would not match the edits
+  log.erase(log.find_last_not_of(" \n\r\t") + 1);
+  std::error_code ec;
+  if (!fs::equivalent(fs::path(log), fs::path(tree), ec)) {
+    throw TreeError(tree + " is inside the checkout " + log + ": give its top directory");
+  }
   TreeInfo info;
   info.version = versionOf(tree, firmware);
   const auto head = lines(git(tree, {"rev-parse", "--short=10", "HEAD"}));
@@ -274,7 +280,8 @@ Integration integrate(const std::string& tree, Firmware firmware, const std::str
   }
   std::vector<std::string> diff{"diff", "--"};
   diff.insert(diff.end(), result.edited.begin(), result.edited.end());
-  result.patch = git(tree, diff);
+  result.edits_patch = git(tree, diff);
+  result.patch = result.edits_patch;
   for (const auto& a : result.added) {
     // --no-index exits 1 when the files differ, which a new file always does
     result.patch += git(tree, {"diff", "--no-index", "--", "/dev/null", a}, true);
@@ -344,6 +351,22 @@ TargetBuild buildTarget(const std::string& tree, Firmware firmware, const std::s
       throw TreeError("INAV's build runs ruby for its settings (Debian: apt install ruby)");
     }
     const fs::path build = root / (sitl ? "build_SITL" : "build");
+    if (!sitl) {
+      // INAV's settings generator preprocesses C++ with arm-none-eabi-g++ for board targets
+      fs::create_directories(build);
+      const fs::path probe = build / "neatpilot_cxx_probe.cpp";
+      std::ofstream(probe) << "#include <cstddef>\n";
+      std::string out;
+      const int rc =
+          runProgram({"arm-none-eabi-g++", "-E", probe.string(), "-o", "/dev/null"}, out, 60);
+      fs::remove(probe);
+      if (rc != 0) {
+        throw TreeError(
+            "INAV's board build needs arm-none-eabi-g++ with its C++ headers "
+            "(Debian: apt install libstdc++-arm-none-eabi-newlib): " +
+            out);
+      }
+    }
     std::vector<std::string> configure{"cmake", "-S",           root.string(),
                                        "-B",    build.string(), "-DCOMPILER_VERSION_CHECK=OFF"};
     if (sitl) configure.push_back("-DSITL=ON");

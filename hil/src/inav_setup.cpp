@@ -53,10 +53,17 @@ std::vector<std::string> InavSetup::missing() const {
   return m;
 }
 
+bool InavSetup::gpsReady(const InavTune& t) const {
+  const bool feature_on = features < 0 || (features & msp::FeatureConfig::kGps) != 0;
+  return feature_on &&
+         (!t.gps_provider_msp || gps_provider < 0 || gps_provider == kInavGpsProviderMsp);
+}
+
 bool InavSetup::matches(const InavTune& t) const {
   auto same_limit = [&](int have) { return have < 0 || have == t.angle_limit_decideg; };
   return (throttle_idle_pct < 0 || std::abs(throttle_idle_pct - t.throttle_idle_pct) < 0.05) &&
-         same_limit(roll_limit_decideg) && same_limit(pitch_limit_decideg);
+         same_limit(roll_limit_decideg) && same_limit(pitch_limit_decideg) &&
+         (!t.gps || gpsReady(t));
 }
 
 namespace {
@@ -84,6 +91,7 @@ InavSetup readInavSetup(msp::Client& client) {
     const auto b = readSetting(client, name);
     return b.size() == 2 ? b[0] | b[1] << 8 : -1;
   };
+  if (const auto p = readSetting(client, "gps_provider"); p.size() == 1) s.gps_provider = p[0];
   s.roll_limit_decideg = u16("max_angle_inclination_rll");
   s.pitch_limit_decideg = u16("max_angle_inclination_pit");
   std::array<std::uint8_t, 32> buf{};
@@ -95,6 +103,10 @@ InavSetup readInavSetup(msp::Client& client) {
                            "cannot read receiver_type (MSP2_COMMON_SETTING refused)");
   }
   s.receiver_msp = reply.payload[0] == msp::kInavReceiverMsp;
+  if (const auto f = client.request(msp::id::kFeatureConfig);
+      f.direction == msp::Direction::Response) {
+    if (const auto features = msp::FeatureConfig::decode(f.payload)) s.features = features->mask;
+  }
   for (const auto& r : client.get<msp::ModeRanges>().ranges) {
     s.arm_range = s.arm_range || coversArm(r, kBoxArm);
     s.angle_range = s.angle_range || coversArm(r, kBoxAngle);
@@ -117,7 +129,8 @@ InavSetup readInavSetup(msp::Client& client) {
 std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have,
                                        const InavTune& tune) {
   std::vector<std::string> changed;
-  if (!have.matches(tune)) {
+  if (have.throttle_idle_pct >= 0 &&
+      std::abs(have.throttle_idle_pct - tune.throttle_idle_pct) >= 0.05) {
     const auto v = static_cast<float>(tune.throttle_idle_pct);
     std::vector<std::uint8_t> bytes(4);
     std::memcpy(bytes.data(), &v, 4);
@@ -173,6 +186,19 @@ std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& hav
     // a rule with throttle 0 after the fourth ends the list, whatever was there before
     client.set(msp::SetMotorMixer{static_cast<std::uint8_t>(rules.size()), {}});
     changed.push_back("Quad X motor mixer");
+  }
+  if (tune.gps && have.features >= 0 && (have.features & msp::FeatureConfig::kGps) == 0) {
+    const auto mask = static_cast<std::uint32_t>(have.features) | msp::FeatureConfig::kGps;
+    client.set(msp::SetFeatureConfig{{mask}});
+    changed.push_back("feature GPS (HITL's fix)");
+  }
+  // a serial GPS protocol without a GPS port makes INAV drop the feature again at boot; the
+  // MSP provider is driver-based, and HITL fills its solution
+  if (tune.gps && tune.gps_provider_msp && have.gps_provider >= 0 &&
+      have.gps_provider != kInavGpsProviderMsp) {
+    client.set(
+        msp::SetCommonSetting{"gps_provider", {static_cast<std::uint8_t>(kInavGpsProviderMsp)}});
+    changed.push_back("gps_provider = MSP");
   }
   if (!changed.empty()) client.request(msp::id::kEepromWrite);
   return changed;

@@ -270,10 +270,18 @@ MspResult VirtualFc::handle(const msp::FrameView& req, msp::Writer& w) {
         w.u16(static_cast<std::uint16_t>(std::lround(rt_.config.angle_limit_deg * 10)));
         return MspResult::Ack;
       }
+      if (m && m->name == "gps_provider") {  // its fix comes in HITL frames, as INAV's MSP GPS
+        w.u8(static_cast<std::uint8_t>(kInavGpsProviderMsp));
+        return MspResult::Ack;
+      }
       if (!m || m->name != "receiver_type") return MspResult::Error;
       w.u8(receiver_type_);
       return MspResult::Ack;
     }
+    case id::kFeatureConfig:
+      // GPS: the fix of a HITL frame reaches the on-board pilot
+      FeatureConfig{FeatureConfig::kGps}.encode(w);
+      return MspResult::Ack;
     case id::kCommonSetSetting: {
       const auto m = SetCommonSetting::decode(req.payload);
       if (!m || m->name != "receiver_type" || m->value.size() != 1 || m->value[0] > 3)

@@ -105,8 +105,10 @@ int runFirmware(int argc, char** argv) {
                            "revert --tree " +
                            tree + " --firmware " + firmware_name + " first");
   }
-  std::cout << "tree       " << tree << ": " << firmware_name << " " << info.version << " at "
-            << info.commit << "\n";
+  if (!common.json) {
+    std::cout << "tree       " << tree << ": " << firmware_name << " " << info.version << " at "
+              << info.commit << "\n";
+  }
   if (out.empty()) out = "firmware_" + firmware_name + "_" + target;
   fs::create_directories(out);
   const std::string log = (fs::path(out) / "build.log").string();
@@ -118,7 +120,7 @@ int runFirmware(int argc, char** argv) {
                         {"pilot", export_dir}};
   std::optional<fwexport::TargetBuild> unmodified;
   if (action == "build" && !no_baseline) {
-    std::cout << "building   " << target << ", unmodified (log: " << log << ")\n";
+    if (!common.json) std::cout << "building   " << target << ", unmodified (log: " << log << ")\n";
     unmodified = fwexport::buildTarget(tree, *firmware, target, jobs, log);
     report["unmodified"] = sizesJson(unmodified->sizes);
     fs::copy_file(unmodified->elf, fs::path(out) / ("unmodified_" + target + ".elf"),
@@ -126,13 +128,25 @@ int runFirmware(int argc, char** argv) {
   }
   const auto integration = fwexport::integrate(tree, *firmware, export_dir, "np");
   host::writeFileAtomically((fs::path(out) / "integration.patch").string(), integration.patch);
-  std::cout << integration.patch << "patched    " << integration.edited.size() << " files edited, "
-            << integration.added.size() << " added (the patch: " << out
-            << "/integration.patch; undo: neatpilot firmware revert --tree " << tree
-            << " --firmware " << firmware_name << ")\n";
+  const std::string undo =
+      "neatpilot firmware revert --tree " + tree + " --firmware " + firmware_name;
+  if (!common.json) {
+    std::cout << integration.edits_patch;
+    for (const auto& a : integration.added) std::cout << "added      " << a << "\n";
+    std::cout << "patched    " << integration.edited.size() << " files edited, "
+              << integration.added.size() << " added (the whole patch: " << out
+              << "/integration.patch; undo: " << undo << ")\n";
+  }
   if (action == "patch") return 0;
-  std::cout << "building   " << target << " with the pilot\n";
-  const auto patched = fwexport::buildTarget(tree, *firmware, target, jobs, log);
+  if (!common.json) std::cout << "building   " << target << " with the pilot\n";
+  const auto patched = [&] {
+    try {
+      return fwexport::buildTarget(tree, *firmware, target, jobs, log);
+    } catch (const fwexport::TreeError& e) {
+      throw fwexport::TreeError(std::string(e.what()) + "\nthe tree still holds the integration; " +
+                                undo + " restores it");
+    }
+  }();
   const std::string image = (fs::path(out) / (fs::path(patched.elf).filename())).string();
   fs::copy_file(patched.elf, image, fs::copy_options::overwrite_existing);
   if (!patched.hex.empty()) {

@@ -6,7 +6,7 @@
 namespace msp::id {
 namespace {
 
-constexpr std::array<std::pair<std::uint16_t, std::string_view>, 31> kNames{{
+constexpr std::array<std::pair<std::uint16_t, std::string_view>, 33> kNames{{
     {kApiVersion, "MSP_API_VERSION"},
     {kFcVariant, "MSP_FC_VARIANT"},
     {kFcVersion, "MSP_FC_VERSION"},
@@ -14,6 +14,8 @@ constexpr std::array<std::pair<std::uint16_t, std::string_view>, 31> kNames{{
     {kBuildInfo, "MSP_BUILD_INFO"},
     {kModeRanges, "MSP_MODE_RANGES"},
     {kSetModeRange, "MSP_SET_MODE_RANGE"},
+    {kFeatureConfig, "MSP_FEATURE_CONFIG"},
+    {kSetFeatureConfig, "MSP_SET_FEATURE_CONFIG"},
     {kRxMap, "MSP_RX_MAP"},
     {kReboot, "MSP_REBOOT"},
     {kSetArmingDisabled, "MSP_SET_ARMING_DISABLED"},

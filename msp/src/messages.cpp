@@ -448,6 +448,16 @@ void InavMixer::encode(Writer& w) const {
   w.u8(max_motors);
   w.u8(max_servos);
 }
+void FeatureConfig::encode(Writer& w) const {
+  w.u32(mask);
+}
+
+std::optional<FeatureConfig> FeatureConfig::decode(Payload p) {
+  if (p.size() != 4) return std::nullopt;
+  Reader r(p);
+  return FeatureConfig{r.u32()};
+}
+
 std::optional<InavMixer> InavMixer::decode(Payload p) {
   if (p.size() != 9) return std::nullopt;
   Reader r(p);

@@ -4,6 +4,7 @@
 // accelerometer filter INAV skips for HITL, and flights that never arm or are disarmed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -45,6 +46,8 @@ class FreshInav final : public msp::Transport {
   std::string describe() const override { return "fresh INAV"; }
 
   std::uint8_t receiver = msp::kInavReceiverSerial;
+  std::uint8_t gps_provider = 0;      // UBLOX
+  std::uint32_t features = 1u << 10;  // some feature, not GPS
   std::vector<msp::ModeRange> ranges = std::vector<msp::ModeRange>(20);
   msp::InavMixer mixer{0, 0, 1 /* airplane */, 0, 0, 12, 16};
   std::vector<msp::MotorMixRule> rules = std::vector<msp::MotorMixRule>(12);
@@ -58,13 +61,24 @@ class FreshInav final : public msp::Transport {
     msp::Writer w(buf);
     bool ok = true;
     switch (f.cmd) {
-      case msp::id::kCommonSetting:
-        w.u8(receiver);
+      case msp::id::kCommonSetting: {
+        const std::string name(f.payload.begin(), std::find(f.payload.begin(), f.payload.end(), 0));
+        w.u8(name == "gps_provider" ? gps_provider : receiver);
         break;
+      }
       case msp::id::kCommonSetSetting: {
         const auto s = msp::SetCommonSetting::decode(f.payload);
-        ok = s && s->name == "receiver_type" && s->value.size() == 1;
-        if (ok) receiver = s->value[0];
+        ok = s && (s->name == "receiver_type" || s->name == "gps_provider") && s->value.size() == 1;
+        if (ok) (s->name == "receiver_type" ? receiver : gps_provider) = s->value[0];
+        break;
+      }
+      case msp::id::kFeatureConfig:
+        w.u32(features);
+        break;
+      case msp::id::kSetFeatureConfig: {
+        const auto m = msp::FeatureConfig::decode(f.payload);
+        ok = m.has_value();
+        if (ok) features = m->mask;
         break;
       }
       case msp::id::kModeRanges:
@@ -129,6 +143,29 @@ TEST(InavSetup, AFreshEepromIsProvisionedAndThenComplete) {
   // nothing is changed twice
   EXPECT_TRUE(hil::provisionInav(client, after, tune).empty());
   EXPECT_EQ(fc.saves, 1);
+}
+
+TEST(InavSetup, HitlGpsTurnsTheFeatureOnAndOnSitlTheMspProvider) {
+  FreshInav fc;
+  msp::Client client(fc);
+  hil::provisionInav(client, hil::readInavSetup(client), hil::InavTune{});
+  // a board: the feature, and the provider its own GPS needs is kept
+  hil::InavTune board;
+  board.gps = true;
+  auto have = hil::readInavSetup(client);
+  EXPECT_FALSE(have.matches(board));
+  EXPECT_EQ(hil::provisionInav(client, have, board).size(), 1u);  // the feature alone
+  EXPECT_EQ(fc.features, (1u << 10) | msp::FeatureConfig::kGps) << "other features were kept";
+  EXPECT_EQ(fc.gps_provider, 0);
+  EXPECT_TRUE(hil::readInavSetup(client).matches(board));
+  // SITL has no GPS port: without the MSP provider INAV would drop the feature at boot
+  hil::InavTune sitl = board;
+  sitl.gps_provider_msp = true;
+  have = hil::readInavSetup(client);
+  EXPECT_FALSE(have.matches(sitl));
+  hil::provisionInav(client, have, sitl);
+  EXPECT_EQ(fc.gps_provider, hil::kInavGpsProviderMsp);
+  EXPECT_TRUE(hil::readInavSetup(client).matches(sitl));
 }
 
 TEST(InavSetup, TheQuadXMixerTurnsTheQuadTheWayTheVirtualFcDoes) {

@@ -305,3 +305,22 @@ TEST(Cli, BenchPrintsTheMspFigures) {
 }
 
 }  // namespace
+
+TEST(Cli, FirmwareRefusesWhatItCannotBuildWithTheReason) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("neatpilot_fwcli_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto r = neatpilot({"firmware", "build", "--firmware", "betaflight"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--tree"), std::string::npos) << r.err;
+  r = neatpilot({"firmware", "build", "--tree", dir.string(), "--firmware", "px4"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("betaflight or inav"), std::string::npos) << r.err;
+  r = neatpilot({"firmware", "flash", "--tree", dir.string(), "--firmware", "inav"});
+  EXPECT_EQ(r.exit_code, 2);
+  // a directory that is no git checkout: nothing can revert an edit there
+  r = neatpilot({"firmware", "revert", "--tree", dir.string(), "--firmware", "inav"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("not a git checkout"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}

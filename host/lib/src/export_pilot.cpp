@@ -158,6 +158,7 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
   for (const auto e : pilot.io.extras) glue.extras.emplace_back(hil::extraInputName(e));
   const auto target = firstTarget(taskSpecFrom(config));
   glue.target_m = {target.x(), target.y(), target.z()};
+  glue.start_m = {0, 0, config.getDouble("scenario.start_z_m")};
   glue.pilot_hz = sessionSpecFrom(config).pilot_hz;
   glue.integral_limit_m_s = hil::kTargetIntegralLimit;
   fwexport::writeFirmwareGlue(dir, glue);

@@ -44,6 +44,7 @@ hil::InavTune inavTuneFrom(const Config& config) {
   t.throttle_idle_pct = config.getDouble("fc.motor_idle") * 100.0;
   t.angle_limit_decideg =
       static_cast<int>(std::lround(config.getDouble("fc.angle_limit_deg") * 10));
+  t.gps = config.getBool("hitl.gps");
   return t;
 }
 
@@ -51,7 +52,9 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config&
                                          const std::atomic<bool>* stop) {
   // a SITL just started listens before it answers: give it the time a reboot gets
   auto transport = reconnect(address, config, 10.0, stop);
-  const auto tune = inavTuneFrom(config);
+  auto tune = inavTuneFrom(config);
+  // SITL has no GPS port: only the MSP provider keeps the feature HITL's fix needs
+  tune.gps_provider_msp = tune.gps;
   std::vector<std::string> changed;
   {
     msp::Client client(*transport, clientOptionsFrom(config, stop));

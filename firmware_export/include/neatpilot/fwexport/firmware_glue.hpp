@@ -15,7 +15,8 @@ struct GlueSpec {
   std::string prefix = "np";
   // the pilot's extra inputs after the six IMU axes, by their pilot.extra_inputs names, in order
   std::vector<std::string> extras;
-  std::array<double, 3> target_m{0, 0, 0};  // hover target, world ENU from home (m)
+  std::array<double, 3> target_m{0, 0, 0};  // hover target, world ENU (m)
+  std::array<double, 3> start_m{0, 0, 0};   // where the episodes start, world ENU (m)
   double pilot_hz = 100;                    // the rate target_integral_body was trained at
   double integral_limit_m_s = 1.0;          // its clamp per axis
 };

@@ -37,7 +37,8 @@ TreeInfo inspectTree(const std::string& tree, Firmware firmware, bool require_cl
 struct Integration {
   std::vector<std::string> edited;  // tree-relative paths
   std::vector<std::string> added;
-  std::string patch;  // unified diff, new files included
+  std::string edits_patch;  // unified diff of the edited files
+  std::string patch;        // the same with the new files
 };
 
 /// Copies `export_dir`'s network (`prefix`_net.c/.h) and glue into src/main/neatpilot/ and

@@ -25,7 +25,15 @@ struct InavTune {
   // INAV's max_angle_inclination_rll and _pit: the virtual FC's fc.angle_limit_deg, so that full
   // stick tilts the quad as far on both (INAV's default is 45 degrees)
   int angle_limit_decideg = 600;
+  // the GPS feature, without which INAV ignores the fix in HITL frames (hitl.gps)
+  bool gps = false;
+  // gps_provider = MSP: with a serial protocol and no GPS port (SITL) INAV drops the feature at
+  // boot; a board keeps the provider its own GPS needs
+  bool gps_provider_msp = false;
 };
+
+/// INAV's gps_provider for MSP (UBLOX 0, MSP 1, FAKE 2).
+inline constexpr int kInavGpsProviderMsp = 1;
 
 struct InavSetup {
   bool receiver_msp = false;
@@ -36,6 +44,10 @@ struct InavSetup {
   std::size_t motors = 0;                                 // what the FC's mixer drives
   double throttle_idle_pct = -1;                          // -1: the FC did not say
   int roll_limit_decideg = -1, pitch_limit_decideg = -1;  // likewise
+  std::int64_t features = -1;                             // MSP_FEATURE_CONFIG; -1 unknown
+  int gps_provider = -1;                                  // INAV's gps_provider; -1 unknown
+  /// The GPS feature on (or unknown), and the MSP provider where the tune asks for it.
+  bool gpsReady(const InavTune& t) const;
   bool matches(const InavTune& t) const;
   /// What is missing, by the name a user finds in the configurator.
   std::vector<std::string> missing() const;

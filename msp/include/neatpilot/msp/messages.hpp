@@ -258,6 +258,21 @@ struct InavMixer {
   static std::optional<InavMixer> decode(Payload p);
 };
 
+/// The enabled features, a bit each (INAV's and Betaflight's numbering).
+struct FeatureConfig {
+  static constexpr std::uint16_t kId = id::kFeatureConfig;
+  static constexpr std::uint32_t kGps = 1u << 7;
+  std::uint32_t mask = 0;
+  void encode(Writer& w) const;
+  static std::optional<FeatureConfig> decode(Payload p);
+};
+
+struct SetFeatureConfig {
+  static constexpr std::uint16_t kId = id::kSetFeatureConfig;
+  FeatureConfig features;
+  void encode(Writer& w) const { features.encode(w); }
+};
+
 struct SetInavMixer {
   static constexpr std::uint16_t kId = id::kInavSetMixer;
   InavMixer mixer;
