@@ -29,7 +29,6 @@ static uint32_t netSteps;
 static FILE *netLog;
 #endif
 
-
 static void npStep(void)
 {
     int16_t in[UPREFIX_INPUTS];
