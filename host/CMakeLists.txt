@@ -30,6 +30,7 @@ add_library(np_host_lib
   lib/src/tasks/task_spec.cpp
   lib/src/tasks/waypoint_task.cpp
   lib/src/pilot_file.cpp
+  lib/src/pilot_profile.cpp
   lib/src/trainer.cpp
   lib/src/run_directory.cpp
   lib/src/run_lock.cpp
@@ -58,6 +59,7 @@ add_executable(neatpilot
   app/cmd_evaluate.cpp
   app/cmd_fly.cpp
   app/pilot_choice.cpp
+  app/pilot_config.cpp
   app/cmd_train.cpp
   app/cmd_vfc.cpp
   app/interrupt.cpp

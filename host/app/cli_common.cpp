@@ -58,7 +58,7 @@ std::uint64_t parseSeed(const std::string& text) {
                          text + "'");
 }
 
-host::Config setUp(const CommonOptions& c) {
+void setUpLogging(const CommonOptions& c) {
   const auto level = spdlog::level::from_str(c.log_level);
   if (level == spdlog::level::off && c.log_level != "off") {
     throw host::UsageError("--log-level " + c.log_level +
@@ -69,6 +69,10 @@ host::Config setUp(const CommonOptions& c) {
   logger->set_level(level);
   logger->set_pattern("%H:%M:%S.%e %^%l%$ %v");
   spdlog::set_default_logger(logger);
+}
+
+host::Config setUp(const CommonOptions& c) {
+  setUpLogging(c);
   return host::Config::load(c.config_files, c.overrides);
 }
 

@@ -35,6 +35,8 @@ void requireGiven(const po::variables_map& vm, const char* name, bool ok, const 
 std::uint64_t parseSeed(const std::string& text);
 
 host::Config setUp(const CommonOptions& common);
+/// The log level and format alone (for a command that loads its configuration itself).
+void setUpLogging(const CommonOptions& common);
 
 void printHelp(const char* usage, const po::options_description& desc);
 

@@ -13,6 +13,7 @@
 #include "neatpilot/host/evaluation.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "pilot_choice.hpp"
+#include "pilot_config.hpp"
 
 namespace cli {
 namespace {
@@ -126,8 +127,10 @@ int runEvaluate(int argc, char** argv) {
   int episodes = 20, threads = 0;
   std::int64_t first_seed = 101;
   bool no_reference = false, provision = false, props_off = false, accept_edited = false;
+  ProfileOptions profile;
   po::options_description desc("evaluate options");
   addCommonOptions(desc, common);
+  addProfileOptions(desc, profile);
   desc.add_options()(
       "pilot", po::value(&pilot_name),
       "baseline, genome:FILE (a champion.json of train), exported:DIR or firmware (the "
@@ -160,7 +163,7 @@ int runEvaluate(int argc, char** argv) {
   if (episodes < 1 || episodes > 100000) throw host::UsageError("--episodes must be 1..100000");
   if (first_seed < 0) throw host::UsageError("--first-seed must be 0 or more");
   requireGiven(vm, "threads", threads >= 1, "at least 1");
-  auto base = setUp(common);
+  auto base = setUpForPilot(common, profile, pilotFileOf(pilot_name));
   std::vector<std::pair<std::string, std::string>> variants{{"", ""}};
   for (const auto& text : sweeps) {
     const auto s = parseSweep(text);

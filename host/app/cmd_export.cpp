@@ -6,6 +6,7 @@
 #include "cli_common.hpp"
 #include "neatpilot/host/export_pilot.hpp"
 #include "neatpilot/host/fc_address.hpp"
+#include "pilot_config.hpp"
 
 namespace cli {
 
@@ -13,8 +14,10 @@ int runExport(int argc, char** argv) {
   CommonOptions common;
   std::string genome, out, format = "c99";
   bool no_cortex_m = false;
+  ProfileOptions profile;
   po::options_description desc("export options");
   addCommonOptions(desc, common);
+  addProfileOptions(desc, profile);
   desc.add_options()("genome", po::value(&genome), "a champion.json (positional)")(
       "out", po::value(&out), "directory for the generated code and its report")(
       "format", po::value(&format)->default_value("c99"),
@@ -28,13 +31,14 @@ int runExport(int argc, char** argv) {
     printHelp(
         "usage: neatpilot export GENOME --out DIR [--format c99] [--config FILE]\n\n"
         "GENOME is a champion.json of train. The recorded flight that checks the export flies\n"
-        "the scenario of the configuration (give the run's config.ini with --config).",
+        "the profile the champion carries (--config and --set override it, each override\n"
+        "printed); the export's pilot.json records the profile it was made for.",
         desc);
     return 0;
   }
   if (genome.empty() || out.empty()) throw host::UsageError("give GENOME and --out DIR");
   if (format != "c99") throw host::UsageError("--format " + format + ": only c99 exists");
-  const auto config = setUp(common);
+  const auto config = setUpForPilot(common, profile, genome);
   const auto pilot = host::readPilotFile(genome);
   spdlog::info("export: genome {} (generation {}) to {}", pilot.genome.id, pilot.generation, out);
   const auto r = host::exportPilot(pilot, config, out, !no_cortex_m);

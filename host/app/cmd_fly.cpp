@@ -13,6 +13,7 @@
 #include "neatpilot/host/tasks/task_spec.hpp"
 #include "neatpilot/host/telemetry_csv.hpp"
 #include "pilot_choice.hpp"
+#include "pilot_config.hpp"
 
 namespace cli {
 namespace {
@@ -80,8 +81,10 @@ int runFly(int argc, char** argv) {
   // read as text: episode seeds span all 64 bits, and the number parser would wrap "-1"
   std::string seed_text = "1";
   bool provision = false, props_off = false, accept_edited = false;
+  ProfileOptions profile;
   po::options_description desc("fly options");
   addCommonOptions(desc, common);
+  addProfileOptions(desc, profile);
   desc.add_options()("fc", po::value(&fc)->default_value("loopback"),
                      "loopback, serial:PATH or tcp:HOST:PORT (INAV HITL), betaflight-sitl[:HOST]")(
       "pilot", po::value(&pilot_name)->default_value("baseline"),
@@ -107,7 +110,7 @@ int runFly(int argc, char** argv) {
   requireGiven(vm, "duration", std::isfinite(duration) && duration > 0,
                "a number of seconds above 0");
   const std::uint64_t seed = parseSeed(seed_text);
-  auto config = setUp(common);
+  auto config = setUpForPilot(common, profile, pilotFileOf(pilot_name));
   if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
   auto choice = choosePilot(pilot_name, fc, config, accept_edited);
   auto conditions = host::episodeConditionsFrom(config);

@@ -167,6 +167,45 @@ TEST(PilotFile, RoundTripsAndRejectsDamage) {
   fs::remove(path);
 }
 
+// the profile travels with the pilot: written from a configuration, read back key for key, and
+// a key that is not a flight setting or a value the table refuses is an error naming it
+TEST(PilotFile, CarriesItsProfileAndRefusesABadOne) {
+  host::Config c;
+  c.set("fc.angle_limit_deg", "20", "test");
+  c.set("neat.population_size", "12", "test");
+  host::PilotFile p;
+  p.genome = zeroGenome(6);
+  p.profile = host::profileOf(c);
+  EXPECT_EQ(p.profile.at("fc.angle_limit_deg"), "20");
+  EXPECT_EQ(p.profile.count("neat.population_size"), 0u);
+  EXPECT_EQ(p.profile.count("msp.timeout_ms"), 0u);
+  EXPECT_EQ(p.profile.count("airframe.mass_kg"), 1u);
+  const auto path = (fs::temp_directory_path() / "neatpilot_pilot_profile_test.json").string();
+  host::writePilotFile(path, p);
+  EXPECT_EQ(host::readPilotFile(path).profile, p.profile);
+
+  const auto pc = host::configForPilot(p.profile, {}, {"fc.angle_limit_deg=30", "train.seed=3"});
+  ASSERT_EQ(pc.overrides.size(), 1u);
+  EXPECT_EQ(pc.overrides[0].key, "fc.angle_limit_deg");
+  EXPECT_EQ(pc.overrides[0].pilot_value, "20");
+  EXPECT_EQ(pc.overrides[0].flight_value, "30");
+
+  for (const auto& [key, value] :
+       {std::pair{"neat.population_size", "12"}, std::pair{"fc.angle_limit_deg", "400"},
+        std::pair{"fc.no_such_key", "1"}}) {
+    auto bad = p;
+    bad.profile[key] = value;
+    host::writePilotFile(path, bad);
+    try {
+      host::readPilotFile(path);
+      ADD_FAILURE() << key << " = " << value << " accepted";
+    } catch (const neat::FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  fs::remove(path);
+}
+
 // a pilot file is checked as the settings are: reversed or out-of-range sticks and bad scales
 // are refused when it is read, so fly and evaluate refuse what export refuses
 TEST(PilotFile, RefusesStickRangesAndScalesThatCannotFly) {

@@ -211,6 +211,54 @@ TEST_F(TrainTest, FlyReplaysTheChampionsEpisodeExactly) {
   EXPECT_EQ(j["fitness"]["total"].get<double>(), champion["genome"]["fitness"].get<double>());
 }
 
+// a champion carries the flight it was trained for: flown without its run's config.ini it flies
+// exactly as with it, and a setting given on the command line that changes it is named
+TEST_F(TrainTest, ChampionFliesItsProfileWithoutTheRunsConfig) {
+  const auto dir = (root_ / "run").string();
+  ASSERT_EQ(train(dir, {"--threads", "2", "--generations", "2", "--set", "fc.angle_limit_deg=25"})
+                .exit_code,
+            0);
+  const auto champion_file = dir + "/champion.json";
+  const auto champion = nlohmann::json::parse(read(champion_file));
+  ASSERT_TRUE(champion.contains("profile"));
+  EXPECT_EQ(champion["profile"]["fc.angle_limit_deg"], "25");
+  EXPECT_EQ(champion["profile"]["scenario.start_z_m"], "1.5");
+  EXPECT_FALSE(champion["profile"].contains("neat.population_size"));
+  auto fly = [&](const std::string& telemetry, std::vector<std::string> extra) {
+    std::vector<std::string> argv{
+        NEATPILOT_EXE, "fly", "--pilot",     "genome:" + champion_file,
+        "--seed",      "11",  "--telemetry", (root_ / telemetry).string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return nptest::runProcess(argv);
+  };
+  const auto bare = fly("bare.csv", {});
+  ASSERT_EQ(bare.exit_code, 0) << bare.err;
+  EXPECT_EQ(bare.err.find("profile"), std::string::npos) << bare.err;
+  const auto with_config = fly("config.csv", {"--config", dir + "/config.ini"});
+  ASSERT_EQ(with_config.exit_code, 0) << with_config.err;
+  EXPECT_EQ(with_config.err.find("overrides"), std::string::npos) << with_config.err;
+  EXPECT_EQ(read(root_ / "bare.csv"), read(root_ / "config.csv"));
+  EXPECT_GT(lines(root_ / "bare.csv"), 100);
+
+  const auto changed = fly("changed.csv", {"--set", "fc.angle_limit_deg=40"});
+  ASSERT_EQ(changed.exit_code, 0) << changed.err;
+  EXPECT_NE(changed.err.find("fc.angle_limit_deg: 25 -> 40"), std::string::npos) << changed.err;
+  EXPECT_NE(read(root_ / "bare.csv"), read(root_ / "changed.csv"));
+  const auto strict = fly("strict.csv", {"--set", "fc.angle_limit_deg=40", "--strict-profile"});
+  EXPECT_EQ(strict.exit_code, 2);
+  EXPECT_NE(strict.err.find("fc.angle_limit_deg"), std::string::npos) << strict.err;
+
+  // a file written before profiles: flown as before, with a word that it carries none
+  auto old = champion;
+  old.erase("profile");
+  const auto old_file = (root_ / "old.json").string();
+  std::ofstream(old_file) << old.dump(1);
+  const auto legacy = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--pilot", "genome:" + old_file, "--duration", "1"});
+  EXPECT_EQ(legacy.exit_code, 0) << legacy.err;
+  EXPECT_NE(legacy.err.find("carries no profile"), std::string::npos) << legacy.err;
+}
+
 // common random numbers and held-out validation keep what the plain run guarantees: the thread
 // count changes nothing, a killed run resumes to the same end, and validation seeds are recorded
 TEST_F(TrainTest, RobustRunsAreDeterministicAndResume) {

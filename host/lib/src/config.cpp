@@ -158,8 +158,8 @@ void Config::mergeIniText(std::string_view text, const std::string& source_name)
 }
 
 Config Config::load(const std::vector<std::string>& files,
-                    const std::vector<std::string>& overrides) {
-  Config c;
+                    const std::vector<std::string>& overrides, Config base) {
+  Config c = std::move(base);
   for (const auto& f : files) {
     // a directory opens as a stream that reads nothing: it would pass as an empty file
     if (std::filesystem::is_directory(f))

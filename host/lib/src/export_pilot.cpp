@@ -138,6 +138,8 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
   writeFileAtomically((fs::path(dir) / header_name).string(), code.header);
   writeFileAtomically((fs::path(dir) / source_name).string(), code.source);
   PilotFile recorded = pilot;
+  // the flight this export was made and checked for (the glue's target and start come from it)
+  recorded.profile = profileOf(config);
   recorded.sources_sha256 = {{header_name, fwexport::sha256Hex(code.header)},
                              {source_name, fwexport::sha256Hex(code.source)}};
   writePilotFile((fs::path(dir) / "pilot.json").string(), recorded);

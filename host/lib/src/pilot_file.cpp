@@ -71,6 +71,7 @@ void writePilotFile(const std::string& path, const PilotFile& p) {
                        {"fitness", p.validation.fitness}};
   }
   if (!p.sources_sha256.empty()) j["sources_sha256"] = p.sources_sha256;
+  if (!p.profile.empty()) j["profile"] = p.profile;
   writeFileAtomically(path, j.dump(1) + "\n");
 }
 
@@ -142,6 +143,12 @@ PilotFile readPilotFile(const std::string& path) {
         }
         p.sources_sha256[name] = hex;
       }
+    }
+    if (j.contains("profile")) {
+      for (const auto& [key, value] : j.at("profile").items()) {
+        p.profile.emplace(key, value.get<std::string>());
+      }
+      if (const auto why = profileProblem(p.profile); !why.empty()) fail("profile: " + why);
     }
   } catch (const nlohmann::json::exception& e) {
     fail(std::string("bad or missing field (") + e.what() + ")");

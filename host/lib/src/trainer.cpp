@@ -283,21 +283,26 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     const auto& best_score = validated.score;
     r.stats = st;
     r.evaluations = evaluations;
+    // the champion file carries the flight it was bred for, so that it flies alone
+    const auto crown = [&](const neat::Genome& best, const ValidationScore& score) {
+      champion.present = true;
+      champion.pilot = {best,
+                        setup.io,
+                        number,
+                        trainingEpisodeSeed(setup.seed, gen, 0),
+                        score,
+                        {},
+                        profileOf(setup.config)};
+      writePilotFile(champion_path.string(), champion.pilot);
+    };
     if (best_validated) {
       const auto& best = genomes[*best_validated];
       if (!champion.present || best_score.better(champion.pilot.validation)) {
-        champion.present = true;
-        champion.pilot = {best,       setup.io, number, trainingEpisodeSeed(setup.seed, gen, 0),
-                          best_score, {}};
-        writePilotFile(champion_path.string(), champion.pilot);
+        crown(best, best_score);
       }
     } else {
       const auto& best = genomes[r.stats.best_index];
-      if (!champion.present || best.fitness > champion.pilot.genome.fitness) {
-        champion.present = true;
-        champion.pilot = {best, setup.io, number, trainingEpisodeSeed(setup.seed, gen, 0), {}, {}};
-        writePilotFile(champion_path.string(), champion.pilot);
-      }
+      if (!champion.present || best.fitness > champion.pilot.genome.fitness) crown(best, {});
     }
     r.champion_fitness = champion.pilot.genome.fitness;
     r.champion_validation = champion.pilot.validation;

@@ -36,9 +36,10 @@ class Config {
  public:
   /// Defaults only.
   Config();
-  /// Throws ConfigError naming the file and line (or the --set argument) at fault.
+  /// `base` (the defaults unless given), then `files` in order, then `overrides`. Throws
+  /// ConfigError naming the file and line (or the --set argument) at fault.
   static Config load(const std::vector<std::string>& files,
-                     const std::vector<std::string>& overrides);
+                     const std::vector<std::string>& overrides, Config base = Config());
 
   int getInt(std::string_view key) const;
   double getDouble(std::string_view key) const;

@@ -1,5 +1,6 @@
 // champion.json: an evolved genome with everything needed to fly it again or export it: the
-// pilot's input scaling and stick mapping, the activation, and where it came from.
+// pilot's input scaling and stick mapping, the activation, where it came from, and the profile
+// of the flight it was trained for.
 #pragma once
 
 #include <cstdint>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "neatpilot/host/genome_pilot.hpp"
+#include "neatpilot/host/pilot_profile.hpp"
 #include "neatpilot/neat/genome.hpp"
 
 namespace host {
@@ -30,6 +32,8 @@ struct PilotFile {
   /// Only in an exported directory's pilot.json: file name -> SHA-256 (hex) of the generated
   /// sources as export wrote them.
   std::map<std::string, std::string> sources_sha256;
+  /// The flight it was trained for; empty in a file written before profiles were recorded.
+  PilotProfile profile;
 };
 
 /// Written atomically (a temporary file renamed over the old one).
