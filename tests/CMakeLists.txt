@@ -86,7 +86,7 @@ if(NEATPILOT_TESTS)
   # checkouts: a build from scratch takes minutes); both SITLs listen on TCP 5760/5761, so
   # their tests never run at the same time
   add_executable(test_sitl host/betaflight_sitl_test.cpp host/inav_sitl_test.cpp
-                           host/firmware_build_test.cpp)
+                           host/managed_sitl_test.cpp host/firmware_build_test.cpp)
   target_link_libraries(test_sitl PRIVATE np_test_support np_fwexport GTest::gtest_main
                                           np_warnings)
   target_compile_definitions(test_sitl PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"

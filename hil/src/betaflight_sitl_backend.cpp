@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 #include <vector>
@@ -188,10 +189,15 @@ void BetaflightSitlBackend::start() {
       client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
       variant = client_->get<msp::FcVariant>();
       break;
-    } catch (const msp::TransportError&) {
+    } catch (const msp::TransportError& e) {
       client_.reset();
       msp_link_.reset();
-      if (attempt == 5) throw;
+      if (attempt == 5) {
+        throw msp::TransportError(
+            e.kind(), std::string(e.what()) +
+                          "; is Betaflight SITL running? neatpilot starts one itself with "
+                          "--sitl-binary PATH (or NEATPILOT_BETAFLIGHT_SITL=PATH)");
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
   }
@@ -217,6 +223,7 @@ void BetaflightSitlBackend::start() {
   FcSensors rest;
   rest.imu.specific_force_mps2 = {0, 0, sim::kStandardGravity};
   std::uint32_t flags = ~0u;
+  std::uint8_t flag_count = 0;
   int tick = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     if (options_.client.stop) msp::throwIfStopped(options_.client.stop, msp_link_->describe());
@@ -232,15 +239,21 @@ void BetaflightSitlBackend::start() {
     std::this_thread::sleep_for(std::chrono::milliseconds(tick < 3 ? 25 : 15));
     if (++tick % 10 == 0) {
       const auto s = client_->get<msp::Status>();
+      flag_count = s.arming_disable_flag_count;
       flags =
           s.arming_disable_flags & ~(1u << (s.arming_disable_flag_count - 1));  // ARM_SWITCH aside
       if (flags == 0 && tick > 65) break;
     }
   }
   if (flags != 0) {
+    std::string names;
+    for (const auto& n : msp::betaflightArmingDisableNames(flags, flag_count))
+      names += (names.empty() ? "" : " ") + n;
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%x", flags);
     throw FcNotReady("Betaflight SITL still blocks arming after " +
-                     std::to_string(options_.ready_timeout_s) + " s (flags 0x" +
-                     std::to_string(flags) + "); see fc-info --fc betaflight-sitl");
+                     std::to_string(options_.ready_timeout_s) + " s: " + names + " (" + hex +
+                     "); see fc-info --fc betaflight-sitl");
   }
   started_ = true;
   // the flight's 500 ms without a motor packet count from here, not from before set-up

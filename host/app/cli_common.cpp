@@ -22,6 +22,18 @@ void addCommonOptions(po::options_description& desc, CommonOptions& c) {
                                                 "print a machine-readable summary");
 }
 
+void addSitlOption(po::options_description& desc, CommonOptions& c) {
+  desc.add_options()("sitl-binary", po::value(&c.sitl_binary),
+                     "a Betaflight or INAV SITL binary: --fc betaflight-sitl / inav-sitl then "
+                     "starts it in a fresh directory and stops it at the end (sitl.binary)");
+}
+
+std::vector<std::string> overridesOf(const CommonOptions& c) {
+  auto out = c.overrides;
+  if (!c.sitl_binary.empty()) out.push_back("sitl.binary=" + c.sitl_binary);
+  return out;
+}
+
 po::variables_map parse(int argc, char** argv, const po::options_description& desc,
                         const po::positional_options_description* positional) {
   po::variables_map vm;
@@ -73,7 +85,7 @@ void setUpLogging(const CommonOptions& c) {
 
 host::Config setUp(const CommonOptions& c) {
   setUpLogging(c);
-  return host::Config::load(c.config_files, c.overrides);
+  return host::Config::load(c.config_files, overridesOf(c));
 }
 
 void printHelp(const char* usage, const po::options_description& desc) {

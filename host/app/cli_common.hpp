@@ -18,10 +18,16 @@ struct CommonOptions {
   std::string log_level = "info";
   bool json = false;
   bool help = false;
+  std::string sitl_binary;  // --sitl-binary: the sitl.binary setting
 };
 
 /// Adds --help, --config, --set, --log-level and --json.
 void addCommonOptions(po::options_description& desc, CommonOptions& common);
+
+/// Adds --sitl-binary (for the subcommands that fly or query an FC).
+void addSitlOption(po::options_description& desc, CommonOptions& common);
+/// --set's overrides with --sitl-binary's setting last.
+std::vector<std::string> overridesOf(const CommonOptions& common);
 
 /// Parses argv of one subcommand; throws host::UsageError with boost's reason.
 po::variables_map parse(int argc, char** argv, const po::options_description& desc,

@@ -130,6 +130,7 @@ int runEvaluate(int argc, char** argv) {
   ProfileOptions profile;
   po::options_description desc("evaluate options");
   addCommonOptions(desc, common);
+  addSitlOption(desc, common);
   addProfileOptions(desc, profile);
   desc.add_options()(
       "pilot", po::value(&pilot_name),

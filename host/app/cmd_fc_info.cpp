@@ -6,6 +6,7 @@
 #include "interrupt.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/fc_info.hpp"
+#include "neatpilot/host/managed_sitl.hpp"
 
 namespace cli {
 
@@ -14,7 +15,9 @@ int runFcInfo(int argc, char** argv) {
   std::string fc;
   po::options_description desc("fc-info options");
   addCommonOptions(desc, common);
-  desc.add_options()("fc", po::value(&fc), "serial:PATH, tcp:HOST:PORT or betaflight-sitl[:HOST]");
+  addSitlOption(desc, common);
+  desc.add_options()("fc", po::value(&fc),
+                     "serial:PATH, tcp:HOST:PORT, betaflight-sitl[:HOST] or inav-sitl[:HOST]");
   parse(argc, argv, desc);
   if (common.help) {
     printHelp(
@@ -28,6 +31,10 @@ int runFcInfo(int argc, char** argv) {
     throw host::UsageError(
         "--fc is required, e.g. --fc serial:/dev/ttyACM0 or --fc tcp:127.0.0.1:5761");
   const auto address = host::parseFcAddress(fc);
+  std::unique_ptr<host::ManagedSitl> sitl;
+  if (const auto managed = host::managedSitlFor(address, config, &interruptFlag())) {
+    sitl = std::make_unique<host::ManagedSitl>(*managed);
+  }
   auto transport = host::openMspTransport(address, config);
   msp::Client client(*transport, host::clientOptionsFrom(config, &interruptFlag()));
   host::FcInfo info;

@@ -84,6 +84,7 @@ int runFly(int argc, char** argv) {
   ProfileOptions profile;
   po::options_description desc("fly options");
   addCommonOptions(desc, common);
+  addSitlOption(desc, common);
   addProfileOptions(desc, profile);
   desc.add_options()("fc", po::value(&fc)->default_value("loopback"),
                      "loopback, serial:PATH or tcp:HOST:PORT (INAV HITL), betaflight-sitl[:HOST]")(
@@ -203,6 +204,10 @@ int runFly(int argc, char** argv) {
     if (telemetry)
       std::cout << "telemetry  " << telemetry_path << " (" << telemetry->rows() << " rows)\n";
   }
+  const bool failed = result.end == hil::SessionEnd::LinkLost ||
+                      result.end == hil::SessionEnd::NotArmed ||
+                      result.end == hil::SessionEnd::FcDisarmed;
+  if (failed && conn->sitl) conn->sitl->keepLog();
   if (result.end == hil::SessionEnd::LinkLost) {
     std::cerr << "neatpilot fly: " << result.reason << (telemetry ? " (telemetry kept)" : "")
               << "\n";

@@ -39,6 +39,7 @@ int runTrain(int argc, char** argv) {
   report::ReportSources report_sources;
   po::options_description desc("train options");
   addCommonOptions(desc, common);
+  addSitlOption(desc, common);
   addReportOptions(desc, report_sources);
   desc.add_options()("out", po::value(&out), "run directory to create")(
       "resume", po::value(&resume), "continue the run in this directory from its checkpoint")(

@@ -42,9 +42,9 @@ host::Config setUpForPilot(const CommonOptions& common, const ProfileOptions& op
         "{} carries no profile (written before pilot files recorded one): it flies the "
         "configuration given here; give its run's config.ini with --config",
         file);
-    return host::Config::load(common.config_files, common.overrides);
+    return host::Config::load(common.config_files, overridesOf(common));
   }
-  auto pc = host::configForPilot(pilot.profile, common.config_files, common.overrides);
+  auto pc = host::configForPilot(pilot.profile, common.config_files, overridesOf(common));
   std::string listed;
   for (const auto& o : pc.overrides) {
     spdlog::warn("overrides the pilot's profile: {}: {} -> {}", o.key, o.pilot_value,

@@ -19,6 +19,9 @@ class BetaflightSitl : public ::testing::Test {
     if (!bin || !*bin)
       GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL to run";
     ASSERT_TRUE(std::filesystem::exists(bin)) << bin;
+    // this fixture starts the SITL itself: neatpilot must not start another
+    bin_ = bin;
+    ::unsetenv("NEATPILOT_BETAFLIGHT_SITL");
     // a fresh directory: SITL keeps its eeprom.bin in the working directory
     dir_ =
         std::filesystem::temp_directory_path() / ("neatpilot_sitl_" + std::to_string(::getpid()));
@@ -26,7 +29,7 @@ class BetaflightSitl : public ::testing::Test {
     std::filesystem::create_directories(dir_);
     ASSERT_FALSE(nptest::waitForTcpPort(5761, 0.1)) << "something already listens on 5761";
     sitl_ = std::make_unique<nptest::BackgroundProcess>(
-        std::vector<std::string>{bin}, dir_.string(), (dir_ / "sitl.log").string());
+        std::vector<std::string>{bin_}, dir_.string(), (dir_ / "sitl.log").string());
     ASSERT_TRUE(nptest::waitForTcpPort(5761, 15)) << "SITL did not open its MSP port";
   }
   void TearDown() override {
@@ -34,6 +37,7 @@ class BetaflightSitl : public ::testing::Test {
     if (!dir_.empty()) std::filesystem::remove_all(dir_);
   }
 
+  std::string bin_;
   std::filesystem::path dir_;
   std::unique_ptr<nptest::BackgroundProcess> sitl_;
 };

@@ -27,6 +27,8 @@ class InavSitl : public ::testing::Test {
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     bin_ = bin;
+    // this fixture starts the SITL itself: neatpilot must not start another
+    ::unsetenv("NEATPILOT_INAV_SITL");
     startSitl();
   }
   // a SITL fresh from boot, on the eeprom in dir_

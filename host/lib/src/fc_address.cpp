@@ -107,15 +107,24 @@ std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const
     case FcAddress::Kind::Serial:
       return std::make_unique<msp::SerialTransport>(address.path, config.getInt("serial.baud"));
     case FcAddress::Kind::Tcp:
+      return std::make_unique<msp::TcpTransport>(address.host, address.port);
     case FcAddress::Kind::BetaflightSitl:
     case FcAddress::Kind::InavSitl:
-      return std::make_unique<msp::TcpTransport>(address.host, address.port);
+      try {
+        return std::make_unique<msp::TcpTransport>(address.host, address.port);
+      } catch (const msp::TransportError& e) {
+        const bool bf = address.kind == FcAddress::Kind::BetaflightSitl;
+        throw msp::TransportError(
+            e.kind(), std::string(e.what()) + "; neatpilot starts the SITL itself " +
+                          "with --sitl-binary PATH (or " +
+                          (bf ? "NEATPILOT_BETAFLIGHT_SITL" : "NEATPILOT_INAV_SITL") + "=PATH)");
+      }
     case FcAddress::Kind::Loopback:
       break;
   }
   throw UsageError(
       "--fc loopback is the in-process virtual FC and has no MSP port to open; "
-      "give serial:PATH, tcp:HOST:PORT or betaflight-sitl");
+      "give serial:PATH, tcp:HOST:PORT, betaflight-sitl or inav-sitl");
 }
 
 }  // namespace host

@@ -10,6 +10,9 @@ namespace host {
 std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config, bool provision,
                                      const std::atomic<bool>* stop) {
   auto c = std::make_unique<FcConnection>();
+  if (const auto managed = managedSitlFor(address, config, stop)) {
+    c->sitl = std::make_unique<ManagedSitl>(*managed);
+  }
   hil::InavHitlOptions o;
   o.provision = provision;
   o.client = clientOptionsFrom(config, stop);

@@ -15,7 +15,8 @@ using clock_type = std::chrono::steady_clock;
 
 // after a reboot the SITL closes its sockets and opens them again
 std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config& config,
-                                          double timeout_s, const std::atomic<bool>* stop) {
+                                          double timeout_s, const std::atomic<bool>* stop,
+                                          const char* after) {
   const auto deadline = clock_type::now() + std::chrono::duration<double>(timeout_s);
   std::string last;
   while (clock_type::now() < deadline) {
@@ -33,8 +34,11 @@ std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  throw msp::TransportError(msp::TransportErrorKind::Disconnected,
-                            address.text + ": no answer after the reboot (" + last + ")");
+  throw msp::TransportError(
+      msp::TransportErrorKind::Disconnected,
+      address.text + ": no answer " + after + " (" + last +
+          "); is INAV SITL running? neatpilot starts one itself with --sitl-binary PATH (or "
+          "NEATPILOT_INAV_SITL=PATH)");
 }
 
 }  // namespace
@@ -51,7 +55,7 @@ hil::InavTune inavTuneFrom(const Config& config) {
 std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config,
                                          const std::atomic<bool>* stop) {
   // a SITL just started listens before it answers: give it the time a reboot gets
-  auto transport = reconnect(address, config, 10.0, stop);
+  auto transport = reconnect(address, config, 10.0, stop, "within 10 s");
   auto tune = inavTuneFrom(config);
   // SITL has no GPS port: only the MSP provider keeps the feature HITL's fix needs
   tune.gps_provider_msp = tune.gps;
@@ -71,7 +75,7 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config&
   }
   transport.reset();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  auto again = reconnect(address, config, 20.0, stop);
+  auto again = reconnect(address, config, 20.0, stop, "after the reboot");
   msp::Client client(*again, clientOptionsFrom(config, stop));
   const auto after = hil::readInavSetup(client).missing();
   if (!after.empty()) {

@@ -305,9 +305,16 @@ constexpr std::array kSettings{
     SettingSpec{"sim.dt_s", T::Double, "0.001", 1e-5, 0.01, "s", "physics step"},
     SettingSpec{"sim.ground_friction", T::Double, "0.8", 0, 5, "",
                 "Coulomb friction of the ground contact"},
+    SettingSpec{"sitl.binary", T::String, "", 0, 0, "",
+                "a Betaflight or INAV SITL binary that --fc betaflight-sitl / inav-sitl starts in "
+                "a fresh directory and stops at the end (empty: NEATPILOT_BETAFLIGHT_SITL or "
+                "NEATPILOT_INAV_SITL, else fly a SITL you started)"},
     SettingSpec{"sitl.inav_period_ms", T::Double, "2", 1, 100, "ms",
                 "INAV SITL (--fc inav-sitl) exchange period: 2 ms = 500 Hz; INAV's rate loop runs "
                 "on the HITL gyro as it arrives, and at 100 Hz an x500 wobbles by 10 degrees"},
+    SettingSpec{"sitl.keep_eeprom", T::Bool, "false", 0, 0, "",
+                "a started SITL keeps its eeprom between runs (under ~/.local/state/neatpilot) "
+                "instead of a fresh one each time"},
     SettingSpec{"sitl.speed", T::Double, "1", 0.1, 50, "x real time",
                 "Betaflight SITL: its clock follows our timestamps, so it can fly faster than real "
                 "time when both processes keep up (see fly's x_realtime)"},

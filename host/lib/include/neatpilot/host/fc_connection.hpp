@@ -11,11 +11,14 @@
 #include "neatpilot/hil/loopback_backend.hpp"
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/managed_sitl.hpp"
 
 namespace host {
 
 /// Everything one backend needs, owned together.
 struct FcConnection {
+  // first, so that it outlives the links to it: the SITL neatpilot started (sitl.binary)
+  std::unique_ptr<ManagedSitl> sitl;
   std::unique_ptr<msp::Transport> transport;  // INAV over serial or TCP
   std::unique_ptr<hil::FcBackend> backend;
   hil::LoopbackBackend* loopback = nullptr;  // `backend` when it is the in-process loopback

@@ -1,0 +1,157 @@
+// SITL firmware that neatpilot starts and stops itself (--sitl-binary): each backend flies from
+// nothing running and leaves no firmware process behind, also when interrupted at any moment.
+// The flights run when NEATPILOT_BETAFLIGHT_SITL / NEATPILOT_INAV_SITL name the binaries; the
+// refusals (a missing binary, a busy port, a binary that dies) run everywhere.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "run_process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+// processes whose executable is `binary`
+int processesOf(const std::string& binary) {
+  int n = 0;
+  const auto wanted = fs::weakly_canonical(binary);
+  std::error_code ec;
+  for (const auto& p : fs::directory_iterator("/proc", ec)) {
+    std::error_code link_ec;
+    const auto exe = fs::read_symlink(p.path() / "exe", link_ec);
+    if (!link_ec && exe == wanted) ++n;
+  }
+  return n;
+}
+
+// waits up to 5 s for the count to fall to 0 (a killed neatpilot's child dies by its signal)
+int processesLeft(const std::string& binary) {
+  for (int i = 0; i < 50 && processesOf(binary) > 0; ++i) std::this_thread::sleep_for(100ms);
+  return processesOf(binary);
+}
+
+int sitlDirectories() {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path())) {
+    const auto name = e.path().filename().string();
+    if (name.rfind("neatpilot-sitl-" + std::to_string(::getpid()), 0) == 0) ++n;
+  }
+  return n;
+}
+
+std::string binaryFrom(const char* variable) {
+  const char* bin = std::getenv(variable);
+  return bin ? bin : "";
+}
+
+// a flight from nothing running, then the same cut by each signal at three moments (starting,
+// setting up, flying): every one leaves no firmware process behind
+void flyAndInterrupt(const std::string& binary, const std::vector<std::string>& fly) {
+  ASSERT_EQ(processesOf(binary), 0) << "a SITL of this binary already runs";
+  auto argv = fly;
+  argv.insert(argv.end(), {"--sitl-binary", binary, "--json", "--log-level", "warn"});
+  const auto r = nptest::runProcess(argv, 240);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(processesLeft(binary), 0);
+  for (const auto& [sig, after] :
+       {std::pair{SIGINT, 0.05}, std::pair{SIGINT, 1.5}, std::pair{SIGTERM, 4.0},
+        std::pair{SIGHUP, 8.0}, std::pair{SIGKILL, 3.0}}) {
+    nptest::BackgroundProcess p(argv, fs::current_path().string(),
+                                (fs::temp_directory_path() / "neatpilot_managed.log").string());
+    std::this_thread::sleep_for(std::chrono::duration<double>(after));
+    p.signal(sig);
+    const int code = p.waitExit(30);
+    if (sig != SIGKILL) {
+      EXPECT_TRUE(code == 130 || code == 0) << sig << " after " << after << ": " << code;
+    }
+    EXPECT_EQ(processesLeft(binary), 0) << "signal " << sig << " after " << after << " s";
+  }
+}
+
+TEST(ManagedSitl, BetaflightFliesFromNothingAndLeavesNothing) {
+  const auto bin = binaryFrom("NEATPILOT_BETAFLIGHT_SITL");
+  if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL";
+  ::unsetenv("NEATPILOT_BETAFLIGHT_SITL");
+  flyAndInterrupt(bin, {NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--duration", "10"});
+}
+
+TEST(ManagedSitl, InavProvisionsAndEvaluatesFromNothingAndLeavesNothing) {
+  const auto bin = binaryFrom("NEATPILOT_INAV_SITL");
+  if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_INAV_SITL=/path/to/SITL.elf";
+  ::unsetenv("NEATPILOT_INAV_SITL");
+  flyAndInterrupt(bin, {NEATPILOT_EXE, "evaluate", "--fc", "inav-sitl", "--pilot", "baseline",
+                        "--episodes", "5", "--props-off", "--provision", "--no-reference", "--set",
+                        "scenario.duration_s=10"});
+}
+
+class ManagedSitlRefusals : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ::unsetenv("NEATPILOT_BETAFLIGHT_SITL");
+    ::unsetenv("NEATPILOT_INAV_SITL");
+  }
+};
+
+TEST_F(ManagedSitlRefusals, AMissingBinaryIsBadInput) {
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--sitl-binary",
+                                     "/nonexistent/SITL.elf", "--props-off"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not an executable file"), std::string::npos) << r.err;
+}
+
+TEST_F(ManagedSitlRefusals, ABusyPortIsRefusedWithItsHolder) {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(s, 0);
+  const int one = 1;
+  ::setsockopt(s, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(5760);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(s);
+    GTEST_SKIP() << "TCP 5760 is in use on this machine";
+  }
+  ASSERT_EQ(::listen(s, 1), 0);
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--sitl-binary", "/bin/true", "--props-off"});
+  ::close(s);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("5760"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pid " + std::to_string(::getpid())), std::string::npos) << r.err;
+}
+
+TEST_F(ManagedSitlRefusals, ABinaryThatEndsAtOnceIsNamedWithItsLog) {
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--sitl-binary", "/bin/false", "--props-off"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("ended (status 1) before it opened its ports"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sitl.log"), std::string::npos) << r.err;
+}
+
+TEST_F(ManagedSitlRefusals, ASitlThatIsNotRunningSaysHowToStartOne) {
+  if (!nptest::waitForTcpPort(5760, 0.05)) {
+    const auto r = nptest::runProcess({NEATPILOT_EXE, "fc-info", "--fc", "inav-sitl"}, 60);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("--sitl-binary"), std::string::npos) << r.err;
+  }
+  // a SITL elsewhere is the user's to start: sitl.binary with a host is refused
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl:10.0.0.2", "--sitl-binary", "/bin/true"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("on this host only"), std::string::npos) << r.err;
+  EXPECT_EQ(sitlDirectories(), 0);
+}
+
+}  // namespace
