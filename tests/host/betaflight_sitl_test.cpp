@@ -9,19 +9,18 @@
 #include <nlohmann/json.hpp>
 
 #include "run_process.hpp"
+#include "sitl_binary.hpp"
 
 namespace {
 
 class BetaflightSitl : public ::testing::Test {
  protected:
   void SetUp() override {
-    const char* bin = std::getenv("NEATPILOT_BETAFLIGHT_SITL");
-    if (!bin || !*bin)
-      GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL to run";
-    ASSERT_TRUE(std::filesystem::exists(bin)) << bin;
     // this fixture starts the SITL itself: neatpilot must not start another
-    bin_ = bin;
-    ::unsetenv("NEATPILOT_BETAFLIGHT_SITL");
+    bin_ = nptest::takeSitlBinary("NEATPILOT_BETAFLIGHT_SITL");
+    if (bin_.empty())
+      GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL to run";
+    ASSERT_TRUE(std::filesystem::exists(bin_)) << bin_;
     // a fresh directory: SITL keeps its eeprom.bin in the working directory
     dir_ =
         std::filesystem::temp_directory_path() / ("neatpilot_sitl_" + std::to_string(::getpid()));

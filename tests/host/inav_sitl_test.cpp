@@ -12,23 +12,22 @@
 
 #include "pty_tcp_bridge.hpp"
 #include "run_process.hpp"
+#include "sitl_binary.hpp"
 
 namespace {
 
 class InavSitl : public ::testing::Test {
  protected:
   void SetUp() override {
-    const char* bin = std::getenv("NEATPILOT_INAV_SITL");
-    if (!bin || !*bin) GTEST_SKIP() << "set NEATPILOT_INAV_SITL=/path/to/SITL.elf to run";
-    ASSERT_TRUE(std::filesystem::exists(bin)) << bin;
+    // this fixture starts the SITL itself: neatpilot must not start another
+    bin_ = nptest::takeSitlBinary("NEATPILOT_INAV_SITL");
+    if (bin_.empty()) GTEST_SKIP() << "set NEATPILOT_INAV_SITL=/path/to/SITL.elf to run";
+    ASSERT_TRUE(std::filesystem::exists(bin_)) << bin_;
     // a fresh directory: SITL keeps its eeprom.bin in the working directory
     dir_ = std::filesystem::temp_directory_path() /
            ("neatpilot_inav_sitl_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
-    bin_ = bin;
-    // this fixture starts the SITL itself: neatpilot must not start another
-    ::unsetenv("NEATPILOT_INAV_SITL");
     startSitl();
   }
   // a SITL fresh from boot, on the eeprom in dir_

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "run_process.hpp"
+#include "sitl_binary.hpp"
 
 namespace {
 
@@ -49,11 +50,6 @@ int sitlDirectories() {
   return n;
 }
 
-std::string binaryFrom(const char* variable) {
-  const char* bin = std::getenv(variable);
-  return bin ? bin : "";
-}
-
 // a flight from nothing running, then the same cut by each signal at three moments (starting,
 // setting up, flying): every one leaves no firmware process behind
 void flyAndInterrupt(const std::string& binary, const std::vector<std::string>& fly) {
@@ -80,16 +76,14 @@ void flyAndInterrupt(const std::string& binary, const std::vector<std::string>& 
 }
 
 TEST(ManagedSitl, BetaflightFliesFromNothingAndLeavesNothing) {
-  const auto bin = binaryFrom("NEATPILOT_BETAFLIGHT_SITL");
+  const auto bin = nptest::takeSitlBinary("NEATPILOT_BETAFLIGHT_SITL");
   if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL";
-  ::unsetenv("NEATPILOT_BETAFLIGHT_SITL");
   flyAndInterrupt(bin, {NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--duration", "10"});
 }
 
 TEST(ManagedSitl, InavProvisionsAndEvaluatesFromNothingAndLeavesNothing) {
-  const auto bin = binaryFrom("NEATPILOT_INAV_SITL");
+  const auto bin = nptest::takeSitlBinary("NEATPILOT_INAV_SITL");
   if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_INAV_SITL=/path/to/SITL.elf";
-  ::unsetenv("NEATPILOT_INAV_SITL");
   flyAndInterrupt(bin, {NEATPILOT_EXE, "evaluate", "--fc", "inav-sitl", "--pilot", "baseline",
                         "--episodes", "5", "--props-off", "--provision", "--no-reference", "--set",
                         "scenario.duration_s=10"});
@@ -97,10 +91,7 @@ TEST(ManagedSitl, InavProvisionsAndEvaluatesFromNothingAndLeavesNothing) {
 
 class ManagedSitlRefusals : public ::testing::Test {
  protected:
-  void SetUp() override {
-    ::unsetenv("NEATPILOT_BETAFLIGHT_SITL");
-    ::unsetenv("NEATPILOT_INAV_SITL");
-  }
+  void SetUp() override { (void)nptest::takeSitlBinary("NEATPILOT_INAV_SITL"); }
 };
 
 TEST_F(ManagedSitlRefusals, AMissingBinaryIsBadInput) {
