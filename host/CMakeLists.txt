@@ -68,6 +68,12 @@ add_executable(neatpilot
   app/cmd_report.cpp
   app/cmd_serve.cpp)
 target_link_libraries(neatpilot PRIVATE np_host_lib np_report np_fwexport Boost::program_options np_warnings)
+# what --version prints: the commit the build was configured at (empty outside a git checkout)
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE NEATPILOT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set_property(SOURCE app/main.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             NEATPILOT_VERSION="${PROJECT_VERSION}" NEATPILOT_COMMIT="${NEATPILOT_COMMIT}"
+             NEATPILOT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 if(NEATPILOT_MPI)
   target_link_libraries(neatpilot PRIVATE np_host_mpi)
   target_compile_definitions(neatpilot PRIVATE NEATPILOT_HAVE_MPI=1)

@@ -45,7 +45,7 @@ constexpr Subcommand kSubcommands[] = {
 
 void usage(std::ostream& out) {
   out << "usage: neatpilot <subcommand> [options]   (neatpilot <subcommand> --help for its "
-         "options)\n\n";
+         "options; neatpilot --version)\n\n";
   for (const auto& s : kSubcommands) {
     out << "  " << s.name << std::string(14 - s.name.size(), ' ') << s.summary << "\n";
   }
@@ -64,6 +64,13 @@ int main(int argc, char** argv) {
   const std::string_view name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     usage(std::cout);
+    return 0;
+  }
+  if (name == "--version" || name == "version") {
+    const std::string_view commit = NEATPILOT_COMMIT;
+    std::cout << "neatpilot " << NEATPILOT_VERSION << " (commit "
+              << (commit.empty() ? "unknown" : commit) << ", " << NEATPILOT_BUILD_TYPE
+              << " build)\n";
     return 0;
   }
   for (const auto& s : kSubcommands) {

@@ -324,3 +324,15 @@ TEST(Cli, FirmwareRefusesWhatItCannotBuildWithTheReason) {
   EXPECT_NE(r.err.find("not a git checkout"), std::string::npos) << r.err;
   std::filesystem::remove_all(dir);
 }
+
+namespace {
+
+TEST(Cli, VersionNamesTheReleaseTheCommitAndTheBuild) {
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "--version"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("neatpilot 0.", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("commit "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" build)"), std::string::npos) << r.out;
+}
+
+}  // namespace
