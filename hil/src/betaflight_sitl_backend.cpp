@@ -177,6 +177,11 @@ void BetaflightSitlBackend::start() {
       udpSocket(options_.motor_port, localAddressFacing(options_.host, options_.fdm_port));
   const auto now = std::chrono::steady_clock::now();
   stamps_.start(now, 1.0);
+  // set-up leaves SITL's clock rate as it is (every stamp steps past its estimate): a fresh SITL
+  // keeps 1, so its clock, and with it the boot grace time, runs at real time however late its
+  // threads read our packets on a loaded machine (a rate learnt from those gaps crawled: 30 s
+  // without the 5 s grace passing)
+  stamps_.setSpeed(now, 1.0);
   last_motor_packet_ = now;
   missed_motor_packets_ = 0;
   // SITL serves one MSP client per port and may handle the last connection's close after it
@@ -231,12 +236,7 @@ void BetaflightSitlBackend::start() {
     sendRc(std::span<const std::uint16_t>(rc_.data(), 8));
     FcOutput ignored;
     receiveMotors(ignored, 5);
-    // 15 ms apart with real-clock stamps: SITL's rate estimate settles at 1 (SitlStamps). Not
-    // at first: after a silence SITL times the second packet's gap from a stale instant (its
-    // first packet after 500 ms of silence does not record its arrival), and a rate worked out
-    // from that is near zero, which stretches SITL's delays without end; a step of 20 ms or
-    // more is left out of the estimate
-    std::this_thread::sleep_for(std::chrono::milliseconds(tick < 3 ? 25 : 15));
+    std::this_thread::sleep_for(std::chrono::milliseconds(15));
     if (++tick % 10 == 0) {
       const auto s = client_->get<msp::Status>();
       flag_count = s.arming_disable_flag_count;

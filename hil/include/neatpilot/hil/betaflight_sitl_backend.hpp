@@ -5,9 +5,9 @@
 //
 // SITL derives its clock rate from each packet alone (timestamp step over the real gap since the
 // previous packet), so packets stamped with simulated time but sent in a catch-up burst make its
-// clock leap. This backend stamps them with the real clock times `speed` (SitlStamps, which at
-// 1x stops SITL's estimate once set-up has left it at 1): SITL then runs at `speed` times real
-// time, evenly, and the session paces the physics to the same rate. When the host cannot keep
+// clock leap. This backend stamps them with the real clock times `speed` (SitlStamps, which in
+// set-up and at 1x keep SITL's estimate out, at a fresh SITL's 1): SITL then runs at `speed` times
+// real time, evenly, and the session paces the physics to the same rate. When the host cannot keep
 // up, SITL's clock still runs at `speed` and the flight's x_realtime falls short of it; fly
 // warns. Exchanges are strict ping-pong (the next fdm packet only after SITL answered the last)
 // because two packets that reach SITL back to back give a near-zero gap and a clock rate spike.

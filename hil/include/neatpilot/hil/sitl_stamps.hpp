@@ -5,11 +5,11 @@
 // clock rate in the hundreds, its firmware time leaps by seconds, and its receiver times out
 // (seen on an idle machine at 1x: a 5.6 s leap, then an RX failsafe).
 //
-// So the stamps work in two ways. While SITL must learn a rate (set-up, and any speed but 1x)
-// they follow the real clock times the speed, and the packet after one that SITL did not answer
-// in time steps 25 ms further, out of the estimate. At 1x, once set-up has left SITL's rate at
-// 1 (packets 15 ms apart with real-clock stamps), every packet steps 25 ms: SITL never updates
-// its rate again and its clock runs at real time whatever the gaps.
+// So the stamps work in two ways. While SITL must learn a rate (any speed but 1x) they follow
+// the real clock times the speed, and the packet after one that SITL did not answer in time
+// steps 25 ms further, out of the estimate. During set-up and at 1x every packet steps 25 ms:
+// SITL never updates its rate, which a fresh SITL starts at 1, and its clock runs at real time
+// whatever the gaps. A SITL flown at another speed keeps that rate: start it afresh for 1x.
 #pragma once
 
 #include <chrono>
