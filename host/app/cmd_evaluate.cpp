@@ -136,8 +136,7 @@ int runEvaluate(int argc, char** argv) {
       "pilot", po::value(&pilot_name),
       "baseline, genome:FILE (a champion.json of train), exported:DIR or firmware (the "
       "network built into the FC by neatpilot firmware build)")(
-      "fc", po::value(&fc)->default_value("loopback"),
-      "loopback, serial:PATH, tcp:HOST:PORT, betaflight-sitl[:HOST]")(
+      "fc", po::value(&fc)->default_value("loopback"), host::kFcForms)(
       "episodes", po::value(&episodes)->default_value(20), "episodes per row")(
       "first-seed", po::value(&first_seed)->default_value(101),
       "episode seeds are first-seed, first-seed + 1, ... (training never uses small seeds)")(

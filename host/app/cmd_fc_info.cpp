@@ -16,8 +16,7 @@ int runFcInfo(int argc, char** argv) {
   po::options_description desc("fc-info options");
   addCommonOptions(desc, common);
   addSitlOption(desc, common);
-  desc.add_options()("fc", po::value(&fc),
-                     "serial:PATH, tcp:HOST:PORT, betaflight-sitl[:HOST] or inav-sitl[:HOST]");
+  desc.add_options()("fc", po::value(&fc), host::kFcForms);
   parse(argc, argv, desc);
   if (common.help) {
     printHelp(

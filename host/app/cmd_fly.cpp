@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "interrupt.hpp"
 #include "neatpilot/host/episode.hpp"
+#include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/fc_connection.hpp"
 #include "neatpilot/host/sim_config.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
@@ -86,8 +87,7 @@ int runFly(int argc, char** argv) {
   addCommonOptions(desc, common);
   addSitlOption(desc, common);
   addProfileOptions(desc, profile);
-  desc.add_options()("fc", po::value(&fc)->default_value("loopback"),
-                     "loopback, serial:PATH or tcp:HOST:PORT (INAV HITL), betaflight-sitl[:HOST]")(
+  desc.add_options()("fc", po::value(&fc)->default_value("loopback"), host::kFcForms)(
       "pilot", po::value(&pilot_name)->default_value("baseline"),
       "baseline, genome:FILE (a champion.json of train), exported:DIR (neatpilot export) or "
       "firmware (the network built into the FC by neatpilot firmware build)")(

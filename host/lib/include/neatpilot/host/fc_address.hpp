@@ -28,6 +28,11 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The --fc forms, for help texts: one list for every subcommand.
+inline constexpr const char* kFcForms =
+    "loopback (the virtual FC in process), serial:PATH or tcp:HOST:PORT (INAV HITL, or neatpilot "
+    "vfc), betaflight-sitl[:HOST], inav-sitl[:HOST]";
+
 /// `loopback`, `serial:/dev/ttyACM0`, `tcp:HOST:PORT`, `betaflight-sitl[:HOST]`,
 /// `inav-sitl[:HOST]`.
 /// Throws UsageError saying which forms exist.
