@@ -50,16 +50,17 @@ int sitlDirectories() {
   return n;
 }
 
-// a flight from nothing running, then the same cut by each signal at three moments (starting,
-// setting up, flying): every one leaves no firmware process behind
-void flyAndInterrupt(const std::string& binary, const std::vector<std::string>& fly) {
-  ASSERT_EQ(processesOf(binary), 0) << "a SITL of this binary already runs";
+// a flight from nothing running, then the same cut by each signal at several moments
+// (starting, setting up, flying): every one leaves no firmware process behind. Returns the
+// uninterrupted run's JSON.
+nlohmann::json flyAndInterrupt(const std::string& binary, const std::vector<std::string>& fly) {
+  EXPECT_EQ(processesOf(binary), 0) << "a SITL of this binary already runs";
   auto argv = fly;
   argv.insert(argv.end(), {"--sitl-binary", binary, "--json", "--log-level", "warn"});
   const auto r = nptest::runProcess(argv, 240);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(processesLeft(binary), 0);
+  EXPECT_EQ(sitlDirectories(), 0) << "a finished flight keeps no working directory";
   for (const auto& [sig, after] :
        {std::pair{SIGINT, 0.05}, std::pair{SIGINT, 1.5}, std::pair{SIGTERM, 4.0},
         std::pair{SIGHUP, 8.0}, std::pair{SIGKILL, 3.0}}) {
@@ -73,20 +74,27 @@ void flyAndInterrupt(const std::string& binary, const std::vector<std::string>& 
     }
     EXPECT_EQ(processesLeft(binary), 0) << "signal " << sig << " after " << after << " s";
   }
+  return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json{};
 }
 
 TEST(ManagedSitl, BetaflightFliesFromNothingAndLeavesNothing) {
   const auto bin = nptest::takeSitlBinary("NEATPILOT_BETAFLIGHT_SITL");
   if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL";
-  flyAndInterrupt(bin, {NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--duration", "10"});
+  const auto j =
+      flyAndInterrupt(bin, {NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--duration", "10"});
+  EXPECT_EQ(j.value("end", ""), "completed");
+  EXPECT_TRUE(j.value("armed", false));
 }
 
 TEST(ManagedSitl, InavProvisionsAndEvaluatesFromNothingAndLeavesNothing) {
   const auto bin = nptest::takeSitlBinary("NEATPILOT_INAV_SITL");
   if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_INAV_SITL=/path/to/SITL.elf";
-  flyAndInterrupt(bin, {NEATPILOT_EXE, "evaluate", "--fc", "inav-sitl", "--pilot", "baseline",
-                        "--episodes", "5", "--props-off", "--provision", "--no-reference", "--set",
-                        "scenario.duration_s=10"});
+  const auto j = flyAndInterrupt(bin, {NEATPILOT_EXE, "evaluate", "--fc", "inav-sitl", "--pilot",
+                                       "baseline", "--episodes", "5", "--props-off", "--provision",
+                                       "--no-reference", "--set", "scenario.duration_s=10"});
+  ASSERT_TRUE(j.contains("rows"));
+  EXPECT_EQ(j["rows"][0]["flights"], 5);
+  EXPECT_EQ(j["rows"][0]["completed"], 5);
 }
 
 class ManagedSitlRefusals : public ::testing::Test {

@@ -17,8 +17,6 @@
 #include <sstream>
 #include <thread>
 
-#include "neatpilot/host/pilot_file.hpp"
-
 namespace host {
 namespace fs = std::filesystem;
 namespace {

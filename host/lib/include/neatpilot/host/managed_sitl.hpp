@@ -47,8 +47,6 @@ class ManagedSitl {
   ManagedSitl(const ManagedSitl&) = delete;
   ManagedSitl& operator=(const ManagedSitl&) = delete;
 
-  pid_t pid() const { return pid_; }
-  const std::string& logPath() const { return log_; }
   /// Keeps the working directory and its log after the process ends (a failed flight; an error
   /// that unwinds past it keeps them too, unless the user interrupted).
   void keepLog() { keep_ = true; }
