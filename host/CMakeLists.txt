@@ -31,6 +31,7 @@ add_library(np_host_lib
   lib/src/tasks/waypoint_task.cpp
   lib/src/pilot_file.cpp
   lib/src/pilot_profile.cpp
+  lib/src/closest_name.cpp
   lib/src/managed_sitl.cpp
   lib/src/trainer.cpp
   lib/src/run_directory.cpp

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "neatpilot/host/closest_name.hpp"
 #include "neatpilot/host/fc_address.hpp"
 
 namespace cli {
@@ -44,6 +45,13 @@ po::variables_map parse(int argc, char** argv, const po::options_description& de
     parser.positional(positional ? *positional : kNone);
     po::store(parser.run(), vm);
     po::notify(vm);
+  } catch (const po::unknown_option& e) {
+    // "did you mean": the nearest of this subcommand's own flags
+    std::vector<std::string> names;
+    for (const auto& o : desc.options()) names.push_back("--" + o->long_name());
+    const std::vector<std::string_view> views(names.begin(), names.end());
+    const auto near = host::closestName(e.get_option_name(), views);
+    throw host::UsageError(std::string(e.what()) + (near ? "; did you mean " + *near + "?" : ""));
   } catch (const po::error& e) {
     throw host::UsageError(e.what());
   }

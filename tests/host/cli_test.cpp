@@ -336,3 +336,31 @@ TEST(Cli, VersionNamesTheReleaseTheCommitAndTheBuild) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, AMistypedFlagNamesTheNearestOne) {
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--duraton", "1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("did you mean --duration?"), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, DumpConfigJsonGivesEveryKeyWithItsValueAndSpec) {
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "dump-config", "--json", "--set", "fc.angle_limit_deg=20"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& a = j.at("fc.angle_limit_deg");
+  EXPECT_EQ(a["value"], "20");
+  EXPECT_EQ(a["default"], "60");
+  EXPECT_EQ(a["type"], "number");
+  EXPECT_EQ(a["unit"], "deg");
+  EXPECT_EQ(j.at("task.kind")["type"], "string");
+  EXPECT_GT(j.size(), 150u);
+}
+
+}  // namespace

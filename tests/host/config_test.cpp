@@ -94,3 +94,25 @@ TEST(Config, DumpReproducesTheConfiguration) {
 }
 
 }  // namespace
+
+namespace {
+
+// a mistyped key names the one meant; one far from any key lists its section's keys
+TEST(Config, AMistypedKeyNamesTheNearestOne) {
+  try {
+    (void)host::Config::load({}, {"fc.angle_limt_deg=20"});
+    ADD_FAILURE() << "accepted";
+  } catch (const host::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'fc.angle_limit_deg'?"), std::string::npos)
+        << e.what();
+  }
+  try {
+    (void)host::Config::load({}, {"fc.zzzzzzzzzzzzzz=1"});
+    ADD_FAILURE() << "accepted";
+  } catch (const host::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).find("did you mean"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("known in [fc]"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

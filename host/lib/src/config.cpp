@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "neatpilot/host/closest_name.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
 #include "neatpilot/neat/activation.hpp"
@@ -116,6 +117,12 @@ Config::Config() {
 void Config::set(std::string_view key, std::string_view value, const std::string& where) {
   const SettingSpec* spec = findSpec(key);
   if (!spec) {
+    std::vector<std::string_view> keys;
+    for (const auto& s : settingsTable()) keys.push_back(s.key);
+    if (const auto near = closestName(key, keys)) {
+      throw ConfigError(where + ": unknown setting '" + std::string(key) + "'; did you mean '" +
+                        *near + "'?");
+    }
     const std::string section(key.substr(0, key.find('.')));
     const std::string known = knownKeysIn(section);
     throw ConfigError(where + ": unknown setting '" + std::string(key) + "'" +
