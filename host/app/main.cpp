@@ -1,17 +1,15 @@
 // neatpilot: one program, one subcommand per job (DESIGN.md, "Command line").
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <csignal>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string_view>
 
 #include "cli_common.hpp"
-#include "neatpilot/fwexport/firmware_tree.hpp"
-#include "neatpilot/fwexport/host_build.hpp"
-#include "neatpilot/hil/inav_hitl_backend.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/msp/client.hpp"
-#include "neatpilot/msp/transport.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 
 namespace {
@@ -75,6 +73,17 @@ int main(int argc, char** argv) {
   }
   for (const auto& s : kSubcommands) {
     if (s.name != name) continue;
+    // a --json run prints JSON on every ending, an error too, so that a script always reads one
+    const bool json = std::any_of(argv + 2, argv + argc,
+                                  [](const char* a) { return std::string_view(a) == "--json"; });
+    const auto fail = [&](const std::exception& e, int code) {
+      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      if (json) {
+        const nlohmann::json j{{"end", "error"}, {"error", e.what()}, {"exit_code", code}};
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+      }
+      return code;
+    };
     // one-line reason on stderr; 2 = the input was wrong, 1 = the world was (FC, port, I/O)
     try {
       const int status = s.run(argc - 1, argv + 1);
@@ -86,32 +95,16 @@ int main(int argc, char** argv) {
       }
       return status;
     } catch (const host::UsageError& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 2;
+      return fail(e, 2);
     } catch (const host::ConfigError& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 2;
-    } catch (const fwexport::TreeError& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 1;
-    } catch (const fwexport::BuildError& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 1;
+      return fail(e, 2);
     } catch (const neat::FormatError& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 2;
-    } catch (const msp::TransportError& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 1;
-    } catch (const hil::FcNotReady& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 1;
+      return fail(e, 2);
     } catch (const msp::ClientError& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return e.kind() == msp::ClientError::Kind::Interrupted ? 130 : 1;
+      return fail(e, e.kind() == msp::ClientError::Kind::Interrupted ? 130 : 1);
     } catch (const std::exception& e) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
-      return 1;
+      // the FC, the port, the firmware tree or its build, the disk: the world failed
+      return fail(e, 1);
     }
   }
   std::cerr << "neatpilot: unknown subcommand '" << name << "'\n";

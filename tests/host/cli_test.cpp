@@ -364,3 +364,21 @@ TEST(Cli, DumpConfigJsonGivesEveryKeyWithItsValueAndSpec) {
 }
 
 }  // namespace
+
+namespace {
+
+// a script that asks for JSON gets JSON on every ending: an error is one object with the exit code
+TEST(Cli, AJsonRunPrintsJsonWhenItFails) {
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:1", "--json", "--props-off"});
+  EXPECT_EQ(r.exit_code, 1);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["end"], "error");
+  EXPECT_EQ(j["exit_code"], 1);
+  EXPECT_NE(j["error"].get<std::string>().find("127.0.0.1:1"), std::string::npos) << r.out;
+  const auto bad = nptest::runProcess({NEATPILOT_EXE, "fly", "--set", "fc.nope=1", "--json"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(nlohmann::json::parse(bad.out)["exit_code"], 2);
+}
+
+}  // namespace
