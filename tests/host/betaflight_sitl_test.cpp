@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -33,6 +34,14 @@ class BetaflightSitl : public ::testing::Test {
   }
   void TearDown() override {
     sitl_.reset();
+    // a failed test shows what SITL said of itself (its clock and arming flags, once a second)
+    if (HasFailure() && !dir_.empty()) {
+      std::ifstream log(dir_ / "sitl.log");
+      std::string line;
+      while (std::getline(log, line)) {
+        if (line.find("[SITL]") != std::string::npos) std::cerr << line << "\n";
+      }
+    }
     if (!dir_.empty()) std::filesystem::remove_all(dir_);
   }
 
