@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "neatpilot/host/run_directory.hpp"
+#include "neatpilot/host/trainer.hpp"
 #include "run_process.hpp"
 
 namespace {
@@ -55,6 +56,17 @@ class TrainTest : public ::testing::Test {
   fs::path root_;
   std::string config_;
 };
+
+// early generations end in crashes and take a fraction of the later ones: the time left follows
+// the latest generations, not the run's mean so far
+TEST(GenerationEta, FollowsTheLatestGenerations) {
+  host::GenerationEta eta;
+  EXPECT_EQ(eta.secondsLeft(10), 0);
+  for (const double s : {0.1, 0.1, 0.1, 0.1, 4.0, 5.0, 6.0}) eta.add(s);
+  EXPECT_DOUBLE_EQ(eta.secondsLeft(10), 50.0);
+  eta.add(3.0);
+  EXPECT_DOUBLE_EQ(eta.secondsLeft(2), (5.0 + 6.0 + 3.0) / 3 * 2);
+}
 
 TEST_F(TrainTest, OneAndTwoThreadsGiveByteIdenticalRuns) {
   const auto a = (root_ / "one").string(), b = (root_ / "two").string();

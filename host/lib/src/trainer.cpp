@@ -168,6 +168,14 @@ Config runConfig(const std::string& dir) {
   return Config::load({ini.string()}, {});
 }
 
+double GenerationEta::secondsLeft(int generations_left) const {
+  const std::size_t n = std::min(count_, recent_.size());
+  if (n == 0) return 0;
+  double sum = 0;
+  for (std::size_t k = 0; k < n; ++k) sum += recent_[k];
+  return sum / static_cast<double>(n) * generations_left;
+}
+
 TrainResult train(const Config& given, const TrainOptions& o) {
   const auto wall_start = clock_type::now();
   const fs::path dir(o.out_dir);
@@ -237,8 +245,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   TrainResult result;
   const int every = config.getInt("train.checkpoint_every");
   const auto validation_seeds = validationEpisodeSeeds(setup);
-  double wall_sum = 0;
-  int timed = 0;
+  GenerationEta eta;
   EpisodeEvaluator episodes(*farm, setup, o.stop);
   neat::EvolveCallbacks each;
   each.on_generation = [&](const neat::Population& population, const neat::GenerationStats& st) {
@@ -308,9 +315,8 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     r.champion_validation = champion.pilot.validation;
     r.validation_best = best_score;
     r.wall_s = std::chrono::duration<double>(clock_type::now() - episodes.started).count();
-    wall_sum += r.wall_s;
-    ++timed;
-    r.eta_s = wall_sum / timed * (total - gen - 1);
+    eta.add(r.wall_s);
+    r.eta_s = eta.secondsLeft(total - gen - 1);
     row.generation = number;
     row.best_fitness = st.best_fitness;
     row.mean_fitness = st.mean_fitness;

@@ -8,6 +8,7 @@
 // (the champion flown again at the end).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -36,6 +37,19 @@ struct GenerationReport {
   double wall_s = 0;                    // this generation
   double eta_s = 0;
   std::vector<ReflightRow> reflights;  // hybrid: the best genomes flown again on the bench
+};
+
+/// The time left from the latest generations' wall times: generations grow slower as pilots
+/// learn to survive whole episodes, so the mean over the whole run so far reads far too low
+/// early on, and the latest few predict the next ones better.
+class GenerationEta {
+ public:
+  void add(double wall_s) { recent_[count_++ % recent_.size()] = wall_s; }
+  double secondsLeft(int generations_left) const;
+
+ private:
+  std::array<double, 3> recent_{};
+  std::size_t count_ = 0;
 };
 
 struct TrainOptions {
