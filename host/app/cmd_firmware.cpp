@@ -168,6 +168,13 @@ int runFirmware(int argc, char** argv) {
     return 0;
   }
   printSizes(patched, unmodified ? &*unmodified : nullptr);
+  if (target == "SITL") {
+    // the image flies at once: neatpilot starts it, arms, and hands the sticks to the network
+    const bool inav = *firmware == fwexport::Firmware::Inav;
+    std::cout << "fly it     neatpilot fly --fc " << (inav ? "inav-sitl" : "betaflight-sitl")
+              << " --sitl-binary " << image << " --pilot firmware --profile "
+              << (fs::path(export_dir) / "pilot.json").string() << "\n";
+  }
   return 0;
 }
 
