@@ -55,8 +55,56 @@ void InavHitlBackend::checkSetup() {
   std::string done;
   for (const auto& c : changed) done += (done.empty() ? "" : ", ") + c;
   client_.request(msp::id::kReboot);
-  throw FcNotReady(transport_.describe() + ": set " + done +
-                   " and saved; the FC reboots to apply it: run again once it is back");
+  awaitReboot(done);
+  const auto after = readInavSetup(client_);
+  auto still = after.missing();
+  if (!after.matches(options_.tune)) still.push_back("the airframe's idle and angle limit");
+  if (!still.empty()) {
+    std::string lacking;
+    for (const auto& m : still) lacking += (lacking.empty() ? "" : ", ") + m;
+    throw FcNotReady(transport_.describe() + ": set " + done +
+                     " and saved, but after the reboot the FC still lacks " + lacking);
+  }
+  if (options_.notice) {
+    options_.notice(transport_.describe() + ": set " + done +
+                    " and saved; the FC rebooted with them");
+  }
+}
+
+void InavHitlBackend::awaitReboot(const std::string& done) {
+  const auto& c = options_.client;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.reboot_timeout_s);
+  // a board resets within milliseconds of its reply and a USB port takes a second or two to
+  // come back; the first wait lets the old port go before it is opened again
+  auto closed_for = std::chrono::milliseconds(1000);
+  std::string last;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (c.stop) msp::throwIfStopped(c.stop, transport_.describe());
+    try {
+      if (!transport_.reopen(closed_for)) {
+        throw FcNotReady(transport_.describe() + ": set " + done +
+                         " and saved; the FC reboots to apply it: run again once it is back");
+      }
+      // a client of its own, so that the flight's link counts no time-out of the wait
+      auto probing = c;
+      probing.timeout = std::chrono::milliseconds(500);
+      probing.retries = 1;
+      msp::Client probe(transport_, probing);
+      (void)probe.get<msp::FcVariant>();
+      return;
+    } catch (const msp::TransportError& e) {
+      last = e.what();
+    } catch (const msp::ClientError& e) {
+      if (e.kind() == msp::ClientError::Kind::Interrupted) throw;
+      last = e.what();
+    }
+    closed_for = std::chrono::milliseconds(250);
+  }
+  throw FcNotReady(transport_.describe() + ": set " + done + " and saved; the FC rebooted but " +
+                   "did not answer within " +
+                   std::to_string(std::lround(options_.reboot_timeout_s)) + " s (" + last +
+                   "): run again once it is back");
 }
 
 // HITL enabled before INAV's boot gyro calibration ends keeps it calibrating for ever

@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 namespace msp {
@@ -76,14 +77,18 @@ speed_t speedFor(int baud) {
 
 }  // namespace
 
-SerialTransport::SerialTransport(const std::string& path, int baud) : path_(path) {
-  const speed_t speed = speedFor(baud);
-  fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd_ < 0) throwOpenError(path, errno);
+SerialTransport::SerialTransport(const std::string& path, int baud) : path_(path), baud_(baud) {
+  open();
+}
+
+void SerialTransport::open() {
+  const speed_t speed = speedFor(baud_);
+  fd_ = ::open(path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) throwOpenError(path_, errno);
   auto fail = [&](int err) {
     ::close(fd_);
     fd_ = -1;
-    throwOpenError(path, err);
+    throwOpenError(path_, err);
   };
   if (!::isatty(fd_)) fail(ENOTTY);
   // an advisory lock and TIOCEXCL, so two programs never interleave bytes on one FC
@@ -104,9 +109,22 @@ SerialTransport::SerialTransport(const std::string& path, int baud) : path_(path
 }
 
 SerialTransport::~SerialTransport() {
+  close();
+}
+
+void SerialTransport::close() {
   if (fd_ < 0) return;
   ::ioctl(fd_, TIOCNXCL);  // the exclusive mode outlives this fd on a tty others keep open
   ::close(fd_);
+  fd_ = -1;
+}
+
+// closed at once, so that the kernel can give a re-enumerated board its old device name
+bool SerialTransport::reopen(std::chrono::milliseconds closed_for) {
+  close();
+  std::this_thread::sleep_for(closed_for);
+  open();
+  return true;
 }
 
 void SerialTransport::write(std::span<const std::uint8_t> bytes) {

@@ -11,6 +11,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <thread>
 
 namespace msp {
 namespace {
@@ -43,7 +44,17 @@ int pollMs(std::chrono::microseconds timeout) {
 
 TcpTransport::TcpTransport(const std::string& host, std::uint16_t port,
                            std::chrono::milliseconds connect_timeout)
-    : peer_(host + ":" + std::to_string(port)) {
+    : peer_(host + ":" + std::to_string(port)),
+      host_(host),
+      port_(port),
+      connect_timeout_(connect_timeout) {
+  connect();
+}
+
+void TcpTransport::connect() {
+  const std::string& host = host_;
+  const auto port = port_;
+  const auto connect_timeout = connect_timeout_;
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
@@ -107,6 +118,15 @@ TcpTransport::TcpTransport(int connected_fd, std::string peer)
 
 TcpTransport::~TcpTransport() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+bool TcpTransport::reopen(std::chrono::milliseconds closed_for) {
+  if (host_.empty()) return false;
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  std::this_thread::sleep_for(closed_for);
+  connect();
+  return true;
 }
 
 void TcpTransport::write(std::span<const std::uint8_t> bytes) {

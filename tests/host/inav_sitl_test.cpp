@@ -146,6 +146,25 @@ TEST_F(InavSitl, TheSerialPathArmsFliesAndLeavesHitl) {
   EXPECT_GT(bridge.bytesToPort(), 10000u);
 }
 
+// A board provisioned in one run: a fresh eeprom behind a serial device. --provision saves the
+// settings and reboots the FC; SITL re-executes itself, its port closes and comes back (the
+// bridge connects again, as a USB board enumerates again), and the same run waits for it and
+// flies. The settings were saved: after a power cycle the board flies without --provision.
+TEST_F(InavSitl, ProvisioningABoardBehindASerialPortFliesInOneRun) {
+  nptest::PtyTcpBridge bridge(5760);
+  const std::string fc = "serial:" + bridge.devicePath();
+  auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", fc, "--provision", "--duration", "10", "--json"}, 180);
+  auto j = flown(r);
+  EXPECT_GE(bridge.reconnects(), 1) << "the FC never rebooted";
+  EXPECT_NE(r.err.find("the FC rebooted with them"), std::string::npos) << r.err;
+  EXPECT_GT(j["link"]["exchanges"].get<int>(), 300);
+  sitl_.reset();
+  startSitl();
+  r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", fc, "--duration", "10", "--json"}, 120);
+  flown(r);
+}
+
 // INAV's own attitude (the HITL reply) and altitude (MSP_ALTITUDE) from our IMU and baro, against
 // the truth: in a hover, then in a dash to a target 5 m east and 2 m south that banks the quad
 // 16-21 degrees. A frame or sign slip in the sensor feed would read as twice the tilt.

@@ -103,6 +103,38 @@ TEST(Tcp, PeerClosingIsADisconnect) {
       msp::TransportError);
 }
 
+// an FC that rebooted: the same address, a new connection
+TEST(Tcp, ReopenConnectsToTheSameAddressAgain) {
+  auto server = nptest::ReplayServer::tcp();
+  const auto port = std::stoi(afterPrefix(server->address(), "tcp:127.0.0.1:"));
+  msp::TcpTransport t("127.0.0.1", static_cast<std::uint16_t>(port));
+  msp::Client client(t, {200ms, 0, msp::Version::V1});
+  EXPECT_EQ(client.get<msp::FcVariant>().code, "BTFL");
+  ASSERT_TRUE(t.reopen(0ms));
+  EXPECT_EQ(client.get<msp::FcVariant>().code, "BTFL");
+  server.reset();
+  EXPECT_THROW(t.reopen(0ms), msp::TransportError);
+}
+
+TEST(Tcp, AnAdoptedSocketCannotBeReopened) {
+  std::array<int, 2> fds{};
+  ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM, 0, fds.data()), 0);
+  msp::TcpTransport t(fds[0], "peer");
+  EXPECT_FALSE(t.reopen(0ms));
+  ::close(fds[1]);
+}
+
+TEST(Serial, ReopenOpensTheSamePortAgainAndLocksIt) {
+  auto server = nptest::ReplayServer::pty();
+  const auto path = afterPrefix(server->address(), "serial:");
+  msp::SerialTransport port(path);
+  msp::Client client(port, {200ms, 0, msp::Version::V1});
+  EXPECT_EQ(client.get<msp::FcVariant>().code, "BTFL");
+  ASSERT_TRUE(port.reopen(0ms));
+  EXPECT_EQ(client.get<msp::FcVariant>().code, "BTFL");
+  EXPECT_THROW(msp::SerialTransport second(path), msp::TransportError);
+}
+
 TEST(Serial, TalksToTheReplayedSitlOverAPty) {
   auto server = nptest::ReplayServer::pty();
   msp::SerialTransport port(afterPrefix(server->address(), "serial:"));

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "neatpilot/host/inav_sitl.hpp"
 #include "neatpilot/host/sim_config.hpp"
 
@@ -19,6 +21,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
   o.send_gps = config.getBool("hitl.gps");
   o.inav_acc_lpf_hz = config.getDouble("hitl.acc_lpf_hz");
   o.tune = inavTuneFrom(config);
+  o.notice = [](const std::string& text) { spdlog::info("{}", text); };
   switch (address.kind) {
     case FcAddress::Kind::Loopback: {
       auto loopback = std::make_unique<hil::LoopbackBackend>(fcConfigFrom(config), o);

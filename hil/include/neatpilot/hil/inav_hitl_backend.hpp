@@ -4,6 +4,7 @@
 // neatpilot's virtual FC (on a pty, over TCP, or in process in lockstep).
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "neatpilot/hil/biquad_lowpass.hpp"
@@ -26,12 +27,15 @@ struct InavHitlOptions {
   int motor_max_us = 2000;
   bool provision = false;  // set what HITL needs (inav_setup.hpp) over MSP instead of refusing
   double calibration_timeout_s = 15;  // how long to wait for INAV\'s boot calibration
+  double reboot_timeout_s = 30;       // how long a provisioned board may take to answer again
   bool send_gps = false;  // a GPS fix from truth in every frame (INAV's GPS modes, on-board pilots)
   // INAV skips its accelerometer low-pass (acc_lpf_hz, a 15 Hz biquad by default) for HITL data,
   // so its attitude estimate and its calibrations (which wait for the spread of those samples
   // to fall below 5 cm/s^2) would see raw sensor noise: real INAV gets it filtered here
   double inav_acc_lpf_hz = 15;
   InavTune tune;  // what --provision matches to the airframe
+  // told what provisioning set and saved to the FC's eeprom (the FC keeps it)
+  std::function<void(const std::string&)> notice;
 };
 
 class InavHitlBackend final : public FcBackend {
@@ -57,6 +61,8 @@ class InavHitlBackend final : public FcBackend {
 
  private:
   void checkSetup();
+  /// After MSP_REBOOT: opens the port again until the FC answers, within reboot_timeout_s.
+  void awaitReboot(const std::string& done);
   void waitForCalibration();
   void waitForSitlCalibration();
   void pollArming();

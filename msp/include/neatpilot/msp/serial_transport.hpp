@@ -29,10 +29,15 @@ class SerialTransport final : public Transport {
   void write(std::span<const std::uint8_t> bytes) override;
   std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override;
   std::string describe() const override { return "serial:" + path_; }
+  bool reopen(std::chrono::milliseconds closed_for) override;
 
  private:
+  void open();
+  void close();
+
   int fd_ = -1;
   std::string path_;
+  int baud_;
 };
 
 struct SerialPortInfo {

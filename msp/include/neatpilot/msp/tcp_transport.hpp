@@ -22,10 +22,17 @@ class TcpTransport final : public Transport {
   void write(std::span<const std::uint8_t> bytes) override;
   std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override;
   std::string describe() const override { return "tcp:" + peer_; }
+  /// Connects anew to the address it was given; false for an adopted socket.
+  bool reopen(std::chrono::milliseconds closed_for) override;
 
  private:
+  void connect();
+
   int fd_ = -1;
   std::string peer_;
+  std::string host_;  // empty for an adopted socket
+  std::uint16_t port_ = 0;
+  std::chrono::milliseconds connect_timeout_{0};
 };
 
 }  // namespace msp

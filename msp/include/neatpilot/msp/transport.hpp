@@ -39,6 +39,14 @@ class Transport {
   virtual std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) = 0;
   /// "serial:/dev/ttyACM0", "tcp:127.0.0.1:5761", "memory"
   virtual std::string describe() const = 0;
+  /// Closes the port, waits `closed_for` and opens the same address again, for an FC that
+  /// rebooted (a USB board drops its port and enumerates anew; a SITL closes its sockets).
+  /// Returns false, doing nothing, where the transport cannot be opened again; throws
+  /// TransportError as opening does, leaving the transport closed until the next reopen.
+  virtual bool reopen(std::chrono::milliseconds closed_for) {
+    (void)closed_for;
+    return false;
+  }
 };
 
 }  // namespace msp
