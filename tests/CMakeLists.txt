@@ -62,7 +62,7 @@ if(NEATPILOT_TESTS)
             host/fly_test.cpp host/hover_fitness_test.cpp host/genome_pilot_test.cpp
             host/train_test.cpp host/export_test.cpp host/robust_training_test.cpp
             host/evaluate_test.cpp host/tasks_test.cpp host/settings_binding_test.cpp
-            host/bench_train_test.cpp host/readme_quick_start_test.cpp
+            host/bench_train_test.cpp host/readme_quick_start_test.cpp host/docs_test.cpp
     LIBS np_host_lib np_msp_serial util)
   target_compile_definitions(test_host PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
                                                NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

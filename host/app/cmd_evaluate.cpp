@@ -54,7 +54,7 @@ nlohmann::json rowJson(const host::RobustnessRow& row) {
                         {"end", hil::sessionEndName(e.end)},
                         {"reason", e.reason},
                         {"completed", e.completed},
-                        {"hovered", e.hovered},
+                        {"succeeded", e.succeeded},
                         {"fitness", e.fitness},
                         {"mean_distance_m", e.mean_distance_m},
                         {"max_distance_m", e.max_distance_m},
@@ -69,7 +69,7 @@ nlohmann::json rowJson(const host::RobustnessRow& row) {
       {"variant", row.variant},
       {"flights", row.episodes.size()},
       {"completed", row.completed()},
-      {"hovered", row.hovered()},
+      {"succeeded", row.succeeded()},
       {"fc_disarmed", row.count(hil::SessionEnd::FcDisarmed)},
       {"not_armed", row.count(hil::SessionEnd::NotArmed)},
       {"link_lost", row.count(hil::SessionEnd::LinkLost)},
@@ -87,8 +87,8 @@ nlohmann::json rowJson(const host::RobustnessRow& row) {
 }
 
 void printTable(const nlohmann::json& rows, const std::string& success_rule) {
-  std::printf("%-34s %-26s %7s %9s %7s %7s %13s %13s %13s %6s %15s\n", "pilot", "variant",
-              "flights", "completed", "success", "disarms", "mean d p50/90", "max d p50/max",
+  std::printf("%-34s %-26s %7s %9s %9s %7s %13s %13s %13s %6s %15s\n", "pilot", "variant",
+              "flights", "completed", "succeeded", "disarms", "mean d p50/90", "max d p50/max",
               "tilt p50/max", "events", "fitness mean/min");
   for (const auto& r : rows) {
     std::string pilot = r["pilot"].get<std::string>();
@@ -103,9 +103,9 @@ void printTable(const nlohmann::json& rows, const std::string& success_rule) {
     const auto& xd = r["max_distance_m"];
     const auto& tl = r["max_tilt_deg"];
     std::printf(
-        "%-34s %-26s %7d %9d %7d %7d %6.2f/%-6.2f %6.2f/%-6.2f %6.1f/%-6.1f %6d %7.0f/%.0f\n",
+        "%-34s %-26s %7d %9d %9d %7d %6.2f/%-6.2f %6.2f/%-6.2f %6.1f/%-6.1f %6d %7.0f/%.0f\n",
         pilot.c_str(), r["variant"].get<std::string>().c_str(), r["flights"].get<int>(),
-        r["completed"].get<int>(), r["hovered"].get<int>(), r["fc_disarmed"].get<int>(),
+        r["completed"].get<int>(), r["succeeded"].get<int>(), r["fc_disarmed"].get<int>(),
         md["p50"].get<double>(), md["p90"].get<double>(), xd["p50"].get<double>(),
         xd["max"].get<double>(), tl["p50"].get<double>(), tl["max"].get<double>(),
         r["touchdowns"].get<int>() + r["boundary_exits"].get<int>() +
@@ -113,7 +113,7 @@ void printTable(const nlohmann::json& rows, const std::string& success_rule) {
         r["fitness"]["mean"].get<double>(), r["fitness"]["min"].get<double>());
   }
   std::printf(
-      "success (hovered in the JSON): %s; distances in m to the task's target from 5 s after "
+      "%s; distances in m to the task's target from 5 s after "
       "arming on; events: touchdowns + box exits + tilt limit crossings\n",
       success_rule.c_str());
 }
@@ -199,7 +199,7 @@ int runEvaluate(int argc, char** argv) {
       const std::string variant = key.empty() ? "" : key + "=" + value;
       plan.on_episode = [&](const host::EpisodeRecord& e) {
         spdlog::debug("evaluate: {} {} seed {}: {}{}", name, variant, e.seed,
-                      hil::sessionEndName(e.end), e.hovered ? ", hovered" : "");
+                      hil::sessionEndName(e.end), e.succeeded ? ", succeeded" : "");
       };
       spdlog::info("evaluate: {} over {} episodes{}{}", name, seeds.size(),
                    variant.empty() ? "" : " with ", variant);

@@ -166,7 +166,7 @@ int runFly(int argc, char** argv) {
   j["task"] = {{"kind", host::taskName(conditions.task)},
                {"succeeded", fitness.succeeded},
                {"measures", task_measures}};
-  j["fitness"] = {{"total", fitness.total}, {"hovered", fitness.succeeded}, {"terms", terms}};
+  j["fitness"] = {{"total", fitness.total}, {"succeeded", fitness.succeeded}, {"terms", terms}};
   if (common.json) {
     std::cout << j.dump(2) << "\n";
   } else {

@@ -110,9 +110,9 @@ int runTrain(int argc, char** argv) {
     const auto& s = r.stats;
     if (json) return;
     std::fprintf(stderr,
-                 "gen %3d/%d  best %8.1f  mean %8.1f  success %2d  completed %2d  species %2d  "
+                 "gen %3d/%d  best %8.1f  mean %8.1f  succeeded %2d  completed %2d  species %2d  "
                  "complexity %5.1f  %5.1f s  ETA %s\n",
-                 s.generation + 1, r.generations_total, s.best_fitness, s.mean_fitness, r.hovering,
+                 s.generation + 1, r.generations_total, s.best_fitness, s.mean_fitness, r.succeeded,
                  r.completed, s.species, s.mean_complexity, r.wall_s,
                  minutesSeconds(r.eta_s).c_str());
     if (!r.reflights.empty()) {
@@ -183,8 +183,8 @@ int runTrain(int argc, char** argv) {
                          {"champion_generation", r.champion_generation},
                          {"champion_fitness", r.champion_fitness},
                          {"champion_replay_fitness", r.champion_breakdown.total},
-                         {"champion_hovered", r.champion_breakdown.succeeded},
-                         {"last_generation_hovering", r.last_hovering},
+                         {"champion_succeeded", r.champion_breakdown.succeeded},
+                         {"last_generation_succeeded", r.last_succeeded},
                          {"wall_s", r.wall_s}};
   if (json) {
     std::cout << j.dump(2) << "\n";

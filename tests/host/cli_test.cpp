@@ -287,6 +287,17 @@ TEST(Cli, DumpConfigMatchesTheShippedDefaults) {
                                      "`neatpilot dump-config > configs/defaults.ini`";
 }
 
+TEST(Cli, TheSettingsReferenceMatchesTheTable) {
+  const auto r = neatpilot({"dump-config", "--markdown"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| `angle_limit_deg` |"), std::string::npos);
+  std::ifstream in(std::string(NEATPILOT_TESTDATA_DIR) + "/../../docs/settings.md");
+  std::stringstream shipped;
+  shipped << in.rdbuf();
+  EXPECT_EQ(r.out, shipped.str()) << "docs/settings.md is stale: regenerate it with "
+                                     "`neatpilot dump-config --markdown > docs/settings.md`";
+}
+
 TEST(Cli, DumpConfigAppliesOverrides) {
   const auto r = neatpilot({"dump-config", "--set", "msp.retries=7"});
   ASSERT_EQ(r.exit_code, 0);

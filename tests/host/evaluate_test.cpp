@@ -34,7 +34,7 @@ TEST(Evaluate, ATableOfFreshEpisodesWithTheBaselineBeside) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(pilot["episodes"][i]["seed"], 101 + i);
   // the baseline flies ground truth: it completes and hovers every episode
   EXPECT_EQ(reference["completed"], 4);
-  EXPECT_EQ(reference["hovered"], 4);
+  EXPECT_EQ(reference["succeeded"], 4);
   EXPECT_EQ(reference["fc_disarmed"], 0);
   // episodes differ (noise, biases), so the pilot's distances do too
   EXPECT_NE(pilot["episodes"][0]["mean_distance_m"], pilot["episodes"][1]["mean_distance_m"]);

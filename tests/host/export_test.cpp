@@ -249,8 +249,8 @@ TEST_F(ExportTest, ExportedPilotFliesOnBoardTheVirtualFcLikeTheHostPilot) {
   const auto on_board = fly("exported:" + dir, board_csv);
   EXPECT_EQ(on_host["end"], "completed");
   EXPECT_EQ(on_board["end"], "completed");
-  EXPECT_TRUE(on_host["fitness"]["hovered"].get<bool>());
-  EXPECT_TRUE(on_board["fitness"]["hovered"].get<bool>());
+  EXPECT_TRUE(on_host["fitness"]["succeeded"].get<bool>());
+  EXPECT_TRUE(on_board["fitness"]["succeeded"].get<bool>());
   const double fh = on_host["fitness"]["total"], fb = on_board["fitness"]["total"];
   EXPECT_NEAR(fb, fh, 0.01 * std::abs(fh));
   std::ifstream a(host_csv), b(board_csv);
@@ -304,8 +304,8 @@ TEST_F(ExportTest, TheRobustPresetsPilotExportsWithItsIntegralAndCentredYaw) {
   };
   const auto on_host = fly("genome:" + genome);
   const auto on_board = fly("exported:" + dir);
-  EXPECT_TRUE(on_host["fitness"]["hovered"].get<bool>());
-  EXPECT_TRUE(on_board["fitness"]["hovered"].get<bool>());
+  EXPECT_TRUE(on_host["fitness"]["succeeded"].get<bool>());
+  EXPECT_TRUE(on_board["fitness"]["succeeded"].get<bool>());
   const double fh = on_host["fitness"]["total"], fb = on_board["fitness"]["total"];
   EXPECT_NEAR(fb, fh, 0.02 * std::abs(fh));
   // a pilot flown by firmware needs a firmware: the virtual FC has no network built in

@@ -208,6 +208,22 @@ TEST(PilotFile, CarriesItsProfileAndRefusesABadOne) {
 
 // a pilot file is checked as the settings are: reversed or out-of-range sticks and bad scales
 // are refused when it is read, so fly and evaluate refuse what export refuses
+// a champion written before "succeeded" was the outcome's one word says "hovered"
+TEST(PilotFile, ReadsTheOutcomeUnderItsEarlierName) {
+  const auto old =
+      host::readPilotFile(std::string(NEATPILOT_TESTDATA_DIR) + "/genomes/hover_robust.json");
+  EXPECT_EQ(old.validation.succeeded, 8);
+  host::PilotFile p;
+  p.genome = zeroGenome(6);
+  p.validation.episodes = 5;
+  p.validation.succeeded = 3;
+  const auto path = (fs::temp_directory_path() / "neatpilot_pilot_outcome_test.json").string();
+  host::writePilotFile(path, p);
+  EXPECT_NE(host::readFileText(path).find("\"succeeded\": 3"), std::string::npos);
+  EXPECT_EQ(host::readPilotFile(path).validation.succeeded, 3);
+  fs::remove(path);
+}
+
 TEST(PilotFile, RefusesStickRangesAndScalesThatCannotFly) {
   const auto path = (fs::temp_directory_path() / "neatpilot_pilot_io_test.json").string();
   for (const auto& [lo, hi, acc] : {std::tuple{1900.0, 1000.0, 0.05}, std::tuple{-1e5, 1e5, 0.05},

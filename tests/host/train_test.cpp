@@ -98,7 +98,7 @@ TEST_F(TrainTest, OneAndTwoThreadsGiveByteIdenticalRuns) {
     std::getline(rows, line);
     EXPECT_TRUE(line.ends_with(
         ",species,compatibility_threshold,evaluations,validation_fitness,"
-        "validation_hovered,validation_completed,species_sizes,species_ages,species_ids"))
+        "validation_succeeded,validation_completed,species_sizes,species_ages,species_ids"))
         << line;
     while (std::getline(rows, line)) {
       std::vector<std::string> cells;
@@ -409,7 +409,7 @@ TEST(RunDirectory, RowsHaveTheirHeadersColumns) {
   EXPECT_EQ(commas(plain), commas(host::RunDirectory::generationsHeader()));
   EXPECT_NE(plain.find(",,,30 10,4 1,2 5"), std::string::npos) << plain;
   row.validated = true;
-  row.validation_hovered = 7;
+  row.validation_succeeded = 7;
   EXPECT_NE(host::RunDirectory::format(row).find(",7,0,30 10"), std::string::npos);
   EXPECT_EQ(commas(host::RunDirectory::format(host::TimingRow{3, 1.5, 2})),
             commas(host::RunDirectory::timingHeader()));

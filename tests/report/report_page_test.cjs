@@ -160,7 +160,7 @@ async function staticReport(browser) {
   check(sameSeries(p.fitness.data[0], gens.generation), 'fitness plot: one point per generation of generations.csv');
   check(sameSeries(p.fitness.data[1], gens.best_fitness), 'fitness plot: best fitness as in generations.csv');
   check(sameSeries(p.fitness.data[2], gens.mean_fitness), 'fitness plot: mean fitness as in generations.csv');
-  check(sameSeries(p.fitness.data[4], gens.hovering), 'fitness plot: hovering agents as in generations.csv');
+  check(sameSeries(p.fitness.data[4], gens.succeeded), 'fitness plot: succeeded agents as in generations.csv');
   check(sameSeries(p.events.data[1], gens.crashes) && sameSeries(p.events.data[2], gens.boundary_exits) &&
         sameSeries(p.events.data[3], gens.deflection_events) && sameSeries(p.events.data[4], gens.alignment_events),
   'events plot: crashes, boundary exits, deflection and alignment events as in generations.csv');
@@ -228,13 +228,45 @@ async function staticReport(browser) {
   const rc = csvColumns(path.join(c, 'reflights.csv'));
   const best = (name) => rc[name].filter((_, i) => rc.rank[i] === 1);
   check(reflown && sameSeries(reflown[0], [1, 2, 3, 4]) && sameSeries(reflown[1], best('loopback_fitness')) &&
-        sameSeries(reflown[2], best('bench_fitness')) && sameSeries(reflown[3], best('bench_hovered')),
+        sameSeries(reflown[2], best('bench_fitness')) && sameSeries(reflown[3], best('bench_succeeded')),
   'reflights plot: the best genome\'s loopback and bench fitness per generation as in reflights.csv');
   check(reflown && sameSeries(reflown[1], reflown[2]), 'reflights plot: on a lockstep device the bench gives the loopback\'s fitness');
 
   const foreign = seen.requests.filter((u) => u !== `file://${html}` && !u.startsWith('data:') && !u.startsWith('blob:'));
   check(foreign.length === 0, `no network requests (${foreign.length ? foreign.join(' ') : 'only the page itself'})`);
   check(seen.errors.length === 0, `no console errors${seen.errors.length ? ': ' + seen.errors.join(' | ') : ''}`);
+  await page.close();
+}
+
+// text from runs (a setting's value, a directory's name) reaches the page as text, never as
+// markup, and the page's policy refuses inline handlers that would come in any other way
+async function hostileReport(browser) {
+  const a = path.join(work, 'run_a');
+  const d = path.join(work, 'run_<img src=x onerror="window.__injected=1">');
+  train(d, ['--seed', '1', '--set', 'airframe.name=x<img src=y onerror=window.__injected=2>']);
+  const html = path.join(work, 'hostile.html');
+  execFileSync(args.neatpilot, ['report', a, d, '-o', html], { stdio: 'inherit' });
+  const page = await browser.newPage();
+  const seen = watch(page);
+  await page.goto(`file://${html}`);
+  await page.waitForFunction('window.neatpilotReport && window.neatpilotReport.ready', { timeout: 30000 });
+  await new Promise((r) => setTimeout(r, 300));
+  const shown = await page.evaluate(() => ({
+    injected: window.__injected,
+    images: document.querySelectorAll('#content img').length,
+    text: document.getElementById('content').textContent,
+    policy: (document.querySelector('meta[http-equiv="Content-Security-Policy"]') || {}).content || '',
+  }));
+  check(shown.injected === undefined && shown.images === 0, `hostile names: no markup ran or was made (${shown.injected}, ${shown.images} images)`);
+  check(shown.text.includes('name=x<img src=y onerror=window.__injected=2>') && shown.text.includes('run_<img src=x'),
+    'hostile names: shown as the literal text they are');
+  check(seen.errors.length === 0, `hostile names: no console errors${seen.errors.length ? ': ' + seen.errors.join(' | ') : ''}`);
+  const scriptSrc = (shown.policy.match(/script-src ([^;]*)/) || [])[1] || '';
+  check(shown.policy.includes("default-src 'none'") && /^'sha256-[A-Za-z0-9+/=]+'$/.test(scriptSrc),
+    `the page carries its policy: its one script by hash (${scriptSrc.slice(0, 24)}...)`);
+  await page.evaluate(() => document.body.insertAdjacentHTML('beforeend', '<img src="x" onerror="window.__csp=1">'));
+  await new Promise((r) => setTimeout(r, 500));
+  check(await page.evaluate(() => window.__csp === undefined), 'the policy refuses an inline handler that reaches the page');
   await page.close();
 }
 
@@ -255,7 +287,9 @@ async function livePage(browser) {
   const page = await browser.newPage();
   await page.setViewport({ width: 1200, height: 900 });
   const seen = watch(page);
-  await page.goto(url);
+  const response = await page.goto(url);
+  const policy = response.headers()['content-security-policy'] || '';
+  check(policy.includes("default-src 'none'") && policy.includes("script-src 'sha256-"), `live: the server sends the page's policy (${policy.slice(0, 40)}...)`);
   await page.waitForFunction('window.neatpilotReport && window.neatpilotReport.ready', { timeout: 30000 });
   const first = await page.evaluate(() => window.neatpilotReport.generationsShown);
   await page.waitForFunction((n) => window.neatpilotReport.generationsShown > n + 1 && window.neatpilotReport.updates >= 2, { timeout: 60000 }, first);
@@ -281,6 +315,7 @@ async function livePage(browser) {
   const browser = await launch();
   try {
     await staticReport(browser);
+    await hostileReport(browser);
     await livePage(browser);
     if (showcaseDirs.length) await showcase(browser, showcaseDirs);
   } finally {

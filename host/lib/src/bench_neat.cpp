@@ -123,7 +123,7 @@ nlohmann::json benchTraining(const Config& config, int generations, int threads)
       {"train_threads", threads},
       {"train_episodes_per_s", r.wall_s > 0 ? static_cast<double>(r.evaluations) / r.wall_s : 0},
       {"train_champion_fitness", r.champion_fitness},
-      {"train_champion_hovered", r.champion_breakdown.succeeded}};
+      {"train_champion_succeeded", r.champion_breakdown.succeeded}};
 }
 
 nlohmann::json benchExport() {

@@ -11,7 +11,7 @@ EpisodeScore flyEpisode(EpisodeRunner& runner, const neat::Genome& genome, std::
   r.flown = true;
   r.fitness = o.fitness.total;
   r.completed = o.fitness.completed;
-  r.hovered = o.fitness.succeeded;
+  r.succeeded = o.fitness.succeeded;
   r.crashed = o.fitness.crashed;
   r.left_box = o.fitness.left_box;
   r.deflection_events = o.session.events.deflection_events;

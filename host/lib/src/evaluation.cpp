@@ -14,9 +14,9 @@ int RobustnessRow::completed() const {
                                         [](const EpisodeRecord& e) { return e.completed; }));
 }
 
-int RobustnessRow::hovered() const {
+int RobustnessRow::succeeded() const {
   return static_cast<int>(std::count_if(episodes.begin(), episodes.end(),
-                                        [](const EpisodeRecord& e) { return e.hovered; }));
+                                        [](const EpisodeRecord& e) { return e.succeeded; }));
 }
 
 int RobustnessRow::count(hil::SessionEnd end) const {
@@ -40,7 +40,7 @@ EpisodeRecord recordOf(std::uint64_t seed, const EpisodeOutcome& o) {
   r.end = s.end;
   r.reason = s.reason;
   r.completed = o.fitness.completed && s.end == hil::SessionEnd::Completed;
-  r.hovered = o.fitness.succeeded && r.completed;
+  r.succeeded = o.fitness.succeeded && r.completed;
   r.fitness = o.fitness.total;
   r.mean_distance_m = o.fitness.mean_distance_m;
   r.max_distance_m = o.fitness.max_distance_m;

@@ -28,7 +28,7 @@ ValidationScore scoreEpisodes(std::span<const EpisodeScore> episodes, const Aggr
   fitness.reserve(episodes.size());
   for (const auto& e : episodes) {
     fitness.push_back(e.fitness);
-    score.hovered += e.hovered;
+    score.succeeded += e.succeeded;
     score.completed += e.completed;
   }
   score.fitness = aggregateFitness(fitness, a);
@@ -58,12 +58,12 @@ GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
   r.fitness.resize(genomes.size());
   std::vector<double> fitness(k);
   for (std::size_t g = 0; g < genomes.size(); ++g) {
-    bool all_completed = true, all_hovered = true;
+    bool all_completed = true, all_succeeded = true;
     for (std::size_t t = 0; t < k; ++t) {
       const auto& e = scores[g * k + t];
       fitness[t] = e.fitness;
       all_completed = all_completed && e.completed;
-      all_hovered = all_hovered && e.hovered;
+      all_succeeded = all_succeeded && e.succeeded;
       r.crashes += e.crashed;
       r.boundary_exits += e.left_box;
       r.deflection_events += static_cast<int>(e.deflection_events);
@@ -71,7 +71,7 @@ GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
     }
     r.fitness[g] = aggregateFitness(fitness, setup.aggregate);
     r.completed += all_completed;
-    r.hovering += all_hovered;
+    r.succeeded += all_succeeded;
   }
   return r;
 }

@@ -66,7 +66,7 @@ void writePilotFile(const std::string& path, const PilotFile& p) {
                    {"genome", neat::genomeToJson(p.genome)}};
   if (p.validation.episodes > 0) {
     j["validation"] = {{"episodes", p.validation.episodes},
-                       {"hovered", p.validation.hovered},
+                       {"succeeded", p.validation.succeeded},
                        {"completed", p.validation.completed},
                        {"fitness", p.validation.fitness}};
   }
@@ -126,11 +126,12 @@ PilotFile readPilotFile(const std::string& path) {
     if (j.contains("validation")) {
       const auto& v = j.at("validation");
       p.validation.episodes = v.at("episodes").get<int>();
-      p.validation.hovered = v.at("hovered").get<int>();
+      // files of earlier versions say "hovered"
+      p.validation.succeeded = v.at(v.contains("succeeded") ? "succeeded" : "hovered").get<int>();
       p.validation.completed = v.at("completed").get<int>();
       p.validation.fitness = v.at("fitness").get<double>();
-      if (p.validation.episodes < 1 || p.validation.hovered < 0 ||
-          p.validation.hovered > p.validation.episodes || p.validation.completed < 0 ||
+      if (p.validation.episodes < 1 || p.validation.succeeded < 0 ||
+          p.validation.succeeded > p.validation.episodes || p.validation.completed < 0 ||
           p.validation.completed > p.validation.episodes) {
         fail("validation: counts out of range");
       }

@@ -36,7 +36,7 @@ ReflightResult reflyBest(EpisodeFarm& bench, const TrainingSetup& setup,
     row.bench_fitness = there.fitness;
     row.episodes = there.episodes;
     row.bench_completed = there.completed;
-    row.bench_hovered = there.hovered;
+    row.bench_succeeded = there.succeeded;
     for (std::size_t t = 0; t < k; ++t) {
       row.bench_fcs += (t ? " " : "") + std::to_string(scores[i * k + t].worker + 1);
     }

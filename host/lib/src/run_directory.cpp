@@ -32,7 +32,7 @@ constexpr Column<GenerationRow> kGenerationColumns[] = {
     {"mean_fitness", [](const GenerationRow& r) { return num(r.mean_fitness); }},
     {"median_fitness", [](const GenerationRow& r) { return num(r.median_fitness); }},
     {"completed", [](const GenerationRow& r) { return std::to_string(r.completed); }},
-    {"hovering", [](const GenerationRow& r) { return std::to_string(r.hovering); }},
+    {"succeeded", [](const GenerationRow& r) { return std::to_string(r.succeeded); }},
     {"crashes", [](const GenerationRow& r) { return std::to_string(r.crashes); }},
     {"boundary_exits", [](const GenerationRow& r) { return std::to_string(r.boundary_exits); }},
     {"deflection_events",
@@ -46,9 +46,9 @@ constexpr Column<GenerationRow> kGenerationColumns[] = {
     {"evaluations", [](const GenerationRow& r) { return std::to_string(r.evaluations); }},
     {"validation_fitness",
      [](const GenerationRow& r) { return r.validated ? num(r.validation_fitness) : ""; }},
-    {"validation_hovered",
+    {"validation_succeeded",
      [](const GenerationRow& r) {
-       return r.validated ? std::to_string(r.validation_hovered) : "";
+       return r.validated ? std::to_string(r.validation_succeeded) : "";
      }},
     {"validation_completed",
      [](const GenerationRow& r) {
@@ -74,7 +74,7 @@ constexpr Column<ReflightRow> kReflightColumns[] = {
     {"gap", [](const ReflightRow& r) { return num(r.bench_fitness - r.loopback_fitness); }},
     {"episodes", [](const ReflightRow& r) { return std::to_string(r.episodes); }},
     {"bench_completed", [](const ReflightRow& r) { return std::to_string(r.bench_completed); }},
-    {"bench_hovered", [](const ReflightRow& r) { return std::to_string(r.bench_hovered); }},
+    {"bench_succeeded", [](const ReflightRow& r) { return std::to_string(r.bench_succeeded); }},
     {"bench_fcs", [](const ReflightRow& r) { return r.bench_fcs; }},
 };
 

@@ -102,7 +102,7 @@ void writeCheckpoint(const fs::path& p, const neat::Population& pop, const Champ
                 {"episode_seed", std::to_string(champ.pilot.episode_seed)},
                 {"validation",
                  {{"episodes", v.episodes},
-                  {"hovered", v.hovered},
+                  {"succeeded", v.succeeded},
                   {"completed", v.completed},
                   {"fitness", v.fitness}}},
                 {"genome", neat::genomeToJson(champ.pilot.genome)}};
@@ -147,7 +147,8 @@ Checkpoint readCheckpoint(const fs::path& p, const PilotIo& io) {
       auto& v = c.champion.pilot.validation;
       const auto& jv = ch.at("validation");
       v.episodes = jv.at("episodes").get<int>();
-      v.hovered = jv.at("hovered").get<int>();
+      // files of earlier versions say "hovered"
+      v.succeeded = jv.at(jv.contains("succeeded") ? "succeeded" : "hovered").get<int>();
       v.completed = jv.at("completed").get<int>();
       v.fitness = jv.at("fitness").get<double>();
     } catch (const std::exception&) {
@@ -256,7 +257,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     GenerationReport r;
     r.generations_total = total;
     r.completed = scores.completed;
-    r.hovering = scores.hovering;
+    r.succeeded = scores.succeeded;
     r.crashes = scores.crashes;
     r.boundary_exits = scores.boundary_exits;
     r.deflection_events = scores.deflection_events;
@@ -275,7 +276,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
       evaluations += validated.episodes;
       row.validated = true;
       row.validation_fitness = validated.score.fitness;
-      row.validation_hovered = validated.score.hovered;
+      row.validation_succeeded = validated.score.succeeded;
       row.validation_completed = validated.score.completed;
     }
     if (hybrid && number % setup.reflight_every == 0) {
@@ -322,7 +323,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     row.mean_fitness = st.mean_fitness;
     row.median_fitness = st.median_fitness;
     row.completed = r.completed;
-    row.hovering = r.hovering;
+    row.succeeded = r.succeeded;
     row.crashes = r.crashes;
     row.boundary_exits = r.boundary_exits;
     row.deflection_events = r.deflection_events;
@@ -337,7 +338,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     for (const auto& reflight : r.reflights) run.append(reflight);
     run.append(TimingRow{number, r.wall_s,
                          r.wall_s > 0 ? static_cast<double>(scores.episodes) / r.wall_s : 0.0});
-    result.last_hovering = r.hovering;
+    result.last_succeeded = r.succeeded;
     if (o.on_generation) o.on_generation(r);
     return true;
   };
@@ -384,14 +385,14 @@ TrainResult train(const Config& given, const TrainOptions& o) {
                                  {"champion_fitness", result.champion_fitness},
                                  {"champion_validation",
                                   {{"episodes", champion.pilot.validation.episodes},
-                                   {"hovered", champion.pilot.validation.hovered},
+                                   {"succeeded", champion.pilot.validation.succeeded},
                                    {"completed", champion.pilot.validation.completed},
                                    {"fitness", champion.pilot.validation.fitness}}},
                                  {"replay_seed", std::to_string(champion.pilot.episode_seed)},
                                  {"replay_fitness", replay.fitness.total},
                                  {"replay_end", hil::sessionEndName(replay.session.end)},
                                  {"replay_flown_s", replay.session.flown_s},
-                                 {"replay_hovered", replay.fitness.succeeded},
+                                 {"replay_succeeded", replay.fitness.succeeded},
                                  {"replay_mean_distance_m", replay.fitness.mean_distance_m},
                                  {"replay_max_distance_m", replay.fitness.max_distance_m},
                                  {"terms", terms}};

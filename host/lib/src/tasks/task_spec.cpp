@@ -31,10 +31,11 @@ std::string successRule(const TaskSpec& spec) {
   char text[160];
   std::visit(
       Overloaded{[&](const HoverTaskSpec& h) {
-                   std::snprintf(text, sizeof text,
-                                 "hovered: completed, and %.0f %% of the episode within %.2f m of "
-                                 "the target",
-                                 h.fitness.hover_fraction * 100, h.hover_radius_m);
+                   std::snprintf(
+                       text, sizeof text,
+                       "succeeded: completed, and %.0f %% of the episode within %.2f m of "
+                       "the target",
+                       h.fitness.hover_fraction * 100, h.hover_radius_m);
                  },
                  [&](const WaypointTaskSpec& w) {
                    std::snprintf(text, sizeof text,

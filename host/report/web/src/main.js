@@ -27,8 +27,15 @@ function section(parent, title, note) {
   return s;
 }
 
+// runs written before the outcome was called "succeeded" everywhere
+const kEarlierColumnNames = { succeeded: 'hovering', validation_succeeded: 'validation_hovered', bench_succeeded: 'bench_hovered' };
+
+function columnOf(columns, name) {
+  return columns[name] || columns[kEarlierColumnNames[name]];
+}
+
 function column(run, name) {
-  return run.generations.columns[name] || [];
+  return columnOf(run.generations.columns, name) || [];
 }
 
 function generationAxis(run) {
@@ -58,28 +65,35 @@ function renderSeries(root) {
     'Each series is the runs whose settings differ only in the seed; the line is their mean per ' +
     'generation, the band their lowest to highest.');
   const table = document.createElement('table');
-  table.innerHTML = '<tr><th>series</th><th>runs</th><th>best fitness reached (mean, range)</th>' +
-    '<th>final best fitness (mean, range)</th><th>final hovering agents (mean)</th>' +
-    '<th>training wall per run</th></tr>';
+  // cells as text nodes: labels and run names come from settings and directory names
+  const row = (tag, cells) => {
+    const tr = document.createElement('tr');
+    for (const text of cells) {
+      const cell = document.createElement(tag);
+      cell.textContent = text;
+      tr.appendChild(cell);
+    }
+    table.appendChild(tr);
+  };
+  row('th', ['series', 'runs', 'best fitness reached (mean, range)', 'final best fitness (mean, range)',
+    'final agents that succeeded (mean)', 'training wall per run']);
   report.series.forEach((g) => {
     const reached = g.runs.map((r) => column(r, 'best_so_far').at(-1));
     const finals = g.runs.map((r) => column(r, 'best_fitness').at(-1));
-    const hover = g.runs.map((r) => column(r, 'hovering').at(-1));
+    const succeeded = g.runs.map((r) => column(r, 'succeeded').at(-1));
     const walls = g.runs.map(trainingWall);
-    const tr = document.createElement('tr');
-    tr.innerHTML = `<td>${g.label}</td><td>${g.runs.map((r) => r.name).join(', ')}</td>` +
-      `<td>${fmt(sum(reached) / reached.length)} (${fmt(Math.min(...reached))}-${fmt(Math.max(...reached))})</td>` +
-      `<td>${fmt(sum(finals) / finals.length)} (${fmt(Math.min(...finals))}-${fmt(Math.max(...finals))})</td>` +
-      `<td>${fmt(sum(hover) / hover.length)}</td>` +
-      `<td>${minutes(Math.min(...walls))}-${minutes(Math.max(...walls))}</td>`;
-    table.appendChild(tr);
+    row('td', [g.label, g.runs.map((r) => r.name).join(', '),
+      `${fmt(sum(reached) / reached.length)} (${fmt(Math.min(...reached))}-${fmt(Math.max(...reached))})`,
+      `${fmt(sum(finals) / finals.length)} (${fmt(Math.min(...finals))}-${fmt(Math.max(...finals))})`,
+      fmt(sum(succeeded) / succeeded.length),
+      `${minutes(Math.min(...walls))}-${minutes(Math.max(...walls))}`]);
   });
   s.appendChild(table);
   for (const [name, columnName, yLabel] of [
     ['series_best_so_far', 'best_so_far', 'best fitness so far'],
     ['series_best_fitness', 'best_fitness', 'best fitness'],
     ['series_mean_fitness', 'mean_fitness', 'mean fitness'],
-    ['series_hovering', 'hovering', 'hovering agents'],
+    ['series_succeeded', 'succeeded', 'agents that succeeded'],
     ['series_mean_complexity', 'mean_complexity', 'mean complexity'],
   ]) {
     const spreads = report.series.map((g) => spread(g.runs, columnName));
@@ -103,13 +117,13 @@ function runChartSpecs(run) {
   const x = generationAxis(run);
   const specs = [];
   specs.push(['fitness', {
-    title: 'Fitness and hovering agents per generation (paper Figures 5 and 7)',
+    title: 'Fitness and agents that succeeded per generation (paper Figures 5 and 7)',
     xLabel: 'generation', yLabel: 'fitness', y2Label: 'agents', x,
     series: [
       { label: 'best', stroke: colour(0), width: 2, values: column(run, 'best_fitness') },
       { label: 'mean', stroke: colour(2), values: column(run, 'mean_fitness') },
       { label: 'median', stroke: colour(7), dash: [4, 3], values: column(run, 'median_fitness') },
-      { label: 'hovering agents', stroke: colour(3), scale: 'y2', values: column(run, 'hovering') },
+      { label: 'agents that succeeded', stroke: colour(3), scale: 'y2', values: column(run, 'succeeded') },
     ],
   }]);
   specs.push(['events', {
@@ -135,7 +149,7 @@ function runChartSpecs(run) {
       xLabel: 'generation', yLabel: 'fitness', y2Label: 'episodes', x,
       series: [
         { label: 'validation fitness', stroke: colour(0), width: 2, values: column(run, 'validation_fitness') },
-        { label: 'hovered', stroke: colour(3), scale: 'y2', values: column(run, 'validation_hovered') },
+        { label: 'succeeded', stroke: colour(3), scale: 'y2', values: column(run, 'validation_succeeded') },
         { label: 'completed', stroke: colour(2), scale: 'y2', values: column(run, 'validation_completed') },
       ],
     }]);
@@ -148,7 +162,7 @@ function runChartSpecs(run) {
       series: [
         { label: 'loopback fitness', stroke: colour(0), width: 2, points: true, values: reflown.loopback },
         { label: 'bench fitness', stroke: colour(1), width: 2, points: true, values: reflown.bench },
-        { label: 'hovered on the bench', stroke: colour(3), scale: 'y2', points: true, values: reflown.hovered },
+        { label: 'succeeded on the bench', stroke: colour(3), scale: 'y2', points: true, values: reflown.succeeded },
       ],
     }]);
   }
@@ -162,8 +176,8 @@ function reflightColumns(run, x) {
   const c = r.columns;
   const at = new Map();
   c.generation.forEach((g, i) => { if (c.rank[i] === 1) at.set(g, i); });
-  const pick = (name) => x.map((g) => (at.has(g) ? c[name][at.get(g)] : null));
-  return { loopback: pick('loopback_fitness'), bench: pick('bench_fitness'), hovered: pick('bench_hovered') };
+  const pick = (name) => x.map((g) => (at.has(g) ? columnOf(c, name)[at.get(g)] : null));
+  return { loopback: pick('loopback_fitness'), bench: pick('bench_fitness'), succeeded: pick('bench_succeeded') };
 }
 
 // what a run's page shows apart from the charts' numbers: when it changes, the page is rebuilt

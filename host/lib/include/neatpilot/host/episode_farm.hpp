@@ -23,7 +23,7 @@ struct EpisodeScore {
   double fitness = 0;
   std::uint32_t deflection_events = 0, alignment_events = 0;
   bool flown = false;  // false: the run was stopped first
-  bool completed = false, hovered = false, crashed = false, left_box = false;
+  bool completed = false, succeeded = false, crashed = false, left_box = false;
   std::uint16_t worker = 0;  // the flying process's worker: on a bench, its FC's place in the list
 };
 

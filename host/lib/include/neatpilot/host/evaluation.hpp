@@ -1,5 +1,5 @@
 // Robustness evaluation: one pilot flown over many episodes (seeds it was not selected on),
-// summarised the way a user decides whether to trust it: how many flights completed and hovered,
+// summarised the way a user decides whether to trust it: how many flights completed and succeeded,
 // distance and tilt quantiles, events, FC disarms, fitness.
 #pragma once
 
@@ -20,7 +20,7 @@ struct EpisodeRecord {
   std::uint64_t seed = 0;
   hil::SessionEnd end = hil::SessionEnd::Completed;
   std::string reason;
-  bool completed = false, hovered = false;
+  bool completed = false, succeeded = false;
   double fitness = 0;
   double mean_distance_m = 0, max_distance_m = 0, max_tilt_deg = 0, flown_s = 0;
   std::uint32_t touchdowns = 0, boundary_exits = 0, deflections = 0, alignment = 0;
@@ -31,7 +31,7 @@ struct RobustnessRow {
   std::string variant;  // the sweep's key=value, or empty
   std::vector<EpisodeRecord> episodes;
   int completed() const;
-  int hovered() const;
+  int succeeded() const;
   int count(hil::SessionEnd end) const;
 };
 

@@ -20,8 +20,8 @@ namespace host {
 
 struct GenerationScores {
   bool interrupted = false;
-  std::vector<double> fitness;      // per genome: its K episodes aggregated
-  int completed = 0, hovering = 0;  // genomes that completed / hovered in every episode
+  std::vector<double> fitness;       // per genome: its K episodes aggregated
+  int completed = 0, succeeded = 0;  // genomes that completed / succeeded in every episode
   int crashes = 0, boundary_exits = 0, deflection_events = 0, alignment_events = 0;  // episodes
   std::int64_t episodes = 0;
 };
@@ -40,7 +40,7 @@ struct ValidationResult {
 /// The `count` genomes with the best fitness, best first (ties: the lower index).
 std::vector<std::size_t> bestGenomes(std::span<const neat::Genome> genomes, int count);
 
-/// One genome's episodes as one score: how many hovered and completed, and their fitness
+/// One genome's episodes as one score: how many succeeded and completed, and their fitness
 /// aggregated as training aggregates.
 ValidationScore scoreEpisodes(std::span<const EpisodeScore> episodes, const AggregateSpec& a);
 

@@ -16,10 +16,10 @@ namespace host {
 /// How a champion did on the run's held-out validation episodes (none when episodes is 0).
 struct ValidationScore {
   int episodes = 0;
-  int hovered = 0, completed = 0;
+  int succeeded = 0, completed = 0;
   double fitness = 0;  // aggregated as training aggregates (train.aggregate)
   bool better(const ValidationScore& o) const {
-    return fitness > o.fitness || (fitness == o.fitness && hovered > o.hovered);
+    return fitness > o.fitness || (fitness == o.fitness && succeeded > o.succeeded);
   }
 };
 

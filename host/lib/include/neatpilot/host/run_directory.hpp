@@ -13,7 +13,7 @@ namespace host {
 struct GenerationRow {
   int generation = 0;  // from 1
   double best_fitness = 0, mean_fitness = 0, median_fitness = 0;
-  int completed = 0, hovering = 0;  // genomes that completed / succeeded in every episode
+  int completed = 0, succeeded = 0;  // genomes that completed / succeeded in every episode
   int crashes = 0, boundary_exits = 0, deflection_events = 0, alignment_events = 0;  // episodes
   double mean_complexity = 0;
   int best_complexity = 0, species = 0;
@@ -21,7 +21,7 @@ struct GenerationRow {
   std::int64_t evaluations = 0;  // episodes flown so far
   bool validated = false;        // the validation columns are empty without it
   double validation_fitness = 0;
-  int validation_hovered = 0, validation_completed = 0;
+  int validation_succeeded = 0, validation_completed = 0;
   // space-separated, largest species first; the ids let a reader follow a species over time
   std::string species_sizes, species_ages, species_ids;
 };
@@ -40,7 +40,7 @@ struct ReflightRow {
   std::int64_t genome_id = 0;
   double loopback_fitness = 0;  // as training scored it
   double bench_fitness = 0;     // the same episodes on the bench, aggregated alike
-  int episodes = 0, bench_completed = 0, bench_hovered = 0;
+  int episodes = 0, bench_completed = 0, bench_succeeded = 0;
   std::string bench_fcs;  // each episode's FC, its place in train.reflight_fc from 1: "1 2 1"
 };
 

@@ -28,7 +28,7 @@ namespace host {
 struct GenerationReport {
   neat::GenerationStats stats;
   int generations_total = 0;
-  int completed = 0, hovering = 0, crashes = 0, boundary_exits = 0;
+  int completed = 0, succeeded = 0, crashes = 0, boundary_exits = 0;
   int deflection_events = 0, alignment_events = 0;
   std::int64_t evaluations = 0;         // episodes flown so far in the run
   double champion_fitness = 0;          // best so far (its training fitness)
@@ -72,7 +72,7 @@ struct TrainResult {
   double champion_fitness = 0;
   FitnessBreakdown champion_breakdown;  // of the final replay
   ValidationScore champion_validation;
-  int last_hovering = 0;
+  int last_succeeded = 0;
   std::int64_t evaluations = 0;
   double wall_s = 0;
 };

@@ -20,7 +20,7 @@ using TaskSpec = std::variant<HoverTaskSpec, WaypointTaskSpec, TakeoffLandTaskSp
 TaskSpec taskSpecFrom(const Config& c);
 /// "hover", "waypoints", "takeoff_land".
 const char* taskName(const TaskSpec& spec);
-/// What "succeeded" means for this task, for reports ("hovered: ...").
+/// What "succeeded" means for this task, for reports ("succeeded: ...").
 std::string successRule(const TaskSpec& spec);
 /// The point a pilot starts toward: the hover target, the course's first waypoint.
 sim::Vec3 firstTarget(const TaskSpec& spec);
