@@ -89,6 +89,9 @@ struct LiveServer::State {
   }
 
   void routes() {
+    server.set_default_headers({{"Content-Security-Policy", contentSecurityPolicy()},
+                                {"X-Content-Type-Options", "nosniff"},
+                                {"Referrer-Policy", "no-referrer"}});
     auto guarded = [](auto body) {
       return [body](const httplib::Request&, httplib::Response& res) {
         try {

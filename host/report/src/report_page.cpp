@@ -1,7 +1,10 @@
 #include "neatpilot/report/report_page.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 #include <string_view>
+
+#include "neatpilot/fwexport/source_digest.hpp"
 
 namespace report_assets {
 extern const std::string_view page_html, page_css, uplot_css, page_js, three_license, uplot_license;
@@ -37,6 +40,45 @@ std::string jsonScriptSafe(const std::string& json) {
   return out;
 }
 
+std::string base64OfHex(const std::string& hex) {
+  static constexpr char kDigits[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string bytes;
+  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) {
+    bytes += static_cast<char>(std::stoi(hex.substr(i, 2), nullptr, 16));
+  }
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16;
+    if (i + 1 < bytes.size())
+      v |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) v |= static_cast<std::uint8_t>(bytes[i + 2]);
+    out += kDigits[(v >> 18) & 63];
+    out += kDigits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+constexpr std::string_view kScriptMarker = "/*NEATPILOT:SCRIPT*/";
+
+// the page's one script element as the browser reads it, marker replaced by the bundle
+std::string inlineScript() {
+  const std::string_view html = report_assets::page_html;
+  const auto marker = html.find(kScriptMarker);
+  const auto open = html.rfind("<script>", marker);
+  const auto close = html.find("</script>", marker);
+  if (marker == std::string_view::npos || open == std::string_view::npos ||
+      close == std::string_view::npos) {
+    throw std::logic_error("report page template lacks its script element");
+  }
+  const auto start = open + std::string_view("<script>").size();
+  return std::string(html.substr(start, marker - start)) + scriptSafe(report_assets::page_js) +
+         std::string(
+             html.substr(marker + kScriptMarker.size(), close - marker - kScriptMarker.size()));
+}
+
 void replaceOnce(std::string& page, std::string_view marker, const std::string& with) {
   const auto at = page.find(marker);
   if (at == std::string::npos) {
@@ -47,6 +89,14 @@ void replaceOnce(std::string& page, std::string_view marker, const std::string& 
 
 }  // namespace
 
+const std::string& contentSecurityPolicy() {
+  static const std::string policy =
+      "default-src 'none'; script-src 'sha256-" + base64OfHex(fwexport::sha256Hex(inlineScript())) +
+      "'; style-src 'unsafe-inline'; img-src data: blob:; connect-src 'self'; base-uri 'none'; "
+      "form-action 'none'";
+  return policy;
+}
+
 std::string renderPage(const nlohmann::json& data) {
   std::string page(report_assets::page_html);
   // the libraries' licences travel with the copy of them the page holds
@@ -56,7 +106,8 @@ std::string renderPage(const nlohmann::json& data) {
   replaceOnce(page, "<!doctype html>\n", "<!doctype html>\n" + notices);
   replaceOnce(page, "/*NEATPILOT:STYLE*/",
               std::string(report_assets::uplot_css) + "\n" + std::string(report_assets::page_css));
-  replaceOnce(page, "/*NEATPILOT:SCRIPT*/", scriptSafe(report_assets::page_js));
+  replaceOnce(page, "/*NEATPILOT:CSP*/", contentSecurityPolicy());
+  replaceOnce(page, kScriptMarker, scriptSafe(report_assets::page_js));
   // the data last: nothing in it is searched for a marker
   replaceOnce(page, "/*NEATPILOT:DATA*/",
               jsonScriptSafe(data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
