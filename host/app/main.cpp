@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/msp/client.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 
@@ -99,6 +100,8 @@ int main(int argc, char** argv) {
     } catch (const host::ConfigError& e) {
       return fail(e, 2);
     } catch (const neat::FormatError& e) {
+      return fail(e, 2);
+    } catch (const host::InputTooLarge& e) {
       return fail(e, 2);
     } catch (const msp::ClientError& e) {
       return fail(e, e.kind() == msp::ClientError::Kind::Interrupted ? 130 : 1);

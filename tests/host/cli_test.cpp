@@ -287,6 +287,38 @@ TEST(Cli, DumpConfigMatchesTheShippedDefaults) {
                                      "`neatpilot dump-config > configs/defaults.ini`";
 }
 
+// a device that never ends (or a huge file given by mistake) is refused after a bound, named
+TEST(Cli, InputFilesAreReadUpToABound) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"fly", "--config", "/dev/zero", "--duration", "1"},
+        std::vector<std::string>{"fly", "--pilot", "genome:/dev/zero", "--duration", "1"},
+        std::vector<std::string>{"dump-config", "--config", "/dev/zero"}}) {
+    const auto r = neatpilot(args);
+    EXPECT_EQ(r.exit_code, 2) << args[1] << " " << args[2] << ": " << r.err;
+    EXPECT_NE(r.err.find("/dev/zero: larger than"), std::string::npos) << r.err;
+  }
+}
+
+// the lock file gets the PID written into it: a link there would overwrite its target
+TEST(Cli, TrainRefusesALockThatIsALink) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("neatpilot_lock_link_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "run");
+  const auto target = dir / "precious.txt";
+  std::ofstream(target) << "keep me\n";
+  std::filesystem::create_symlink(target, dir / "run" / "lock");
+  const auto r = neatpilot({"train", "--out", (dir / "run").string(), "--generations", "1", "--set",
+                            "neat.population_size=6", "--set", "scenario.duration_s=1"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("is a symbolic link"), std::string::npos) << r.err;
+  std::ifstream in(target);
+  std::string text;
+  std::getline(in, text);
+  EXPECT_EQ(text, "keep me");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, TheSettingsReferenceMatchesTheTable) {
   const auto r = neatpilot({"dump-config", "--markdown"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -1,5 +1,7 @@
 #include "neatpilot/host/config.hpp"
 
+#include "neatpilot/host/pilot_file.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +11,7 @@
 #include "neatpilot/host/closest_name.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
+#include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/neat/activation.hpp"
 
 namespace host {
@@ -171,11 +174,15 @@ Config Config::load(const std::vector<std::string>& files,
     // a directory opens as a stream that reads nothing: it would pass as an empty file
     if (std::filesystem::is_directory(f))
       throw ConfigError(f + ": a directory, not a configuration file");
-    std::ifstream in(f);
-    if (!in) throw ConfigError(f + ": cannot open configuration file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    c.mergeIniText(ss.str(), f);
+    std::string text;
+    try {
+      text = readFileText(f, kMaxConfigBytes);
+    } catch (const InputTooLarge& e) {
+      throw ConfigError(e.what());
+    } catch (const std::runtime_error&) {
+      throw ConfigError(f + ": cannot open configuration file");
+    }
+    c.mergeIniText(text, f);
   }
   for (const auto& o : overrides) {
     const auto eq = o.find('=');

@@ -1,5 +1,7 @@
 #include "neatpilot/host/pilot_file.hpp"
 
+#include <array>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,12 +19,21 @@ constexpr int kVersion = 1;
 
 }  // namespace
 
-std::string readFileText(const std::string& path) {
+std::string readFileText(const std::string& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text;
+  std::array<char, 1 << 16> chunk;
+  while (in) {
+    in.read(chunk.data(), chunk.size());
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes) {
+      throw InputTooLarge(path + ": larger than " + std::to_string(max_bytes >> 20) +
+                          " MiB, more than a file of its kind holds; is it the right file?");
+    }
+  }
+  if (in.bad()) throw std::runtime_error("reading " + path + " failed");
+  return text;
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
@@ -80,13 +91,17 @@ PilotFile readPilotFile(const std::string& path) {
   if (std::filesystem::is_directory(path)) {
     throw neat::FormatError(path + ": a directory, not a pilot file");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw neat::FormatError(path + ": cannot read the pilot file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  try {
+    text = readFileText(path, kMaxPilotBytes);
+  } catch (const InputTooLarge& e) {
+    throw neat::FormatError(e.what());
+  } catch (const std::runtime_error&) {
+    throw neat::FormatError(path + ": cannot read the pilot file");
+  }
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(ss.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw neat::FormatError(path + ": not JSON (" + e.what() + ")");
   }

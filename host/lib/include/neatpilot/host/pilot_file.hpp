@@ -3,8 +3,10 @@
 // of the flight it was trained for.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include "neatpilot/host/genome_pilot.hpp"
@@ -45,7 +47,19 @@ PilotFile readPilotFile(const std::string& path);
 /// Writes text to path through a temporary file and a rename, so a reader (or a resumed run)
 /// never sees half a file.
 void writeFileAtomically(const std::string& path, const std::string& text);
-/// The whole file as bytes; std::runtime_error naming it when it cannot be read.
-std::string readFileText(const std::string& path);
+/// A file past the size its kind can have (a device such as /dev/zero never ends): bad input.
+class InputTooLarge : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Largest input files: a configuration, a pilot file, anything else (checkpoints, CSVs).
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{4} << 20;
+inline constexpr std::size_t kMaxPilotBytes = std::size_t{64} << 20;
+inline constexpr std::size_t kMaxInputBytes = std::size_t{256} << 20;
+
+/// The whole file as bytes; std::runtime_error naming it when it cannot be read, InputTooLarge
+/// when it holds more than max_bytes (read no further than that).
+std::string readFileText(const std::string& path, std::size_t max_bytes = kMaxInputBytes);
 
 }  // namespace host
