@@ -33,7 +33,10 @@ std::vector<std::string> overridesOf(const CommonOptions& common);
 po::variables_map parse(int argc, char** argv, const po::options_description& desc,
                         const po::positional_options_description* positional = nullptr);
 
-/// Applies the log level and loads the layered configuration.
+/// Worker threads and build jobs a command accepts: far beyond any core count, yet short of
+/// what exhausts a machine's process limit and memory.
+inline constexpr int kMaxThreads = 1024;
+
 /// Throws UsageError ("--NAME: must be WHAT") when the user gave option NAME and `ok` is false:
 /// a number outside its range is refused, never replaced by the default.
 void requireGiven(const po::variables_map& vm, const char* name, bool ok, const char* what);

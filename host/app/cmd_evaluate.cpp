@@ -162,7 +162,7 @@ int runEvaluate(int argc, char** argv) {
   if (pilot_name.empty()) throw host::UsageError("give the pilot: --pilot genome:FILE");
   if (episodes < 1 || episodes > 100000) throw host::UsageError("--episodes must be 1..100000");
   if (first_seed < 0) throw host::UsageError("--first-seed must be 0 or more");
-  requireGiven(vm, "threads", threads >= 1, "at least 1");
+  requireGiven(vm, "threads", threads >= 1 && threads <= kMaxThreads, "1 .. 1024");
   auto base = setUpForPilot(common, profile, pilotFileOf(pilot_name));
   std::vector<std::pair<std::string, std::string>> variants{{"", ""}};
   for (const auto& text : sweeps) {

@@ -72,6 +72,7 @@ int runFirmware(int argc, char** argv) {
         desc);
     return 0;
   }
+  if (jobs < 1 || jobs > kMaxThreads) throw host::UsageError("--jobs: must be 1 .. 1024");
   if (action != "build" && action != "patch" && action != "revert") {
     throw host::UsageError("give build, patch or revert (neatpilot firmware --help)");
   }

@@ -69,7 +69,7 @@ int runTrain(int argc, char** argv) {
     return 0;
   }
   requireGiven(vm, "seed", seed >= 0, "0 or more");
-  requireGiven(vm, "threads", threads >= 1, "at least 1");
+  requireGiven(vm, "threads", threads >= 1 && threads <= kMaxThreads, "1 .. 1024");
   requireGiven(vm, "generations", generations >= 1, "at least 1");
   requireGiven(vm, "serve", serve >= 0 && serve <= 65535, "0 .. 65535");
   requireGiven(vm, "mpi-deadline", mpi_deadline_s > 0, "above 0");

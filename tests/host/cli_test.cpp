@@ -299,6 +299,20 @@ TEST(Cli, InputFilesAreReadUpToABound) {
   }
 }
 
+// a thread or a build job per request would exhaust the machine's process limit and memory
+TEST(Cli, ThreadsEpisodesAndJobsAreBounded) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"train", "--threads", "100000", "--generations", "1"},
+        std::vector<std::string>{"evaluate", "--pilot", "baseline", "--threads", "100000"},
+        std::vector<std::string>{"evaluate", "--pilot", "baseline", "--episodes", "1000000"},
+        std::vector<std::string>{"firmware", "build", "--tree", "/nonexistent", "--firmware",
+                                 "inav", "--jobs", "100000"}}) {
+    const auto r = neatpilot(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << args[2] << ": " << r.err;
+    EXPECT_NE(r.err.find("must be 1"), std::string::npos) << r.err;
+  }
+}
+
 // the lock file gets the PID written into it: a link there would overwrite its target
 TEST(Cli, TrainRefusesALockThatIsALink) {
   const auto dir = std::filesystem::temp_directory_path() /
