@@ -119,6 +119,7 @@ int runFly(int argc, char** argv) {
   const auto& spec = conditions.session;
   const auto address = host::parseFcAddress(fc);
   auto conn = host::openFc(address, config, provision, &interruptFlag());
+  refuseFirmwarePilotOnVirtualFc(choice, *conn, config);
   host::EpisodeFlier flier(conditions, *conn);
   flier.setOnboardPilot(choice.onboard.get(), choice.onboard_every);
   auto& backend = flier.backend();

@@ -3,9 +3,11 @@
 #include <cmath>
 
 #include "neatpilot/hil/baseline_pilot.hpp"
+#include "neatpilot/hil/virtual_fc.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
 #include "neatpilot/host/sim_config.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
+#include "neatpilot/msp/messages.hpp"
 
 namespace cli {
 
@@ -57,6 +59,17 @@ PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Co
                            ": use baseline, genome:FILE, exported:DIR or firmware");
   }
   return c;
+}
+
+void refuseFirmwarePilotOnVirtualFc(const PilotChoice& choice, host::FcConnection& connection,
+                                    const host::Config& config) {
+  if (choice.name != "firmware" || !connection.transport) return;
+  msp::Client probe(*connection.transport, host::clientOptionsFrom(config));
+  if (probe.get<msp::FcVariant>().code == hil::kVirtualFcVariant) {
+    throw host::UsageError(
+        "--pilot firmware flies the network built into the FC's firmware; neatpilot's virtual "
+        "FC has none: fly an export on board it with --pilot exported:DIR");
+  }
 }
 
 }  // namespace cli

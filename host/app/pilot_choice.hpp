@@ -10,6 +10,7 @@
 #include "neatpilot/host/config.hpp"
 #include "neatpilot/host/evaluation.hpp"
 #include "neatpilot/host/export_pilot.hpp"
+#include "neatpilot/host/fc_connection.hpp"
 #include "neatpilot/host/pilot_file.hpp"
 
 namespace cli {
@@ -27,5 +28,10 @@ struct PilotChoice {
 /// sources must match export's SHA-256 unless `accept_edited_export`.
 PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Config& config,
                         bool accept_edited_export = false);
+
+/// --pilot firmware on neatpilot's virtual FC as a device (vfc --pty / --tcp): it has no network
+/// inside, so the flight would fly centred sticks; a UsageError, as on the loopback.
+void refuseFirmwarePilotOnVirtualFc(const PilotChoice& choice, host::FcConnection& connection,
+                                    const host::Config& config);
 
 }  // namespace cli

@@ -288,6 +288,12 @@ TEST(Fly, OverTcpToTheVirtualFc) {
   EXPECT_EQ(j["end"], "completed");
   EXPECT_TRUE(j["armed"].get<bool>());
   EXPECT_GT(j["link"]["exchange_hz"].get<double>(), 90.0);
+  // the device has no network inside: a firmware pilot would fly centred sticks to the end
+  const auto f = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:" + port,
+                                     "--pilot", "firmware", "--duration", "3"},
+                                    60);
+  EXPECT_EQ(f.exit_code, 2) << f.err;
+  EXPECT_NE(f.err.find("virtual FC has none"), std::string::npos) << f.err;
   fs::remove(log);
 }
 
