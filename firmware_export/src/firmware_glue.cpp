@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "neatpilot/fwexport/text_file.hpp"
+
 namespace fwexport {
 namespace {
 
@@ -352,11 +354,11 @@ void writeFirmwareGlue(const std::string& dir, const GlueSpec& spec) {
   }
   betaflight = betaflight + kSaturate + kBetaflightInputs + kCommon;
   const std::string inav = std::string(kInavHead) + kSaturate + inavInputs(spec) + kCommon;
-  std::ofstream(fs::path(dir) / "betaflight_rx_neatpilot.c") << withPrefix(betaflight, spec.prefix);
-  std::ofstream(fs::path(dir) / "betaflight_rx_neatpilot.h")
-      << header("Betaflight", "rxRuntimeState_s");
-  std::ofstream(fs::path(dir) / "inav_rx_neatpilot.c") << withPrefix(inav, spec.prefix);
-  std::ofstream(fs::path(dir) / "inav_rx_neatpilot.h") << header("INAV", "rxRuntimeConfig_s");
+  const auto in = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  writeTextFile(in("betaflight_rx_neatpilot.c"), withPrefix(betaflight, spec.prefix));
+  writeTextFile(in("betaflight_rx_neatpilot.h"), header("Betaflight", "rxRuntimeState_s"));
+  writeTextFile(in("inav_rx_neatpilot.c"), withPrefix(inav, spec.prefix));
+  writeTextFile(in("inav_rx_neatpilot.h"), header("INAV", "rxRuntimeConfig_s"));
 }
 
 }  // namespace fwexport

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "neatpilot/fwexport/run_program.hpp"
+#include "neatpilot/fwexport/text_file.hpp"
 
 namespace fwexport {
 namespace {
@@ -275,7 +276,7 @@ Integration integrate(const std::string& tree, Firmware firmware, const std::str
     result.added.push_back(std::string(kIntegrationDir) + "/" + s);
   }
   for (const auto& [file, text] : edited) {
-    std::ofstream(root / file, std::ios::binary | std::ios::trunc) << text;
+    writeTextFile((root / file).string(), text);
     result.edited.push_back(file);
   }
   std::vector<std::string> diff{"diff", "--"};

@@ -6,6 +6,7 @@
 
 #include "neatpilot/fwexport/host_build.hpp"
 #include "neatpilot/fwexport/run_program.hpp"
+#include "neatpilot/fwexport/text_file.hpp"
 
 namespace fwexport {
 namespace {
@@ -82,8 +83,8 @@ CortexM4Result checkCortexM4(const std::string& dir, const std::string& prefix) 
   }
   const fs::path d = fs::path(dir) / "cortex-m4";
   fs::create_directories(d);
-  std::ofstream(d / "startup.c") << kStartup;
-  std::ofstream(d / "link.ld") << kLinkScript;
+  writeTextFile((d / "startup.c").string(), kStartup);
+  writeTextFile((d / "link.ld").string(), kLinkScript);
   std::vector<std::string> flags = strictCFlags();
   flags.insert(flags.end(), {"-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16",
                              "-Os", "-ffunction-sections", "-fdata-sections"});

@@ -140,6 +140,23 @@ TEST_F(ExportTest, ADirectoryNameIsNeverReadByAShell) {
   EXPECT_FALSE(fs::exists(marker));
 }
 
+// a full disk, as a file-size limit makes one: the test vectors (60 KB, the largest file) fail
+// to be written, export says which and exits 1, and no half file or temporary is left
+TEST_F(ExportTest, AFullDiskNamesTheFileAndLeavesNoHalfFile) {
+  const char* prlimit = "/usr/bin/prlimit";
+  if (!fs::exists(prlimit)) GTEST_SKIP() << prlimit << " is missing";
+  const auto dir = root_ / "full";
+  const auto r = nptest::runProcess(
+      {prlimit, "--fsize=30000", NEATPILOT_EXE, "export", genomePath("steepened_imu.json"),
+       "--config", presetPath("paper_steepened_sigmoid.ini"), "--out", dir.string(),
+       "--no-cortex-m"},
+      120);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("np_test_vectors.h failed"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "np_test_vectors.h"));
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp");
+}
+
 // an exported directory is code: what fly compiles and loads must be what export wrote
 TEST_F(ExportTest, EditedSourcesAreRefusedBeforeTheyAreCompiled) {
   const auto dir = root_ / "edited";

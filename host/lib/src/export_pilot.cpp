@@ -193,10 +193,10 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
       report["cortex_m4_ram_bytes"] = m4.ram_bytes;
       report["cortex_m4_bit_identical"] = m4.bit_identical;
       report["cortex_m4_instructions_per_step"] = m4.instructions_per_step;
-      std::ofstream(fs::path(dir) / "cortex-m4" / "build.log") << m4.log;
+      writeFileAtomically((fs::path(dir) / "cortex-m4" / "build.log").string(), m4.log);
     }
   }
-  std::ofstream(fs::path(dir) / "report.json") << report.dump(2) << "\n";
+  writeFileAtomically((fs::path(dir) / "report.json").string(), report.dump(2) + "\n");
   return report;
 }
 
