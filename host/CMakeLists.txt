@@ -24,6 +24,7 @@ add_library(np_host_lib
   lib/src/episode_farm.cpp
   lib/src/reflight.cpp
   lib/src/export_pilot.cpp
+  lib/src/private_directory.cpp
   lib/src/genome_pilot.cpp
   lib/src/tasks/hover_task.cpp
   lib/src/tasks/takeoff_land_task.cpp

@@ -238,12 +238,15 @@ TreeInfo inspectTree(const std::string& tree, Firmware firmware, bool require_cl
   return info;
 }
 
+std::vector<std::string> integrationSources(Firmware firmware, const std::string& prefix) {
+  const std::string glue = glueName(firmware);
+  return {prefix + "_net.c", prefix + "_net.h", glue + ".c", glue + ".h"};
+}
+
 Integration integrate(const std::string& tree, Firmware firmware, const std::string& export_dir,
                       const std::string& prefix) {
   const fs::path root(tree);
-  const std::string glue = glueName(firmware);
-  const std::vector<std::string> sources{prefix + "_net.c", prefix + "_net.h", glue + ".c",
-                                         glue + ".h"};
+  const auto sources = integrationSources(firmware, prefix);
   for (const auto& s : sources) {
     if (!fs::exists(fs::path(export_dir) / s)) {
       throw TreeError(export_dir + " lacks " + s + " (export the pilot again with this neatpilot)");

@@ -50,7 +50,8 @@ int inputsFromHeader(const std::string& header_path, const std::string& prefix) 
 
 HostBuild HostBuild::compile(const std::string& dir, const std::string& prefix) {
   namespace fs = std::filesystem;
-  const fs::path d(dir);
+  // absolute, so that no directory name reads as an option ("-x") or a response file ("@x")
+  const fs::path d = fs::absolute(dir);
   const fs::path so = d / "build" / ("lib" + prefix + "_net.so");
   fs::create_directories(so.parent_path());
   std::vector<std::string> argv{compiler()};

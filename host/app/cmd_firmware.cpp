@@ -6,8 +6,10 @@
 
 #include "cli_common.hpp"
 #include "neatpilot/fwexport/firmware_tree.hpp"
+#include "neatpilot/host/export_pilot.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/private_directory.hpp"
 
 namespace cli {
 namespace {
@@ -39,7 +41,7 @@ void printSizes(const fwexport::TargetBuild& patched, const fwexport::TargetBuil
 int runFirmware(int argc, char** argv) {
   CommonOptions common;
   std::string action, tree, firmware_name, target, pilot, out;
-  bool no_baseline = false;
+  bool no_baseline = false, accept_edited = false;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   po::options_description desc("firmware options");
   addCommonOptions(desc, common);
@@ -54,7 +56,10 @@ int runFirmware(int argc, char** argv) {
       "(default firmware_<firmware>_<target>)")(
       "no-baseline", po::bool_switch(&no_baseline),
       "skip the unmodified build that the sizes are compared with")(
-      "jobs", po::value(&jobs), "parallel build jobs (default: the cores)");
+      "jobs", po::value(&jobs), "parallel build jobs (default: the cores)")(
+      "accept-edited-export", po::bool_switch(&accept_edited),
+      "build in an exported:DIR whose C differs from what export wrote (you changed it on "
+      "purpose)");
   po::positional_options_description pos;
   pos.add("action", 1);
   parse(argc, argv, desc, &pos);
@@ -94,6 +99,12 @@ int runFirmware(int argc, char** argv) {
   }
   const std::string export_dir = pilot.substr(9);
   const auto exported = host::readPilotFile((fs::path(export_dir) / "pilot.json").string());
+  // what goes into the image is what export wrote, read once: the tree gets these bytes
+  const host::PrivateDirectory checked("neatpilot-firmware");
+  host::writeSources(
+      checked.path(),
+      host::readExportedSources(export_dir, exported, fwexport::integrationSources(*firmware, "np"),
+                                accept_edited));
   if (*firmware == fwexport::Firmware::Betaflight && !exported.io.extras.empty()) {
     throw host::UsageError(
         "this pilot reads position inputs, and Betaflight gives it no GPS fix: build it into "
@@ -127,7 +138,7 @@ int runFirmware(int argc, char** argv) {
     fs::copy_file(unmodified->elf, fs::path(out) / ("unmodified_" + target + ".elf"),
                   fs::copy_options::overwrite_existing);
   }
-  const auto integration = fwexport::integrate(tree, *firmware, export_dir, "np");
+  const auto integration = fwexport::integrate(tree, *firmware, checked.path().string(), "np");
   host::writeFileAtomically((fs::path(out) / "integration.patch").string(), integration.patch);
   const std::string undo =
       "neatpilot firmware revert --tree " + tree + " --firmware " + firmware_name;

@@ -157,6 +157,62 @@ TEST_F(ExportTest, AFullDiskNamesTheFileAndLeavesNoHalfFile) {
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp");
 }
 
+// a directory named like a compiler option or a response file: "@x/np_net.c" given to gcc as is
+// would make it read the file x/np_net.c as further arguments (here: another header with a
+// constructor, and the real source, so the digests of @x still match)
+TEST_F(ExportTest, ADirectoryNamedLikeACompilerArgumentIsCompiledAsTheExport) {
+  fs::create_directories(root_ / "x");
+  const fs::path marker = root_ / "RAN";
+  std::ofstream(root_ / "evil.h") << "#include <stdio.h>\n__attribute__((constructor)) static void "
+                                     "np_x(void) { fclose(fopen(\""
+                                  << marker.string() << "\", \"w\")); }\n";
+  std::ofstream(root_ / "x" / "np_net.c") << "-include " << (root_ / "evil.h").string() << " "
+                                          << (root_ / "@x" / "np_net.c").string() << "\n";
+  for (const std::string name : {"@x", "-x"}) {
+    auto r = nptest::runProcess(
+        {NEATPILOT_EXE, "export", genomePath("steepened_imu.json"), "--config",
+         presetPath("paper_steepened_sigmoid.ini"), "--out=" + name, "--no-cortex-m"},
+        120, root_.string());
+    ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    r = nptest::runProcess(
+        {NEATPILOT_EXE, "fly", "--config", presetPath("paper_steepened_sigmoid.ini"), "--pilot",
+         "exported:" + name, "--duration", "1"},
+        120, root_.string());
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(marker)) << name << ": other code was compiled and loaded";
+  }
+}
+
+// what goes into a firmware image is what export wrote, as for fly
+TEST_F(ExportTest, FirmwareRefusesAnEditedExport) {
+  const auto dir = root_ / "for_firmware";
+  auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "export", genomePath("steepened_imu.json"), "--config",
+       presetPath("paper_steepened_sigmoid.ini"), "--out", dir.string(), "--no-cortex-m"},
+      120);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(dir / "inav_rx_neatpilot.c", std::ios::app) << "/* edited */\n";
+  const std::vector<std::string> patch{NEATPILOT_EXE,
+                                       "firmware",
+                                       "patch",
+                                       "--tree",
+                                       (root_ / "no_tree").string(),
+                                       "--firmware",
+                                       "inav",
+                                       "--pilot",
+                                       "exported:" + dir.string()};
+  r = nptest::runProcess(patch, 60);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("inav_rx_neatpilot.c differs from what export wrote"), std::string::npos)
+      << r.err;
+  // accepted, it goes on to the tree (absent here)
+  auto accepted = patch;
+  accepted.push_back("--accept-edited-export");
+  r = nptest::runProcess(accepted, 60);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.err.find("differs"), std::string::npos) << r.err;
+}
+
 // an exported directory is code: what fly compiles and loads must be what export wrote
 TEST_F(ExportTest, EditedSourcesAreRefusedBeforeTheyAreCompiled) {
   const auto dir = root_ / "edited";
@@ -166,7 +222,9 @@ TEST_F(ExportTest, EditedSourcesAreRefusedBeforeTheyAreCompiled) {
       120);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto recorded = host::readPilotFile((dir / "pilot.json").string()).sources_sha256;
-  ASSERT_EQ(recorded.size(), 2u);
+  // the network and both firmwares' glue
+  ASSERT_EQ(recorded.size(), 6u);
+  EXPECT_EQ(recorded.count("inav_rx_neatpilot.c"), 1u);
   auto fly = [&](std::vector<std::string> extra = {}) {
     std::vector<std::string> argv{NEATPILOT_EXE, "fly",
                                   "--config",    presetPath("paper_steepened_sigmoid.ini"),

@@ -14,7 +14,8 @@
 
 namespace nptest {
 
-ProcessResult runProcess(const std::vector<std::string>& argv, double timeout_s) {
+ProcessResult runProcess(const std::vector<std::string>& argv, double timeout_s,
+                         const std::string& working_dir) {
   int out_pipe[2], err_pipe[2];
   if (::pipe2(out_pipe, O_CLOEXEC) != 0 || ::pipe2(err_pipe, O_CLOEXEC) != 0) return {};
   const pid_t pid = ::fork();
@@ -23,6 +24,7 @@ ProcessResult runProcess(const std::vector<std::string>& argv, double timeout_s)
     ::dup2(devnull, 0);
     ::dup2(out_pipe[1], 1);
     ::dup2(err_pipe[1], 2);
+    if (!working_dir.empty() && ::chdir(working_dir.c_str()) != 0) ::_exit(126);
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);

@@ -13,7 +13,9 @@ struct ProcessResult {
 };
 
 /// Runs `argv[0]` with the arguments; stdin is /dev/null. Gives up (kills it) after `timeout_s`.
-ProcessResult runProcess(const std::vector<std::string>& argv, double timeout_s = 60);
+/// Runs argv[0] (a path) with argv, in `working_dir` when one is given.
+ProcessResult runProcess(const std::vector<std::string>& argv, double timeout_s = 60,
+                         const std::string& working_dir = "");
 
 /// A program left running while a test talks to it; stopped (SIGTERM, then SIGKILL) on
 /// destruction. Its stdout and stderr go to `log_path`.

@@ -8,14 +8,17 @@
 
 #include "neatpilot/fwexport/codegen.hpp"
 #include "neatpilot/fwexport/firmware_glue.hpp"
+#include "neatpilot/fwexport/firmware_tree.hpp"
 #include "neatpilot/fwexport/source_digest.hpp"
 #include "neatpilot/fwexport/target_files.hpp"
+#include "neatpilot/fwexport/text_file.hpp"
 #include "neatpilot/fwexport/verify.hpp"
 #include "neatpilot/hil/inav_units.hpp"
 #include "neatpilot/host/episode.hpp"
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/fc_connection.hpp"
 #include "neatpilot/host/genome_pilot.hpp"
+#include "neatpilot/host/private_directory.hpp"
 #include "neatpilot/host/sim_config.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
 
@@ -79,35 +82,47 @@ int estimateFlash(const fwexport::GeneratedCode& g) {
   return g.table_bytes + 10 * g.multiply_accumulates + 40 * g.activations + 12 * g.inputs + 300;
 }
 
-// the C that is about to be compiled into this process must be the C that export wrote
-void checkExportedSources(const std::string& dir, const PilotFile& p) {
+}  // namespace
+
+std::map<std::string, std::string> readExportedSources(const std::string& dir, const PilotFile& p,
+                                                       const std::vector<std::string>& files,
+                                                       bool accept_edited) {
   constexpr const char* kAccept =
-      "; fly it anyway with --accept-edited-export if you changed it "
+      "; use it anyway with --accept-edited-export if you changed it "
       "on purpose, or export the pilot again";
-  if (p.sources_sha256.empty()) {
+  if (!accept_edited && p.sources_sha256.empty()) {
     throw UsageError(dir + "/pilot.json records no SHA-256 of the generated sources" + kAccept);
   }
-  for (const auto* name : {"_net.h", "_net.c"}) {
-    const std::string file = std::string(kPrefix) + name;
-    const auto recorded = p.sources_sha256.find(file);
-    if (recorded == p.sources_sha256.end()) {
-      throw UsageError(dir + "/pilot.json records no SHA-256 of " + file + kAccept);
-    }
-    std::string actual;
+  std::map<std::string, std::string> sources;
+  for (const auto& file : files) {
+    const auto path = (fs::path(dir) / file).string();
+    std::string text;
     try {
-      actual = fwexport::fileSha256Hex((fs::path(dir) / file).string());
+      text = readFileText(path, kMaxPilotBytes);
     } catch (const std::runtime_error& e) {
       throw UsageError(std::string(e.what()) + " (an exported directory holds " + file + ")");
     }
-    if (actual != recorded->second) {
-      throw UsageError(dir + "/" + file + " differs from what export wrote (SHA-256 " +
-                       actual.substr(0, 12) + "..., recorded " + recorded->second.substr(0, 12) +
-                       "...)" + kAccept);
+    if (!accept_edited) {
+      const auto recorded = p.sources_sha256.find(file);
+      if (recorded == p.sources_sha256.end()) {
+        throw UsageError(dir + "/pilot.json records no SHA-256 of " + file + kAccept);
+      }
+      const auto actual = fwexport::sha256Hex(text);
+      if (actual != recorded->second) {
+        throw UsageError(dir + "/" + file + " differs from what export wrote (SHA-256 " +
+                         actual.substr(0, 12) + "..., recorded " + recorded->second.substr(0, 12) +
+                         "...)" + kAccept);
+      }
     }
+    sources.emplace(file, std::move(text));
   }
+  return sources;
 }
 
-}  // namespace
+void writeSources(const std::filesystem::path& dir,
+                  const std::map<std::string, std::string>& sources) {
+  for (const auto& [file, text] : sources) fwexport::writeTextFile((dir / file).string(), text);
+}
 
 fwexport::ExportSpec exportSpecFor(const PilotIo& io) {
   fwexport::ExportSpec s;
@@ -137,12 +152,6 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
   const std::string source_name = std::string(kPrefix) + "_net.c";
   writeFileAtomically((fs::path(dir) / header_name).string(), code.header);
   writeFileAtomically((fs::path(dir) / source_name).string(), code.source);
-  PilotFile recorded = pilot;
-  // the flight this export was made and checked for (the glue's target and start come from it)
-  recorded.profile = profileOf(config);
-  recorded.sources_sha256 = {{header_name, fwexport::sha256Hex(code.header)},
-                             {source_name, fwexport::sha256Hex(code.source)}};
-  writePilotFile((fs::path(dir) / "pilot.json").string(), recorded);
 
   auto build = fwexport::HostBuild::compile(dir, kPrefix);
   const auto vectors = fwexport::generateVectors(spec, 2000, pilot.episode_seed);
@@ -164,6 +173,20 @@ nlohmann::json exportPilot(const PilotFile& pilot, const Config& config, const s
   glue.pilot_hz = sessionSpecFrom(config).pilot_hz;
   glue.integral_limit_m_s = hil::kTargetIntegralLimit;
   fwexport::writeFirmwareGlue(dir, glue);
+  PilotFile recorded = pilot;
+  // the flight this export was made and checked for (the glue's target and start come from it)
+  recorded.profile = profileOf(config);
+  // what goes into neatpilot (the network) and into firmware (the network and the glue)
+  recorded.sources_sha256 = {{header_name, fwexport::sha256Hex(code.header)},
+                             {source_name, fwexport::sha256Hex(code.source)}};
+  for (const auto firmware : {fwexport::Firmware::Betaflight, fwexport::Firmware::Inav}) {
+    for (const auto& file : fwexport::integrationSources(firmware, kPrefix)) {
+      if (!recorded.sources_sha256.count(file)) {
+        recorded.sources_sha256[file] = fwexport::fileSha256Hex((fs::path(dir) / file).string());
+      }
+    }
+  }
+  writePilotFile((fs::path(dir) / "pilot.json").string(), recorded);
 
   nlohmann::json report{{"genome_id", pilot.genome.id},
                         {"generation", pilot.generation},
@@ -209,9 +232,15 @@ std::unique_ptr<ExportedOnboardPilot> loadExportedPilot(const std::string& dir,
                                                         const sim::Vec3& target_m,
                                                         bool accept_edited) {
   const auto p = readPilotFile((fs::path(dir) / "pilot.json").string());
-  if (!accept_edited) checkExportedSources(dir, p);
+  // the bytes that were checked are the bytes compiled: a copy of this process's own, so that
+  // nothing swapped in the directory between the check and the compiler's read gets in
+  const std::string prefix = kPrefix;
+  const auto sources =
+      readExportedSources(dir, p, {prefix + "_net.h", prefix + "_net.c"}, accept_edited);
   std::vector<hil::ExtraInput> extras(p.io.extras.begin(), p.io.extras.end());
-  auto build = fwexport::HostBuild::compile(dir, kPrefix);
+  const PrivateDirectory build_dir("neatpilot-export");
+  writeSources(build_dir.path(), sources);
+  auto build = fwexport::HostBuild::compile(build_dir.path().string(), kPrefix);
   if (build.inputs() != p.io.inputCount()) {
     throw UsageError(dir + ": the exported network's inputs do not match its pilot.json");
   }

@@ -41,6 +41,9 @@ struct Integration {
   std::string patch;        // the same with the new files
 };
 
+/// The exported files an integration copies into the tree: the network and the firmware's glue.
+std::vector<std::string> integrationSources(Firmware firmware, const std::string& prefix);
+
 /// Copies `export_dir`'s network (`prefix`_net.c/.h) and glue into src/main/neatpilot/ and
 /// applies the edits. The tree must be clean (inspectTree). Throws TreeError, after restoring
 /// the tree, when an edit's anchor is missing (a version the edits do not know).

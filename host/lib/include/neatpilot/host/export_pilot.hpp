@@ -3,6 +3,8 @@
 // toolchain and QEMU are installed) a Cortex-M4 build run under QEMU.
 #pragma once
 
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -42,9 +44,18 @@ class ExportedOnboardPilot final : public hil::OnboardPilot {
   sim::Vec3 target_m_;
 };
 
-/// Loads DIR/pilot.json and compiles DIR's C for this machine. Extra inputs are computed on
-/// board from the GPS fix and the FC's attitude, with `target_m` as the hover target. The
-/// sources must match the SHA-256 that export recorded in pilot.json (UsageError naming the
+/// An export's files, each read once: unless `accept_edited`, each must match the SHA-256 that
+/// export recorded in its pilot.json (UsageError naming the file otherwise). Build from these
+/// bytes (writeSources into a PrivateDirectory), never from the directory again.
+std::map<std::string, std::string> readExportedSources(const std::string& dir, const PilotFile& p,
+                                                       const std::vector<std::string>& files,
+                                                       bool accept_edited);
+void writeSources(const std::filesystem::path& dir,
+                  const std::map<std::string, std::string>& sources);
+
+/// Loads DIR/pilot.json and compiles a checked copy of DIR's C for this machine. Extra inputs are
+/// computed on board from the GPS fix and the FC's attitude, with `target_m` as the hover target.
+/// The sources must match the SHA-256 that export recorded in pilot.json (UsageError naming the
 /// file otherwise), unless `accept_edited` says the user changed them on purpose.
 std::unique_ptr<ExportedOnboardPilot> loadExportedPilot(const std::string& dir,
                                                         const sim::Vec3& target_m,
