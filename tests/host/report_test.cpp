@@ -1,6 +1,9 @@
 // The report's data gathering, page assembly and live server, without a browser (the page
 // itself is tested in Chromium by tests/report/report_page_test.cjs).
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <chrono>
 #include <filesystem>
@@ -164,6 +167,50 @@ TEST(LiveServer, FollowsGenerationsAndFliesEachNewChampionOnce) {
   same.port = server.port();
   EXPECT_THROW(report::LiveServer(same, [](const std::string&) { return std::string(); }),
                host::UsageError);
+}
+
+// a page on another origin that rebinds its name to 127.0.0.1 sends its own Host: refused; idle
+// connections hold a worker only for the read time-out and do not starve the page
+TEST(LiveServer, AnswersItsOwnHostOnlyAndIsNotStarvedByIdleClients) {
+  const auto run = fakeRun("host", 2);
+  report::LiveServerOptions o;
+  o.sources.run_dirs = {run.string()};
+  report::LiveServer server(o, [](const std::string&) { return std::string(kTelemetryHeader); });
+  httplib::Client c("127.0.0.1", server.port());
+  auto own = c.Get("/api/data");
+  ASSERT_TRUE(own);
+  EXPECT_EQ(own->status, 200);
+  auto rebound =
+      c.Get("/api/data", {{"Host", "attacker.example:" + std::to_string(server.port())}});
+  ASSERT_TRUE(rebound);
+  EXPECT_EQ(rebound->status, 403);
+  EXPECT_EQ(rebound->body.find("generations"), std::string::npos);
+  auto named = c.Get("/api/status", {{"Host", "localhost:" + std::to_string(server.port())}});
+  ASSERT_TRUE(named);
+  EXPECT_EQ(named->status, 200);
+
+  std::vector<int> idle;
+  for (int i = 0; i < 12; ++i) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(server.port()));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    const char partial[] = "GET /api/status HTTP/1.1\r\n";  // and never the rest
+    ASSERT_GT(::send(fd, partial, sizeof partial - 1, 0), 0);
+    idle.push_back(fd);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto start = std::chrono::steady_clock::now();
+  httplib::Client fresh("127.0.0.1", server.port());
+  const auto status = fresh.Get("/api/status");
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->status, 200);
+  EXPECT_LT(waited, 2.5) << "the idle clients held every worker";
+  for (const int fd : idle) ::close(fd);
 }
 
 TEST(LiveServer, AFlightThatFailsIsAnErrorNotACrash) {

@@ -88,7 +88,34 @@ struct LiveServer::State {
         {"flight", flown_version}, {"generation", flown_generation}, {"telemetry_csv", flown_csv}};
   }
 
+  // on a loopback address only the loopback's own names: a page elsewhere that rebinds its
+  // name to 127.0.0.1 sends its own name and is refused; bound elsewhere, the user asked for
+  // other machines to watch
+  bool hostAllowed(const std::string& host_header) const {
+    const bool loopback =
+        options.host == "127.0.0.1" || options.host == "localhost" || options.host == "::1";
+    if (!loopback) return true;
+    const std::string p = ":" + std::to_string(port);
+    return host_header == "127.0.0.1" + p || host_header == "localhost" + p ||
+           host_header == "[::1]" + p;
+  }
+
   void routes() {
+    server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (hostAllowed(req.get_header_value("Host"))) {
+        return httplib::Server::HandlerResponse::Unhandled;
+      }
+      res.status = 403;
+      res.set_content("neatpilot serves this page to its own host name only\n", "text/plain");
+      return httplib::Server::HandlerResponse::Handled;
+    });
+    // what one slow or idle client can hold: a worker for a few seconds, a small request
+    server.set_read_timeout(3, 0);
+    server.set_write_timeout(10, 0);
+    server.set_keep_alive_timeout(3);
+    server.set_keep_alive_max_count(50);
+    server.set_payload_max_length(64 * 1024);
+    server.new_task_queue = [] { return new httplib::ThreadPool(32); };
     server.set_default_headers({{"Content-Security-Policy", contentSecurityPolicy()},
                                 {"X-Content-Type-Options", "nosniff"},
                                 {"Referrer-Policy", "no-referrer"}});
