@@ -6,7 +6,9 @@
 namespace msp {
 
 Client::Client(Transport& transport, ClientOptions options)
-    : transport_(transport), options_(options), decoder_(kMaxPayload) {}
+    : transport_(transport), options_(options), decoder_(kMaxPayload) {
+  retried_reply_.reserve(kMaxPayload);  // a retry on the flight's path allocates nothing
+}
 
 Version Client::versionFor(std::uint16_t cmd) const {
   if (cmd >= kV2OverV1Cmd)
@@ -79,6 +81,18 @@ Reply Client::request(std::uint16_t cmd, std::span<const std::uint8_t> payload) 
       }
       ++stats_.replies;
       if (reply->direction == Direction::Error) ++stats_.error_replies;
+      if (attempt > 0) {
+        // MSP carries no sequence number: the reply may answer an earlier attempt, and that
+        // attempt's or this one's may still come. An FC answers in order, so the replies still
+        // owed to this request come before any to the next one: wait for them here, or they
+        // would answer the next request of the same command (a late reply taken as a refusal,
+        // or with equal lengths as a wrong value). Only after a retry, so a clean link pays
+        // nothing. The payload is copied out first: discarding reuses the decoder's buffer.
+        retried_reply_.assign(reply->payload.begin(), reply->payload.end());
+        const Reply kept{reply->direction, reply->cmd, retried_reply_};
+        discardOwedReplies(cmd, attempt);
+        return kept;
+      }
       return *reply;
     }
     ++stats_.timeouts;
@@ -87,6 +101,13 @@ Reply Client::request(std::uint16_t cmd, std::span<const std::uint8_t> payload) 
                     transport_.describe() + ": no reply to " + std::string(id::name(cmd)) +
                         " within " + std::to_string(options_.timeout.count()) + " ms (" +
                         std::to_string(options_.retries + 1) + " attempts)");
+}
+
+void Client::discardOwedReplies(std::uint16_t cmd, int owed) {
+  for (; owed > 0; --owed) {
+    if (!awaitReply(cmd, options_.timeout)) return;  // lost on the way: nothing more will come
+    ++stats_.unmatched_replies;
+  }
 }
 
 void Client::send(std::uint16_t cmd, std::span<const std::uint8_t> payload) {

@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <thread>
 
 #include "capture.hpp"
 #include "neatpilot/msp/client.hpp"
+#include "neatpilot/msp/decoder.hpp"
+#include "neatpilot/msp/encoder.hpp"
 #include "neatpilot/msp/memory_transport.hpp"
 #include "neatpilot/msp/messages.hpp"
 #include "replay_fc.hpp"
@@ -57,6 +60,49 @@ TEST_F(ClientOverPipe, RetriesAfterALostReply) {
   EXPECT_EQ(client.stats().retries, 1u);
   EXPECT_EQ(client.stats().timeouts, 1u);
   EXPECT_EQ(fc_->requests_seen, 2);
+}
+
+// An FC busy writing its flash answers a request late, and its retry too. The late duplicate
+// must not answer the next request of the same command: here the settings "a" (1) and "b" (2)
+// read one after the other, with the first reply 80 ms late on a 50 ms time-out.
+TEST(ClientLateReplies, ALateReplyToARetriedRequestAnswersNothingElse) {
+  auto pipe = msp::makeMemoryPipe();
+  std::atomic<bool> stop{false};
+  std::thread fc([&] {
+    msp::Decoder decoder(msp::kMaxPayload);
+    std::array<std::uint8_t, 512> in{}, out{};
+    int seen = 0;
+    while (!stop) {
+      const auto n = pipe.device->read(in, std::chrono::milliseconds(10));
+      std::size_t at = 0;
+      while (at < n) {
+        msp::DecodeEvent event;
+        at += decoder.feed(std::span<const std::uint8_t>(in.data() + at, n - at), event);
+        if (event != msp::DecodeEvent::Frame) continue;
+        const auto& f = decoder.frame();
+        const std::uint8_t value = f.payload.size() && f.payload[0] == 'a' ? 1 : 2;
+        if (++seen == 1) std::this_thread::sleep_for(std::chrono::milliseconds(80));
+        const std::uint8_t reply[] = {value};
+        const auto size =
+            msp::encodeFrameBytes({f.version, msp::Direction::Response, f.cmd, 0}, reply, out);
+        pipe.device->write(std::span<const std::uint8_t>(out.data(), size));
+      }
+    }
+  });
+  msp::Client client(*pipe.host, {std::chrono::milliseconds(50), 2, msp::Version::V2});
+  const auto read = [&](const char* name) {
+    std::array<std::uint8_t, 16> buf;
+    msp::Writer w(buf);
+    msp::CommonSetting{name}.encode(w);
+    const auto reply = client.request(msp::id::kCommonSetting, w.written());
+    return reply.payload.size() == 1 ? int{reply.payload[0]} : -1;
+  };
+  EXPECT_EQ(read("a"), 1);
+  EXPECT_EQ(read("b"), 2);
+  EXPECT_EQ(read("a"), 1);
+  EXPECT_GE(client.stats().retries, 1u);
+  stop = true;
+  fc.join();
 }
 
 TEST_F(ClientOverPipe, TimesOutAfterBoundedAttempts) {

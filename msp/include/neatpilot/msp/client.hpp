@@ -13,6 +13,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "neatpilot/msp/decoder.hpp"
 #include "neatpilot/msp/encoder.hpp"
@@ -139,6 +140,8 @@ class Client {
   /// read only once nothing is waiting to be read).
   std::optional<Reply> awaitReply(std::uint16_t cmd, std::chrono::milliseconds timeout);
   Reply checked(const Reply& reply) const;
+  /// After a retried request: reads and drops up to `owed` more replies to `cmd`.
+  void discardOwedReplies(std::uint16_t cmd, int owed);
   [[noreturn]] void throwBadPayload(std::uint16_t cmd, std::size_t size) const;
   void recordRtt(double ms);
 
@@ -153,6 +156,7 @@ class Client {
   std::array<std::uint8_t, 512> rx_{};
   std::size_t rx_len_ = 0;
   std::size_t rx_pos_ = 0;
+  std::vector<std::uint8_t> retried_reply_;  // a retried request's reply, kept while draining
 };
 
 }  // namespace msp
