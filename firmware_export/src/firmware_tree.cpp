@@ -68,9 +68,17 @@ std::string readFile(const fs::path& p) {
   return s.str();
 }
 
+// git as the tree cannot steer it: a checkout's own configuration may name programs to run
+// (core.fsmonitor on every status, hooks, external diff drivers and text conversions)
+std::vector<std::string> gitIn(const std::string& tree) {
+  return {
+      "git", "-c", "core.fsmonitor=false", "-c", "core.hooksPath=/dev/null", "-c", "diff.external=",
+      "-C",  tree};
+}
+
 // git in the tree, from an argument vector; throws with git's own words on failure
 std::string git(const std::string& tree, std::vector<std::string> args, bool may_fail = false) {
-  std::vector<std::string> argv{"git", "-C", tree};
+  std::vector<std::string> argv = gitIn(tree);
   argv.insert(argv.end(), args.begin(), args.end());
   std::string log;
   const int rc = runProgram(argv, log, 120);
@@ -78,6 +86,20 @@ std::string git(const std::string& tree, std::vector<std::string> args, bool may
     throw TreeError("git " + args.front() + " in " + tree + " failed: " + log);
   }
   return log;
+}
+
+// a path neatpilot writes or removes in the tree, through no symbolic link on the way: a
+// tracked link would send the writes (or the removal) outside the tree
+void refuseLinks(const fs::path& root, const std::string& relative) {
+  fs::path at = root;
+  for (const auto& part : fs::path(relative)) {
+    at /= part;
+    if (fs::is_symlink(fs::symlink_status(at))) {
+      throw TreeError(at.string() +
+                      " is a symbolic link; neatpilot writes only inside the tree "
+                      "and will not follow it");
+    }
+  }
 }
 
 std::vector<std::string> lines(const std::string& text) {
@@ -199,7 +221,9 @@ const char* firmwareName(Firmware f) {
 TreeInfo inspectTree(const std::string& tree, Firmware firmware, bool require_clean) {
   if (!fs::is_directory(tree)) throw TreeError(tree + " is not a directory");
   std::string log;
-  if (runProgram({"git", "-C", tree, "rev-parse", "--show-toplevel"}, log, 60) != 0) {
+  auto top = gitIn(tree);
+  top.insert(top.end(), {"rev-parse", "--show-toplevel"});
+  if (runProgram(top, log, 60) != 0) {
     throw TreeError(tree +
                     " is not a git checkout (neatpilot needs git to see that the tree is "
                     "clean and to revert its edits)");
@@ -272,6 +296,8 @@ Integration integrate(const std::string& tree, Firmware firmware, const std::str
     }
     text.insert(e.after ? at + std::string(e.anchor).size() : at, e.text);
   }
+  refuseLinks(root, kIntegrationDir);
+  for (const auto& [file, text] : edited) refuseLinks(root, file);
   const fs::path dir = root / kIntegrationDir;
   fs::create_directories(dir);
   for (const auto& s : sources) {
@@ -282,13 +308,14 @@ Integration integrate(const std::string& tree, Firmware firmware, const std::str
     writeTextFile((root / file).string(), text);
     result.edited.push_back(file);
   }
-  std::vector<std::string> diff{"diff", "--"};
+  std::vector<std::string> diff{"diff", "--no-ext-diff", "--no-textconv", "--"};
   diff.insert(diff.end(), result.edited.begin(), result.edited.end());
   result.edits_patch = git(tree, diff);
   result.patch = result.edits_patch;
   for (const auto& a : result.added) {
     // --no-index exits 1 when the files differ, which a new file always does
-    result.patch += git(tree, {"diff", "--no-index", "--", "/dev/null", a}, true);
+    result.patch += git(
+        tree, {"diff", "--no-ext-diff", "--no-textconv", "--no-index", "--", "/dev/null", a}, true);
   }
   return result;
 }
@@ -306,6 +333,7 @@ std::vector<std::string> revertIntegration(const std::string& tree, Firmware fir
     git(tree, args);
     done.insert(done.end(), restore.begin(), restore.end());
   }
+  refuseLinks(fs::path(tree), kIntegrationDir);
   const fs::path dir = fs::path(tree) / kIntegrationDir;
   if (fs::exists(dir)) {
     fs::remove_all(dir);

@@ -145,3 +145,39 @@ TEST_F(FirmwareTree, AnEditWithoutItsAnchorLeavesTheTreeUntouched) {
 }
 
 }  // namespace
+
+namespace {
+
+// a tracked link where the integration goes would send its files outside the tree
+TEST_F(FirmwareTree, RefusesALinkOnThePathItWrites) {
+  const auto outside = root_ / "outside";
+  fs::create_directories(outside);
+  fs::create_directory_symlink(outside, tree_ / "src/main/neatpilot");
+  git(tree_, {"add", "."});
+  git(tree_, {"commit", "-q", "-m", "link"});
+  try {
+    fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np");
+    FAIL() << "integrated through a link";
+  } catch (const fwexport::TreeError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a symbolic link"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_empty(outside));
+  EXPECT_EQ(read(tree_ / "src/main/rx/rx.c"), kRxC);  // nothing edited either
+  EXPECT_THROW(fwexport::revertIntegration(tree_.string(), Firmware::Betaflight),
+               fwexport::TreeError);
+}
+
+// a checkout's own configuration names programs git would run: none of them runs
+TEST_F(FirmwareTree, GitRunsNoProgramTheTreeNames) {
+  const auto marker = root_ / "RAN";
+  const auto script = root_ / "monitor.sh";
+  write(script, "#!/bin/sh\ntouch " + marker.string() + "\n");
+  fs::permissions(script, fs::perms::owner_all);
+  git(tree_, {"config", "core.fsmonitor", script.string()});
+  fwexport::inspectTree(tree_.string(), Firmware::Betaflight);
+  fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np");
+  fwexport::revertIntegration(tree_.string(), Firmware::Betaflight);
+  EXPECT_FALSE(fs::exists(marker)) << "the tree's core.fsmonitor ran";
+}
+
+}  // namespace
