@@ -11,6 +11,7 @@
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/msp/client.hpp"
+#include "neatpilot/msp/printable.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 
 namespace {
@@ -78,7 +79,8 @@ int main(int argc, char** argv) {
     const bool json = std::any_of(argv + 2, argv + argc,
                                   [](const char* a) { return std::string_view(a) == "--json"; });
     const auto fail = [&](const std::exception& e, int code) {
-      std::cerr << "neatpilot " << name << ": " << e.what() << "\n";
+      // a message may quote what came from outside: an FC's strings, a setting, a file name
+      std::cerr << "neatpilot " << name << ": " << msp::printable(e.what()) << "\n";
       if (json) {
         const nlohmann::json j{{"end", "error"}, {"error", e.what()}, {"exit_code", code}};
         std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";

@@ -1,5 +1,7 @@
 #include "neatpilot/msp/messages.hpp"
 
+#include "neatpilot/msp/printable.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -342,13 +344,13 @@ std::optional<BoxNames> BoxNames::decode(Payload p) {
   std::string current;
   for (auto c : p) {
     if (c == ';') {
-      b.names.push_back(current);
+      b.names.push_back(printable(current, false));
       current.clear();
     } else {
       current.push_back(static_cast<char>(c));
     }
   }
-  if (!current.empty()) b.names.push_back(current);
+  if (!current.empty()) b.names.push_back(printable(current, false));
   return b;
 }
 

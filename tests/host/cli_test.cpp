@@ -287,6 +287,20 @@ TEST(Cli, DumpConfigMatchesTheShippedDefaults) {
                                      "`neatpilot dump-config > configs/defaults.ini`";
 }
 
+// what a terminal would act on never reaches it raw: a setting refuses control characters, and
+// an error that quotes a file name escapes them
+TEST(Cli, TerminalEscapesArePrintedEscaped) {
+  auto r = neatpilot({"dump-config", "--set", "airframe.name=x\x1b[2Jy"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("control characters"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos);
+  r = neatpilot({"fly", "--config", "/nonexistent/\x1b]0;owned\x07.ini"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("\\x1b]0;owned\\x07"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos);
+  EXPECT_EQ(r.err.find('\x07'), std::string::npos);
+}
+
 // a device that never ends (or a huge file given by mistake) is refused after a bound, named
 TEST(Cli, InputFilesAreReadUpToABound) {
   for (const std::vector<std::string>& args :

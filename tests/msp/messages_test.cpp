@@ -71,6 +71,30 @@ TEST(Messages, BoardInfoBetaflightAndInavForms) {
   EXPECT_EQ(bf_back.configuration_problems, 2u);
 }
 
+// an FC's names reach the console: what a terminal would act on arrives escaped
+TEST(Messages, AnFcsNamesArriveWithoutTerminalEscapes) {
+  msp::BoardInfo b;
+  b.board_id = "SITL";
+  b.target_name = "\x1b]0;owned\x07\x1b[2J";
+  std::vector<std::uint8_t> bytes;
+  {
+    std::array<std::uint8_t, 256> buf{};
+    msp::Writer w(buf);
+    b.encode(w);
+    bytes.assign(w.written().begin(), w.written().end());
+  }
+  const auto back = msp::BoardInfo::decode(bytes);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->board_id, "SITL");
+  EXPECT_EQ(back->target_name, "\\x1b]0;owned\\x07\\x1b[2J");
+  const std::string names = "ARM;\x1b[31mANGLE;";
+  const auto boxes = msp::BoxNames::decode(
+      std::span(reinterpret_cast<const std::uint8_t*>(names.data()), names.size()));
+  ASSERT_TRUE(boxes);
+  ASSERT_EQ(boxes->names.size(), 2u);
+  EXPECT_EQ(boxes->names[1], "\\x1b[31mANGLE");
+}
+
 TEST(Messages, BuildInfo) {
   const auto m = roundTrip(msp::BuildInfo{"Dec 13 2026", "07:21:22", "norevis"}, 26);
   EXPECT_EQ(m.git_revision, "norevis");

@@ -1,7 +1,9 @@
 #include "neatpilot/host/config.hpp"
 
 #include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/msp/printable.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -131,6 +133,12 @@ void Config::set(std::string_view key, std::string_view value, const std::string
     throw ConfigError(where + ": unknown setting '" + std::string(key) + "'" +
                       (known.empty() ? " (no section [" + section + "])"
                                      : " (known in [" + section + "]: " + known + ")"));
+  }
+  // a terminal would act on them wherever the value is printed
+  if (std::any_of(value.begin(), value.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+    throw ConfigError(where + ": " + std::string(key) + ": control characters in \"" +
+                      msp::printable(value, false) + "\"");
   }
   if (const auto err = validate(*spec, value); !err.empty()) {
     throw ConfigError(where + ": " + std::string(key) + ": " + err);

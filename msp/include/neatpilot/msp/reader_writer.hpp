@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "neatpilot/msp/printable.hpp"
+
 namespace msp {
 
 /// Reads past the end yield zeros and latch ok() to false, so a decoder can read every field and
@@ -33,12 +35,13 @@ class Reader {
   void bytes(std::span<std::uint8_t> out) {
     for (auto& b : out) b = u8();
   }
-  /// Fixed-width text field; trailing NULs are dropped.
+  /// Fixed-width text field; trailing NULs are dropped, and what a terminal would act on is
+  /// escaped (an FC's names are printed).
   std::string text(std::size_t n) {
     std::string s;
     for (std::size_t i = 0; i < n; ++i) s.push_back(static_cast<char>(u8()));
     while (!s.empty() && s.back() == '\0') s.pop_back();
-    return s;
+    return printable(s, false);
   }
   /// u8 length, then that many characters.
   std::string pstring() { return text(u8()); }
