@@ -160,9 +160,17 @@ bool BetaflightSitlBackend::receiveMotors(FcOutput& out, int timeout_ms) {
   MotorPacket m{};
   const ssize_t n = ::recv(motor_socket_, &m, sizeof m, 0);
   if (n != static_cast<ssize_t>(sizeof m)) return false;
-  for (int i = 0; i < 4; ++i)
-    out.motors[static_cast<std::size_t>(i)] =
-        std::clamp(static_cast<double>(m.motor_speed[i]), 0.0, 1.0);
+  for (int i = 0; i < 4; ++i) {
+    // SITL sends 0..1; anything else (NaN passes a clamp) is a broken peer, not a command
+    const double v = m.motor_speed[i];
+    if (!std::isfinite(v) || v < -0.01 || v > 1.01) {
+      throw msp::ClientError(msp::ClientError::Kind::BadPayload,
+                             "Betaflight SITL's motor packet gives motor " + std::to_string(i + 1) +
+                                 " " + std::to_string(v) +
+                                 ", outside 0..1; the SITL's data cannot be trusted");
+    }
+    out.motors[static_cast<std::size_t>(i)] = std::clamp(v, 0.0, 1.0);
+  }
   // drain stale packets so the next exchange reads the answer to its own fdm
   while (::recv(motor_socket_, &m, sizeof m, MSG_DONTWAIT) == static_cast<ssize_t>(sizeof m)) {
   }

@@ -19,6 +19,8 @@ constexpr std::uint16_t kHitlFlags = msp::sim_flag::kEnable | msp::sim_flag::kUs
                                      msp::sim_flag::kExtBatteryVoltage |
                                      msp::sim_flag::kExtendedFlags;
 
+constexpr int kMaxPlausibleMotorValue = 3000;
+
 }  // namespace
 
 InavHitlBackend::InavHitlBackend(msp::Transport& transport, InavHitlOptions options)
@@ -293,6 +295,15 @@ FcOutput InavHitlBackend::exchange(const FcSensors& s) {
   const auto motors = client_.get<msp::Motor>();
   const double span = options_.motor_max_us - options_.motor_min_us;
   for (std::size_t i = 0; i < out.motors.size() && i < motors.count; ++i) {
+    // no motor protocol reports beyond 3000 (PWM 1000..2000, DShot 48..2047): such a value is
+    // a broken FC or link, and flown as full throttle it would look like a flight
+    if (motors.value[i] > kMaxPlausibleMotorValue) {
+      throw msp::ClientError(msp::ClientError::Kind::BadPayload,
+                             transport_.describe() + ": MSP_MOTOR reports motor " +
+                                 std::to_string(i + 1) + " at " + std::to_string(motors.value[i]) +
+                                 ", beyond any motor protocol's range; the FC's data cannot be "
+                                 "trusted");
+    }
     out.motors[i] = std::clamp((motors.value[i] - options_.motor_min_us) / span, 0.0, 1.0);
   }
   if (!out.armed) out.motors.fill(0.0);

@@ -11,6 +11,7 @@
 #include "neatpilot/hil/session.hpp"
 #include "neatpilot/hil/virtual_fc.hpp"
 #include "neatpilot/msp/decoder.hpp"
+#include "neatpilot/msp/encoder.hpp"
 #include "neatpilot/msp/messages.hpp"
 
 namespace {
@@ -102,6 +103,58 @@ class SimulatorTap final : public msp::Transport {
   msp::Transport& inner_;
   msp::Decoder decoder_{msp::kMaxPayload};
 };
+
+// passes the FC's replies on, with every MSP_MOTOR value replaced by 65535
+class MotorCorrupter final : public msp::Transport {
+ public:
+  explicit MotorCorrupter(msp::Transport& inner) : inner_(inner) {}
+  void write(std::span<const std::uint8_t> bytes) override { inner_.write(bytes); }
+  std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds timeout) override {
+    std::array<std::uint8_t, 4096> got{};
+    const std::size_t n = inner_.read(got, timeout);
+    std::size_t pos = 0, written = 0;
+    while (pos < n) {
+      msp::DecodeEvent e;
+      pos += decoder_.feed(std::span<const std::uint8_t>(got.data() + pos, n - pos), e);
+      if (e != msp::DecodeEvent::Frame) continue;
+      const auto& f = decoder_.frame();
+      std::vector<std::uint8_t> payload(f.payload.begin(), f.payload.end());
+      if (f.cmd == msp::id::kMotor) std::fill(payload.begin(), payload.end(), 0xff);
+      written += msp::encodeFrameBytes({f.version, f.direction, f.cmd, f.flags}, payload,
+                                       out.subspan(written));
+    }
+    return written;
+  }
+  std::string describe() const override { return "corrupter"; }
+
+ private:
+  msp::Transport& inner_;
+  msp::Decoder decoder_{msp::kMaxPayload};
+};
+
+// an FC whose motors read 65535 is broken, not at full throttle: the exchange says so
+TEST(LoopbackFlight, ImplausibleMotorValuesEndTheExchangeWithTheReason) {
+  const auto rt = hil::compileFcConfig({});
+  hil::VirtualFc fc(rt, true);
+  hil::LoopbackLink link(fc);
+  MotorCorrupter corrupt(link);
+  hil::InavHitlOptions o;
+  o.lockstep = true;
+  o.period_s = rt.dt_s;
+  hil::InavHitlBackend backend(corrupt, o);
+  fc.reboot();
+  backend.start();
+  hil::FcSensors sensors;
+  sensors.imu.specific_force_mps2 = {0, 0, sim::kStandardGravity};
+  try {
+    backend.exchange(sensors);
+    FAIL() << "65535 was flown";
+  } catch (const msp::ClientError& e) {
+    EXPECT_EQ(e.kind(), msp::ClientError::Kind::BadPayload);
+    EXPECT_NE(std::string(e.what()).find("motor 1 at 65535"), std::string::npos) << e.what();
+  }
+  backend.stop();
+}
 
 // a GPS fix goes out only when asked for (hitl.gps); the truth attitude never does, since INAV
 // skips the block under USE_IMU
