@@ -82,6 +82,9 @@ int runFirmware(int argc, char** argv) {
     throw host::UsageError("give build, patch or revert (neatpilot firmware --help)");
   }
   if (tree.empty()) throw host::UsageError("give --tree PATH (a firmware checkout)");
+  if (!fs::is_directory(tree)) {
+    throw host::UsageError("--tree " + tree + " is not a directory (give a firmware checkout)");
+  }
   const auto firmware = fwexport::firmwareFromName(firmware_name);
   if (!firmware) throw host::UsageError("--firmware " + firmware_name + ": use betaflight or inav");
   setUp(common);

@@ -108,8 +108,9 @@ int runFly(int argc, char** argv) {
         desc);
     return 0;
   }
-  requireGiven(vm, "duration", std::isfinite(duration) && duration > 0,
-               "a number of seconds above 0");
+  // the arm switch goes up 0.8 s after the start: a shorter flight could never arm
+  requireGiven(vm, "duration", std::isfinite(duration) && duration >= 1,
+               "a number of seconds, at least 1 (arming takes about a second)");
   const std::uint64_t seed = parseSeed(seed_text);
   auto config = setUpForPilot(common, profile, pilotFileOf(pilot_name));
   if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");

@@ -1,6 +1,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -79,6 +80,9 @@ int runTrain(int argc, char** argv) {
   }
   if (out.empty() == resume.empty()) {
     throw host::UsageError("give either --out DIR (a new run) or --resume DIR");
+  }
+  if (!out.empty() && std::filesystem::exists(out) && !std::filesystem::is_directory(out)) {
+    throw host::UsageError("--out " + out + " is a file; a run needs a directory of its own");
   }
   host::TrainOptions o;
   host::Config config;

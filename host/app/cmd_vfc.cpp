@@ -175,7 +175,7 @@ int runVfc(int argc, char** argv) {
   const auto& s = fc.stats();
   spdlog::info("vfc: {} requests, {} MSP_SIMULATOR frames, {} loops, {} error replies", s.requests,
                s.simulator_frames, s.loops, s.error_replies);
-  return 0;
+  return interrupted ? 130 : 0;  // Ctrl-C is how a device is stopped, and says so
 }
 
 }  // namespace cli

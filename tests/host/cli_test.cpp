@@ -301,6 +301,63 @@ TEST(Cli, TerminalEscapesArePrintedEscaped) {
   EXPECT_EQ(r.err.find('\x07'), std::string::npos);
 }
 
+// 0 done, 1 the run failed at run time, 2 bad usage or input, 130 interrupted: the same rule in
+// every subcommand
+TEST(Cli, ExitCodesFollowOneRule) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("neatpilot_exit_codes_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto file = (dir / "a_file").string();
+  std::ofstream(file) << "not a directory\n";
+  std::ofstream(dir / "bad.csv") << "time_s,x_m,y_m,z_m,vx\nnot-a-number,0,0,0,0\n";
+  const auto run = (dir / "run").string();
+  ASSERT_EQ(neatpilot({"train", "--out", run, "--generations", "1", "--set",
+                       "neat.population_size=6", "--set", "scenario.duration_s=1"})
+                .exit_code,
+            0);
+  struct Case {
+    std::vector<std::string> args;
+    int code;
+    const char* says;
+  };
+  const std::vector<Case> cases{
+      {{"train", "--out", file, "--generations", "1"}, 2, "is a file"},
+      {{"fly", "--duration", "0.5"}, 2, "at least 1"},
+      {{"firmware", "patch", "--tree", (dir / "none").string(), "--firmware", "inav"},
+       2,
+       "not a directory"},
+      {{"report", run, "--telemetry", (dir / "bad.csv").string(), "-o", (dir / "r.html").string()},
+       2,
+       "not a number"},
+  };
+  for (const auto& c : cases) {
+    const auto r = neatpilot(c.args);
+    EXPECT_EQ(r.exit_code, c.code) << c.args[0] << " " << c.args[1] << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+  }
+  // a port another program holds is the world's doing
+  const int holder = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(holder, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  ASSERT_EQ(::listen(holder, 1), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(holder, reinterpret_cast<sockaddr*>(&a), &len);
+  const auto busy = neatpilot({"serve", run, "--port", std::to_string(ntohs(a.sin_port))});
+  EXPECT_EQ(busy.exit_code, 1) << busy.err;
+  EXPECT_NE(busy.err.find("cannot listen"), std::string::npos) << busy.err;
+  ::close(holder);
+  // a device stopped with Ctrl-C says it was interrupted
+  nptest::BackgroundProcess vfc({NEATPILOT_EXE, "vfc", "--pty"}, dir.string(),
+                                (dir / "vfc.log").string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  vfc.signal(SIGINT);
+  EXPECT_EQ(vfc.waitExit(10), 130);
+  std::filesystem::remove_all(dir);
+}
+
 // a device that never ends (or a huge file given by mistake) is refused after a bound, named
 TEST(Cli, InputFilesAreReadUpToABound) {
   for (const std::vector<std::string>& args :

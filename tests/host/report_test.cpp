@@ -166,7 +166,7 @@ TEST(LiveServer, FollowsGenerationsAndFliesEachNewChampionOnce) {
   report::LiveServerOptions same = o;
   same.port = server.port();
   EXPECT_THROW(report::LiveServer(same, [](const std::string&) { return std::string(); }),
-               host::UsageError);
+               std::runtime_error);
 }
 
 // a page on another origin that rebinds its name to 127.0.0.1 sends its own Host: refused; idle

@@ -176,8 +176,9 @@ LiveServer::LiveServer(LiveServerOptions options, ChampionFlier flier)
   state_->port = o.port == 0 ? state_->server.bind_to_any_port(o.host)
                              : (state_->server.bind_to_port(o.host, o.port) ? o.port : -1);
   if (state_->port <= 0) {
-    throw host::UsageError("cannot listen on " + o.host + ":" + std::to_string(o.port) +
-                           " (is another program using the port?)");
+    // the world, not the command line: exit 1 like a busy serial port
+    throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
+                             " (is another program using the port?)");
   }
   state_->thread = std::thread([s = state_.get()] {
     s->server.listen_after_bind();

@@ -10,6 +10,7 @@
 #include "neatpilot/host/fc_address.hpp"
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/host/run_directory.hpp"
+#include "neatpilot/neat/genome_json.hpp"
 
 namespace report {
 namespace {
@@ -37,9 +38,9 @@ std::string thinTelemetry(const std::string& csv, double hz, const std::string& 
   std::string header;
   std::getline(in, header);
   if (header.rfind("time_s,x_m,y_m,z_m,", 0) != 0) {
-    throw std::runtime_error(where +
-                             ": not a neatpilot telemetry file (its header is not "
-                             "time_s,x_m,y_m,z_m,...)");
+    throw neat::FormatError(where +
+                            ": not a neatpilot telemetry file (its header is not "
+                            "time_s,x_m,y_m,z_m,...)");
   }
   std::string out = header + "\n", line, last;
   const double period = hz > 0 ? 1.0 / hz : 0;
@@ -51,7 +52,7 @@ std::string thinTelemetry(const std::string& csv, double hz, const std::string& 
     try {
       t = std::stod(line.substr(0, line.find(',')));
     } catch (const std::exception&) {
-      throw std::runtime_error(where + ": a row's time is not a number: " + line.substr(0, 40));
+      throw neat::FormatError(where + ": a row's time is not a number: " + line.substr(0, 40));
     }
     last_kept = t + 1e-9 >= next;
     if (last_kept) {
