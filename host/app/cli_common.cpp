@@ -4,7 +4,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
+#include <charconv>
 #include <cstdlib>
 #include <iostream>
 
@@ -62,6 +64,12 @@ void requireGiven(const po::variables_map& vm, const char* name, bool ok, const 
   if (vm.count(name) && !vm[name].defaulted() && !ok) {
     throw host::UsageError(std::string("--") + name + ": must be " + what);
   }
+}
+
+std::string shortest(double value) {
+  std::array<char, 32> buf{};
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
+  return ec == std::errc() ? std::string(buf.data(), end) : std::to_string(value);
 }
 
 std::uint64_t parseSeed(const std::string& text) {

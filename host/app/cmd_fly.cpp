@@ -113,7 +113,7 @@ int runFly(int argc, char** argv) {
                "a number of seconds, at least 1 (arming takes about a second)");
   const std::uint64_t seed = parseSeed(seed_text);
   auto config = setUpForPilot(common, profile, pilotFileOf(pilot_name));
-  if (duration > 0) config.set("scenario.duration_s", std::to_string(duration), "--duration");
+  if (duration > 0) config.set("scenario.duration_s", shortest(duration), "--duration");
   auto choice = choosePilot(pilot_name, fc, config, accept_edited);
   auto conditions = host::episodeConditionsFrom(config);
   conditions.session.compare_estimates = true;

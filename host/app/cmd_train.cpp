@@ -180,27 +180,31 @@ int runTrain(int argc, char** argv) {
 #else
   const auto r = host::train(config, o);
 #endif
-  const nlohmann::json j{{"dir", o.out_dir},
-                         {"interrupted", r.interrupted},
-                         {"generations", r.generations_done},
-                         {"evaluations", r.evaluations},
-                         {"champion_generation", r.champion_generation},
-                         {"champion_fitness", r.champion_fitness},
-                         {"champion_replay_fitness", r.champion_breakdown.total},
-                         {"champion_succeeded", r.champion_breakdown.succeeded},
-                         {"last_generation_succeeded", r.last_succeeded},
-                         {"wall_s", r.wall_s}};
+  const nlohmann::json j{
+      {"dir", o.out_dir},
+      {"interrupted", r.interrupted},
+      {"generations", r.generations_done},
+      {"evaluations", r.evaluations},
+      {"champion_generation",
+       r.champion_generation < 1 ? nlohmann::json(nullptr) : nlohmann::json(r.champion_generation)},
+      {"champion_fitness", r.champion_fitness},
+      {"champion_replay_fitness", r.champion_breakdown.total},
+      {"champion_succeeded", r.champion_breakdown.succeeded},
+      {"last_generation_succeeded", r.last_succeeded},
+      {"wall_s", r.wall_s}};
   if (json) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << (r.interrupted ? "interrupted" : "done") << " after " << r.generations_done
               << " generations, " << r.evaluations << " episodes, " << minutesSeconds(r.wall_s)
               << " wall\n"
-              << "champion   fitness " << r.champion_fitness << " (generation "
-              << r.champion_generation << ")"
-              << (r.interrupted                    ? ""
-                  : r.champion_breakdown.succeeded ? ", succeeds in its replay"
-                                                   : ", fails in its replay")
+              << (r.champion_generation < 1
+                      ? std::string("champion   none yet (no generation had ended)")
+                      : "champion   fitness " + shortest(r.champion_fitness) + " (generation " +
+                            std::to_string(r.champion_generation) + ")")
+              << (r.interrupted || r.champion_generation < 1 ? ""
+                  : r.champion_breakdown.succeeded           ? ", succeeds in its replay"
+                                                             : ", fails in its replay")
               << "\n"
               << "run        " << o.out_dir << (r.interrupted ? " (continue with --resume)" : "")
               << "\n";

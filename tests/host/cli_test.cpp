@@ -358,6 +358,70 @@ TEST(Cli, ExitCodesFollowOneRule) {
   std::filesystem::remove_all(dir);
 }
 
+// small things a user meets: each said plainly instead of done silently or printed oddly
+TEST(Cli, SmallInputsGetPlainAnswers) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("neatpilot_small_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // a number far out of range is quoted short
+  auto r = neatpilot({"fly", "--duration", "1e308"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("1e+308"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 400u) << r.err;
+  // a key set twice in one file is refused with both lines; a byte-order mark is no error
+  const auto twice = (dir / "twice.ini").string();
+  std::ofstream(twice) << "\xEF\xBB\xBF[fc]\nangle_limit_deg = 20\n\nangle_limit_deg = 30\n";
+  r = neatpilot({"dump-config", "--config", twice});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("twice.ini:4: fc.angle_limit_deg is set again (first on line 2)"),
+            std::string::npos)
+      << r.err;
+  const auto bom = (dir / "bom.ini").string();
+  std::ofstream(bom) << "\xEF\xBB\xBF[fc]\nangle_limit_deg = 25\n";
+  r = neatpilot({"dump-config", "--config", bom});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("angle_limit_deg = 25"), std::string::npos);
+  // a waypoint no flight inside the box could reach
+  r = neatpilot({"fly", "--set", "task.kind=waypoints", "--set", "waypoints.course=1e308 0 1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("outside the bounds box"), std::string::npos) << r.err;
+  // --resume with fewer generations than are done
+  const auto run = (dir / "run").string();
+  ASSERT_EQ(neatpilot({"train", "--out", run, "--generations", "2", "--set",
+                       "neat.population_size=6", "--set", "scenario.duration_s=1"})
+                .exit_code,
+            0);
+  r = neatpilot({"train", "--resume", run, "--generations", "1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("has done 2 generations already"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+// interrupted before its first generation ends, a run has no champion to name
+TEST(Cli, AnInterruptedRunBeforeItsFirstGenerationNamesNoChampion) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("neatpilot_early_stop_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto log = (dir / "train.log").string();
+  {
+    // 200 genomes of 45 s episodes on one thread: the first generation takes many seconds
+    nptest::BackgroundProcess train({NEATPILOT_EXE, "train", "--out", (dir / "run").string(),
+                                     "--threads", "1", "--set", "neat.population_size=200"},
+                                    dir.string(), log);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    train.signal(SIGINT);
+    EXPECT_EQ(train.waitExit(60), 130);
+  }
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("champion   none yet"), std::string::npos) << text.str();
+  EXPECT_EQ(text.str().find("generation -1"), std::string::npos) << text.str();
+  std::filesystem::remove_all(dir);
+}
+
 // a device that never ends (or a huge file given by mistake) is refused after a bound, named
 TEST(Cli, InputFilesAreReadUpToABound) {
   for (const std::vector<std::string>& args :

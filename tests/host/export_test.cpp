@@ -192,6 +192,7 @@ TEST_F(ExportTest, FirmwareRefusesAnEditedExport) {
       120);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ofstream(dir / "inav_rx_neatpilot.c", std::ios::app) << "/* edited */\n";
+  fs::create_directories(root_ / "no_tree");  // a directory, but no checkout
   const std::vector<std::string> patch{NEATPILOT_EXE,
                                        "firmware",
                                        "patch",
@@ -205,7 +206,7 @@ TEST_F(ExportTest, FirmwareRefusesAnEditedExport) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("inav_rx_neatpilot.c differs from what export wrote"), std::string::npos)
       << r.err;
-  // accepted, it goes on to the tree (absent here)
+  // accepted, it goes on to the tree (no checkout here)
   auto accepted = patch;
   accepted.push_back("--accept-edited-export");
   r = nptest::runProcess(accepted, 60);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "neatpilot/host/closest_name.hpp"
@@ -147,9 +148,12 @@ void Config::set(std::string_view key, std::string_view value, const std::string
 }
 
 void Config::mergeIniText(std::string_view text, const std::string& source_name) {
+  // editors on some systems start a UTF-8 file with a byte-order mark
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   std::string section;
   std::size_t line_no = 0;
   std::size_t pos = 0;
+  std::map<std::string, std::size_t> seen;  // key -> its line, so that a repeat is not lost
   while (pos <= text.size()) {
     const auto end = text.find('\n', pos);
     const auto raw =
@@ -171,7 +175,12 @@ void Config::mergeIniText(std::string_view text, const std::string& source_name)
     auto value = trim(line.substr(eq + 1));
     if (const auto hash = value.find(" #"); hash != std::string_view::npos)
       value = trim(value.substr(0, hash));
-    set(section + "." + std::string(name), value, where);
+    const std::string key = section + "." + std::string(name);
+    if (const auto [at, fresh] = seen.emplace(key, line_no); !fresh) {
+      throw ConfigError(where + ": " + key + " is set again (first on line " +
+                        std::to_string(at->second) + "); keep one");
+    }
+    set(key, value, where);
   }
 }
 

@@ -209,6 +209,11 @@ TrainResult train(const Config& given, const TrainOptions& o) {
                        "restore it, or start a new run with --config " +
                        o.out_dir + "/config.ini --out NEWDIR");
     }
+    if (o.generations > 0 && o.generations < cp.population.generation) {
+      throw UsageError("--generations " + std::to_string(o.generations) + ": " + o.out_dir +
+                       " has done " + std::to_string(cp.population.generation) +
+                       " generations already; give more to extend it, or none to finish it");
+    }
     pop = std::make_unique<neat::Population>(setup.neat, std::move(cp.population));
     champion = std::move(cp.champion);
     evaluations = cp.evaluations;

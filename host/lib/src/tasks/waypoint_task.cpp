@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include "neatpilot/host/settings_binding.hpp"
 
@@ -90,6 +91,21 @@ WaypointTaskSpec waypointTaskSpecFrom(const Config& c) {
     w.course = parseCourse(c.getString("waypoints.course"));
   } catch (const ConfigError& e) {
     throw ConfigError(std::string("waypoints.course: ") + e.what());
+  }
+  // a waypoint outside the flight's box could never be reached: the quad leaves it first
+  const char* axes[] = {"x", "y", "z"};
+  for (const auto& p : w.course) {
+    for (int a = 0; a < 3; ++a) {
+      const double lo = c.getDouble(std::string("bounds.min_") + axes[a] + "_m");
+      const double hi = c.getDouble(std::string("bounds.max_") + axes[a] + "_m");
+      if (p[a] < lo || p[a] > hi) {
+        char text[160];
+        std::snprintf(text, sizeof text,
+                      "waypoints.course: %g %g %g lies outside the bounds box (%s %g .. %g m)",
+                      p.x(), p.y(), p.z(), axes[a], lo, hi);
+        throw ConfigError(text);
+      }
+    }
   }
   w.penalties = fitnessSpecFrom(c);
   return w;
