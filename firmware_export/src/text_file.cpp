@@ -19,7 +19,8 @@ void writeTextFile(const std::string& path, const std::string& text) {
     if (!out) fail("cannot write " + tmp);
     out << text;
     out.close();
-    if (!out) fail("writing " + path + " failed (disk full?)");
+    // a failed write (a full disk) leaves the old file as it was and no temporary behind
+    if (!out) fail("writing " + path + " failed (disk full?); the previous copy is kept");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename " + tmp + " to " + path);
 }

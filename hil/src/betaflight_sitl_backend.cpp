@@ -260,8 +260,8 @@ void BetaflightSitlBackend::start() {
     char hex[16];
     std::snprintf(hex, sizeof hex, "0x%x", flags);
     throw FcNotReady("Betaflight SITL still blocks arming after " +
-                     std::to_string(options_.ready_timeout_s) + " s: " + names + " (" + hex +
-                     "); see fc-info --fc betaflight-sitl");
+                     std::to_string(std::lround(options_.ready_timeout_s)) + " s: " + names + " (" +
+                     hex + "); see fc-info --fc betaflight-sitl");
   }
   started_ = true;
   // the flight's 500 ms without a motor packet count from here, not from before set-up

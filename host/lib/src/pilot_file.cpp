@@ -1,14 +1,13 @@
 #include "neatpilot/host/pilot_file.hpp"
 
 #include <array>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
+#include "neatpilot/fwexport/text_file.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 
 namespace host {
@@ -37,23 +36,7 @@ std::string readFileText(const std::string& path, std::size_t max_bytes) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  // a failed write (a full disk) leaves the old file as it was and no temporary behind
-  const auto fail = [&](const std::string& why) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(why);
-  };
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot write " + tmp);
-    out << text;
-    out.close();
-    if (!out) fail("writing " + path + " failed (disk full?); the previous copy is kept");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    fail("cannot rename " + tmp + " to " + path);
-  }
+  fwexport::writeTextFile(path, text);
 }
 
 void writePilotFile(const std::string& path, const PilotFile& p) {
