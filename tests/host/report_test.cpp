@@ -213,6 +213,36 @@ TEST(LiveServer, AnswersItsOwnHostOnlyAndIsNotStarvedByIdleClients) {
   for (const int fd : idle) ::close(fd);
 }
 
+// a champion.json that never ends (here /dev/zero) is read up to a bound and refused; the page's
+// status keeps answering meanwhile
+TEST(LiveServer, AnEndlessChampionFileIsRefusedAndTheStatusKeepsAnswering) {
+  const auto run = fakeRun("endless", 2);
+  fs::create_symlink("/dev/zero", run / "champion.json");
+  report::LiveServerOptions o;
+  o.sources.run_dirs = {run.string()};
+  int flown = 0;
+  report::LiveServer server(o, [&flown](const std::string&) {
+    ++flown;
+    return std::string(kTelemetryHeader);
+  });
+  httplib::Client c("127.0.0.1", server.port());
+  c.set_read_timeout(20, 0);
+  std::thread slow([&] {
+    const auto data = c.Get("/api/data");  // the page's data holds the champion's network
+    ASSERT_TRUE(data);
+    EXPECT_EQ(data->status, 500);
+    EXPECT_NE(data->body.find("larger than"), std::string::npos) << data->body;
+  });
+  httplib::Client other("127.0.0.1", server.port());
+  const auto start = std::chrono::steady_clock::now();
+  const auto status = other.Get("/api/status");
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->status, 200);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  slow.join();
+  EXPECT_EQ(flown, 0);
+}
+
 TEST(LiveServer, AFlightThatFailsIsAnErrorNotACrash) {
   const auto run = fakeRun("fail", 1);
   writeChampion(run, 1);

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 nlohmann::json jsonFile(const fs::path& p) {
   try {
-    return nlohmann::json::parse(host::readFileText(p.string()));
+    return nlohmann::json::parse(host::readFileText(p.string(), host::kMaxPilotBytes));
   } catch (const nlohmann::json::parse_error& e) {
     throw std::runtime_error(p.string() + ": not JSON (" + e.what() + ")");
   }
