@@ -22,6 +22,9 @@
 namespace hil {
 namespace {
 
+constexpr std::uint32_t kBootGraceTime = 1u << 9;  // ARMING_DISABLED_BOOT_GRACE_TIME
+constexpr auto kBootGraceLimit = std::chrono::seconds(8);
+
 // packed as SITL reads them: native endian, no padding between doubles
 struct FdmPacket {
   double timestamp;
@@ -238,6 +241,8 @@ void BetaflightSitlBackend::start() {
   std::uint32_t flags = ~0u;
   std::uint8_t flag_count = 0;
   int tick = 0;
+  const auto set_up_start = std::chrono::steady_clock::now();
+  bool motors_restarted = false;
   while (std::chrono::steady_clock::now() < deadline) {
     if (options_.client.stop) msp::throwIfStopped(options_.client.stop, msp_link_->describe());
     sendFdm(rest);
@@ -251,6 +256,11 @@ void BetaflightSitlBackend::start() {
       flags =
           s.arming_disable_flags & ~(1u << (s.arming_disable_flag_count - 1));  // ARM_SWITCH aside
       if (flags == 0 && tick > 65) break;
+      if (flags == kBootGraceTime && !motors_restarted &&
+          std::chrono::steady_clock::now() - set_up_start > kBootGraceLimit) {
+        restartMotors();
+        motors_restarted = true;
+      }
     }
   }
   if (flags != 0) {
@@ -267,6 +277,17 @@ void BetaflightSitlBackend::start() {
   // the flight's 500 ms without a motor packet count from here, not from before set-up
   last_motor_packet_ = std::chrono::steady_clock::now();
   stamps_.setSpeed(last_motor_packet_, options_.speed);
+}
+
+// Betaflight lifts BOOT_GRACE_TIME once its clock passes the grace time (5 s) and, with DShot
+// (SITL's default), once 3 s have passed since the motors were enabled at boot. A SITL started
+// on a loaded machine can keep the flag for good although its clock is far past both. A
+// blocking DShot command disables the motors and enables them again, which starts that 3 s
+// anew; sent once, while disarmed, and only when nothing but the grace time blocks arming.
+void BetaflightSitlBackend::restartMotors() {
+  constexpr std::uint8_t kBlocking = 1, kAllMotors = 255, kMotorStop = 0;
+  const std::array<std::uint8_t, 4> payload{kBlocking, kAllMotors, 1, kMotorStop};
+  client_->request(msp::id::kSendDshotCommand, payload);
 }
 
 void BetaflightSitlBackend::setAngleLimit(int degrees) {

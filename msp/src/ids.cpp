@@ -6,7 +6,7 @@
 namespace msp::id {
 namespace {
 
-constexpr std::array<std::pair<std::uint16_t, std::string_view>, 33> kNames{{
+constexpr std::array<std::pair<std::uint16_t, std::string_view>, 34> kNames{{
     {kApiVersion, "MSP_API_VERSION"},
     {kFcVariant, "MSP_FC_VARIANT"},
     {kFcVersion, "MSP_FC_VERSION"},
@@ -40,6 +40,7 @@ constexpr std::array<std::pair<std::uint16_t, std::string_view>, 33> kNames{{
     {kCommonSetMotorMixer, "MSP2_COMMON_SET_MOTOR_MIXER"},
     {kInavMixer, "MSP2_INAV_MIXER"},
     {kInavSetMixer, "MSP2_INAV_SET_MIXER"},
+    {kSendDshotCommand, "MSP2_SEND_DSHOT_COMMAND"},
 }};
 
 }  // namespace

@@ -74,6 +74,7 @@ class BetaflightSitlBackend final : public FcBackend {
  private:
   /// angle_limit through MSP_PID_ADVANCED: read, changed in place, written back.
   void setAngleLimit(int degrees);
+  void restartMotors();
   void closeLinks();
   void sendFdm(const FcSensors& sensors);
   void reportDisarm();

@@ -41,6 +41,7 @@ inline constexpr std::uint16_t kInavStatus = 0x2000;           // MSP2_INAV_STAT
 inline constexpr std::uint16_t kInavMixer = 0x2010;            // MSP2_INAV_MIXER (platform)
 inline constexpr std::uint16_t kInavSetMixer = 0x2011;         // MSP2_INAV_SET_MIXER
 inline constexpr std::uint16_t kInavSimulator = 0x201F;        // MSP_SIMULATOR (INAV HITL)
+inline constexpr std::uint16_t kSendDshotCommand = 0x3003;     // MSP2_SEND_DSHOT_COMMAND
 
 /// Short name for logs and error messages ("MSP_STATUS"), or "MSP_<id>" when unknown.
 std::string_view name(std::uint16_t cmd);
