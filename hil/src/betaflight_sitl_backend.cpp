@@ -215,6 +215,12 @@ void BetaflightSitlBackend::start() {
                           "--sitl-binary PATH (or NEATPILOT_BETAFLIGHT_SITL=PATH)");
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    } catch (const msp::ClientError& e) {
+      // a SITL just started on a loaded machine accepts before its MSP task answers
+      if (e.kind() != msp::ClientError::Kind::Timeout || attempt == 5) throw;
+      client_.reset();
+      msp_link_.reset();
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
   }
   const auto board = client_->get<msp::BoardInfo>();
