@@ -4,6 +4,7 @@
 // bench and logs both fitness values side by side.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -157,6 +158,41 @@ TEST(TrainBench, HybridRunReflightsLogBothFitnessesAndLeaveTrainingAsItWas) {
   EXPECT_EQ(resumed.back()[0], "3");
   EXPECT_GT(a.stopAndCountFrames(), 1000);
   EXPECT_GT(b.stopAndCountFrames(), 1000);
+  fs::remove_all(dir);
+}
+
+// A lockstep device that a loaded machine does not schedule for a while answers late; it must
+// not be asked twice (a resent MSP_SIMULATOR runs its FC loop twice and forks the flight from
+// the loopback's). Here the device is paused for 600 ms again and again, far past one reply's
+// 250 ms, while the best genomes re-fly on it: every re-flight still scores as on the loopback.
+TEST(TrainBench, ALockstepDeviceThatStallsStillScoresAsTheLoopback) {
+  const auto dir = scratch("stall");
+  auto a = startVfc(dir, "a.log", true);
+  ASSERT_FALSE(a.path().empty()) << "the vfc printed no pty path";
+  std::atomic<bool> done{false};
+  std::thread staller([&] {
+    while (!done) {
+      std::this_thread::sleep_for(300ms);
+      a.process().signal(SIGSTOP);
+      std::this_thread::sleep_for(600ms);
+      a.process().signal(SIGCONT);
+    }
+  });
+  const auto hybrid =
+      nptest::runProcess(trainArgs(dir / "hybrid", {"--set", "train.reflight_fc=" + a.fc(), "--set",
+                                                    "train.reflight_top=2", "--threads", "2"}),
+                         600);
+  done = true;
+  staller.join();
+  a.process().signal(SIGCONT);
+  ASSERT_EQ(hybrid.exit_code, 0) << hybrid.err;
+  const auto rows = csvRows(dir / "hybrid" / "reflights.csv");
+  ASSERT_EQ(rows.size(), 1u + 2 * 2) << "a header and 2 genomes for each of 2 generations";
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 10u);
+    EXPECT_EQ(rows[i][3], rows[i][4]) << "row " << i << ": the device flew another flight";
+  }
+  EXPECT_GT(a.stopAndCountFrames(), 1000);
   fs::remove_all(dir);
 }
 

@@ -1,5 +1,7 @@
 #include "neatpilot/host/fc_connection.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
@@ -8,6 +10,10 @@
 #include "neatpilot/host/sim_config.hpp"
 
 namespace host {
+
+namespace {
+constexpr std::chrono::milliseconds kLockstepReplyTimeout{10000};
+}  // namespace
 
 std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config, bool provision,
                                      const std::atomic<bool>* stop) {
@@ -44,6 +50,11 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
         o.reboot_each_start = true;
         o.period_s = 1.0 / config.getDouble("fc.loop_hz");
         o.client.measure_rtt = false;
+        // a resent MSP_SIMULATOR would run the device's FC loop twice and fork the flight from
+        // the loopback's, so wait instead of retrying: with no clock, a late answer costs only
+        // time (a device starved by a loaded machine answers late, not never)
+        o.client.retries = 0;
+        o.client.timeout = std::max(o.client.timeout, kLockstepReplyTimeout);
       } else {
         o.period_s = config.getDouble("hitl.period_ms") / 1000.0;
       }
