@@ -5,7 +5,9 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -171,7 +173,7 @@ TEST(LiveServer, FollowsGenerationsAndFliesEachNewChampionOnce) {
 
 // a page on another origin that rebinds its name to 127.0.0.1 sends its own Host: refused; idle
 // connections hold a worker only for the read time-out and do not starve the page
-TEST(LiveServer, AnswersItsOwnHostOnlyAndIsNotStarvedByIdleClients) {
+TEST(LiveServer, AnswersItsOwnHostOnly) {
   const auto run = fakeRun("host", 2);
   report::LiveServerOptions o;
   o.sources.run_dirs = {run.string()};
@@ -188,29 +190,71 @@ TEST(LiveServer, AnswersItsOwnHostOnlyAndIsNotStarvedByIdleClients) {
   auto named = c.Get("/api/status", {{"Host", "localhost:" + std::to_string(server.port())}});
   ASSERT_TRUE(named);
   EXPECT_EQ(named->status, 200);
+}
 
+int connectWithPartialRequest(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return -1;
+  const char partial[] = "GET /api/status HTTP/1.1\r\n";  // and never the rest
+  if (::send(fd, partial, sizeof partial - 1, 0) <= 0) return -1;
+  return fd;
+}
+
+// true while the server keeps the connection open (no end of stream, no bytes, no error)
+bool stillOpen(int fd) {
+  char byte;
+  const auto n = ::recv(fd, &byte, 1, MSG_DONTWAIT);
+  return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
+}
+
+// Idle clients hold a worker each (more of them than httplib's default pool has workers); a
+// new client is answered while every one of them is still connected, so it did not wait for
+// their time-outs. The order of events is asserted, not a duration.
+TEST(LiveServer, ANewClientIsAnsweredWhileIdleClientsHoldTheirConnections) {
+  const auto run = fakeRun("idle", 2);
+  report::LiveServerOptions o;
+  o.sources.run_dirs = {run.string()};
+  o.client_read_timeout_s = 120;  // far beyond the test: starved, the new client would wait
+  report::LiveServer server(o, [](const std::string&) { return std::string(kTelemetryHeader); });
   std::vector<int> idle;
   for (int i = 0; i < 12; ++i) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(server.port()));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-    const char partial[] = "GET /api/status HTTP/1.1\r\n";  // and never the rest
-    ASSERT_GT(::send(fd, partial, sizeof partial - 1, 0), 0);
-    idle.push_back(fd);
+    idle.push_back(connectWithPartialRequest(server.port()));
+    ASSERT_GE(idle.back(), 0);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const auto start = std::chrono::steady_clock::now();
   httplib::Client fresh("127.0.0.1", server.port());
+  fresh.set_read_timeout(300, 0);
   const auto status = fresh.Get("/api/status");
-  const double waited =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(status);
   EXPECT_EQ(status->status, 200);
-  EXPECT_LT(waited, 2.5) << "the idle clients held every worker";
-  for (const int fd : idle) ::close(fd);
+  for (const int fd : idle) {
+    EXPECT_TRUE(stillOpen(fd)) << "an idle client was cut before the new one was answered";
+    ::close(fd);
+  }
+}
+
+// A client that never finishes its request loses its connection: the server ends it.
+TEST(LiveServer, AClientThatNeverFinishesItsRequestIsCutOff) {
+  const auto run = fakeRun("cut", 2);
+  report::LiveServerOptions o;
+  o.sources.run_dirs = {run.string()};
+  o.client_read_timeout_s = 1;
+  report::LiveServer server(o, [](const std::string&) { return std::string(kTelemetryHeader); });
+  const int fd = connectWithPartialRequest(server.port());
+  ASSERT_GE(fd, 0);
+  timeval guard{};
+  guard.tv_sec = 120;  // only so that a broken server fails the test instead of hanging it
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &guard, sizeof guard);
+  char buffer[512];
+  ssize_t n;
+  std::string answer;
+  while ((n = ::recv(fd, buffer, sizeof buffer, 0)) > 0) answer.append(buffer, buffer + n);
+  EXPECT_EQ(n, 0) << "the server kept the connection (recv: " << std::strerror(errno) << ")";
+  EXPECT_EQ(answer.find("200 OK"), std::string::npos) << "half a request was answered";
+  ::close(fd);
 }
 
 // a champion.json that never ends (here /dev/zero) is read up to a bound and refused; the page's
@@ -226,19 +270,19 @@ TEST(LiveServer, AnEndlessChampionFileIsRefusedAndTheStatusKeepsAnswering) {
     return std::string(kTelemetryHeader);
   });
   httplib::Client c("127.0.0.1", server.port());
-  c.set_read_timeout(20, 0);
+  c.set_read_timeout(300, 0);
   std::thread slow([&] {
     const auto data = c.Get("/api/data");  // the page's data holds the champion's network
     ASSERT_TRUE(data);
     EXPECT_EQ(data->status, 500);
     EXPECT_NE(data->body.find("larger than"), std::string::npos) << data->body;
   });
+  // unbounded, the read would hold the state lock for good and this request would never end
   httplib::Client other("127.0.0.1", server.port());
-  const auto start = std::chrono::steady_clock::now();
+  other.set_read_timeout(300, 0);
   const auto status = other.Get("/api/status");
   ASSERT_TRUE(status);
   EXPECT_EQ(status->status, 200);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
   slow.join();
   EXPECT_EQ(flown, 0);
 }

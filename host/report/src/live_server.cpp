@@ -110,9 +110,9 @@ struct LiveServer::State {
       return httplib::Server::HandlerResponse::Handled;
     });
     // what one slow or idle client can hold: a worker for a few seconds, a small request
-    server.set_read_timeout(3, 0);
+    server.set_read_timeout(options.client_read_timeout_s, 0);
     server.set_write_timeout(10, 0);
-    server.set_keep_alive_timeout(3);
+    server.set_keep_alive_timeout(options.client_read_timeout_s);
     server.set_keep_alive_max_count(50);
     server.set_payload_max_length(64 * 1024);
     server.new_task_queue = [] { return new httplib::ThreadPool(32); };

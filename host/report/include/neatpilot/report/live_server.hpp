@@ -18,6 +18,8 @@ struct LiveServerOptions {
   std::string host = "127.0.0.1";
   int port = 0;  // 0: any free port
   ReportSources sources;
+  // what one slow or idle client can hold: a worker for this long per read
+  int client_read_timeout_s = 3;
 };
 
 class LiveServer {
