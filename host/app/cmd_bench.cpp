@@ -171,7 +171,13 @@ int runBench(int argc, char** argv) {
     } else {
       spdlog::info("bench: train --mpi, population {}, {} generations, {} rounds of 1..{} ranks",
                    config.getInt("neat.population_size"), m.generations, m.rounds, ranks.back());
-      out.update(host::benchMpiScaling(config, m));
+      try {
+        out.update(host::benchMpiScaling(config, m));
+      } catch (const std::runtime_error& e) {
+        // the figures measured before are kept and printed; the run still fails
+        out["mpi_failed"] = e.what();
+        spdlog::error("{}", e.what());
+      }
     }
 #else
     out["mpi_skipped"] = "built without MPI (libopenmpi-dev)";
@@ -179,7 +185,7 @@ int runBench(int argc, char** argv) {
   }
   out["peak_rss_mb"] = host::peakRssMb();
   std::cout << out.dump(2) << "\n";
-  return 0;
+  return out.contains("mpi_failed") ? 1 : 0;
 }
 
 }  // namespace cli

@@ -209,4 +209,29 @@ TEST_F(MpiTrain, BenchTimesTheSameRunForEachProcessCount) {
   EXPECT_NEAR(j["mpi_efficiency_2_ranks"].get<double>(), rate2 / (2 * rate1), 1e-9);
 }
 
+// An mpirun that fails (here one that refuses, as Open MPI refuses root) costs the MPI figures
+// only: what the bench measured before is printed, with the reason, and the run fails.
+TEST_F(MpiTrain, AFailingMpirunKeepsTheOtherFiguresAndFailsTheRun) {
+  const auto dir = fs::temp_directory_path() / ("np_mpi_refuses_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream script(dir / "mpirun");
+    script << "#!/bin/sh\necho 'mpirun has detected an attempt to run as root.' >&2\nexit 1\n";
+  }
+  fs::permissions(dir / "mpirun", fs::perms::owner_all);
+  const std::string path = "PATH=" + dir.string() + ":" + std::getenv("PATH");
+  const auto r = nptest::runProcess(
+      {"/usr/bin/env", path, NEATPILOT_EXE, "bench", "--quick", "--only", "msp,mpi", "--set",
+       "bench.msp_frames=20000", "--mpi-ranks", "1,2", "--log-level", "warn"},
+      120);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["msp_decode_ns"].get<double>(), 0.0) << "the MSP figures were lost";
+  ASSERT_TRUE(j.contains("mpi_failed")) << r.out;
+  EXPECT_NE(j["mpi_failed"].get<std::string>().find("run as root"), std::string::npos);
+  EXPECT_FALSE(j.contains("mpi_runs"));
+  EXPECT_NE(r.err.find("mpirun -n 1 failed"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
 }  // namespace
