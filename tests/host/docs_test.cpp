@@ -1,8 +1,11 @@
 // The pages that list what the code writes stay in step with it.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "neatpilot/host/pilot_file.hpp"
 #include "neatpilot/host/run_directory.hpp"
@@ -36,6 +39,51 @@ TEST(DocsRunDirectory, ListsEveryColumnTheCodeWrites) {
           << "docs/run-directory.md does not list " << file << "'s column " << c;
     }
   }
+}
+
+std::vector<std::filesystem::path> markdownPages() {
+  const std::filesystem::path root(NEATPILOT_SOURCE_DIR);
+  std::vector<std::filesystem::path> pages{root / "README.md"};
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root / "docs")) {
+    if (entry.is_regular_file() && entry.path().extension() == ".md") pages.push_back(entry.path());
+  }
+  return pages;
+}
+
+// A page moved or renamed leaves no link behind that leads nowhere.
+TEST(DocsLinks, EveryRelativeLinkNamesAFileThatExists) {
+  const std::regex link(R"(\]\(([^)\s]+)\))");
+  std::size_t checked = 0;
+  for (const auto& page : markdownPages()) {
+    const auto text = host::readFileText(page.string());
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), link);
+         it != std::sregex_iterator(); ++it) {
+      std::string target = (*it)[1].str();
+      if (target.rfind("http", 0) == 0 || target.rfind("mailto:", 0) == 0) continue;
+      target = target.substr(0, target.find('#'));
+      if (target.empty()) continue;
+      ++checked;
+      EXPECT_TRUE(std::filesystem::exists(page.parent_path() / target))
+          << page.filename() << " links to " << target << ", which does not exist";
+    }
+  }
+  EXPECT_GT(checked, 30u);
+}
+
+// A dated measurement is worth as much as knowing what was measured, and where.
+TEST(DocsResults, EveryPageNamesItsCommitAndMachine) {
+  const std::regex commit(R"(\b[0-9a-f]{7,40}\b)");
+  std::size_t pages = 0;
+  for (const auto& page : markdownPages()) {
+    if (page.parent_path().filename() != "results") continue;
+    ++pages;
+    const auto text = host::readFileText(page.string());
+    EXPECT_TRUE(std::regex_search(text, commit)) << page.filename() << " names no commit";
+    EXPECT_NE(text.find("Machine"), std::string::npos) << page.filename() << " names no machine";
+    EXPECT_TRUE(std::regex_search(page.filename().string(), std::regex(R"(^\d{4}-\d{2})")))
+        << page.filename() << " is not dated";
+  }
+  EXPECT_GE(pages, 2u);
 }
 
 }  // namespace
