@@ -1,4 +1,4 @@
-// Options every subcommand shares (the CLI contract of DESIGN.md) and the subcommand entry points.
+// Options every subcommand shares (docs/cli.md) and the subcommand entry points.
 #pragma once
 
 #include <boost/program_options.hpp>

@@ -1,4 +1,4 @@
-// neatpilot: one program, one subcommand per job (DESIGN.md, "Command line").
+// neatpilot: one program, one subcommand per job (docs/cli.md).
 #include <spdlog/spdlog.h>
 
 #include <algorithm>

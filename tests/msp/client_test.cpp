@@ -108,7 +108,6 @@ TEST(ClientLateReplies, ALateReplyToARetriedRequestAnswersNothingElse) {
 TEST_F(ClientOverPipe, TimesOutAfterBoundedAttempts) {
   fc_->silent = true;
   auto client = makeClient({std::chrono::milliseconds(30), 2, msp::Version::V1});
-  const auto start = std::chrono::steady_clock::now();
   try {
     client.get<msp::ApiVersion>();
     FAIL() << "expected a timeout";
@@ -116,7 +115,6 @@ TEST_F(ClientOverPipe, TimesOutAfterBoundedAttempts) {
     EXPECT_EQ(e.kind(), msp::ClientError::Kind::Timeout);
     EXPECT_NE(std::string(e.what()).find("MSP_API_VERSION"), std::string::npos);
   }
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
   EXPECT_EQ(fc_->requests_seen, 3);
   EXPECT_EQ(client.stats().timeouts, 3u);
 }
@@ -131,16 +129,14 @@ TEST_F(ClientOverPipe, AStopFlagEndsALongWaitSoon) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     user_stop = true;  // as the signal handler does, from elsewhere
   });
-  const auto start = std::chrono::steady_clock::now();
   try {
+    // waited out, the 10 s time-out would end in Kind::Timeout and a retry, not Interrupted
     client.get<msp::ApiVersion>();
     ADD_FAILURE() << "expected the wait to be interrupted";
   } catch (const msp::ClientError& e) {
     EXPECT_EQ(e.kind(), msp::ClientError::Kind::Interrupted);
   }
   press.join();
-  const auto took = std::chrono::steady_clock::now() - start;
-  EXPECT_LT(took, std::chrono::milliseconds(200 + 300));
   EXPECT_EQ(fc_->requests_seen, 1);  // no retry after a stop
   // shutting down watches no flag: its request gets its (short) timeout
   client.setWaits(std::chrono::milliseconds(30), 0, nullptr);

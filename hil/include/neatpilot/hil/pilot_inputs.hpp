@@ -17,7 +17,8 @@ namespace hil {
 /// target_body and velocity_body turn with the quad, so a network that reads them flies the same
 /// whatever its heading. target_integral_body is target_body integrated over the flight (m s,
 /// each axis clamped to +-kTargetIntegralLimit): the memory a pilot needs to trim out the steady
-/// tilt an IMU bias leaves in the FC's level; it exists on the host only.
+/// tilt an IMU bias leaves in the FC's level. The exported C integrates it beside the network
+/// too, so a pilot that reads it flies the same on board.
 enum class ExtraInput : std::uint8_t {
   TargetBody,
   Velocity,
