@@ -195,6 +195,7 @@ void BetaflightSitlBackend::start() {
   stamps_.setSpeed(now, 1.0);
   last_motor_packet_ = now;
   missed_motor_packets_ = 0;
+  unanswered_in_a_row_ = 0;
   // SITL serves one MSP client per port and may handle the last connection's close after it
   // accepted the next (its log: new connection, close, new connection), dropping the new one:
   // try again a moment later
@@ -247,8 +248,8 @@ void BetaflightSitlBackend::start() {
   std::uint32_t flags = ~0u;
   std::uint8_t flag_count = 0;
   int tick = 0;
-  const auto set_up_start = std::chrono::steady_clock::now();
-  bool motors_restarted = false;
+  auto last_restart = std::chrono::steady_clock::now();
+  int motor_restarts = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     if (options_.client.stop) msp::throwIfStopped(options_.client.stop, msp_link_->describe());
     sendFdm(rest);
@@ -262,10 +263,12 @@ void BetaflightSitlBackend::start() {
       flags =
           s.arming_disable_flags & ~(1u << (s.arming_disable_flag_count - 1));  // ARM_SWITCH aside
       if (flags == 0 && tick > 65) break;
-      if (flags == kBootGraceTime && !motors_restarted &&
-          std::chrono::steady_clock::now() - set_up_start > kBootGraceLimit) {
+      // again every 8 s while the flag stays: a restart made while SITL lagged may not take
+      if (flags == kBootGraceTime &&
+          std::chrono::steady_clock::now() - last_restart > kBootGraceLimit) {
         restartMotors();
-        motors_restarted = true;
+        ++motor_restarts;
+        last_restart = std::chrono::steady_clock::now();
       }
     }
   }
@@ -275,13 +278,17 @@ void BetaflightSitlBackend::start() {
       names += (names.empty() ? "" : " ") + n;
     char hex[16];
     std::snprintf(hex, sizeof hex, "0x%x", flags);
-    throw FcNotReady("Betaflight SITL still blocks arming after " +
-                     std::to_string(std::lround(options_.ready_timeout_s)) + " s: " + names + " (" +
-                     hex + "); see fc-info --fc betaflight-sitl");
+    throw FcNotReady(
+        "Betaflight SITL still blocks arming after " +
+        std::to_string(std::lround(options_.ready_timeout_s)) + " s: " + names + " (" + hex + ")" +
+        (motor_restarts > 0 ? ", after " + std::to_string(motor_restarts) + " motor restarts"
+                            : std::string()) +
+        "; see fc-info --fc betaflight-sitl");
   }
   started_ = true;
-  // the flight's 500 ms without a motor packet count from here, not from before set-up
+  // the flight's silence without a motor packet counts from here, not from before set-up
   last_motor_packet_ = std::chrono::steady_clock::now();
+  unanswered_in_a_row_ = 0;
   stamps_.setSpeed(last_motor_packet_, options_.speed);
 }
 
@@ -289,7 +296,7 @@ void BetaflightSitlBackend::start() {
 // (SITL's default), once 3 s have passed since the motors were enabled at boot. A SITL started
 // on a loaded machine can keep the flag for good although its clock is far past both. A
 // blocking DShot command disables the motors and enables them again, which starts that 3 s
-// anew; sent once, while disarmed, and only when nothing but the grace time blocks arming.
+// anew; sent while disarmed, and only when nothing but the grace time blocks arming.
 void BetaflightSitlBackend::restartMotors() {
   constexpr std::uint8_t kBlocking = 1, kAllMotors = 255, kMotorStop = 0;
   const std::array<std::uint8_t, 4> payload{kBlocking, kAllMotors, 1, kMotorStop};
@@ -324,15 +331,20 @@ FcOutput BetaflightSitlBackend::exchange(const FcSensors& s) {
     if (last_output_.armed && !out.armed) reportDisarm();
     last_output_ = out;
     last_motor_packet_ = std::chrono::steady_clock::now();
+    unanswered_in_a_row_ = 0;
     return out;
   }
   // SITL sends one motor packet per PID loop that follows an fdm packet, so two fdm packets in
-  // one loop get one answer: hold the last outputs, and give up only after half a second
+  // one loop get one answer: hold the last outputs. Under load SITL can leave a second or so
+  // unanswered and fly on; give up only after 2 s and 200 unanswered exchanges (each waited
+  // 10 ms, so a pause of this process alone does not count)
   ++missed_motor_packets_;
+  ++unanswered_in_a_row_;
   stamps_.replyMissed();
-  if (std::chrono::steady_clock::now() - last_motor_packet_ > std::chrono::milliseconds(500)) {
+  if (motorSilenceMeansSitlIsGone(unanswered_in_a_row_,
+                                  std::chrono::steady_clock::now() - last_motor_packet_)) {
     throw msp::TransportError(msp::TransportErrorKind::Disconnected,
-                              "betaflight-sitl: no motor packet for 500 ms (SITL stopped?)");
+                              "betaflight-sitl: no motor packet for 2 s (SITL stopped?)");
   }
   return last_output_;
 }

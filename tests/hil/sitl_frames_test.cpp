@@ -29,4 +29,17 @@ TEST(SitlFrames, QuaternionIsConjugatedByRx180) {
   EXPECT_TRUE(back.isApprox(q, 1e-15));
 }
 
+// A pause of neatpilot's own process (a loaded machine) can leave one packet unanswered after a
+// long gap, and a live SITL on a loaded machine may leave a second unanswered; neither is a dead
+// SITL. Two hundred unanswered packets in a row over 2 s are.
+TEST(SitlSilence, AShortSilenceOrAPauseOfOurOwnIsNotALostSitl) {
+  using namespace std::chrono_literals;
+  EXPECT_FALSE(hil::motorSilenceMeansSitlIsGone(1, 3s));
+  EXPECT_FALSE(hil::motorSilenceMeansSitlIsGone(100, 1s));
+  EXPECT_FALSE(hil::motorSilenceMeansSitlIsGone(199, 5s));
+  EXPECT_FALSE(hil::motorSilenceMeansSitlIsGone(300, 1900ms));
+  EXPECT_TRUE(hil::motorSilenceMeansSitlIsGone(200, 2010ms));
+  EXPECT_TRUE(hil::motorSilenceMeansSitlIsGone(1000, 10s));
+}
+
 }  // namespace

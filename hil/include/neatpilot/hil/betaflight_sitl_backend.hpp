@@ -25,6 +25,17 @@
 
 namespace hil {
 
+/// Whether SITL's silence means it is gone: at least 200 fdm packets in a row went unanswered
+/// (each waited 10 ms) and the last motor packet is more than 2 s old. On a loaded machine a
+/// live SITL has left more than half a second unanswered and flown on; the count keeps a pause
+/// of this process, after which one packet may go unanswered, from reading as a dead SITL.
+inline bool motorSilenceMeansSitlIsGone(int unanswered_in_a_row,
+                                        std::chrono::steady_clock::duration since_last_packet) {
+  constexpr int kUnansweredToGiveUp = 200;
+  return unanswered_in_a_row >= kUnansweredToGiveUp &&
+         since_last_packet > std::chrono::milliseconds(2000);
+}
+
 struct BetaflightSitlOptions {
   std::string host = "127.0.0.1";
   std::uint16_t msp_port = 5761;
@@ -92,6 +103,7 @@ class BetaflightSitlBackend final : public FcBackend {
   std::chrono::steady_clock::time_point last_motor_packet_{};
   FcOutput last_output_{};
   std::uint64_t missed_motor_packets_ = 0;
+  int unanswered_in_a_row_ = 0;  // fdm packets since the last motor packet
   bool started_ = false;
   std::string disarm_reason_;
   std::array<std::uint16_t, 16> rc_{};
