@@ -2,44 +2,44 @@ add_subdirectory(neat)
 
 # np_host_lib: configuration, FC addressing, the commands' logic; only host/ logs and parses CLI
 add_library(np_host_lib
-  lib/src/bench_closed_loop.cpp
-  lib/src/bench_msp.cpp
-  lib/src/bench_neat.cpp
-  lib/src/bench_mpi.cpp
-  lib/src/config.cpp
-  lib/src/fc_address.cpp
-  lib/src/fc_connection.cpp
-  lib/src/fc_info.cpp
-  lib/src/inav_sitl.cpp
-  lib/src/machine_info.cpp
-  lib/src/settings_binding.cpp
-  lib/src/settings_table.cpp
-  lib/src/sim_config.cpp
-  lib/src/telemetry_csv.cpp
-  lib/src/episode.cpp
-  lib/src/evaluation.cpp
-  lib/src/generation_scoring.cpp
-  lib/src/episode_runner.cpp
-  lib/src/evaluator_pool.cpp
-  lib/src/episode_farm.cpp
-  lib/src/reflight.cpp
-  lib/src/export_pilot.cpp
-  lib/src/private_directory.cpp
-  lib/src/genome_pilot.cpp
+  lib/src/bench/bench_closed_loop.cpp
+  lib/src/bench/bench_mpi.cpp
+  lib/src/bench/bench_msp.cpp
+  lib/src/bench/bench_neat.cpp
+  lib/src/bench/bench_physics.cpp
+  lib/src/bench/machine_info.cpp
+  lib/src/config/closest_name.cpp
+  lib/src/config/config.cpp
+  lib/src/config/settings_binding.cpp
+  lib/src/config/settings_table.cpp
+  lib/src/config/sim_config.cpp
+  lib/src/episode/episode.cpp
+  lib/src/episode/episode_farm.cpp
+  lib/src/episode/episode_runner.cpp
+  lib/src/episode/evaluator_pool.cpp
+  lib/src/episode/genome_pilot.cpp
+  lib/src/episode/telemetry_csv.cpp
+  lib/src/evaluation/champion_flight.cpp
+  lib/src/evaluation/evaluation.cpp
+  lib/src/fc/fc_address.cpp
+  lib/src/fc/fc_connection.cpp
+  lib/src/fc/fc_info.cpp
+  lib/src/fc/inav_sitl.cpp
+  lib/src/fc/managed_sitl.cpp
+  lib/src/pilots/export_pilot.cpp
+  lib/src/pilots/pilot_file.cpp
+  lib/src/pilots/pilot_profile.cpp
+  lib/src/pilots/private_directory.cpp
   lib/src/tasks/hover_task.cpp
   lib/src/tasks/takeoff_land_task.cpp
   lib/src/tasks/task_spec.cpp
   lib/src/tasks/waypoint_task.cpp
-  lib/src/pilot_file.cpp
-  lib/src/pilot_profile.cpp
-  lib/src/closest_name.cpp
-  lib/src/managed_sitl.cpp
-  lib/src/trainer.cpp
-  lib/src/run_directory.cpp
-  lib/src/run_lock.cpp
-  lib/src/training_setup.cpp
-  lib/src/bench_physics.cpp
-  lib/src/champion_flight.cpp)
+  lib/src/training/generation_scoring.cpp
+  lib/src/training/reflight.cpp
+  lib/src/training/run_directory.cpp
+  lib/src/training/run_lock.cpp
+  lib/src/training/trainer.cpp
+  lib/src/training/training_setup.cpp)
 target_include_directories(np_host_lib PUBLIC lib/include)
 target_link_libraries(np_host_lib
   PUBLIC np_neat np_fwexport np_sim np_hil np_msp np_msp_serial nlohmann_json::nlohmann_json spdlog::spdlog
@@ -52,23 +52,25 @@ if(NEATPILOT_MPI)
 endif()
 
 add_executable(neatpilot
-  app/main.cpp
   app/cli_common.cpp
-  app/cmd_bench.cpp
-  app/cmd_dump_config.cpp
-  app/cmd_fc_info.cpp
-  app/cmd_export.cpp
-  app/cmd_firmware.cpp
-  app/cmd_evaluate.cpp
-  app/cmd_fly.cpp
-  app/pilot_choice.cpp
-  app/pilot_config.cpp
-  app/cmd_train.cpp
-  app/cmd_vfc.cpp
+  app/commands/cmd_bench.cpp
+  app/commands/cmd_dump_config.cpp
+  app/commands/cmd_evaluate.cpp
+  app/commands/cmd_export.cpp
+  app/commands/cmd_fc_info.cpp
+  app/commands/cmd_firmware.cpp
+  app/commands/cmd_fly.cpp
+  app/commands/cmd_ports.cpp
+  app/commands/cmd_report.cpp
+  app/commands/cmd_serve.cpp
+  app/commands/cmd_train.cpp
+  app/commands/cmd_vfc.cpp
   app/interrupt.cpp
-  app/cmd_ports.cpp
-  app/cmd_report.cpp
-  app/cmd_serve.cpp)
+  app/main.cpp
+  app/pilots/pilot_choice.cpp
+  app/pilots/pilot_config.cpp)
+# the commands and pilot choices include the app's own headers by name
+target_include_directories(neatpilot PRIVATE app)
 target_link_libraries(neatpilot PRIVATE np_host_lib np_report np_fwexport Boost::program_options np_warnings)
 # what --version prints: the commit the build was configured at (empty outside a git checkout)
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

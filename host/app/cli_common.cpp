@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "neatpilot/host/closest_name.hpp"
-#include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/config/closest_name.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
 
 namespace cli {
 

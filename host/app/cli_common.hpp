@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "neatpilot/host/config.hpp"
+#include "neatpilot/host/config/config.hpp"
 
 namespace cli {
 

@@ -5,7 +5,7 @@
 #include <atomic>
 #include <iostream>
 
-#include "neatpilot/host/champion_flight.hpp"
+#include "neatpilot/host/evaluation/champion_flight.hpp"
 #include "neatpilot/report/live_server.hpp"
 
 namespace cli {

@@ -8,8 +8,8 @@
 #include <string_view>
 
 #include "cli_common.hpp"
-#include "neatpilot/host/fc_address.hpp"
-#include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/pilots/pilot_file.hpp"
 #include "neatpilot/msp/client.hpp"
 #include "neatpilot/msp/printable.hpp"
 #include "neatpilot/neat/genome_json.hpp"

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "../sim/sim_fixtures.hpp"
-#include "neatpilot/hil/baseline_pilot.hpp"
-#include "neatpilot/hil/inav_hitl_backend.hpp"
-#include "neatpilot/hil/loopback_link.hpp"
-#include "neatpilot/hil/session.hpp"
+#include "neatpilot/hil/backends/inav_hitl_backend.hpp"
+#include "neatpilot/hil/backends/loopback_link.hpp"
+#include "neatpilot/hil/pilots/baseline_pilot.hpp"
+#include "neatpilot/hil/session/session.hpp"
 
 namespace {
 std::atomic<std::uint64_t> g_allocations{0};

@@ -1,4 +1,4 @@
-#include "neatpilot/hil/estimate_agreement.hpp"
+#include "neatpilot/hil/session/estimate_agreement.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // with no core to boot and arm first.
 #include <gtest/gtest.h>
 
-#include "neatpilot/hil/fc_steps.hpp"
+#include "neatpilot/hil/fc/fc_steps.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "neatpilot/hil/flight_core.hpp"
+#include "neatpilot/hil/fc/flight_core.hpp"
 #include "neatpilot/sim/units.hpp"
 
 namespace {

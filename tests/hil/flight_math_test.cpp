@@ -3,7 +3,7 @@
 #include <cmath>
 #include <complex>
 
-#include "neatpilot/hil/flight_math.hpp"
+#include "neatpilot/hil/fc/flight_math.hpp"
 #include "neatpilot/sim/rng.hpp"
 #include "neatpilot/sim/units.hpp"
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "neatpilot/hil/inav_units.hpp"
+#include "neatpilot/hil/backends/inav_units.hpp"
 
 namespace {
 

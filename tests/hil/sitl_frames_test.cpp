@@ -2,7 +2,7 @@
 // bridge).
 #include <gtest/gtest.h>
 
-#include "neatpilot/hil/betaflight_sitl_backend.hpp"
+#include "neatpilot/hil/backends/betaflight_sitl_backend.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "neatpilot/hil/sitl_stamps.hpp"
+#include "neatpilot/hil/backends/sitl_stamps.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "neatpilot/host/config.hpp"
-#include "neatpilot/host/sim_config.hpp"
+#include "neatpilot/host/config/config.hpp"
+#include "neatpilot/host/config/sim_config.hpp"
 #include "neatpilot/sim/rotors.hpp"
 #include "neatpilot/sim/simulator.hpp"
 

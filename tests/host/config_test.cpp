@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "neatpilot/host/config.hpp"
+#include "neatpilot/host/config/config.hpp"
 
 namespace {
 

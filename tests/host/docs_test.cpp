@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "neatpilot/host/pilot_file.hpp"
-#include "neatpilot/host/run_directory.hpp"
-#include "neatpilot/host/telemetry_csv.hpp"
+#include "neatpilot/host/episode/telemetry_csv.hpp"
+#include "neatpilot/host/pilots/pilot_file.hpp"
+#include "neatpilot/host/training/run_directory.hpp"
 
 namespace {
 

@@ -12,8 +12,8 @@
 
 #include "neatpilot/fwexport/host_build.hpp"
 #include "neatpilot/fwexport/run_program.hpp"
-#include "neatpilot/host/export_pilot.hpp"
-#include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/pilots/export_pilot.hpp"
+#include "neatpilot/host/pilots/pilot_file.hpp"
 #include "run_process.hpp"
 
 namespace {

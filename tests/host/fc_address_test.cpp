@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
 
 namespace {
 

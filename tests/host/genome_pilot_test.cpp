@@ -5,8 +5,8 @@
 #include <fstream>
 #include <tuple>
 
-#include "neatpilot/host/genome_pilot.hpp"
-#include "neatpilot/host/pilot_file.hpp"
+#include "neatpilot/host/episode/genome_pilot.hpp"
+#include "neatpilot/host/pilots/pilot_file.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 #include "neatpilot/neat/operators.hpp"
 #include "neatpilot/sim/units.hpp"

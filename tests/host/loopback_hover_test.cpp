@@ -3,10 +3,10 @@
 // is opened the way `neatpilot fly` opens it.
 #include <gtest/gtest.h>
 
-#include "neatpilot/hil/baseline_pilot.hpp"
-#include "neatpilot/host/config.hpp"
-#include "neatpilot/host/episode.hpp"
-#include "neatpilot/host/fc_connection.hpp"
+#include "neatpilot/hil/pilots/baseline_pilot.hpp"
+#include "neatpilot/host/config/config.hpp"
+#include "neatpilot/host/episode/episode.hpp"
+#include "neatpilot/host/fc/fc_connection.hpp"
 
 namespace {
 

@@ -14,7 +14,7 @@
 
 #include <unistd.h>
 
-#include "neatpilot/host/fc_address.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
 #include "neatpilot/report/live_server.hpp"
 #include "neatpilot/report/report_data.hpp"
 #include "neatpilot/report/report_page.hpp"

@@ -9,7 +9,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "neatpilot/host/generation_scoring.hpp"
+#include "neatpilot/host/training/generation_scoring.hpp"
 #include "neatpilot/neat/population.hpp"
 
 namespace {

@@ -9,8 +9,8 @@
 #include <set>
 #include <sstream>
 
-#include "neatpilot/host/config.hpp"
-#include "neatpilot/host/settings_binding.hpp"
+#include "neatpilot/host/config/config.hpp"
+#include "neatpilot/host/config/settings_binding.hpp"
 
 namespace {
 

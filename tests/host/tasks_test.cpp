@@ -2,9 +2,9 @@
 // pilot flying each over the loopback on episodes with noise, gusts and a varied airframe.
 #include <gtest/gtest.h>
 
-#include "neatpilot/hil/baseline_pilot.hpp"
-#include "neatpilot/host/episode.hpp"
-#include "neatpilot/host/fc_connection.hpp"
+#include "neatpilot/hil/pilots/baseline_pilot.hpp"
+#include "neatpilot/host/episode/episode.hpp"
+#include "neatpilot/host/fc/fc_connection.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
 
 namespace {

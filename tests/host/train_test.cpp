@@ -11,8 +11,8 @@
 #include <sstream>
 #include <thread>
 
-#include "neatpilot/host/run_directory.hpp"
-#include "neatpilot/host/trainer.hpp"
+#include "neatpilot/host/training/run_directory.hpp"
+#include "neatpilot/host/training/trainer.hpp"
 #include "run_process.hpp"
 
 namespace {

@@ -15,8 +15,8 @@
 #include <thread>
 #include <type_traits>
 
-#include "neatpilot/host/config.hpp"
-#include "neatpilot/host/training_setup.hpp"
+#include "neatpilot/host/config/config.hpp"
+#include "neatpilot/host/training/training_setup.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 
 namespace npmpi {

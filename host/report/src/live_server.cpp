@@ -6,9 +6,9 @@
 #include <mutex>
 #include <thread>
 
-#include "neatpilot/host/fc_address.hpp"
-#include "neatpilot/host/pilot_file.hpp"
-#include "neatpilot/host/run_directory.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/pilots/pilot_file.hpp"
+#include "neatpilot/host/training/run_directory.hpp"
 #include "neatpilot/report/report_page.hpp"
 
 // last: it brings <resolv.h>, whose _res macro would break Eigen's templates included after it

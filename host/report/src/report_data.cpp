@@ -7,9 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "neatpilot/host/fc_address.hpp"
-#include "neatpilot/host/pilot_file.hpp"
-#include "neatpilot/host/run_directory.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/pilots/pilot_file.hpp"
+#include "neatpilot/host/training/run_directory.hpp"
 #include "neatpilot/neat/genome_json.hpp"
 
 namespace report {

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include <cmath>
-#include "neatpilot/host/settings_binding.hpp"
+#include "neatpilot/host/config/settings_binding.hpp"
 
 #include "neatpilot/sim/units.hpp"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-#include "neatpilot/host/settings_binding.hpp"
+#include "neatpilot/host/config/settings_binding.hpp"
 
 #include "neatpilot/sim/rng.hpp"
 

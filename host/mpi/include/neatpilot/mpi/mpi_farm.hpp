@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "neatpilot/host/episode_farm.hpp"
+#include "neatpilot/host/episode/episode_farm.hpp"
 
 namespace npmpi {
 

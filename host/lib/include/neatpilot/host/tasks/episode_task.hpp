@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "neatpilot/hil/session.hpp"
-#include "neatpilot/hil/task.hpp"
+#include "neatpilot/hil/session/session.hpp"
+#include "neatpilot/hil/session/task.hpp"
 
 namespace host {
 

@@ -23,7 +23,7 @@
 #include <array>
 #include <string_view>
 
-#include "neatpilot/host/config.hpp"
+#include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/tasks/episode_task.hpp"
 
 namespace host {

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <variant>
 
-#include "neatpilot/host/config.hpp"
+#include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/tasks/episode_task.hpp"
 #include "neatpilot/host/tasks/hover_task.hpp"
 #include "neatpilot/host/tasks/takeoff_land_task.hpp"

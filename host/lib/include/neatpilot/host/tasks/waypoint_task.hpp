@@ -22,7 +22,7 @@
 #include <string_view>
 #include <vector>
 
-#include "neatpilot/host/config.hpp"
+#include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/tasks/episode_task.hpp"
 #include "neatpilot/host/tasks/hover_task.hpp"
 

@@ -1,0 +1,112 @@
+// Betaflight SITL as a real-firmware peer: the firmware built for Linux, fed over its UDP
+// simulator ports (fdm in on 9003, motors out on 9002, RC in on 9004) with MSP over TCP 5761 for
+// status and set-up. SITL answers each fdm packet with one motor packet, so an exchange is one
+// fdm out, one motor packet back.
+//
+// SITL derives its clock rate from each packet alone (timestamp step over the real gap since the
+// previous packet), so packets stamped with simulated time but sent in a catch-up burst make its
+// clock leap. This backend stamps them with the real clock times `speed` (SitlStamps, which in
+// set-up and at 1x keep SITL's estimate out, at a fresh SITL's 1): SITL then runs at `speed` times
+// real time, evenly, and the session paces the physics to the same rate. When the host cannot keep
+// up, SITL's clock still runs at `speed` and the flight's x_realtime falls short of it; fly
+// warns. Exchanges are strict ping-pong (the next fdm packet only after SITL answered the last)
+// because two packets that reach SITL back to back give a near-zero gap and a clock rate spike.
+// A stall of the host longer than 150 ms / speed trips SITL's RX loss.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "neatpilot/hil/backends/fc_backend.hpp"
+#include "neatpilot/hil/backends/sitl_stamps.hpp"
+#include "neatpilot/msp/client.hpp"
+
+namespace hil {
+
+/// Whether SITL's silence means it is gone: at least 200 fdm packets in a row went unanswered
+/// (each waited 10 ms) and the last motor packet is more than 2 s old. On a loaded machine a
+/// live SITL has left more than half a second unanswered and flown on; the count keeps a pause
+/// of this process, after which one packet may go unanswered, from reading as a dead SITL.
+inline bool motorSilenceMeansSitlIsGone(int unanswered_in_a_row,
+                                        std::chrono::steady_clock::duration since_last_packet) {
+  constexpr int kUnansweredToGiveUp = 200;
+  return unanswered_in_a_row >= kUnansweredToGiveUp &&
+         since_last_packet > std::chrono::milliseconds(2000);
+}
+
+struct BetaflightSitlOptions {
+  std::string host = "127.0.0.1";
+  std::uint16_t msp_port = 5761;
+  std::uint16_t fdm_port = 9003;
+  std::uint16_t rc_port = 9004;
+  std::uint16_t motor_port = 9002;  // SITL sends here; we listen
+  double period_s = 0.002;  // a whole number of physics steps; SITL wants fdm less than 20 ms apart
+  double ready_timeout_s = 30;  // boot grace and calibration before arming is possible
+  double speed = 1.0;           // simulated seconds per wall second once start() has returned
+  int angle_limit_deg = 0;      // angle mode's full-stick tilt; 0 leaves Betaflight's (60)
+  msp::ClientOptions client{};
+};
+
+/// The fdm packet's frames, as the master Gazebo bridge expects them (sitl.c, sitl_gyro.h):
+/// gyro (wx, -wy, wz) of FLU body rates; acceleration the negated FLU specific force; the
+/// attitude quaternion (FLU body to ENU world) conjugated by Rx(180 deg), as the plugin sends it.
+struct SitlImu {
+  std::array<double, 3> gyro;
+  std::array<double, 3> acc;
+  std::array<double, 4> quat;  // w, x, y, z
+};
+SitlImu toSitlFrames(const sim::ImuSample& imu, const sim::Quat& attitude_enu);
+
+class BetaflightSitlBackend final : public FcBackend {
+ public:
+  explicit BetaflightSitlBackend(BetaflightSitlOptions options);
+  ~BetaflightSitlBackend() override;
+
+  std::string describe() const override;
+  bool lockstep() const override { return false; }
+  double periodS() const override { return options_.period_s; }
+  double speed() const override { return options_.speed; }
+  /// Connects MSP, sets ARM and ANGLE on AUX1 (1700..2100 us) as a fresh eeprom lacks them,
+  /// sets angle mode's limit (options.angle_limit_deg), and feeds SITL a resting quad until
+  /// nothing blocks arming. Called again for the next episode, it reconnects.
+  void start() override;
+  FcOutput exchange(const FcSensors& sensors) override;
+  void sendRc(std::span<const std::uint16_t> aetr) override;
+  void stop() noexcept override;
+  msp::ClientStats linkStats() const override;
+  bool mayDriveRealMotors() const override { return false; }
+  /// Exchanges that got no motor packet in time and reused the previous outputs.
+  std::uint64_t missedReplies() const override { return missed_motor_packets_; }
+  /// SITL's arming-disable flags read when it disarmed while flying.
+  std::string disarmReason() const override { return disarm_reason_; }
+
+ private:
+  /// angle_limit through MSP_PID_ADVANCED: read, changed in place, written back.
+  void setAngleLimit(int degrees);
+  void restartMotors();
+  void closeLinks();
+  void sendFdm(const FcSensors& sensors);
+  void reportDisarm();
+  bool receiveMotors(FcOutput& out, int timeout_ms);
+
+  BetaflightSitlOptions options_;
+  std::unique_ptr<msp::Transport> msp_link_;
+  std::unique_ptr<msp::Client> client_;
+  int fdm_socket_ = -1;
+  int rc_socket_ = -1;
+  int motor_socket_ = -1;
+  // the fdm and RC timestamps: real seconds since start(), times 1 during start() and times
+  // options_.speed after it
+  SitlStamps stamps_;
+  std::chrono::steady_clock::time_point last_motor_packet_{};
+  FcOutput last_output_{};
+  std::uint64_t missed_motor_packets_ = 0;
+  int unanswered_in_a_row_ = 0;  // fdm packets since the last motor packet
+  bool started_ = false;
+  std::string disarm_reason_;
+  std::array<std::uint16_t, 16> rc_{};
+};
+
+}  // namespace hil

@@ -1,0 +1,64 @@
+// What neatpilot needs of an INAV flight controller before it can fly it in HITL, read over MSP,
+// and the provisioning that sets what is missing: sticks over MSP (receiver_type), ARM and ANGLE
+// on AUX1, a multirotor platform and a Quad X motor mixer in Betaflight's motor order (a fresh
+// INAV eeprom has no mixer, so its motors never spin).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "neatpilot/hil/fc/rc_channels.hpp"
+#include "neatpilot/msp/client.hpp"
+#include "neatpilot/msp/messages.hpp"
+
+namespace hil {
+
+/// Quad X in Betaflight's (and INAV's) order: 1 rear-right, 2 front-right, 3 rear-left,
+/// 4 front-left; props in, so 1 and 4 spin clockwise seen from above.
+const std::vector<msp::MotorMixRule>& quadXMixer();
+
+/// Tuning that provisioning matches to the airframe (not required to fly, so never refused).
+struct InavTune {
+  // INAV's throttle_idle (percent of the motor range): the virtual FC's fc.motor_idle, so that a
+  // stick position gives the same thrust on both and a pilot trained on one flies the other
+  double throttle_idle_pct = 5.5;
+  // INAV's max_angle_inclination_rll and _pit: the virtual FC's fc.angle_limit_deg, so that full
+  // stick tilts the quad as far on both (INAV's default is 45 degrees)
+  int angle_limit_decideg = 600;
+  // the GPS feature, without which INAV ignores the fix in HITL frames (hitl.gps)
+  bool gps = false;
+  // gps_provider = MSP: with a serial protocol and no GPS port (SITL) INAV drops the feature at
+  // boot; a board keeps the provider its own GPS needs
+  bool gps_provider_msp = false;
+};
+
+/// INAV's gps_provider for MSP (UBLOX 0, MSP 1, FAKE 2).
+inline constexpr int kInavGpsProviderMsp = 1;
+
+struct InavSetup {
+  bool receiver_msp = false;
+  bool arm_range = false;
+  bool angle_range = false;
+  bool multirotor = false;
+  bool quad_x_mixer = false;
+  std::size_t motors = 0;                                 // what the FC's mixer drives
+  double throttle_idle_pct = -1;                          // -1: the FC did not say
+  int roll_limit_decideg = -1, pitch_limit_decideg = -1;  // likewise
+  std::int64_t features = -1;                             // MSP_FEATURE_CONFIG; -1 unknown
+  int gps_provider = -1;                                  // INAV's gps_provider; -1 unknown
+  /// The GPS feature on (or unknown), and the MSP provider where the tune asks for it.
+  bool gpsReady(const InavTune& t) const;
+  bool matches(const InavTune& t) const;
+  /// What is missing, by the name a user finds in the configurator.
+  std::vector<std::string> missing() const;
+};
+
+/// Reads the items over MSP. Throws msp::ClientError when the FC refuses to tell.
+InavSetup readInavSetup(msp::Client& client);
+
+/// Sets each missing item and the tune where it differs, and saves to eeprom; returns what it
+/// changed. The FC needs a reboot afterwards for the receiver, the mixer and the idle to apply.
+std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have,
+                                       const InavTune& tune);
+
+}  // namespace hil

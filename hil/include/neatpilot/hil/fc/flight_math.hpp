@@ -1,0 +1,49 @@
+// The pure pieces of the virtual FC's control loop, each a function of its inputs (Betaflight's
+// rc.c, pid.c and mixer.c semantics, written for neatpilot).
+#pragma once
+
+#include <array>
+
+#include "neatpilot/hil/fc/fc_config.hpp"
+#include "neatpilot/sim/frames.hpp"
+
+namespace hil {
+
+/// Stick deflection in [-1, 1] from a channel in microseconds (centre 1500, 500 us each way).
+double stickDeflection(double channel_us);
+
+/// Betaflight "actual" rates curve: deg/s for a deflection in [-1, 1].
+double actualRate(const AxisRates& r, double deflection);
+/// The deflection in [-1, 1] that gives `rate_dps` (clamped to the curve's range): closed form
+/// without expo, bisection with it.
+double deflectionForRate(const AxisRates& r, double rate_dps);
+
+/// Throttle in [0, 1] from the throttle channel: (rc - mincheck) / (2000 - mincheck).
+double throttleFromRc(double channel_us, int mincheck_us);
+
+/// PT1 low-pass coefficient for a cutoff at a loop period.
+double pt1Alpha(double cutoff_hz, double dt_s);
+/// Coefficient of each of a PT3's three PT1 stages, their cutoff raised (by 1 / sqrt(2^(1/3) - 1))
+/// so that the cascade is 3 dB down at `cutoff_hz` (for loop rates far above it), as
+/// Betaflight's pt3FilterGain does.
+double pt3Alpha(double cutoff_hz, double dt_s);
+
+/// atan2 from a polynomial on the first octant, as flight firmware computes its attitude angles
+/// (Betaflight's atan2_approx): within 3e-7 rad of std::atan2 at a fraction of its cost.
+double atan2Approx(double y, double x);
+/// The FC's Euler angles of its estimate, by atan2Approx (truth uses sim::eulerFromQuat).
+sim::EulerZyx eulerFromQuatApprox(const sim::Quat& q_body_to_world);
+
+/// Mixer inputs: roll, pitch, yaw PID sums over 1000 (Betaflight's PID_MIXER_SCALING), FLU axes.
+struct MixerInput {
+  double roll = 0, pitch = 0, yaw = 0;
+  double throttle = 0;  // 0..1
+};
+
+/// Quad X in Betaflight order (1 rear-right, 2 front-right, 3 rear-left, 4 front-left).
+/// The mix is normalised when its range exceeds 1; without airmode its authority shrinks from
+/// 1 at half throttle to 0.5 at zero; the throttle is then shifted so the mix fits in [0, 1].
+/// Returns normalised motor outputs: idle + (1 - idle) * (throttle + mix).
+std::array<double, 4> mixQuadX(const MixerInput& in, double idle, bool airmode);
+
+}  // namespace hil

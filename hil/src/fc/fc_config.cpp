@@ -1,0 +1,38 @@
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "neatpilot/hil/fc/fc_config.hpp"
+#include "neatpilot/hil/fc/flight_math.hpp"
+#include "neatpilot/sim/frames.hpp"
+
+namespace hil {
+
+VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
+  if (!(c.loop_hz >= 10 && c.loop_hz <= 32000))
+    throw std::invalid_argument("fc.loop_hz must be within 10 .. 32000");
+  if (!(c.motor_idle >= 0 && c.motor_idle < 0.5))
+    throw std::invalid_argument("fc.motor_idle must be within 0 .. 0.5");
+  if (c.arm_min_us >= c.arm_max_us)
+    throw std::invalid_argument("fc.arm_min_us must be below fc.arm_max_us");
+  if (!(c.attitude_hz >= 1)) throw std::invalid_argument("fc.attitude_hz must be at least 1");
+  VirtualFcRuntime rt;
+  rt.config = c;
+  rt.dt_s = 1.0 / c.loop_hz;
+  for (std::size_t a = 0; a < 3; ++a) {
+    // Betaflight's scale factors from integer gains to per-deg/s coefficients (pid.h)
+    rt.pid[a] = {0.032029 * c.pid[a].p, 0.244381 * c.pid[a].i, 0.000529 * c.pid[a].d,
+                 0.013754 * c.pid[a].f / 100.0};
+  }
+  rt.dterm_alpha = pt1Alpha(c.dterm_lpf_hz, rt.dt_s);
+  rt.rc_smooth_alpha = pt1Alpha(c.rc_smoothing_hz, rt.dt_s);
+  rt.level_gain = c.level_p / 10.0;
+  rt.attitude_every = std::max(1, static_cast<int>(std::lround(c.loop_hz / c.attitude_hz)));
+  rt.small_angle_cos = std::cos(c.small_angle_deg * sim::kPi / 180.0);
+  rt.level_alpha = c.level_lpf_hz > 0 ? pt3Alpha(c.level_lpf_hz, rt.dt_s) : 1.0;
+  for (std::size_t a = 0; a < 3; ++a) rt.full_rate_dps[a] = actualRate(c.rates[a], 1.0);
+  return rt;
+}
+
+}  // namespace hil

@@ -1,0 +1,130 @@
+#include "neatpilot/hil/fc/flight_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "neatpilot/sim/units.hpp"
+
+namespace hil {
+namespace {
+
+using sim::kRadToDeg;
+
+}  // namespace
+
+FlightCore::FlightCore(const VirtualFcRuntime& runtime) : rt_(runtime) {
+  reset();
+}
+
+void FlightCore::setArmRange(int min_us, int max_us) {
+  st_.arm_min_us = min_us;
+  st_.arm_max_us = max_us;
+}
+
+void FlightCore::reset() {
+  estimator_.reset();
+  st_ = FlightCoreState{};
+  setArmRange(rt_.config.arm_min_us, rt_.config.arm_max_us);
+}
+
+void FlightCore::receiveRc(std::span<const std::uint16_t> raw, double now_s) {
+  receiveRcFrame(st_.rx, raw.data(), raw.size(), now_s);
+}
+
+void FlightCore::setSensors(const sim::Vec3& gyro_radps, const sim::Vec3& acc_mps2) {
+  gyro_radps_ = gyro_radps;
+  acc_mps2_ = acc_mps2;
+}
+
+void FlightCore::disarm() {
+  st_.arming.armed = false;
+  st_.arming.switch_latched = true;  // the switch must go low before the next arm
+  for (auto& axis : st_.pid) axis.iterm = 0;
+}
+
+void FlightCore::updateAttitude() {
+  const auto& c = rt_.config;
+  const double n = std::max(1, st_.sensor_samples);
+  estimator_.update(st_.gyro_sum / n, st_.acc_sum / n,
+                    st_.arming.armed ? c.estimator_kp : c.estimator_kp_disarmed,
+                    rt_.dt_s * rt_.attitude_every);
+  st_.gyro_sum.setZero();
+  st_.acc_sum.setZero();
+  st_.sensor_samples = 0;
+  ++st_.attitude_updates;
+  st_.attitude_euler = eulerFromQuatApprox(estimator_.attitude());
+  st_.attitude_deg = {st_.attitude_euler.roll_rad * kRadToDeg,
+                      st_.attitude_euler.pitch_rad * kRadToDeg};
+  // tilt compared as a cosine: no acos per update
+  st_.up_z = (estimator_.attitude() * sim::Vec3::UnitZ()).z();
+}
+
+std::array<double, 3> FlightCore::setpointsDps() {
+  const auto& c = rt_.config;
+  const auto& ch = st_.rx.channels;
+  // as Betaflight: the rate curve on each new stick value, then the setpoint smoothed; the
+  // curve is evaluated again only when its input changes
+  const double deflection[3] = {stickDeflection(ch[kRoll]), stickDeflection(ch[kPitch]),
+                                stickDeflection(ch[kYaw])};
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (deflection[a] != st_.curve_input[a]) {
+      st_.curve_input[a] = deflection[a];
+      st_.curve_dps[a] = actualRate(c.rates[a], deflection[a]);
+    }
+    st_.smoothed_setpoint_dps[a] +=
+        rt_.rc_smooth_alpha * (st_.curve_dps[a] - st_.smoothed_setpoint_dps[a]);
+  }
+  std::array<double, 3> sp{};
+  if (c.mode == FlightMode::Angle) {
+    // self-level: the stick commands an angle (the acro curve normalised, as Betaflight 4.5);
+    // the angle error commands a rate
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double target = c.angle_limit_deg * st_.smoothed_setpoint_dps[a] / rt_.full_rate_dps[a];
+      // the PT3 smooths the attitude's steps (it updates slower than the loop) and RC steps
+      double rate = (target - st_.attitude_deg[a]) * rt_.level_gain;
+      for (double& stage : st_.level_pt3[a]) rate = stage += rt_.level_alpha * (rate - stage);
+      sp[a] = rate;
+    }
+  } else {
+    for (std::size_t a = 0; a < 2; ++a) sp[a] = st_.smoothed_setpoint_dps[a];
+  }
+  // yaw stick right turns the nose right: clockwise, negative about FLU z
+  sp[2] = -st_.smoothed_setpoint_dps[2];
+  return sp;
+}
+
+void FlightCore::update(double now_s) {
+  const auto& c = rt_.config;
+  st_.last_update_s = now_s;
+  if (updateRx(c, st_.rx, st_.arming.armed, now_s)) disarm();
+  st_.gyro_sum += gyro_radps_;
+  st_.acc_sum += acc_mps2_;
+  if (++st_.sensor_samples >= rt_.attitude_every) updateAttitude();
+
+  const std::uint32_t blockers =
+      armingBlockers(c, st_.rx, st_.arming, st_.up_z, rt_.small_angle_cos, now_s);
+  const double aux1 = st_.rx.channels[kAux1];
+  const bool switch_high = aux1 >= st_.arm_min_us && aux1 <= st_.arm_max_us;
+  if (updateArmSwitch(st_.arming, blockers, switch_high)) {
+    for (auto& axis : st_.pid) axis.iterm = 0;
+  }
+
+  const auto sp = setpointsDps();
+  const double throttle = throttleFromRc(st_.rx.channels[kThrottle], c.mincheck_us);
+  // the I term winds only while armed, and not at zero throttle without airmode
+  const bool integrate = st_.arming.armed && (c.airmode || throttle > 0.0);
+  double sums[3];
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double gyro_dps = gyro_radps_[static_cast<Eigen::Index>(a)] * kRadToDeg;
+    const double limit = a == 2 ? c.pidsum_limit_yaw : c.pidsum_limit;
+    sums[a] = ratePidStep(rt_.pid[a], st_.pid[a], sp[a], gyro_dps, integrate, rt_, limit);
+  }
+  st_.mixer_in = {sums[0] / 1000.0, sums[1] / 1000.0, sums[2] / 1000.0, throttle};
+  if (st_.arming.armed) {
+    st_.motors = mixQuadX(st_.mixer_in, c.motor_idle, c.airmode);
+  } else {
+    st_.motors.fill(0);
+  }
+}
+
+}  // namespace hil

@@ -1,0 +1,60 @@
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "interrupt.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/fc/fc_info.hpp"
+#include "neatpilot/host/fc/managed_sitl.hpp"
+
+namespace cli {
+
+int runFcInfo(int argc, char** argv) {
+  CommonOptions common;
+  std::string fc;
+  po::options_description desc("fc-info options");
+  addCommonOptions(desc, common);
+  addSitlOption(desc, common);
+  desc.add_options()("fc", po::value(&fc), host::kFcForms);
+  parse(argc, argv, desc);
+  if (common.help) {
+    printHelp(
+        "usage: neatpilot fc-info --fc BACKEND [--json]\n\n"
+        "Asks an FC over MSP who it is and what blocks arming. Sends MSP requests only.",
+        desc);
+    return 0;
+  }
+  const auto config = setUp(common);
+  if (fc.empty())
+    throw host::UsageError(
+        "--fc is required, e.g. --fc serial:/dev/ttyACM0 or --fc tcp:127.0.0.1:5761");
+  const auto address = host::parseFcAddress(fc);
+  std::unique_ptr<host::ManagedSitl> sitl;
+  if (const auto managed = host::managedSitlFor(address, config, &interruptFlag())) {
+    sitl = std::make_unique<host::ManagedSitl>(*managed);
+  }
+  auto transport = host::openMspTransport(address, config);
+  msp::Client client(*transport, host::clientOptionsFrom(config, &interruptFlag()));
+  host::FcInfo info;
+  try {
+    info = host::queryFcInfo(client);
+  } catch (const msp::ClientError& e) {
+    if (e.kind() != msp::ClientError::Kind::Timeout) throw;
+    // the baud rate is a question for a serial port only
+    const bool serial = address.kind == host::FcAddress::Kind::Serial;
+    throw msp::ClientError(
+        e.kind(),
+        std::string(e.what()) +
+            (serial ? "; is it an FC with MSP on this port, and is the baud rate right?"
+                    : "; is it an FC serving MSP there, and is no other client using it?"));
+  }
+  if (common.json) {
+    std::cout << host::toJson(info).dump(2) << "\n";
+  } else {
+    std::cout << host::toText(info);
+  }
+  return 0;
+}
+
+}  // namespace cli

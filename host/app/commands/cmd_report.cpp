@@ -1,0 +1,50 @@
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/pilots/pilot_file.hpp"
+#include "neatpilot/report/report_page.hpp"
+#include "report_options.hpp"
+
+namespace cli {
+
+int runReport(int argc, char** argv) {
+  CommonOptions common;
+  report::ReportSources sources;
+  std::string out;
+  po::options_description desc("report options");
+  addCommonOptions(desc, common);
+  addReportOptions(desc, sources);
+  desc.add_options()("out,o", po::value(&out), "the HTML file to write (default: DIR/report.html)")(
+      "run", po::value(&sources.run_dirs)->composing(), "run directory (or give them bare)");
+  po::positional_options_description positional;
+  positional.add("run", -1);
+  const auto vm = parse(argc, argv, desc, &positional);
+  if (common.help) {
+    printHelp(
+        "usage: neatpilot report DIR [DIR...] [-o FILE.html] [--telemetry FILE.csv]\n"
+        "  one page for any number of run directories: their runs overlaid where they differ\n"
+        "  only in the seed, each run's figures, network and flight, and a 3-D replay",
+        desc);
+    return 0;
+  }
+  setUp(common);
+  checkReportOptions(vm, sources);
+  if (sources.run_dirs.empty()) throw host::UsageError("give at least one run directory");
+  if (out.empty()) out = (std::filesystem::path(sources.run_dirs.front()) / "report.html").string();
+  const auto data = report::reportJson(sources, false);
+  host::writeFileAtomically(out, report::renderPage(data));
+  if (common.json) {
+    std::cout << nlohmann::json{{"out", out}, {"runs", sources.run_dirs.size()}}.dump(2) << "\n";
+  } else {
+    std::cout << "wrote " << out << " (" << sources.run_dirs.size() << " run"
+              << (sources.run_dirs.size() == 1 ? "" : "s") << ")\n";
+  }
+  return 0;
+}
+
+}  // namespace cli

@@ -1,0 +1,56 @@
+// The --fc backend names shared by every subcommand.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "neatpilot/host/config/config.hpp"
+#include "neatpilot/msp/client.hpp"
+#include "neatpilot/msp/transport.hpp"
+
+namespace host {
+
+struct FcAddress {
+  enum class Kind { Loopback, Serial, Tcp, BetaflightSitl, InavSitl };
+  Kind kind = Kind::Loopback;
+  std::string path;  // Serial
+  std::string host;  // Tcp, BetaflightSitl, InavSitl
+  std::uint16_t port = 0;
+  std::string text;  // as the user wrote it
+};
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The --fc forms, for help texts: one list for every subcommand.
+inline constexpr const char* kFcForms =
+    "loopback (the virtual FC in process), serial:PATH or tcp:HOST:PORT (INAV HITL, or neatpilot "
+    "vfc), betaflight-sitl[:HOST], inav-sitl[:HOST]";
+
+/// `loopback`, `serial:/dev/ttyACM0`, `tcp:HOST:PORT`, `betaflight-sitl[:HOST]`,
+/// `inav-sitl[:HOST]`.
+/// Throws UsageError saying which forms exist.
+FcAddress parseFcAddress(std::string_view text);
+
+/// A comma-separated list of FCs, each as parseFcAddress takes it, for a bench of several:
+/// `serial:/dev/ttyACM0,serial:/dev/ttyACM1`. `loopback` stands alone; no FC twice.
+std::vector<FcAddress> parseFcList(std::string_view text);
+
+/// Betaflight SITL serves MSP on UART1 = TCP 5761.
+inline constexpr std::uint16_t kBetaflightSitlMspPort = 5761;
+/// INAV SITL serves MSP on UART1 = TCP 5760 (and UART2 = 5761).
+inline constexpr std::uint16_t kInavSitlMspPort = 5760;
+
+/// The [msp] settings as client options.
+msp::ClientOptions clientOptionsFrom(const Config& config, const std::atomic<bool>* stop = nullptr);
+
+/// Opens the MSP byte stream of a serial, TCP or SITL backend (the loopback has none).
+std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const Config& config);
+
+}  // namespace host

@@ -1,0 +1,64 @@
+// A SITL firmware that neatpilot starts and stops itself (sitl.binary, --sitl-binary, or the
+// environment's NEATPILOT_BETAFLIGHT_SITL / NEATPILOT_INAV_SITL): the binary runs in a fresh
+// working directory of its own (a fresh eeprom), its ports are waited for, and the process is
+// stopped on every way out, also when neatpilot itself is killed (the child's death signal).
+#pragma once
+
+#include <sys/types.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "neatpilot/host/config/config.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
+
+namespace host {
+
+struct ManagedSitlOptions {
+  FcAddress::Kind kind = FcAddress::Kind::BetaflightSitl;  // or InavSitl
+  std::string binary;
+  /// Keep the eeprom between runs in one directory per firmware (under ~/.local/state) instead
+  /// of a fresh one each time.
+  bool keep_eeprom = false;
+  double start_timeout_s = 15;
+  /// Set when the user interrupted: the directory then goes even if an error is unwinding.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+/// The SITL binary to start for `address` under `config`: sitl.binary, else the environment
+/// variable of its firmware; none for other backends or a SITL on another host.
+std::optional<ManagedSitlOptions> managedSitlFor(const FcAddress& address, const Config& config,
+                                                 const std::atomic<bool>* stop = nullptr);
+
+/// What listens on a local port: "pid 123 (betaflight_SITL)", or empty when nothing does.
+std::string portHolder(std::uint16_t port, bool udp);
+
+class ManagedSitl {
+ public:
+  /// Starts the binary and waits until its MSP port accepts. Throws UsageError for a binary that
+  /// is missing or a port another process holds (named), std::runtime_error when the process
+  /// ends or does not open its ports in time (with its log's last lines).
+  explicit ManagedSitl(const ManagedSitlOptions& options);
+  ~ManagedSitl();
+  ManagedSitl(const ManagedSitl&) = delete;
+  ManagedSitl& operator=(const ManagedSitl&) = delete;
+
+  /// Keeps the working directory and its log after the process ends (a failed flight; an error
+  /// that unwinds past it keeps them too, unless the user interrupted).
+  void keepLog() { keep_ = true; }
+
+ private:
+  void stop() noexcept;
+  std::string logTail() const;
+
+  ManagedSitlOptions options_;
+  std::string dir_, log_;
+  bool temporary_dir_ = true, keep_ = false;
+  pid_t pid_ = -1;
+};
+
+}  // namespace host

@@ -1,0 +1,71 @@
+// What every episode of a training run shares, built once from the configuration and read by
+// all workers: the episode conditions, fitness weights, pilot I/O, NEAT params, and how a
+// genome's episodes become one fitness.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "neatpilot/host/config/config.hpp"
+#include "neatpilot/host/episode/episode.hpp"
+#include "neatpilot/host/episode/genome_pilot.hpp"
+#include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/neat/params.hpp"
+
+namespace host {
+
+/// How a genome's K episode fitnesses become one: their mean, their minimum, or a quantile
+/// (linear interpolation between order statistics).
+enum class Aggregate { Mean, Min, Quantile };
+
+struct AggregateSpec {
+  Aggregate kind = Aggregate::Mean;
+  double quantile = 0.25;
+};
+
+double aggregateFitness(std::span<const double> episodes, const AggregateSpec& a);
+
+struct TrainingSetup {
+  Config config;
+  EpisodeConditions conditions;
+  PilotIo io;
+  neat::NeatParams neat;
+  // `loopback` alone, or a bench: one worker per FC, each flying one episode at a time
+  std::vector<FcAddress> fcs;
+  // hybrid: the best `reflight_top` genomes of each generation fly its training episodes again
+  // on these FCs (empty: none), so that the loopback's and the firmware's fitness stand together
+  std::vector<FcAddress> reflight_fcs;
+  int reflight_top = 0;
+  int reflight_every = 1;  // generations
+  // common random numbers: every genome of a generation flies the same `trials` episodes
+  int trials = 1;
+  AggregateSpec aggregate;
+  // held out: the best `validation_top` genomes of each generation fly `validation_episodes`
+  // fixed episodes that training never sees; the champion is the best of them there
+  int validation_episodes = 0;
+  int validation_top = 0;
+  std::uint64_t seed = 1;
+};
+
+/// Throws ConfigError for anything the run could not use. `fc` is an FC list (parseFcList).
+TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc);
+
+/// True when the episodes fly on FCs outside this process (a bench), each its own worker.
+bool fliesOnBench(const TrainingSetup& s);
+/// Workers of a pool for `s`: `threads` on the loopback, one per FC on a bench.
+int workersFor(const TrainingSetup& s, int threads);
+/// The same run's setup with its episodes on `fcs` (the re-flights' bench).
+TrainingSetup withFcs(const TrainingSetup& s, std::vector<FcAddress> fcs);
+/// The NEAT parameters of [neat], sized for `inputs` network inputs and the four sticks.
+neat::NeatParams neatParamsFrom(const Config& c, int inputs);
+
+/// The seed of training episode `trial` of a generation: the same for every genome in it, and
+/// for whichever worker flies it.
+std::uint64_t trainingEpisodeSeed(std::uint64_t run_seed, int generation, int trial);
+/// The seed of validation episode `index`: fixed for the run, drawn from a stream of its own so
+/// that no training episode shares it.
+std::uint64_t validationEpisodeSeed(std::uint64_t run_seed, int index);
+std::vector<std::uint64_t> validationEpisodeSeeds(const TrainingSetup& s);
+
+}  // namespace host

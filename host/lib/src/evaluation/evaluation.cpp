@@ -1,0 +1,111 @@
+#include "neatpilot/host/evaluation/evaluation.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "neatpilot/host/fc/fc_connection.hpp"
+
+namespace host {
+
+int RobustnessRow::completed() const {
+  return static_cast<int>(std::count_if(episodes.begin(), episodes.end(),
+                                        [](const EpisodeRecord& e) { return e.completed; }));
+}
+
+int RobustnessRow::succeeded() const {
+  return static_cast<int>(std::count_if(episodes.begin(), episodes.end(),
+                                        [](const EpisodeRecord& e) { return e.succeeded; }));
+}
+
+int RobustnessRow::count(hil::SessionEnd end) const {
+  return static_cast<int>(std::count_if(episodes.begin(), episodes.end(),
+                                        [&](const EpisodeRecord& e) { return e.end == end; }));
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+EpisodeRecord recordOf(std::uint64_t seed, const EpisodeOutcome& o) {
+  const auto& s = o.session;
+  EpisodeRecord r;
+  r.seed = seed;
+  r.end = s.end;
+  r.reason = s.reason;
+  r.completed = o.fitness.completed && s.end == hil::SessionEnd::Completed;
+  r.succeeded = o.fitness.succeeded && r.completed;
+  r.fitness = o.fitness.total;
+  r.mean_distance_m = o.fitness.mean_distance_m;
+  r.max_distance_m = o.fitness.max_distance_m;
+  r.max_tilt_deg = s.events.max_tilt_deg;
+  r.flown_s = s.flown_s;
+  r.touchdowns = s.events.ground_touchdowns;
+  r.boundary_exits = s.events.boundary_exits;
+  r.deflections = s.events.deflection_events;
+  r.alignment = s.events.alignment_events;
+  return r;
+}
+
+std::vector<EpisodeRecord> evaluateEpisodes(const EpisodeConditions& conditions,
+                                            const PilotFactory& make,
+                                            const std::vector<std::uint64_t>& seeds,
+                                            const EvaluationPlan& plan) {
+  const bool parallel = plan.fc.kind == FcAddress::Kind::Loopback && !plan.onboard;
+  const int workers =
+      parallel ? std::max(1, std::min(plan.threads, static_cast<int>(seeds.size()))) : 1;
+  std::vector<EpisodeRecord> out(seeds.size());
+  std::vector<bool> flown(seeds.size(), false);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+  std::mutex report;
+  auto work = [&](std::size_t w) {
+    try {
+      auto conn = openFc(plan.fc, *plan.config, plan.provision, plan.stop);
+      EpisodeFlier flier(conditions, *conn);
+      flier.setOnboardPilot(plan.onboard, plan.onboard_every);
+      for (;;) {
+        if (failed.load() || (plan.stop && plan.stop->load())) return;
+        const std::size_t i = next.fetch_add(1);
+        if (i >= seeds.size()) return;
+        auto pilot = make();
+        const auto o = flier.fly(*pilot, seeds[i], nullptr, plan.stop,
+                                 plan.props_off ? nullptr
+                                                : "remove the propellers, then run again "
+                                                  "with --props-off");
+        if (o.session.end == hil::SessionEnd::Interrupted) return;
+        out[i] = recordOf(seeds[i], o);
+        flown[i] = true;
+        if (plan.on_episode) {
+          std::lock_guard lock(report);
+          plan.on_episode(out[i]);
+        }
+      }
+    } catch (...) {
+      errors[w] = std::current_exception();
+      failed.store(true);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int w = 1; w < workers; ++w) threads.emplace_back(work, static_cast<std::size_t>(w));
+  work(0);
+  for (auto& t : threads) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  // a stopped evaluation keeps the episodes that were flown, in seed order
+  std::vector<EpisodeRecord> done;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    if (flown[i]) done.push_back(out[i]);
+  }
+  return done;
+}
+
+}  // namespace host
