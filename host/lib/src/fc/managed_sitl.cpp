@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
@@ -16,6 +17,8 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+
+#include "neatpilot/msp/client.hpp"
 
 namespace host {
 namespace fs = std::filesystem;
@@ -234,11 +237,15 @@ ManagedSitl::ManagedSitl(const ManagedSitlOptions& options) : options_(options) 
                                ") before it opened its ports; its log " + log_ + ":\n" + logTail());
     }
     if (portHolder(msp_port, false).rfind(self, 0) == 0) break;
+    if (options.stop && options.stop->load()) {
+      stop();
+      msp::throwIfStopped(options.stop, binary);
+    }
     if (clock_type::now() >= deadline) {
       keep_ = true;
       stop();
       throw std::runtime_error(binary + " did not open TCP port " + std::to_string(msp_port) +
-                               " within " + std::to_string(options.start_timeout_s) +
+                               " within " + std::to_string(std::lround(options.start_timeout_s)) +
                                " s; its log " + log_ + ":\n" + logTail());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -24,7 +24,10 @@ struct ManagedSitlOptions {
   /// Keep the eeprom between runs in one directory per firmware (under ~/.local/state) instead
   /// of a fresh one each time.
   bool keep_eeprom = false;
-  double start_timeout_s = 15;
+  /// How long a started SITL may take to open its ports: a fresh Betaflight eeprom is written
+  /// word by word with a line of log each, which took more than 15 s on a loaded machine. A
+  /// SITL that ends before is reported at once.
+  double start_timeout_s = 60;
   /// Set when the user interrupted: the directory then goes even if an error is unwinding.
   const std::atomic<bool>* stop = nullptr;
 };
