@@ -1,8 +1,8 @@
 // The pages that list what the code writes stay in step with it.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -50,15 +50,44 @@ std::vector<std::filesystem::path> markdownPages() {
   return pages;
 }
 
+// the targets of the page's Markdown links, [text](target), in order
+std::vector<std::string> linkTargets(const std::string& text) {
+  std::vector<std::string> out;
+  for (auto at = text.find("]("); at != std::string::npos; at = text.find("](", at + 2)) {
+    const auto end = text.find_first_of(") \n", at + 2);
+    if (end != std::string::npos && text[end] == ')')
+      out.push_back(text.substr(at + 2, end - at - 2));
+  }
+  return out;
+}
+
+// whether the text holds a commit id: a run of 7 to 40 lowercase hex digits standing alone
+bool namesACommit(const std::string& text) {
+  const auto hex = [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); };
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; };
+  for (std::size_t i = 0; i < text.size();) {
+    if (!hex(text[i]) || (i > 0 && word(text[i - 1]))) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    bool digit = false, letter = false;
+    while (j < text.size() && hex(text[j])) {
+      (std::isdigit(static_cast<unsigned char>(text[j])) ? digit : letter) = true;
+      ++j;
+    }
+    const auto n = j - i;
+    if (n >= 7 && n <= 40 && digit && letter && (j == text.size() || !word(text[j]))) return true;
+    i = j;
+  }
+  return false;
+}
+
 // A page moved or renamed leaves no link behind that leads nowhere.
 TEST(DocsLinks, EveryRelativeLinkNamesAFileThatExists) {
-  const std::regex link(R"(\]\(([^)\s]+)\))");
   std::size_t checked = 0;
   for (const auto& page : markdownPages()) {
-    const auto text = host::readFileText(page.string());
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), link);
-         it != std::sregex_iterator(); ++it) {
-      std::string target = (*it)[1].str();
+    for (auto target : linkTargets(host::readFileText(page.string()))) {
       if (target.rfind("http", 0) == 0 || target.rfind("mailto:", 0) == 0) continue;
       target = target.substr(0, target.find('#'));
       if (target.empty()) continue;
@@ -72,16 +101,18 @@ TEST(DocsLinks, EveryRelativeLinkNamesAFileThatExists) {
 
 // A dated measurement is worth as much as knowing what was measured, and where.
 TEST(DocsResults, EveryPageNamesItsCommitAndMachine) {
-  const std::regex commit(R"(\b[0-9a-f]{7,40}\b)");
   std::size_t pages = 0;
   for (const auto& page : markdownPages()) {
     if (page.parent_path().filename() != "results") continue;
     ++pages;
     const auto text = host::readFileText(page.string());
-    EXPECT_TRUE(std::regex_search(text, commit)) << page.filename() << " names no commit";
+    EXPECT_TRUE(namesACommit(text)) << page.filename() << " names no commit";
     EXPECT_NE(text.find("Machine"), std::string::npos) << page.filename() << " names no machine";
-    EXPECT_TRUE(std::regex_search(page.filename().string(), std::regex(R"(^\d{4}-\d{2})")))
-        << page.filename() << " is not dated";
+    const auto name = page.filename().string();
+    const bool dated = name.size() > 8 && std::isdigit(static_cast<unsigned char>(name[0])) &&
+                       name[4] == '-' && std::isdigit(static_cast<unsigned char>(name[5])) &&
+                       std::isdigit(static_cast<unsigned char>(name[6]));
+    EXPECT_TRUE(dated) << name << " is not dated (YYYY-MM...)";
   }
   EXPECT_GE(pages, 2u);
 }
