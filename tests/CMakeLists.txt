@@ -85,14 +85,18 @@ if(NEATPILOT_TESTS)
   # binaries) and the firmware builds (NEATPILOT_BETAFLIGHT_TREE / NEATPILOT_INAV_TREE name
   # checkouts: a build from scratch takes minutes); both SITLs listen on TCP 5760/5761, so
   # their tests never run at the same time
+  # a Betaflight SITL whose gyro loop never ran, for the test of neatpilot's restarts
+  add_executable(fake_betaflight_sitl support/fake_betaflight_sitl.cpp)
+  target_link_libraries(fake_betaflight_sitl PRIVATE np_msp np_warnings)
   add_executable(test_sitl host/betaflight_sitl_test.cpp host/inav_sitl_test.cpp
                            host/managed_sitl_test.cpp host/firmware_build_test.cpp)
   target_link_libraries(test_sitl PRIVATE np_test_support np_fwexport GTest::gtest_main
                                           np_warnings)
   target_compile_definitions(test_sitl PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
                                                NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                               NEATPILOT_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/tests/testdata")
-  add_dependencies(test_sitl neatpilot)
+                                               NEATPILOT_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/tests/testdata"
+                                               FAKE_BETAFLIGHT_SITL="$<TARGET_FILE:fake_betaflight_sitl>")
+  add_dependencies(test_sitl neatpilot fake_betaflight_sitl)
   gtest_discover_tests(test_sitl DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 1800 RESOURCE_LOCK sitl_tcp_ports)
 endif()

@@ -42,4 +42,15 @@ TEST(SitlSilence, AShortSilenceOrAPauseOfOurOwnIsNotALostSitl) {
   EXPECT_TRUE(hil::motorSilenceMeansSitlIsGone(1000, 10s));
 }
 
+// MSP_STATUS's cycle time is the PID task's last period: 0 until that task first ran. A SITL
+// just up may not have run it yet; 3 s of set-up later it has, unless its gyro loop is dead.
+TEST(SitlGyroLoop, ACycleTimeOfZeroAfterThreeSecondsMeansTheLoopNeverRan) {
+  using namespace std::chrono_literals;
+  EXPECT_FALSE(hil::gyroLoopNeverRan(0, 500ms));
+  EXPECT_FALSE(hil::gyroLoopNeverRan(0, 2900ms));
+  EXPECT_TRUE(hil::gyroLoopNeverRan(0, 3100ms));
+  EXPECT_FALSE(hil::gyroLoopNeverRan(1000, 3100ms));
+  EXPECT_FALSE(hil::gyroLoopNeverRan(125, 60s));
+}
+
 }  // namespace

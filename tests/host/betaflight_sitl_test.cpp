@@ -1,6 +1,8 @@
-// fc-info and a 45 s baseline hover against a real Betaflight SITL. Runs when
-// NEATPILOT_BETAFLIGHT_SITL names a SITL binary (built from Betaflight's sources with `make
-// TARGET=SITL`), and skips otherwise.
+// fc-info and whole flights against a real Betaflight SITL. Runs when NEATPILOT_BETAFLIGHT_SITL
+// names a SITL binary (built from Betaflight's sources with `make TARGET=SITL`), and skips
+// otherwise. fc-info talks to a SITL the test starts; the flights pass the binary to neatpilot
+// (--sitl-binary), which starts SITL, starts it again when its gyro loop never ran (a SITL that
+// boots on a busy machine can stay in that state for good), and stops it.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -50,6 +52,29 @@ class BetaflightSitl : public ::testing::Test {
   std::unique_ptr<nptest::BackgroundProcess> sitl_;
 };
 
+// the flights: neatpilot starts and stops the SITL itself
+class BetaflightSitlFlight : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    bin_ = nptest::takeSitlBinary("NEATPILOT_BETAFLIGHT_SITL");
+    if (bin_.empty())
+      GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL to run";
+    ASSERT_TRUE(std::filesystem::exists(bin_)) << bin_;
+    ASSERT_FALSE(nptest::waitForTcpPort(5761, 0.1)) << "something already listens on 5761";
+  }
+  void TearDown() override {
+    if (!bin_.empty()) {
+      EXPECT_FALSE(nptest::waitForTcpPort(5761, 0.1)) << "SITL left running";
+    }
+  }
+  std::vector<std::string> withSitl(std::vector<std::string> argv) const {
+    argv.insert(argv.end(), {"--sitl-binary", bin_});
+    return argv;
+  }
+
+  std::string bin_;
+};
+
 void expectFreshSitl(const nptest::ProcessResult& r) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -80,9 +105,10 @@ TEST_F(BetaflightSitl, FcInfoV2) {
 // boot grace passes by a clock that our packets do not slow), a whole flight, the exchanges. How
 // well it hovers depends on the load (the host's pacing against SITL's clock); the lockstep flight
 // tests judge hover quality
-TEST_F(BetaflightSitl, ArmsAndFliesAWholeFlightWithTheBaselinePilot) {
+TEST_F(BetaflightSitlFlight, ArmsAndFliesAWholeFlightWithTheBaselinePilot) {
   const auto r = nptest::runProcess(
-      {NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--json", "--log-level", "warn"}, 180);
+      withSitl({NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--json", "--log-level", "warn"}),
+      240);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["end"], "completed");
@@ -91,27 +117,26 @@ TEST_F(BetaflightSitl, ArmsAndFliesAWholeFlightWithTheBaselinePilot) {
   EXPECT_EQ(j["events"]["ground_touchdowns"], 0);
   // one per 2 ms of flight when the host keeps up; a loaded host runs fewer, never none
   EXPECT_GT(j["link"]["exchanges"].get<double>(), 0.25 * 45 / 0.002);
-  EXPECT_TRUE(sitl_->running());
 }
 
 // SITL's clock follows the fdm timestamps: at sitl.speed=2 SITL learns the rate from them and
 // flies a whole flight. How close the host comes to 2x depends on the machine's load (fly warns
-// when it falls short), so the test asserts the flight, not the pace. SITL re-estimates its clock
-// rate from every packet, and on a busy 2-core machine about one 45 s flight in six at 2x ended
-// in an RX failsafe inside SITL (docs/backends.md), and a fresh SITL at 2x once did not arm; a
-// short flight gets a second attempt for those reasons only.
-TEST_F(BetaflightSitl, FliesAWholeFlightOnTwiceRealTimeStamps) {
+// when it falls short), so the test asserts the flight, not the pace. At 2x a stall of 75 ms
+// trips SITL's RX loss, and on a busy 2-core machine about one 45 s flight in six ended in an RX
+// failsafe inside SITL (docs/backends.md); a short flight gets a second attempt for that reason
+// only.
+TEST_F(BetaflightSitlFlight, FliesAWholeFlightOnTwiceRealTimeStamps) {
   nlohmann::json j;
   for (int attempt = 0; attempt < 2; ++attempt) {
-    const auto r =
-        nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--json", "--duration",
-                            "20", "--set", "sitl.speed=2", "--log-level", "warn"},
-                           120);
+    const auto r = nptest::runProcess(
+        withSitl({NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl", "--json", "--duration", "20",
+                  "--set", "sitl.speed=2", "--log-level", "warn"}),
+        180);
     j = nlohmann::json::parse(r.out);
     if (r.exit_code == 0) break;
-    // SITL disarming itself (or, once in two tries today, not arming at 2x) ends the flight
-    // with exit 1 and its flags; anything else is a failure
-    ASSERT_TRUE(j["end"] == "fc disarmed" || j["end"] == "not armed") << r.err;
+    // SITL disarming itself ends the flight with exit 1 and its flags; anything else is a
+    // failure
+    ASSERT_EQ(j["end"], "fc disarmed") << r.err;
     ASSERT_EQ(r.exit_code, 1);
     std::cerr << "SITL disarmed in flight (" << j["fc_disarm_reason"] << "), flying again\n";
   }
@@ -120,21 +145,21 @@ TEST_F(BetaflightSitl, FliesAWholeFlightOnTwiceRealTimeStamps) {
   EXPECT_DOUBLE_EQ(j["flown_s"].get<double>(), 20.0);
   EXPECT_TRUE(j["armed"].get<bool>());
   EXPECT_EQ(j["events"]["ground_touchdowns"], 0);
-  EXPECT_TRUE(sitl_->running());
 }
 
 // evaluate flies episode after episode against one SITL (each reconnects, sets the pilot's angle
 // limit and waits until SITL may arm): the shipped champion, twice at 1x. How well it hovers
 // depends on the machine's load; what the path guarantees is that every flight is flown, armed,
 // and either completes or ends with SITL's own disarm reported.
-TEST_F(BetaflightSitl, EvaluateFliesTheChampionEpisodeAfterEpisode) {
+TEST_F(BetaflightSitlFlight, EvaluateFliesTheChampionEpisodeAfterEpisode) {
   const std::string src = NEATPILOT_SOURCE_DIR;
-  const auto r = nptest::runProcess(
-      {NEATPILOT_EXE, "evaluate", "--fc", "betaflight-sitl", "--config",
-       src + "/configs/experiments/hover_robust.ini", "--pilot",
-       "genome:" + src + "/tests/testdata/genomes/hover_robust.json", "--episodes", "2",
-       "--no-reference", "--set", "scenario.duration_s=20", "--json", "--log-level", "warn"},
-      180);
+  const auto r =
+      nptest::runProcess(withSitl({NEATPILOT_EXE, "evaluate", "--fc", "betaflight-sitl", "--config",
+                                   src + "/configs/experiments/hover_robust.ini", "--pilot",
+                                   "genome:" + src + "/tests/testdata/genomes/hover_robust.json",
+                                   "--episodes", "2", "--no-reference", "--set",
+                                   "scenario.duration_s=20", "--json", "--log-level", "warn"}),
+                         240);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& row = j["rows"][0];
@@ -142,7 +167,6 @@ TEST_F(BetaflightSitl, EvaluateFliesTheChampionEpisodeAfterEpisode) {
   EXPECT_EQ(row["not_armed"], 0);
   EXPECT_EQ(row["link_lost"], 0);
   EXPECT_EQ(row["completed"].get<int>() + row["fc_disarmed"].get<int>(), 2);
-  EXPECT_TRUE(sitl_->running());
 }
 
 }  // namespace

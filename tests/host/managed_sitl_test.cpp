@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -151,6 +152,32 @@ TEST_F(ManagedSitlRefusals, ASitlThatIsNotRunningSaysHowToStartOne) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("on this host only"), std::string::npos) << r.err;
   EXPECT_EQ(sitlDirectories(), 0);
+}
+
+// a Betaflight SITL whose gyro loop never runs (a stand-in that reports what such a SITL
+// reports: cycle time 0, BOOT_GRACE_TIME for good) is started again three times, then refused
+// with the reason; nothing is left running
+TEST_F(ManagedSitlRefusals, ABetaflightSitlWhoseGyroLoopNeverRunsIsStartedAgainThenRefused) {
+  if (nptest::waitForTcpPort(5761, 0.05)) GTEST_SKIP() << "TCP 5761 is in use on this machine";
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl",
+                                     "--sitl-binary", FAKE_BETAFLIGHT_SITL, "--json"},
+                                    180);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("gyro and PID loop has not run since it started (nor after 3 restarts)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["end"], "error") << r.out;
+  // the SITL's log, kept and named on error, shows four launches
+  const std::string named = "the SITL's log: ";
+  const auto at = r.err.find(named);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const auto log_path = r.err.substr(at + named.size(), r.err.find('\n', at) - at - named.size());
+  std::ifstream log(log_path);
+  int launches = 0;
+  for (std::string line; std::getline(log, line);) launches += line == "fake SITL started";
+  EXPECT_EQ(launches, 4) << log_path;
+  EXPECT_EQ(processesLeft(FAKE_BETAFLIGHT_SITL), 0);
+  fs::remove_all(fs::path(log_path).parent_path());
 }
 
 }  // namespace

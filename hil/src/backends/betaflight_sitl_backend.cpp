@@ -22,8 +22,7 @@
 namespace hil {
 namespace {
 
-constexpr std::uint32_t kBootGraceTime = 1u << 9;  // ARMING_DISABLED_BOOT_GRACE_TIME
-constexpr auto kBootGraceLimit = std::chrono::seconds(8);
+constexpr int kMaxGyroLoopRestarts = 3;
 
 // packed as SITL reads them: native endian, no padding between doubles
 struct FdmPacket {
@@ -181,6 +180,38 @@ bool BetaflightSitlBackend::receiveMotors(FcOutput& out, int timeout_ms) {
 }
 
 void BetaflightSitlBackend::start() {
+  for (int restarts = 0;; ++restarts) {
+    if (connectAndWaitUntilArmable() == Readiness::Armable) break;
+    // the gyro loop never ran: only a new SITL process helps
+    if (!options_.restart_sitl || restarts == kMaxGyroLoopRestarts) {
+      closeLinks();
+      throw FcNotReady(
+          "Betaflight SITL's gyro and PID loop has not run since it started" +
+          std::string(restarts > 0 ? " (nor after " + std::to_string(restarts) + " restarts)"
+                                   : "") +
+          ": its scheduler missed its first gyro cycle while the machine was busy and never "
+          "catches up, so nothing lifts BOOT_GRACE_TIME; " +
+          (options_.restart_sitl
+               ? std::string("try again when the machine is less busy")
+               : std::string("restart that SITL, or let neatpilot start it (and start it "
+                             "again in this case) with --sitl-binary PATH")));
+    }
+    if (options_.notice) {
+      options_.notice(
+          "Betaflight SITL's gyro loop did not start (the machine was busy as it booted); "
+          "starting it again");
+    }
+    closeLinks();
+    options_.restart_sitl();
+  }
+  started_ = true;
+  // the flight's silence without a motor packet counts from here, not from before set-up
+  last_motor_packet_ = std::chrono::steady_clock::now();
+  unanswered_in_a_row_ = 0;
+  stamps_.setSpeed(last_motor_packet_, options_.speed);
+}
+
+void BetaflightSitlBackend::connect() {
   closeLinks();  // a backend flies episode after episode (evaluate); each starts afresh
   fdm_socket_ = udpSocket(0);
   rc_socket_ = udpSocket(0);
@@ -229,6 +260,10 @@ void BetaflightSitlBackend::start() {
     throw FcNotReady(msp_link_->describe() + ": expected Betaflight SITL, found " + variant.code +
                      " " + board.target_name);
   }
+}
+
+BetaflightSitlBackend::Readiness BetaflightSitlBackend::connectAndWaitUntilArmable() {
+  connect();
   // a fresh eeprom has no modes: ARM and ANGLE both on AUX1 1700..2100 us
   for (const std::uint8_t slot :
        {std::uint8_t{0}, std::uint8_t{1}}) {  // slot 0 ARM (id 0), slot 1 ANGLE (id 1)
@@ -241,15 +276,13 @@ void BetaflightSitlBackend::start() {
   }
   if (options_.angle_limit_deg > 0) setAngleLimit(options_.angle_limit_deg);
   // feed a quad at rest with AUX1 low until nothing blocks arming (boot grace, calibration)
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.ready_timeout_s);
+  const auto begun = std::chrono::steady_clock::now();
+  const auto deadline = begun + std::chrono::duration<double>(options_.ready_timeout_s);
   FcSensors rest;
   rest.imu.specific_force_mps2 = {0, 0, sim::kStandardGravity};
   std::uint32_t flags = ~0u;
   std::uint8_t flag_count = 0;
   int tick = 0;
-  auto last_restart = std::chrono::steady_clock::now();
-  int motor_restarts = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     if (options_.client.stop) msp::throwIfStopped(options_.client.stop, msp_link_->describe());
     sendFdm(rest);
@@ -262,45 +295,20 @@ void BetaflightSitlBackend::start() {
       flag_count = s.arming_disable_flag_count;
       flags =
           s.arming_disable_flags & ~(1u << (s.arming_disable_flag_count - 1));  // ARM_SWITCH aside
-      if (flags == 0 && tick > 65) break;
-      // again every 8 s while the flag stays: a restart made while SITL lagged may not take
-      if (flags == kBootGraceTime &&
-          std::chrono::steady_clock::now() - last_restart > kBootGraceLimit) {
-        restartMotors();
-        ++motor_restarts;
-        last_restart = std::chrono::steady_clock::now();
+      if (flags == 0 && tick > 65) return Readiness::Armable;
+      if (gyroLoopNeverRan(s.cycle_time_us, std::chrono::steady_clock::now() - begun)) {
+        return Readiness::GyroLoopNeverRan;
       }
     }
   }
-  if (flags != 0) {
-    std::string names;
-    for (const auto& n : msp::betaflightArmingDisableNames(flags, flag_count))
-      names += (names.empty() ? "" : " ") + n;
-    char hex[16];
-    std::snprintf(hex, sizeof hex, "0x%x", flags);
-    throw FcNotReady(
-        "Betaflight SITL still blocks arming after " +
-        std::to_string(std::lround(options_.ready_timeout_s)) + " s: " + names + " (" + hex + ")" +
-        (motor_restarts > 0 ? ", after " + std::to_string(motor_restarts) + " motor restarts"
-                            : std::string()) +
-        "; see fc-info --fc betaflight-sitl");
-  }
-  started_ = true;
-  // the flight's silence without a motor packet counts from here, not from before set-up
-  last_motor_packet_ = std::chrono::steady_clock::now();
-  unanswered_in_a_row_ = 0;
-  stamps_.setSpeed(last_motor_packet_, options_.speed);
-}
-
-// Betaflight lifts BOOT_GRACE_TIME once its clock passes the grace time (5 s) and, with DShot
-// (SITL's default), once 3 s have passed since the motors were enabled at boot. A SITL started
-// on a loaded machine can keep the flag for good although its clock is far past both. A
-// blocking DShot command disables the motors and enables them again, which starts that 3 s
-// anew; sent while disarmed, and only when nothing but the grace time blocks arming.
-void BetaflightSitlBackend::restartMotors() {
-  constexpr std::uint8_t kBlocking = 1, kAllMotors = 255, kMotorStop = 0;
-  const std::array<std::uint8_t, 4> payload{kBlocking, kAllMotors, 1, kMotorStop};
-  client_->request(msp::id::kSendDshotCommand, payload);
+  std::string names;
+  for (const auto& n : msp::betaflightArmingDisableNames(flags, flag_count))
+    names += (names.empty() ? "" : " ") + n;
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "0x%x", flags);
+  throw FcNotReady("Betaflight SITL still blocks arming after " +
+                   std::to_string(std::lround(options_.ready_timeout_s)) + " s: " + names + " (" +
+                   hex + "); see fc-info --fc betaflight-sitl");
 }
 
 void BetaflightSitlBackend::setAngleLimit(int degrees) {

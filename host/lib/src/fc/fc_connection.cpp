@@ -66,6 +66,8 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
       b.speed = config.getDouble("sitl.speed");
       // the pilot was trained with the virtual FC's angle limit; Betaflight's default is 60
       b.angle_limit_deg = static_cast<int>(std::lround(config.getDouble("fc.angle_limit_deg")));
+      b.notice = o.notice;
+      if (c->sitl) b.restart_sitl = [sitl = c->sitl.get()] { sitl->restart(); };
       c->backend = std::make_unique<hil::BetaflightSitlBackend>(b);
       return c;
     }

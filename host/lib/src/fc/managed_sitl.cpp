@@ -218,16 +218,25 @@ ManagedSitl::ManagedSitl(const ManagedSitlOptions& options) : options_(options) 
     dir_ = pattern;
   }
   log_ = (fs::path(dir_) / "sitl.log").string();
-  const std::string binary = fs::absolute(options.binary).string();
+  launch();
+}
+
+void ManagedSitl::restart() {
+  stop();
+  launch();
+}
+
+void ManagedSitl::launch() {
+  const std::string binary = fs::absolute(options_.binary).string();
   std::vector<std::string> argv{binary};
-  if (options.kind == FcAddress::Kind::InavSitl) {
+  if (options_.kind == FcAddress::Kind::InavSitl) {
     argv.push_back("--path=" + (fs::path(dir_) / "eeprom.bin").string());
   }
   pid_ = spawn(argv, dir_, log_);
   // ready once the process itself listens on its MSP port (no connection needed: SITL serves
   // one MSP client at a time)
-  const auto msp_port = portsOf(options.kind).front().first;
-  const auto deadline = clock_type::now() + std::chrono::duration<double>(options.start_timeout_s);
+  const auto msp_port = portsOf(options_.kind).front().first;
+  const auto deadline = clock_type::now() + std::chrono::duration<double>(options_.start_timeout_s);
   const std::string self = "pid " + std::to_string(pid_) + " ";
   for (;;) {
     if (const auto status = waitFor(pid_, 0)) {
@@ -237,15 +246,15 @@ ManagedSitl::ManagedSitl(const ManagedSitlOptions& options) : options_(options) 
                                ") before it opened its ports; its log " + log_ + ":\n" + logTail());
     }
     if (portHolder(msp_port, false).rfind(self, 0) == 0) break;
-    if (options.stop && options.stop->load()) {
+    if (options_.stop && options_.stop->load()) {
       stop();
-      msp::throwIfStopped(options.stop, binary);
+      msp::throwIfStopped(options_.stop, binary);
     }
     if (clock_type::now() >= deadline) {
       keep_ = true;
       stop();
       throw std::runtime_error(binary + " did not open TCP port " + std::to_string(msp_port) +
-                               " within " + std::to_string(std::lround(options.start_timeout_s)) +
+                               " within " + std::to_string(std::lround(options_.start_timeout_s)) +
                                " s; its log " + log_ + ":\n" + logTail());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

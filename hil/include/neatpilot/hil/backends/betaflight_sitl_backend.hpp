@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -36,6 +37,17 @@ inline bool motorSilenceMeansSitlIsGone(int unanswered_in_a_row,
          since_last_packet > std::chrono::milliseconds(2000);
 }
 
+/// Whether Betaflight SITL's gyro and PID loop has never run: MSP_STATUS's cycle time (the PID
+/// task's last period) is still 0 after 3 s of set-up. SITL counts its scheduler's cycles in
+/// whole microseconds, and when its first pass after start-up comes more than one gyro period
+/// late (the machine was busy), its catch-up always lands 1 us or more before the next gyro
+/// cycle while it waits only when less than 1 us remains: the gyro task, and with it the RX
+/// task's processing and the lifting of BOOT_GRACE_TIME, never runs in that process.
+inline bool gyroLoopNeverRan(std::uint16_t status_cycle_time_us,
+                             std::chrono::steady_clock::duration since_setup_began) {
+  return status_cycle_time_us == 0 && since_setup_began > std::chrono::seconds(3);
+}
+
 struct BetaflightSitlOptions {
   std::string host = "127.0.0.1";
   std::uint16_t msp_port = 5761;
@@ -47,6 +59,10 @@ struct BetaflightSitlOptions {
   double speed = 1.0;           // simulated seconds per wall second once start() has returned
   int angle_limit_deg = 0;      // angle mode's full-stick tilt; 0 leaves Betaflight's (60)
   msp::ClientOptions client{};
+  /// Stops the SITL and starts it again, waiting for its ports (set when neatpilot started it):
+  /// called when its gyro loop never ran (gyroLoopNeverRan), at most 3 times.
+  std::function<void()> restart_sitl;
+  std::function<void(const std::string&)> notice;  // what set-up did that the user should know
 };
 
 /// The fdm packet's frames, as the master Gazebo bridge expects them (sitl.c, sitl_gyro.h):
@@ -70,7 +86,9 @@ class BetaflightSitlBackend final : public FcBackend {
   double speed() const override { return options_.speed; }
   /// Connects MSP, sets ARM and ANGLE on AUX1 (1700..2100 us) as a fresh eeprom lacks them,
   /// sets angle mode's limit (options.angle_limit_deg), and feeds SITL a resting quad until
-  /// nothing blocks arming. Called again for the next episode, it reconnects.
+  /// nothing blocks arming; a SITL whose gyro loop never ran is restarted through
+  /// options.restart_sitl, or refused with the reason. Called again for the next episode, it
+  /// reconnects.
   void start() override;
   FcOutput exchange(const FcSensors& sensors) override;
   void sendRc(std::span<const std::uint16_t> aetr) override;
@@ -85,7 +103,12 @@ class BetaflightSitlBackend final : public FcBackend {
  private:
   /// angle_limit through MSP_PID_ADVANCED: read, changed in place, written back.
   void setAngleLimit(int degrees);
-  void restartMotors();
+  enum class Readiness { Armable, GyroLoopNeverRan };
+  /// Opens the sockets and MSP, checks that the peer is Betaflight SITL.
+  void connect();
+  /// connect(), the modes and angle limit, then a resting quad until nothing blocks arming.
+  /// Throws FcNotReady when arming stays blocked for options_.ready_timeout_s.
+  Readiness connectAndWaitUntilArmable();
   void closeLinks();
   void sendFdm(const FcSensors& sensors);
   void reportDisarm();

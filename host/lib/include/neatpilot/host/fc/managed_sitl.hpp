@@ -54,7 +54,12 @@ class ManagedSitl {
   /// that unwinds past it keeps them too, unless the user interrupted).
   void keepLog() { keep_ = true; }
 
+  /// Stops the process and starts the binary again in the same directory (its eeprom kept),
+  /// waiting for its ports as the constructor does.
+  void restart();
+
  private:
+  void launch();
   void stop() noexcept;
   std::string logTail() const;
 
