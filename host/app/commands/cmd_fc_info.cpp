@@ -10,6 +10,10 @@
 
 namespace cli {
 
+namespace {
+constexpr int kTcpQueryAttempts = 8;  // each waits its reply time-out and retries (~6 s in all)
+}  // namespace
+
 int runFcInfo(int argc, char** argv) {
   CommonOptions common;
   std::string fc;
@@ -37,17 +41,24 @@ int runFcInfo(int argc, char** argv) {
   auto transport = host::openMspTransport(address, config);
   msp::Client client(*transport, host::clientOptionsFrom(config, &interruptFlag()));
   host::FcInfo info;
-  try {
-    info = host::queryFcInfo(client);
-  } catch (const msp::ClientError& e) {
-    if (e.kind() != msp::ClientError::Kind::Timeout) throw;
-    // the baud rate is a question for a serial port only
-    const bool serial = address.kind == host::FcAddress::Kind::Serial;
-    throw msp::ClientError(
-        e.kind(),
-        std::string(e.what()) +
-            (serial ? "; is it an FC with MSP on this port, and is the baud rate right?"
-                    : "; is it an FC serving MSP there, and is no other client using it?"));
+  // a SITL or vfc device that has just opened its port answers MSP once its start-up is done,
+  // which takes seconds on a loaded machine; a serial port answers at once or not at all
+  const bool serial = address.kind == host::FcAddress::Kind::Serial;
+  const int attempts = serial ? 1 : kTcpQueryAttempts;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      info = host::queryFcInfo(client);
+      break;
+    } catch (const msp::ClientError& e) {
+      if (e.kind() != msp::ClientError::Kind::Timeout) throw;
+      if (attempt < attempts) continue;
+      // the baud rate is a question for a serial port only
+      throw msp::ClientError(
+          e.kind(),
+          std::string(e.what()) +
+              (serial ? "; is it an FC with MSP on this port, and is the baud rate right?"
+                      : "; is it an FC serving MSP there, and is no other client using it?"));
+    }
   }
   if (common.json) {
     std::cout << host::toJson(info).dump(2) << "\n";
