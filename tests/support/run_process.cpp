@@ -13,6 +13,20 @@
 #include <thread>
 
 namespace nptest {
+namespace {
+
+// A child starts with the signals a shell gives a program in the foreground: a test binary
+// started in the background (where a shell ignores SIGINT and SIGQUIT) would otherwise pass
+// the ignoring on, and a Ctrl-C the test sends before neatpilot installs its handler would be
+// lost.
+void defaultSignals() {
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) ::signal(sig, SIG_DFL);
+  sigset_t none;
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+}
+
+}  // namespace
 
 ProcessResult runProcess(const std::vector<std::string>& argv, double timeout_s,
                          const std::string& working_dir) {
@@ -20,6 +34,7 @@ ProcessResult runProcess(const std::vector<std::string>& argv, double timeout_s,
   if (::pipe2(out_pipe, O_CLOEXEC) != 0 || ::pipe2(err_pipe, O_CLOEXEC) != 0) return {};
   const pid_t pid = ::fork();
   if (pid == 0) {
+    defaultSignals();
     const int devnull = ::open("/dev/null", O_RDONLY);
     ::dup2(devnull, 0);
     ::dup2(out_pipe[1], 1);
@@ -69,6 +84,7 @@ BackgroundProcess::BackgroundProcess(const std::vector<std::string>& argv,
                                      const std::string& working_dir, const std::string& log_path) {
   pid_ = ::fork();
   if (pid_ == 0) {
+    defaultSignals();
     ::setpgid(0, 0);
     if (::chdir(working_dir.c_str()) != 0) ::_exit(126);
     const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
