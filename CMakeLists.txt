@@ -12,7 +12,9 @@ option(NEATPILOT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(NEATPILOT_TESTS "Build the GoogleTest suites" ON)
 
 if(NEATPILOT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -g1: line tables are all the sanitizers' stack traces need; full debug info made a file of
+  # the sanitizer build take 39 s instead of 28
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -16,20 +16,31 @@
 
 namespace {
 
-class BetaflightSitl : public ::testing::Test {
+// the binary the environment names and a free MSP port, or the test is skipped
+class BetaflightSitlBinary : public ::testing::Test {
  protected:
   void SetUp() override {
-    // this fixture starts the SITL itself: neatpilot must not start another
     bin_ = nptest::takeSitlBinary("NEATPILOT_BETAFLIGHT_SITL");
     if (bin_.empty())
       GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL to run";
     ASSERT_TRUE(std::filesystem::exists(bin_)) << bin_;
+    ASSERT_FALSE(nptest::waitForTcpPort(5761, 0.1)) << "something already listens on 5761";
+  }
+
+  std::string bin_;
+};
+
+// fc-info: this fixture starts the SITL itself, and neatpilot must not start another
+class BetaflightSitl : public BetaflightSitlBinary {
+ protected:
+  void SetUp() override {
+    BetaflightSitlBinary::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     // a fresh directory: SITL keeps its eeprom.bin in the working directory
     dir_ =
         std::filesystem::temp_directory_path() / ("neatpilot_sitl_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
-    ASSERT_FALSE(nptest::waitForTcpPort(5761, 0.1)) << "something already listens on 5761";
     sitl_ = std::make_unique<nptest::BackgroundProcess>(
         std::vector<std::string>{bin_}, dir_.string(), (dir_ / "sitl.log").string());
     ASSERT_TRUE(nptest::waitForTcpPort(5761, 15)) << "SITL did not open its MSP port";
@@ -47,21 +58,13 @@ class BetaflightSitl : public ::testing::Test {
     if (!dir_.empty()) std::filesystem::remove_all(dir_);
   }
 
-  std::string bin_;
   std::filesystem::path dir_;
   std::unique_ptr<nptest::BackgroundProcess> sitl_;
 };
 
 // the flights: neatpilot starts and stops the SITL itself
-class BetaflightSitlFlight : public ::testing::Test {
+class BetaflightSitlFlight : public BetaflightSitlBinary {
  protected:
-  void SetUp() override {
-    bin_ = nptest::takeSitlBinary("NEATPILOT_BETAFLIGHT_SITL");
-    if (bin_.empty())
-      GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL to run";
-    ASSERT_TRUE(std::filesystem::exists(bin_)) << bin_;
-    ASSERT_FALSE(nptest::waitForTcpPort(5761, 0.1)) << "something already listens on 5761";
-  }
   void TearDown() override {
     if (!bin_.empty()) {
       EXPECT_FALSE(nptest::waitForTcpPort(5761, 0.1)) << "SITL left running";
@@ -71,8 +74,6 @@ class BetaflightSitlFlight : public ::testing::Test {
     argv.insert(argv.end(), {"--sitl-binary", bin_});
     return argv;
   }
-
-  std::string bin_;
 };
 
 void expectFreshSitl(const nptest::ProcessResult& r) {
