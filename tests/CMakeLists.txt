@@ -57,18 +57,20 @@ if(NEATPILOT_TESTS)
   np_add_test(test_fwexport SOURCES fwexport/fixed_point_test.cpp fwexport/codegen_test.cpp
             fwexport/firmware_tree_test.cpp LIBS np_fwexport)
   np_add_test(test_host
-    SOURCES host/config_test.cpp host/fc_address_test.cpp host/cli_test.cpp
-            host/airframes_test.cpp host/loopback_hover_test.cpp
-            host/fly_test.cpp host/hover_fitness_test.cpp host/genome_pilot_test.cpp
-            host/train_test.cpp host/export_test.cpp host/robust_training_test.cpp
-            host/evaluate_test.cpp host/tasks_test.cpp host/settings_binding_test.cpp
-            host/bench_train_test.cpp host/readme_quick_start_test.cpp host/docs_test.cpp
+    SOURCES host/config/config_test.cpp host/config/settings_binding_test.cpp
+            host/config/airframes_test.cpp host/fc/fc_address_test.cpp
+            host/episode/loopback_hover_test.cpp host/episode/hover_fitness_test.cpp
+            host/episode/genome_pilot_test.cpp host/tasks/tasks_test.cpp
+            host/training/train_test.cpp host/training/robust_training_test.cpp
+            host/training/bench_train_test.cpp host/evaluation/evaluate_test.cpp
+            host/commands/cli_test.cpp host/commands/fly_test.cpp host/commands/export_test.cpp
+            docs/readme_quick_start_test.cpp docs/docs_test.cpp
     LIBS np_host_lib np_msp_serial util)
   target_compile_definitions(test_host PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
                                                NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_host neatpilot)
-  np_add_test(test_report SOURCES host/report_test.cpp LIBS np_report PkgConfig::HTTPLIB)
-  np_add_test(test_mpi SOURCES host/mpi_train_test.cpp LIBS nlohmann_json::nlohmann_json)
+  np_add_test(test_report SOURCES report/report_test.cpp LIBS np_report PkgConfig::HTTPLIB)
+  np_add_test(test_mpi SOURCES host/training/mpi_train_test.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_mpi PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
                                               NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                               $<$<BOOL:${NEATPILOT_MPI}>:NEATPILOT_HAVE_MPI=1>)
@@ -88,8 +90,8 @@ if(NEATPILOT_TESTS)
   # a Betaflight SITL whose gyro loop never ran, for the test of neatpilot's restarts
   add_executable(fake_betaflight_sitl support/fake_betaflight_sitl.cpp)
   target_link_libraries(fake_betaflight_sitl PRIVATE np_msp np_warnings)
-  add_executable(test_sitl host/betaflight_sitl_test.cpp host/inav_sitl_test.cpp
-                           host/managed_sitl_test.cpp host/firmware_build_test.cpp)
+  add_executable(test_sitl sitl/betaflight_sitl_test.cpp sitl/inav_sitl_test.cpp
+                           sitl/managed_sitl_test.cpp sitl/firmware_build_test.cpp)
   target_link_libraries(test_sitl PRIVATE np_test_support np_fwexport GTest::gtest_main
                                           np_warnings)
   target_compile_definitions(test_sitl PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"

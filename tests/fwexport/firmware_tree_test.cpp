@@ -1,6 +1,6 @@
 // The integration into a firmware checkout, on small git trees that carry the lines the edits
 // hook into: the version and cleanliness checks, the patch, the revert, and a tree the edits do
-// not know left untouched. The real trees' builds are in tests/host/firmware_build_test.cpp.
+// not know left untouched. The real trees' builds are in tests/sitl/firmware_build_test.cpp.
 #include "neatpilot/fwexport/firmware_tree.hpp"
 
 #include <gtest/gtest.h>
