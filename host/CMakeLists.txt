@@ -34,11 +34,16 @@ add_library(np_host_lib
   lib/src/tasks/takeoff_land_task.cpp
   lib/src/tasks/task_spec.cpp
   lib/src/tasks/waypoint_task.cpp
+  lib/src/training/champion_replay.cpp
+  lib/src/training/checkpoint.cpp
+  lib/src/training/crown.cpp
+  lib/src/training/generation_record.cpp
   lib/src/training/generation_scoring.cpp
   lib/src/training/reflight.cpp
   lib/src/training/run_directory.cpp
   lib/src/training/run_lock.cpp
   lib/src/training/trainer.cpp
+  lib/src/training/training_run.cpp
   lib/src/training/training_setup.cpp)
 target_include_directories(np_host_lib PUBLIC lib/include)
 target_link_libraries(np_host_lib

@@ -116,8 +116,8 @@ int runTrain(int argc, char** argv) {
     std::fprintf(stderr,
                  "gen %3d/%d  best %8.1f  mean %8.1f  succeeded %2d  completed %2d  species %2d  "
                  "complexity %5.1f  %5.1f s  ETA %s\n",
-                 s.generation + 1, r.generations_total, s.best_fitness, s.mean_fitness, r.succeeded,
-                 r.completed, s.species, s.mean_complexity, r.wall_s,
+                 s.generation + 1, r.generations_total, s.best_fitness, s.mean_fitness,
+                 r.tally.succeeded, r.tally.completed, s.species, s.mean_complexity, r.wall_s,
                  minutesSeconds(r.eta_s).c_str());
     if (!r.reflights.empty()) {
       const auto& best = r.reflights.front();

@@ -18,6 +18,22 @@ constexpr int kVersion = 1;
 
 }  // namespace
 
+nlohmann::json validationToJson(const ValidationScore& v) {
+  return {{"episodes", v.episodes},
+          {"succeeded", v.succeeded},
+          {"completed", v.completed},
+          {"fitness", v.fitness}};
+}
+
+ValidationScore validationFromJson(const nlohmann::json& j) {
+  ValidationScore v;
+  v.episodes = j.at("episodes").get<int>();
+  v.succeeded = j.at(j.contains("succeeded") ? "succeeded" : "hovered").get<int>();
+  v.completed = j.at("completed").get<int>();
+  v.fitness = j.at("fitness").get<double>();
+  return v;
+}
+
 std::string readFileText(const std::string& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path);
@@ -59,10 +75,7 @@ void writePilotFile(const std::string& path, const PilotFile& p) {
                      {"propagation", neat::propagationName(p.io.network.propagation)}}},
                    {"genome", neat::genomeToJson(p.genome)}};
   if (p.validation.episodes > 0) {
-    j["validation"] = {{"episodes", p.validation.episodes},
-                       {"succeeded", p.validation.succeeded},
-                       {"completed", p.validation.completed},
-                       {"fitness", p.validation.fitness}};
+    j["validation"] = validationToJson(p.validation);
   }
   if (!p.sources_sha256.empty()) j["sources_sha256"] = p.sources_sha256;
   if (!p.profile.empty()) j["profile"] = p.profile;
@@ -122,12 +135,7 @@ PilotFile readPilotFile(const std::string& path) {
     if (!found_propagation) fail("io.propagation must be in_order or synchronous");
     p.io.network.propagation = *found_propagation;
     if (j.contains("validation")) {
-      const auto& v = j.at("validation");
-      p.validation.episodes = v.at("episodes").get<int>();
-      // files of earlier versions say "hovered"
-      p.validation.succeeded = v.at(v.contains("succeeded") ? "succeeded" : "hovered").get<int>();
-      p.validation.completed = v.at("completed").get<int>();
-      p.validation.fitness = v.at("fitness").get<double>();
+      p.validation = validationFromJson(j.at("validation"));
       if (p.validation.episodes < 1 || p.validation.succeeded < 0 ||
           p.validation.succeeded > p.validation.episodes || p.validation.completed < 0 ||
           p.validation.completed > p.validation.episodes) {

@@ -64,14 +64,14 @@ GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
       fitness[t] = e.fitness;
       all_completed = all_completed && e.completed;
       all_succeeded = all_succeeded && e.succeeded;
-      r.crashes += e.crashed;
-      r.boundary_exits += e.left_box;
-      r.deflection_events += static_cast<int>(e.deflection_events);
-      r.alignment_events += static_cast<int>(e.alignment_events);
+      r.tally.crashes += e.crashed;
+      r.tally.boundary_exits += e.left_box;
+      r.tally.deflection_events += static_cast<int>(e.deflection_events);
+      r.tally.alignment_events += static_cast<int>(e.alignment_events);
     }
     r.fitness[g] = aggregateFitness(fitness, setup.aggregate);
-    r.completed += all_completed;
-    r.succeeded += all_succeeded;
+    r.tally.completed += all_completed;
+    r.tally.succeeded += all_succeeded;
   }
   return r;
 }

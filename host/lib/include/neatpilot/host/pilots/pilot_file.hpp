@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "neatpilot/host/episode/genome_pilot.hpp"
 #include "neatpilot/host/pilots/pilot_profile.hpp"
 #include "neatpilot/neat/genome.hpp"
@@ -37,6 +39,12 @@ struct PilotFile {
   /// The flight it was trained for; empty in a file written before profiles were recorded.
   PilotProfile profile;
 };
+
+/// The one JSON form of a validation score (pilot files, checkpoints, summary.json).
+nlohmann::json validationToJson(const ValidationScore& v);
+/// Throws nlohmann::json::exception for a missing or mistyped field; reads the "hovered" of
+/// files written by earlier versions as "succeeded".
+ValidationScore validationFromJson(const nlohmann::json& j);
 
 /// Written atomically (a temporary file renamed over the old one).
 void writePilotFile(const std::string& path, const PilotFile& p);

@@ -13,6 +13,7 @@
 
 #include "neatpilot/host/episode/episode_farm.hpp"
 #include "neatpilot/host/pilots/pilot_file.hpp"
+#include "neatpilot/host/training/generation_tally.hpp"
 #include "neatpilot/host/training/training_setup.hpp"
 #include "neatpilot/neat/genome.hpp"
 
@@ -20,9 +21,8 @@ namespace host {
 
 struct GenerationScores {
   bool interrupted = false;
-  std::vector<double> fitness;       // per genome: its K episodes aggregated
-  int completed = 0, succeeded = 0;  // genomes that completed / succeeded in every episode
-  int crashes = 0, boundary_exits = 0, deflection_events = 0, alignment_events = 0;  // episodes
+  std::vector<double> fitness;  // per genome: its K episodes aggregated
+  GenerationTally tally;
   std::int64_t episodes = 0;
 };
 

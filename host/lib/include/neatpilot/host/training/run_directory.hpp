@@ -7,14 +7,15 @@
 #include <filesystem>
 #include <string>
 
+#include "neatpilot/host/training/generation_tally.hpp"
+
 namespace host {
 
 /// One row of generations.csv.
 struct GenerationRow {
   int generation = 0;  // from 1
   double best_fitness = 0, mean_fitness = 0, median_fitness = 0;
-  int completed = 0, succeeded = 0;  // genomes that completed / succeeded in every episode
-  int crashes = 0, boundary_exits = 0, deflection_events = 0, alignment_events = 0;  // episodes
+  GenerationTally tally;
   double mean_complexity = 0;
   int best_complexity = 0, species = 0;
   double compatibility_threshold = 0;

@@ -20,6 +20,7 @@
 #include "neatpilot/host/episode/episode_farm.hpp"
 #include "neatpilot/host/pilots/pilot_file.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
+#include "neatpilot/host/training/generation_tally.hpp"
 #include "neatpilot/host/training/run_directory.hpp"
 #include "neatpilot/neat/population.hpp"
 
@@ -28,8 +29,7 @@ namespace host {
 struct GenerationReport {
   neat::GenerationStats stats;
   int generations_total = 0;
-  int completed = 0, succeeded = 0, crashes = 0, boundary_exits = 0;
-  int deflection_events = 0, alignment_events = 0;
+  GenerationTally tally;
   std::int64_t evaluations = 0;         // episodes flown so far in the run
   double champion_fitness = 0;          // best so far (its training fitness)
   ValidationScore champion_validation;  // with validation on: the champion's there
