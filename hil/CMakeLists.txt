@@ -13,6 +13,11 @@ add_library(np_hil
   src/fc/flight_core.cpp
   src/fc/flight_math.cpp
   src/fc/virtual_fc.cpp
+  src/fc/virtual_fc_hitl.cpp
+  src/fc/virtual_fc_identity.cpp
+  src/fc/virtual_fc_io.cpp
+  src/fc/virtual_fc_settings.cpp
+  src/fc/virtual_fc_status.cpp
   src/pilots/baseline_pilot.cpp
   src/pilots/pilot_inputs.cpp
   src/session/estimate_agreement.cpp

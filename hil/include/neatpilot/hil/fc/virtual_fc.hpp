@@ -64,8 +64,51 @@ class VirtualFc {
   std::array<double, 4> motorOutputs() const;
 
  private:
+  // The MSP commands it answers, one handler each, in a table sorted by command
+  // (virtual_fc.cpp); the handlers live by concern in the virtual_fc_*.cpp files.
+  using Handler = MspResult (VirtualFc::*)(const msp::FrameView& request, msp::Writer& reply);
+  struct HandlerEntry {
+    std::uint16_t cmd;
+    Handler handle;
+  };
+  static std::span<const HandlerEntry> handlers();
   MspResult handle(const msp::FrameView& request, msp::Writer& reply);
-  MspResult handleSimulator(msp::Payload payload, msp::Writer& reply);
+
+  // who it is (virtual_fc_identity.cpp)
+  MspResult apiVersion(const msp::FrameView& request, msp::Writer& reply);
+  MspResult fcVariant(const msp::FrameView& request, msp::Writer& reply);
+  MspResult fcVersion(const msp::FrameView& request, msp::Writer& reply);
+  MspResult boardInfo(const msp::FrameView& request, msp::Writer& reply);
+  MspResult buildInfo(const msp::FrameView& request, msp::Writer& reply);
+  // status, modes and arming (virtual_fc_status.cpp)
+  MspResult status(const msp::FrameView& request, msp::Writer& reply);
+  MspResult statusEx(const msp::FrameView& request, msp::Writer& reply);
+  MspResult inavStatus(const msp::FrameView& request, msp::Writer& reply);
+  MspResult boxIds(const msp::FrameView& request, msp::Writer& reply);
+  MspResult boxNames(const msp::FrameView& request, msp::Writer& reply);
+  MspResult modeRanges(const msp::FrameView& request, msp::Writer& reply);
+  MspResult setModeRange(const msp::FrameView& request, msp::Writer& reply);
+  MspResult setArmingDisabled(const msp::FrameView& request, msp::Writer& reply);
+  // settings and the board's configuration (virtual_fc_settings.cpp)
+  MspResult motorMixer(const msp::FrameView& request, msp::Writer& reply);
+  MspResult inavMixer(const msp::FrameView& request, msp::Writer& reply);
+  MspResult rxMap(const msp::FrameView& request, msp::Writer& reply);
+  MspResult featureConfig(const msp::FrameView& request, msp::Writer& reply);
+  MspResult commonSetting(const msp::FrameView& request, msp::Writer& reply);
+  MspResult commonSetSetting(const msp::FrameView& request, msp::Writer& reply);
+  MspResult rebootRequest(const msp::FrameView& request, msp::Writer& reply);
+  MspResult acknowledge(const msp::FrameView& request, msp::Writer& reply);
+  // sticks, motors and sensors (virtual_fc_io.cpp)
+  MspResult rc(const msp::FrameView& request, msp::Writer& reply);
+  MspResult setRawRc(const msp::FrameView& request, msp::Writer& reply);
+  MspResult motor(const msp::FrameView& request, msp::Writer& reply);
+  MspResult setMotor(const msp::FrameView& request, msp::Writer& reply);
+  MspResult rawImu(const msp::FrameView& request, msp::Writer& reply);
+  MspResult attitude(const msp::FrameView& request, msp::Writer& reply);
+  MspResult altitude(const msp::FrameView& request, msp::Writer& reply);
+  // INAV's HITL (virtual_fc_hitl.cpp)
+  MspResult simulator(const msp::FrameView& request, msp::Writer& reply);
+
   void reply(const msp::FrameView& request, MspResult result, std::span<const std::uint8_t> payload,
              msp::Transport& reply_to);
   msp::StatusFields statusFields() const;
