@@ -22,6 +22,7 @@ add_library(np_hil
   src/pilots/pilot_inputs.cpp
   src/session/estimate_agreement.cpp
   src/session/session.cpp
+  src/session/session_stages.cpp
   src/session/task.cpp)
 target_include_directories(np_hil PUBLIC include)
 target_link_libraries(np_hil PUBLIC np_msp np_sim PRIVATE np_warnings)

@@ -37,6 +37,7 @@ if(NEATPILOT_TESTS)
     SOURCES hil/inav_units_test.cpp hil/flight_math_test.cpp hil/flight_core_test.cpp
             hil/loopback_flight_test.cpp hil/sitl_frames_test.cpp hil/inav_setup_test.cpp
             hil/estimate_agreement_test.cpp hil/sitl_stamps_test.cpp hil/fc_steps_test.cpp
+            hil/session_stages_test.cpp
     LIBS np_hil)
   # its own binary: it replaces the global operator new
   np_add_test(test_allocation SOURCES hil/allocation_test.cpp LIBS np_hil)

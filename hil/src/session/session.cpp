@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "neatpilot/hil/session/session_stages.hpp"
 #include "neatpilot/sim/decimator.hpp"
 #include "neatpilot/sim/imu_average.hpp"
 #include "neatpilot/sim/units.hpp"
@@ -26,21 +27,6 @@ int decimation(double rate_hz, double dt_s, const char* what) {
                                 " must be an integer fraction of the physics rate");
   }
   return n;
-}
-
-std::uint16_t us(double v) {
-  return static_cast<std::uint16_t>(std::lround(std::clamp(v, 1000.0, 2000.0)));
-}
-
-std::array<std::uint16_t, 8> rcFrame(const Sticks& sticks, double throttle, bool aux1, bool aux2) {
-  return {us(sticks.roll_us),
-          us(sticks.pitch_us),
-          us(throttle),
-          us(sticks.yaw_us),
-          static_cast<std::uint16_t>(aux1 ? 2000 : 1000),
-          static_cast<std::uint16_t>(aux2 ? 2000 : 1000),
-          1000,
-          1000};
 }
 
 using sim::Decimator;  // true on steps 0, n, 2n, ...
@@ -113,206 +99,246 @@ const char* sessionEndName(SessionEnd e) {
   return "?";
 }
 
+namespace {
+
+// One episode's loop: the stages of a physics step over the episode's own state.
+class SessionLoop {
+ public:
+  SessionLoop(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, Task& task, const SessionSpec& spec,
+              TelemetrySink* telemetry, const std::atomic<bool>* stop)
+      : sim_(sim),
+        fc_(fc),
+        pilot_(pilot),
+        task_(task),
+        spec_(spec),
+        telemetry_(telemetry),
+        stop_(stop),
+        dt_(sim.model().dt_s),
+        fc_every_(decimation(1.0 / fc.periodS(), dt_, "the FC period")),
+        pilot_every_(decimation(spec.pilot_hz, dt_, "the pilot rate")),
+        telemetry_every_(decimation(spec.telemetry_hz, dt_, "the telemetry rate")),
+        // an FC that reads every 5 ms or slower (a board at 100 Hz) gets the accelerometer's
+        // mean over its period: the last 1 kHz sample's spread keeps INAV's gravity calibration
+        // from ending. At 500 Hz (SITL) it gets the last sample: with the mean, INAV's altitude
+        // estimate leaned on the biased accelerometer and took over 10 s to settle on the
+        // ground after a flight
+        average_imu_(fc_every_ >= 5),
+        events_(spec.deflection_limit_deg, spec.alignment_limit_deg),
+        estimates_(spec.banked_deg) {}
+
+  SessionResult run() {
+    pilot_.reset();
+    task_.begin(sim_.state());
+    if (spec_.hold_until_armed && !armAtStartPose()) return result_;
+    wall_start_ = last_exchange_ = clock::now();
+    Decimator pilot_clock(pilot_every_), fc_clock(fc_every_), telemetry_clock(telemetry_every_);
+    const auto steps = static_cast<std::uint64_t>(std::llround(spec_.duration_s / dt_));
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      if (stop_ && stop_->load(std::memory_order_relaxed)) {
+        end(SessionEnd::Interrupted, "stopped by the user");
+        break;
+      }
+      const double t = static_cast<double>(k) * dt_;
+      const bool pilot_due = pilot_clock.tick();
+      const bool fc_due = fc_clock.tick();
+      const bool telemetry_due = telemetry_clock.tick();
+      if (!fc_.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start_, t, fc_.speed());
+      if (!talkToFc(t, pilot_due, fc_due)) break;
+      if (!stepPhysics()) break;
+      if (!judge(telemetry_due)) break;
+    }
+    finish();
+    return result_;
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+
+  // a held start: the airframe still at its start pose until the FC has armed
+  bool armAtStartPose() {
+    bool armed = false;
+    try {
+      armed = holdUntilArmed(sim_, fc_, spec_, fc_every_, pilot_every_, result_, stop_);
+    } catch (const msp::TransportError& e) {
+      end(SessionEnd::LinkLost, e.what());
+      return false;
+    } catch (const msp::ClientError& e) {
+      endOnClientError(e, result_);
+      return false;
+    }
+    if (!armed) {
+      const bool stopped = stop_ && stop_->load(std::memory_order_relaxed);
+      end(stopped ? SessionEnd::Interrupted : SessionEnd::NotArmed,
+          stopped ? "stopped by the user" : "the FC did not arm at the start pose");
+      if (!stopped && !fc_.armingBlockers().empty()) {
+        result_.reason += " (blocked by " + fc_.armingBlockers() + ")";
+      }
+      return false;
+    }
+    out_.armed = true;
+    result_.was_armed = true;
+    // distances count from the start of a held start's clock
+    settle_s_ = 0.0;
+    return true;
+  }
+
+  // the pilot and FC exchange stages; false ends the flight (the link or the FC let go)
+  bool talkToFc(double t, bool pilot_due, bool fc_due) {
+    try {
+      if (pilot_due) sendSticks(t);
+      if (fc_due) return exchange(t);
+    } catch (const msp::TransportError& e) {
+      end(SessionEnd::LinkLost, e.what());
+      return false;
+    } catch (const msp::ClientError& e) {
+      endOnClientError(e, result_);
+      return false;
+    }
+    return true;
+  }
+
+  void sendSticks(double t) {
+    const auto& s = sim_.state();
+    PilotInput in{t, &s.imu.sample, &s, task_.target()};
+    sticks_ = pilot_.act(in);
+    // once armed AUX1 stays high until the task lowers it; before, it rises when the FC can
+    // take it
+    aux1_ = task_.armSwitchHigh() &&
+            (out_.armed || result_.was_armed || (t >= spec_.arm_at_s && fc_.mayRaiseArmSwitch()));
+    // arming needs the throttle low: the pilot gets it once the FC says it is armed
+    const double throttle = out_.armed ? sticks_.throttle_us : 1000.0;
+    // AUX2 hands the sticks to a network in the firmware, once armed (it sets the throttle)
+    fc_.sendRc(rcFrame(sticks_, throttle, aux1_, sticks_.firmware_network && out_.armed));
+  }
+
+  bool exchange(double t) {
+    const auto& s = sim_.state();
+    const FcSensors sensors{average_imu_ ? imu_average_.take(s.imu.sample) : s.imu.sample,
+                            s.attitude,
+                            s.position_m.z(),
+                            s.battery.voltage_v,
+                            s.position_m,
+                            s.velocity_mps};
+    if (fc_.lockstep()) {
+      out_ = fc_.exchange(sensors);  // no clock reads: in lockstep time is the step count
+    } else {
+      const auto before = clock::now();
+      out_ = fc_.exchange(sensors);
+      const auto after = clock::now();
+      timing_.add(std::chrono::duration<double>(before - last_exchange_).count(),
+                  std::chrono::duration<double, std::milli>(after - before).count());
+      last_exchange_ = before;
+    }
+    ++result_.fc_exchanges;
+    if (spec_.compare_estimates) estimates_.add(s, out_);
+    if (out_.has_attitude_estimate) {
+      fc_roll_deg_ = out_.estimate_roll_deg;
+      fc_pitch_deg_ = out_.estimate_pitch_deg;
+    }
+    if (out_.has_altitude_estimate) fc_altitude_m_ = out_.estimate_altitude_m;
+    if (result_.was_armed && !out_.armed && task_.armSwitchHigh()) {
+      // the FC let go by itself: the rest of the flight would be a fall, not the pilot's
+      const std::string why = fc_.disarmReason();
+      end(SessionEnd::FcDisarmed, why.empty() ? "the FC disarmed during the flight" : why);
+      result_.flown_s = s.time_s;
+      return false;
+    }
+    // distances count from 5 s after the FC armed (a real FC may take seconds to let it)
+    if (out_.armed && !result_.was_armed && !spec_.hold_until_armed) settle_s_ = t + kSettleS;
+    result_.was_armed = result_.was_armed || out_.armed;
+    return true;
+  }
+
+  bool stepPhysics() {
+    sim_.step(out_.motors);
+    const auto& n = sim_.state();
+    if (average_imu_) imu_average_.add(n.imu.sample);
+    result_.flown_s = n.time_s;
+    if (n.diverged) {
+      end(SessionEnd::Diverged, "the physics diverged");
+      return false;
+    }
+    events_.add(n.attitude);
+    return true;
+  }
+
+  // the task's verdict on the step, and its telemetry row; false ends the flight
+  bool judge(bool telemetry_due) {
+    const auto& n = sim_.state();
+    const TaskVerdict verdict = task_.onStep({n.time_s, dt_, n, out_.armed, n.time_s >= settle_s_});
+    const bool failed = verdict == TaskVerdict::Failed && spec_.end_on_crash;
+    const bool ends = failed || verdict == TaskVerdict::Done;
+    if (telemetry_ && (ends || telemetry_due)) recordTelemetry();
+    if (failed) end(SessionEnd::Crashed, task_.failure());
+    return !ends;
+  }
+
+  void recordTelemetry() {
+    const auto& n = sim_.state();
+    const auto e = sim::eulerFromQuat(n.attitude);
+    telemetry_->record({n.time_s, n.position_m, n.velocity_mps, e.roll_rad * kRadToDeg,
+                        e.pitch_rad * kRadToDeg, e.yaw_rad * kRadToDeg, n.angular_velocity_radps,
+                        n.imu.sample.specific_force_mps2, n.imu.sample.gyro_radps, sticks_, aux1_,
+                        out_.motors, out_.armed, out_.mode, fc_roll_deg_, fc_pitch_deg_,
+                        fc_altitude_m_, task_.target()});
+  }
+
+  void end(SessionEnd how, std::string reason) {
+    result_.end = how;
+    result_.reason = std::move(reason);
+  }
+
+  void finish() {
+    if (result_.end == SessionEnd::Completed && !result_.was_armed) {
+      char why[96];
+      std::snprintf(why, sizeof why, "the FC never armed (AUX1 allowed from %.1f s on)",
+                    spec_.arm_at_s);
+      end(SessionEnd::NotArmed, why);
+      if (!fc_.armingBlockers().empty()) result_.reason += "; blocked by " + fc_.armingBlockers();
+    }
+    const auto& fin = sim_.state();
+    events_.fill(result_.events);
+    result_.events.ground_touchdowns = fin.events.ground_touchdowns;
+    result_.events.boundary_exits = fin.events.boundary_exits;
+    result_.events.max_impact_speed_mps = fin.events.max_impact_speed_mps;
+    result_.estimates = estimates_.result();
+    result_.wall_s = std::chrono::duration<double>(clock::now() - wall_start_).count();
+    if (!fc_.lockstep()) timing_.fill(result_);
+  }
+
+  static constexpr double kSettleS = 5.0;
+
+  sim::Simulator& sim_;
+  FcBackend& fc_;
+  Pilot& pilot_;
+  Task& task_;
+  const SessionSpec& spec_;
+  TelemetrySink* const telemetry_;
+  const std::atomic<bool>* const stop_;
+  const double dt_;
+  const int fc_every_, pilot_every_, telemetry_every_;
+  const bool average_imu_;
+
+  SessionResult result_;
+  FcOutput out_{};
+  Sticks sticks_{};
+  bool aux1_ = false;
+  // never before arming
+  double settle_s_ = std::numeric_limits<double>::infinity();
+  FlightEventTracker events_;
+  EstimateComparer estimates_;
+  ExchangeTiming timing_;
+  sim::ImuAverage imu_average_;
+  double fc_roll_deg_ = std::nan(""), fc_pitch_deg_ = std::nan(""), fc_altitude_m_ = std::nan("");
+  clock::time_point wall_start_, last_exchange_;
+};
+
+}  // namespace
+
 SessionResult runSession(sim::Simulator& sim, FcBackend& fc, Pilot& pilot, Task& task,
                          const SessionSpec& spec, TelemetrySink* telemetry,
                          const std::atomic<bool>* stop) {
-  using clock = std::chrono::steady_clock;
-  const double dt = sim.model().dt_s;
-  const int fc_every = decimation(1.0 / fc.periodS(), dt, "the FC period");
-  const int pilot_every = decimation(spec.pilot_hz, dt, "the pilot rate");
-  const int telemetry_every = decimation(spec.telemetry_hz, dt, "the telemetry rate");
-  const auto steps = static_cast<std::uint64_t>(std::llround(spec.duration_s / dt));
-  // distances count from 5 s after the FC armed (a real FC may take seconds to let it), or
-  // from the start of a held start's clock; never before arming
-  constexpr double kSettleS = 5.0;
-  double settle_s = spec.hold_until_armed ? 0.0 : std::numeric_limits<double>::infinity();
-  const double cos_alignment = std::cos(spec.alignment_limit_deg / kRadToDeg);
-  const double cos_deflection = std::cos(spec.deflection_limit_deg / kRadToDeg);
-  double min_up_z = 1.0;
-
-  SessionResult result;
-  pilot.reset();
-  task.begin(sim.state());
-  FcOutput out{};
-  Sticks sticks{};
-  bool aux1 = false;
-  bool tilted = false, misaligned = false;
-  double period_sum = 0, period_sq = 0, latency_sum = 0;
-  EstimateComparer estimates(spec.banked_deg);
-  double fc_roll_deg = std::nan(""), fc_pitch_deg = std::nan(""), fc_altitude_m = std::nan("");
-  if (spec.hold_until_armed) {
-    bool armed = false;
-    try {
-      armed = holdUntilArmed(sim, fc, spec, fc_every, pilot_every, result, stop);
-    } catch (const msp::TransportError& e) {
-      result.end = SessionEnd::LinkLost;
-      result.reason = e.what();
-      return result;
-    } catch (const msp::ClientError& e) {
-      endOnClientError(e, result);
-      return result;
-    }
-    if (!armed) {
-      const bool stopped = stop && stop->load(std::memory_order_relaxed);
-      result.end = stopped ? SessionEnd::Interrupted : SessionEnd::NotArmed;
-      result.reason = stopped ? "stopped by the user" : "the FC did not arm at the start pose";
-      if (!stopped && !fc.armingBlockers().empty()) {
-        result.reason += " (blocked by " + fc.armingBlockers() + ")";
-      }
-      return result;
-    }
-    out.armed = true;
-    result.was_armed = true;
-  }
-  const auto wall_start = clock::now();
-  auto last_exchange = wall_start;
-  Decimator pilot_clock(pilot_every), fc_clock(fc_every), telemetry_clock(telemetry_every);
-  // an FC that reads every 5 ms or slower (a board at 100 Hz) gets the accelerometer's mean over
-  // its period: the last 1 kHz sample's spread keeps INAV's gravity calibration from ending. At
-  // 500 Hz (SITL) it gets the last sample: with the mean, INAV's altitude estimate leaned on the
-  // biased accelerometer and took over 10 s to settle on the ground after a flight
-  const bool average_imu = fc_every >= 5;
-  sim::ImuAverage imu_average;
-
-  for (std::uint64_t k = 0; k < steps; ++k) {
-    if (stop && stop->load(std::memory_order_relaxed)) {
-      result.end = SessionEnd::Interrupted;
-      result.reason = "stopped by the user";
-      break;
-    }
-    const auto& s = sim.state();
-    const double t = static_cast<double>(k) * dt;
-    const bool pilot_due = pilot_clock.tick();
-    const bool fc_due = fc_clock.tick();
-    const bool telemetry_due = telemetry_clock.tick();
-    if (!fc.lockstep() && (pilot_due || fc_due)) sleepUntilDue(wall_start, t, fc.speed());
-    try {
-      if (pilot_due) {
-        PilotInput in{t, &s.imu.sample, &s, task.target()};
-        sticks = pilot.act(in);
-        // once armed AUX1 stays high until the task lowers it; before, it rises when the FC
-        // can take it
-        aux1 = task.armSwitchHigh() &&
-               (out.armed || result.was_armed || (t >= spec.arm_at_s && fc.mayRaiseArmSwitch()));
-        // arming needs the throttle low: the pilot gets it once the FC says it is armed
-        const double throttle = out.armed ? sticks.throttle_us : 1000.0;
-        // AUX2 hands the sticks to a network in the firmware, once armed (it sets the throttle)
-        fc.sendRc(rcFrame(sticks, throttle, aux1, sticks.firmware_network && out.armed));
-      }
-      if (fc_due) {
-        FcSensors sensors{average_imu ? imu_average.take(s.imu.sample) : s.imu.sample,
-                          s.attitude,
-                          s.position_m.z(),
-                          s.battery.voltage_v,
-                          s.position_m,
-                          s.velocity_mps};
-        if (fc.lockstep()) {
-          out = fc.exchange(sensors);  // no clock reads: in lockstep time is the step count
-        } else {
-          const auto before = clock::now();
-          out = fc.exchange(sensors);
-          const auto after = clock::now();
-          const double period = std::chrono::duration<double>(before - last_exchange).count();
-          if (result.fc_exchanges > 0) {
-            period_sum += period;
-            period_sq += period * period;
-          }
-          latency_sum += std::chrono::duration<double, std::milli>(after - before).count();
-          last_exchange = before;
-        }
-        ++result.fc_exchanges;
-        if (spec.compare_estimates) estimates.add(s, out);
-        if (out.has_attitude_estimate) {
-          fc_roll_deg = out.estimate_roll_deg;
-          fc_pitch_deg = out.estimate_pitch_deg;
-        }
-        if (out.has_altitude_estimate) fc_altitude_m = out.estimate_altitude_m;
-        if (result.was_armed && !out.armed && task.armSwitchHigh()) {
-          // the FC let go by itself: the rest of the flight would be a fall, not the pilot's
-          const std::string why = fc.disarmReason();
-          result.end = SessionEnd::FcDisarmed;
-          result.reason = why.empty() ? "the FC disarmed during the flight" : why;
-          result.flown_s = s.time_s;
-          break;
-        }
-        if (out.armed && !result.was_armed && !spec.hold_until_armed) settle_s = t + kSettleS;
-        result.was_armed = result.was_armed || out.armed;
-      }
-    } catch (const msp::TransportError& e) {
-      result.end = SessionEnd::LinkLost;
-      result.reason = e.what();
-      break;
-    } catch (const msp::ClientError& e) {
-      endOnClientError(e, result);
-      break;
-    }
-
-    sim.step(out.motors);
-    const auto& n = sim.state();
-    if (average_imu) imu_average.add(n.imu.sample);
-    result.flown_s = n.time_s;
-    if (n.diverged) {
-      result.end = SessionEnd::Diverged;
-      result.reason = "the physics diverged";
-      break;
-    }
-
-    // episode events, from the body's up and nose axes in the world (the rotation matrix's third
-    // and first columns): tilt and heading are compared as cosines, the heading with the start
-    // heading (east), so no acos, atan2 or hypot per step
-    const double qw = n.attitude.w(), qx = n.attitude.x(), qy = n.attitude.y(), qz = n.attitude.z();
-    const double up_z = 1.0 - 2.0 * (qx * qx + qy * qy);
-    min_up_z = std::min(min_up_z, up_z);
-    const bool now_tilted = up_z < cos_deflection;
-    if (now_tilted && !tilted) ++result.events.deflection_events;
-    tilted = now_tilted;
-    const sim::Vec3 nose(1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy + qw * qz),
-                         2.0 * (qx * qz - qw * qy));
-    const double horizontal_sq = nose.x() * nose.x() + nose.y() * nose.y();
-    const bool now_misaligned =
-        nose.x() < 0 || nose.x() * nose.x() < cos_alignment * cos_alignment * horizontal_sq;
-    if (now_misaligned && !misaligned) ++result.events.alignment_events;
-    misaligned = now_misaligned;
-    const TaskVerdict verdict = task.onStep({n.time_s, dt, n, out.armed, n.time_s >= settle_s});
-    const bool failed = verdict == TaskVerdict::Failed && spec.end_on_crash;
-    const bool ends = failed || verdict == TaskVerdict::Done;
-    if (telemetry && (ends || telemetry_due)) {
-      const auto e = sim::eulerFromQuat(n.attitude);
-      telemetry->record({n.time_s, n.position_m, n.velocity_mps, e.roll_rad * kRadToDeg,
-                         e.pitch_rad * kRadToDeg, e.yaw_rad * kRadToDeg, n.angular_velocity_radps,
-                         n.imu.sample.specific_force_mps2, n.imu.sample.gyro_radps, sticks, aux1,
-                         out.motors, out.armed, out.mode, fc_roll_deg, fc_pitch_deg, fc_altitude_m,
-                         task.target()});
-    }
-    if (failed) {
-      result.end = SessionEnd::Crashed;
-      result.reason = task.failure();
-    }
-    if (ends) break;
-  }
-  if (result.end == SessionEnd::Completed && !result.was_armed) {
-    result.end = SessionEnd::NotArmed;
-    char why[96];
-    std::snprintf(why, sizeof why, "the FC never armed (AUX1 allowed from %.1f s on)",
-                  spec.arm_at_s);
-    result.reason = why;
-    if (!fc.armingBlockers().empty()) result.reason += "; blocked by " + fc.armingBlockers();
-  }
-  const auto& fin = sim.state();
-  result.events.max_tilt_deg = std::acos(std::clamp(min_up_z, -1.0, 1.0)) * kRadToDeg;
-  result.events.ground_touchdowns = fin.events.ground_touchdowns;
-  result.events.boundary_exits = fin.events.boundary_exits;
-  result.events.max_impact_speed_mps = fin.events.max_impact_speed_mps;
-  result.estimates = estimates.result();
-  result.wall_s = std::chrono::duration<double>(clock::now() - wall_start).count();
-  if (!fc.lockstep() && result.fc_exchanges > 1) {
-    const double n = static_cast<double>(result.fc_exchanges - 1);
-    const double mean = period_sum / n;
-    result.exchange_hz = mean > 0 ? 1.0 / mean : 0;
-    result.exchange_jitter_ms = std::sqrt(std::max(0.0, period_sq / n - mean * mean)) * 1e3;
-    result.exchange_latency_ms = latency_sum / static_cast<double>(result.fc_exchanges);
-  }
-  return result;
+  return SessionLoop(sim, fc, pilot, task, spec, telemetry, stop).run();
 }
 
 }  // namespace hil
