@@ -1,5 +1,6 @@
 #include "neatpilot/fwexport/firmware_glue.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -210,37 +211,38 @@ constexpr const char* kInavHead =
 // sees what it trained on (a hover target relative to where it started), and in neatpilot's
 // HITL, whose home is 0 N 0 E and whose quad is at the start when AUX2 rises, the same values
 // as the fix itself
-std::string inavInputs(const GlueSpec& spec) {
-  std::ostringstream c;
-  c << std::fixed << std::setprecision(9);
-  const bool position = !spec.extras.empty();
-  const bool integral = [&] {
-    for (const auto& e : spec.extras) {
-      if (e == "target_integral_body") return true;
-    }
-    return false;
-  }();
-  if (integral) c << "\nstatic float npIntegral[3]; /* target_body integrated (m s) */\n";
-  if (position) {
-    c << "/* the fix where the network took over: positions are taken from there, as the "
-         "training\n * episodes' start */\n"
-      << "static bool npHaveOrigin;\nstatic int32_t npOriginLat, npOriginLon, npOriginAlt;\n";
+// each extra input's C, in the pilot's order after the six IMU axes: `k` counts the inputs
+// written, `offset` is the target's offset from the position, `fix` whether there is a fix
+struct ExtraGlue {
+  const char* name;  // as pilot.extra_inputs names it
+  const char* code;
+};
+constexpr ExtraGlue kExtraGlue[] = {
+    {"target_body",
+     "    npWorldToBody(offset, body);\n"
+     "    for (int a = 0; a < 3; a++) in[k++] = fix ? npSaturate(body[a] * 100.0f) : 0;\n"},
+    {"velocity", "    for (int a = 0; a < 3; a++) in[k++] = npSaturate(vel[a] * 100.0f);\n"},
+    {"altitude", "    in[k++] = npSaturate(pos[2] * 100.0f);\n"},
+    {"velocity_body",
+     "    npWorldToBody(vel, body);\n"
+     "    for (int a = 0; a < 3; a++) in[k++] = npSaturate(body[a] * 100.0f);\n"},
+    {"target_integral_body",
+     "    npWorldToBody(offset, body);\n"
+     "    for (int a = 0; a < 3; a++) {\n"
+     "        if (fix && !first) npIntegral[a] = constrainf(npIntegral[a] + body[a] * "
+     "NP_PILOT_PERIOD_S, -NP_INTEGRAL_LIMIT, NP_INTEGRAL_LIMIT);\n"
+     "        in[k++] = npSaturate(npIntegral[a] * 1000.0f);\n"
+     "    }\n"},
+};
+
+const ExtraGlue* extraGlue(const std::string& name) {
+  for (const auto& e : kExtraGlue) {
+    if (name == e.name) return &e;
   }
-  c << "\nstatic void npResetInputs(void)\n{\n";
-  if (integral) c << "    npIntegral[0] = npIntegral[1] = npIntegral[2] = 0;\n";
-  if (position) c << "    npHaveOrigin = false;\n";
-  c << "}\n";
-  if (position) {
-    c << "\n/* metres per 1e-7 degree of latitude (of longitude: times the cosine of the "
-         "latitude) */\n"
-      << "#define NP_M_PER_E7_DEG " << 6371000.0 * 3.14159265358979323846 / 180.0 * 1e-7 << "\n"
-      << "#define NP_PILOT_PERIOD_S " << 1.0 / spec.pilot_hz << "f\n"
-      << "#define NP_INTEGRAL_LIMIT " << spec.integral_limit_m_s << "f\n"
-      << "static const float npTarget[3] = {" << spec.target_m[0] << "f, " << spec.target_m[1]
-      << "f, " << spec.target_m[2] << "f}; /* hover target, east north up (m) */\n"
-      << "static const float npStart[3] = {" << spec.start_m[0] << "f, " << spec.start_m[1] << "f, "
-      << spec.start_m[2] << "f}; /* where the episodes started (m) */\n"
-      << R"(
+  return nullptr;
+}
+
+constexpr const char* kWorldToBody = R"(
 /* world (east, north, up) into body axes (x forward, y left, z up) by INAV's attitude: roll and
  * pitch as Z-Y-X Euler angles of that frame, yaw from the compass heading */
 static void npWorldToBody(const float *w, float *b)
@@ -255,7 +257,71 @@ static void npWorldToBody(const float *w, float *b)
     for (int i = 0; i < 3; i++) b[i] = m[0][i] * w[0] + m[1][i] * w[1] + m[2][i] * w[2];
 }
 )";
+
+// the position fix in the episodes' frame, and the target's offset from it
+constexpr const char* kInavPosition = R"(    int k = 6;
+    float pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0}, body[3];
+    const bool fix = gpsSol.fixType >= GPS_FIX_3D;
+    if (fix) {
+        if (!npHaveOrigin) {
+            npOriginLat = gpsSol.llh.lat;
+            npOriginLon = gpsSol.llh.lon;
+            npOriginAlt = gpsSol.llh.alt;
+            npHaveOrigin = true;
+        }
+        const float cosLat = cosf(gpsSol.llh.lat * 1e-7f * (M_PIf / 180.0f));
+        pos[0] = (gpsSol.llh.lon - npOriginLon) * NP_M_PER_E7_DEG * cosLat + npStart[0];
+        pos[1] = (gpsSol.llh.lat - npOriginLat) * NP_M_PER_E7_DEG + npStart[1];
+        pos[2] = (gpsSol.llh.alt - npOriginAlt) / 100.0f + npStart[2];
+        vel[0] = gpsSol.velNED[1] / 100.0f;
+        vel[1] = gpsSol.velNED[0] / 100.0f;
+        vel[2] = -gpsSol.velNED[2] / 100.0f;
+    }
+    const float offset[3] = {npTarget[0] - pos[0], npTarget[1] - pos[1], npTarget[2] - pos[2]};
+)";
+
+// the inputs' state, cleared when the network takes over
+void writeInavInputState(std::ostream& c, bool position, bool integral) {
+  if (integral) c << "\nstatic float npIntegral[3]; /* target_body integrated (m s) */\n";
+  if (position) {
+    c << "/* the fix where the network took over: positions are taken from there, as the "
+         "training\n * episodes' start */\n"
+      << "static bool npHaveOrigin;\nstatic int32_t npOriginLat, npOriginLon, npOriginAlt;\n";
   }
+  c << "\nstatic void npResetInputs(void)\n{\n";
+  if (integral) c << "    npIntegral[0] = npIntegral[1] = npIntegral[2] = 0;\n";
+  if (position) c << "    npHaveOrigin = false;\n";
+  c << "}\n";
+}
+
+// the constants the position inputs need, from the training's set-up
+void writeInavPositionConstants(std::ostream& c, const GlueSpec& spec) {
+  c << "\n/* metres per 1e-7 degree of latitude (of longitude: times the cosine of the "
+       "latitude) */\n"
+    << "#define NP_M_PER_E7_DEG " << 6371000.0 * 3.14159265358979323846 / 180.0 * 1e-7 << "\n"
+    << "#define NP_PILOT_PERIOD_S " << 1.0 / spec.pilot_hz << "f\n"
+    << "#define NP_INTEGRAL_LIMIT " << spec.integral_limit_m_s << "f\n"
+    << "static const float npTarget[3] = {" << spec.target_m[0] << "f, " << spec.target_m[1]
+    << "f, " << spec.target_m[2] << "f}; /* hover target, east north up (m) */\n"
+    << "static const float npStart[3] = {" << spec.start_m[0] << "f, " << spec.start_m[1] << "f, "
+    << spec.start_m[2] << "f}; /* where the episodes started (m) */\n"
+    << kWorldToBody;
+}
+
+// INAV's input assembly: the IMU always, then each extra in the pilot's order, in the units
+// neatpilot's on-board pilot uses (cm, cm/s, mm s). Positions are the GPS fix's offset from the
+// fix where the network took over, added to the episodes' start: anywhere on Earth the network
+// sees what it trained on (a hover target relative to where it started), and in neatpilot's
+// HITL, whose home is 0 N 0 E and whose quad is at the start when AUX2 rises, the same values
+// as the fix itself
+std::string inavInputs(const GlueSpec& spec) {
+  std::ostringstream c;
+  c << std::fixed << std::setprecision(9);
+  const bool position = !spec.extras.empty();
+  const bool integral = std::find(spec.extras.begin(), spec.extras.end(), "target_integral_body") !=
+                        spec.extras.end();
+  writeInavInputState(c, position, integral);
+  if (position) writeInavPositionConstants(c, spec);
   c << "\n/* first: the first step since the network took over, which integrates nothing (as the\n"
     << " * host pilot's first step has no time step) */\n"
     << "static void npInputs(int16_t *in, bool first)\n{\n"
@@ -264,48 +330,11 @@ static void npWorldToBody(const float *w, float *b)
     << "        in[3 + axis] = npSaturate(gyro.gyroADCf[axis] * 16.0f);\n"
     << "    }\n";
   if (position) {
-    c << "    int k = 6;\n"
-      << "    float pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0}, body[3];\n"
-      << "    const bool fix = gpsSol.fixType >= GPS_FIX_3D;\n"
-      << "    if (fix) {\n"
-      << "        if (!npHaveOrigin) {\n"
-      << "            npOriginLat = gpsSol.llh.lat;\n"
-      << "            npOriginLon = gpsSol.llh.lon;\n"
-      << "            npOriginAlt = gpsSol.llh.alt;\n"
-      << "            npHaveOrigin = true;\n"
-      << "        }\n"
-      << "        const float cosLat = cosf(gpsSol.llh.lat * 1e-7f * (M_PIf / 180.0f));\n"
-      << "        pos[0] = (gpsSol.llh.lon - npOriginLon) * NP_M_PER_E7_DEG * cosLat + "
-         "npStart[0];\n"
-      << "        pos[1] = (gpsSol.llh.lat - npOriginLat) * NP_M_PER_E7_DEG + npStart[1];\n"
-      << "        pos[2] = (gpsSol.llh.alt - npOriginAlt) / 100.0f + npStart[2];\n"
-      << "        vel[0] = gpsSol.velNED[1] / 100.0f;\n"
-      << "        vel[1] = gpsSol.velNED[0] / 100.0f;\n"
-      << "        vel[2] = -gpsSol.velNED[2] / 100.0f;\n"
-      << "    }\n"
-      << "    const float offset[3] = {npTarget[0] - pos[0], npTarget[1] - pos[1], "
-         "npTarget[2] - pos[2]};\n";
+    c << kInavPosition;
     for (const auto& e : spec.extras) {
-      if (e == "target_body") {
-        c << "    npWorldToBody(offset, body);\n"
-          << "    for (int a = 0; a < 3; a++) in[k++] = fix ? npSaturate(body[a] * 100.0f) : 0;\n";
-      } else if (e == "velocity") {
-        c << "    for (int a = 0; a < 3; a++) in[k++] = npSaturate(vel[a] * 100.0f);\n";
-      } else if (e == "altitude") {
-        c << "    in[k++] = npSaturate(pos[2] * 100.0f);\n";
-      } else if (e == "velocity_body") {
-        c << "    npWorldToBody(vel, body);\n"
-          << "    for (int a = 0; a < 3; a++) in[k++] = npSaturate(body[a] * 100.0f);\n";
-      } else if (e == "target_integral_body") {
-        c << "    npWorldToBody(offset, body);\n"
-          << "    for (int a = 0; a < 3; a++) {\n"
-          << "        if (fix && !first) npIntegral[a] = constrainf(npIntegral[a] + body[a] * "
-             "NP_PILOT_PERIOD_S, -NP_INTEGRAL_LIMIT, NP_INTEGRAL_LIMIT);\n"
-          << "        in[k++] = npSaturate(npIntegral[a] * 1000.0f);\n"
-          << "    }\n";
-      } else {
-        throw std::invalid_argument("firmware glue: no source for the input " + e);
-      }
+      const auto* glue = extraGlue(e);
+      if (!glue) throw std::invalid_argument("firmware glue: no source for the input " + e);
+      c << glue->code;
     }
   }
   c << "}\n";
@@ -341,8 +370,7 @@ std::string header(const char* firmware, const char* state_type) {
 }  // namespace
 
 bool glueKnowsExtra(const std::string& name) {
-  return name == "target_body" || name == "velocity" || name == "altitude" ||
-         name == "velocity_body" || name == "target_integral_body";
+  return extraGlue(name) != nullptr;
 }
 
 void writeFirmwareGlue(const std::string& dir, const GlueSpec& spec) {

@@ -69,98 +69,105 @@ SECTIONS {
 }
 )";
 
+// the tool runs of one check, each logged as its command line and output
+class LoggedRuns {
+ public:
+  explicit LoggedRuns(std::string& log) : log_(log) {}
+  int run(const std::vector<std::string>& argv, double timeout_s = 300) {
+    const int rc = runProgram(argv, output, timeout_s);
+    log_ += "$";
+    for (const auto& a : argv) log_ += " " + a;
+    log_ += "\n" + output;
+    return rc;
+  }
+  std::string output;  // of the latest run
+
+ private:
+  std::string& log_;
+};
+
+// flash (text, rodata, data) and RAM (data, bss) from the rows of `size -A`: section name, size,
+// address
+void addSectionSizes(const std::string& size_output, CortexM4Result& r) {
+  std::istringstream in(size_output);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream row(line);
+    std::string name;
+    long size = 0, addr = 0;
+    if (!(row >> name >> size >> addr) || name.empty() || name[0] != '.') continue;
+    const bool text = name.rfind(".text", 0) == 0 || name.rfind(".rodata", 0) == 0;
+    const bool data = name.rfind(".data", 0) == 0;
+    const bool bss = name.rfind(".bss", 0) == 0;
+    if (text || data) r.flash_bytes += static_cast<int>(size);
+    if (data || bss) r.ram_bytes += static_cast<int>(size);
+  }
+}
+
+// the test program's verdict and its SysTick count: "OK: 0 of N" and "ticks T per S"
+void readTestOutput(int rc, const std::string& output, CortexM4Result& r) {
+  r.ran = true;
+  r.bit_identical = rc == 0 && output.find("OK: 0 of") != std::string::npos;
+  const auto at = output.find("ticks ");
+  if (at == std::string::npos) return;
+  std::istringstream line(output.substr(at + 6));
+  double ticks = 0, steps = 0;
+  std::string word;
+  // -icount shift=0: one instruction per virtual ns; SysTick runs at the 25 MHz system clock,
+  // so one tick is 40 instructions
+  if (line >> ticks >> word >> steps && steps > 0) r.instructions_per_step = ticks * 40.0 / steps;
+}
+
+const char* missingCortexM4Tool() {
+  if (!onPath("arm-none-eabi-gcc") || !onPath("arm-none-eabi-size")) {
+    return "arm-none-eabi-gcc not installed";
+  }
+  if (!onPath("qemu-system-arm")) return "qemu-system-arm not installed";
+  return nullptr;
+}
+
 }  // namespace
 
 CortexM4Result checkCortexM4(const std::string& dir, const std::string& prefix) {
   CortexM4Result r;
-  if (!onPath("arm-none-eabi-gcc") || !onPath("arm-none-eabi-size")) {
-    r.skipped_why = "arm-none-eabi-gcc not installed";
-    return r;
-  }
-  if (!onPath("qemu-system-arm")) {
-    r.skipped_why = "qemu-system-arm not installed";
+  if (const char* missing = missingCortexM4Tool()) {
+    r.skipped_why = missing;
     return r;
   }
   const fs::path d = fs::path(dir) / "cortex-m4";
   fs::create_directories(d);
   writeTextFile((d / "startup.c").string(), kStartup);
   writeTextFile((d / "link.ld").string(), kLinkScript);
-  std::vector<std::string> flags = strictCFlags();
-  flags.insert(flags.end(), {"-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16",
-                             "-Os", "-ffunction-sections", "-fdata-sections"});
+  const std::vector<std::string> cpu{"-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
+                                     "-mfpu=fpv4-sp-d16", "-Os"};
   const std::string net_c = (fs::path(dir) / (prefix + "_net.c")).string();
   const std::string net_o = (d / (prefix + "_net.o")).string();
   const std::string elf = (d / (prefix + "_net_test.elf")).string();
-  std::string log;
-  auto run = [&](std::vector<std::string> argv, double timeout_s = 300) {
-    const int rc = runProgram(argv, log, timeout_s);
-    r.log += "$";
-    for (const auto& a : argv) r.log += " " + a;
-    r.log += "\n" + log;
-    return rc;
-  };
+  LoggedRuns tools(r.log);
   std::vector<std::string> compile_net{"arm-none-eabi-gcc"};
-  compile_net.insert(compile_net.end(), flags.begin(), flags.end());
-  compile_net.insert(compile_net.end(), {"-c", net_c, "-o", net_o});
-  if (run(compile_net) != 0) {
+  for (const auto& f : strictCFlags()) compile_net.push_back(f);
+  compile_net.insert(compile_net.end(), cpu.begin(), cpu.end());
+  compile_net.insert(compile_net.end(),
+                     {"-ffunction-sections", "-fdata-sections", "-c", net_c, "-o", net_o});
+  if (tools.run(compile_net) != 0) {
     throw BuildError("Cortex-M4 build of the network failed:\n" + r.log);
   }
-  if (run({"arm-none-eabi-size", "-A", net_o}) != 0) throw BuildError(r.log);
-  {
-    std::istringstream in(log);
-    // rows of `size -A`: section name, size, address
-    for (std::string line; std::getline(in, line);) {
-      std::istringstream row(line);
-      std::string name;
-      long size = 0, addr = 0;
-      if (!(row >> name >> size >> addr) || name.empty() || name[0] != '.') continue;
-      const bool text = name.rfind(".text", 0) == 0 || name.rfind(".rodata", 0) == 0;
-      const bool data = name.rfind(".data", 0) == 0;
-      const bool bss = name.rfind(".bss", 0) == 0;
-      if (text || data) r.flash_bytes += static_cast<int>(size);
-      if (data || bss) r.ram_bytes += static_cast<int>(size);
-    }
-  }
-  const std::string test_c = (fs::path(dir) / (prefix + "_net_test.c")).string();
-  if (run({"arm-none-eabi-gcc",
-           "-std=c99",
-           "-Wall",
-           "-Wextra",
-           "-mcpu=cortex-m4",
-           "-mthumb",
-           "-mfloat-abi=hard",
-           "-mfpu=fpv4-sp-d16",
-           "-Os",
-           "-DNP_TEST_CYCLES",
-           "-I" + dir,
-           net_o,
-           test_c,
-           (d / "startup.c").string(),
-           "-nostartfiles",
-           "--specs=rdimon.specs",
-           "-T",
-           (d / "link.ld").string(),
-           "-o",
-           elf}) != 0) {
+  if (tools.run({"arm-none-eabi-size", "-A", net_o}) != 0) throw BuildError(r.log);
+  addSectionSizes(tools.output, r);
+  std::vector<std::string> link_test{"arm-none-eabi-gcc", "-std=c99", "-Wall", "-Wextra"};
+  link_test.insert(link_test.end(), cpu.begin(), cpu.end());
+  link_test.insert(
+      link_test.end(),
+      {"-DNP_TEST_CYCLES", "-I" + dir, net_o, (fs::path(dir) / (prefix + "_net_test.c")).string(),
+       (d / "startup.c").string(), "-nostartfiles", "--specs=rdimon.specs", "-T",
+       (d / "link.ld").string(), "-o", elf});
+  if (tools.run(link_test) != 0) {
     throw BuildError("Cortex-M4 build of the test program failed:\n" + r.log);
   }
-  // -icount shift=0: one instruction per virtual ns; SysTick runs at the 25 MHz system clock,
-  // so one tick is 40 instructions
-  const int rc = run(
+  const int rc = tools.run(
       {"qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none", "-serial", "none",
        "-icount", "shift=0", "-semihosting-config", "enable=on,target=native", "-kernel", elf},
       60);
-  r.ran = true;
-  r.bit_identical = rc == 0 && log.find("OK: 0 of") != std::string::npos;
-  const auto at = log.find("ticks ");
-  if (at != std::string::npos) {
-    std::istringstream line(log.substr(at + 6));
-    double ticks = 0, steps = 0;
-    std::string word;
-    if (line >> ticks >> word >> steps && steps > 0) {
-      r.instructions_per_step = ticks * 40.0 / steps;
-    }
-  }
+  readTestOutput(rc, tools.output, r);
   return r;
 }
 
