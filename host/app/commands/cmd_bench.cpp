@@ -50,6 +50,91 @@ std::vector<int> mpiRanks(const std::string& text, int cores) {
   return ranks;
 }
 
+constexpr const char* kParts[] = {"msp", "physics", "closed_loop", "network",
+                                  "xor", "export",  "train",       "mpi"};
+
+void checkParts(const std::string& only) {
+  for (std::size_t pos = 0; pos < only.size();) {
+    const auto comma = std::min(only.find(',', pos), only.size());
+    const std::string part = only.substr(pos, comma - pos);
+    pos = comma + 1;
+    if (std::find(std::begin(kParts), std::end(kParts), part) == std::end(kParts)) {
+      throw host::UsageError("--only " + only + ": '" + part +
+                             "' is not a part; use msp, physics, closed_loop, network, xor, "
+                             "export, train, mpi");
+    }
+  }
+}
+
+// the closed loop at the configured FC rate and at 500 Hz (INAV's loops run at 500 Hz to
+// 1 kHz), and the floor in the same run: a bare ODE body stepped as often, with nothing else
+void benchLoops(const host::Config& config, double loop_seconds, double dt_s, nlohmann::json& out) {
+  spdlog::info("bench: closed loop over the loopback, {} simulated s", loop_seconds);
+  out.update(host::toJson(host::benchClosedLoop(config, loop_seconds)));
+  auto half_rate = config;
+  half_rate.set("fc.loop_hz", "500", "bench");
+  const auto fc500 = host::benchClosedLoop(half_rate, loop_seconds);
+  out["closed_loop_x_realtime_fc500hz"] = fc500.x_realtime;
+  out["closed_loop_step_ns_fc500hz"] = fc500.step_ns;
+  const double floor_wall = sim::odeFloorWallSeconds(loop_seconds, dt_s);
+  const double floor_x = loop_seconds / floor_wall;
+  out["ode_floor_x_realtime"] = floor_x;
+  out["ode_floor_step_ns"] = floor_wall * 1e9 / (loop_seconds / dt_s);
+  out["closed_loop_vs_ode_floor"] = out["closed_loop_x_realtime"].get<double>() / floor_x;
+}
+
+// as pilots run by default (neat.propagation), and in order beside it
+void benchNetworks(const host::Config& config, bool quick, nlohmann::json& out) {
+  spdlog::info("bench: network activation");
+  const auto options = host::pilotIoFrom(config).network;
+  const std::uint64_t activations = quick ? 200000 : 2000000;
+  out.update(host::benchNetwork(10, activations, options));
+  auto in_order = options;
+  in_order.propagation = neat::Propagation::InOrder;
+  out["network_activation_in_order_ns"] =
+      host::benchNetwork(10, activations, in_order)["network_activation_ns"];
+}
+
+void benchTrain(const host::Config& config, bool quick, nlohmann::json& out) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  const int threads = static_cast<int>(cores > 0 ? cores : 1);
+  const int generations = quick ? 5 : 100;
+  spdlog::info("bench: training, population {}, {} generations, {} threads",
+               config.getInt("neat.population_size"), generations, threads);
+  const auto training = host::benchTraining(config, generations, threads);
+  out.update(training);
+  if (!quick && config.getInt("neat.population_size") == 40) {
+    out["train_paper_run_s"] = training["train_run_s"];
+  }
+}
+
+void benchMpi(const host::Config& config, bool quick, const std::vector<int>& ranks,
+              nlohmann::json& out) {
+  host::MpiScalingOptions m;
+  m.neatpilot = std::filesystem::read_symlink("/proc/self/exe").string();
+  m.generations = quick ? 2 : 12;
+  m.rounds = quick ? 1 : 3;
+  m.ranks = ranks;
+#ifdef NEATPILOT_HAVE_MPI
+  if (!fwexport::onPath(m.mpirun)) {
+    out["mpi_skipped"] = "no mpirun on PATH (Debian's openmpi-bin)";
+    return;
+  }
+  spdlog::info("bench: train --mpi, population {}, {} generations, {} rounds of 1..{} ranks",
+               config.getInt("neat.population_size"), m.generations, m.rounds, ranks.back());
+  try {
+    out.update(host::benchMpiScaling(config, m));
+  } catch (const std::runtime_error& e) {
+    // the figures measured before are kept and printed; the run still fails
+    out["mpi_failed"] = e.what();
+    spdlog::error("{}", e.what());
+  }
+#else
+  (void)config;
+  out["mpi_skipped"] = "built without MPI (libopenmpi-dev)";
+#endif
+}
+
 }  // namespace
 
 int runBench(int argc, char** argv) {
@@ -71,18 +156,7 @@ int runBench(int argc, char** argv) {
         desc);
     return 0;
   }
-  static constexpr const char* kParts[] = {"msp", "physics", "closed_loop", "network",
-                                           "xor", "export",  "train",       "mpi"};
-  for (std::size_t pos = 0; pos < only.size();) {
-    const auto comma = std::min(only.find(',', pos), only.size());
-    const std::string part = only.substr(pos, comma - pos);
-    pos = comma + 1;
-    if (std::find(std::begin(kParts), std::end(kParts), part) == std::end(kParts)) {
-      throw host::UsageError("--only " + only + ": '" + part +
-                             "' is not a part; use msp, physics, closed_loop, network, xor, "
-                             "export, train, mpi");
-    }
-  }
+  checkParts(only);
   const unsigned hardware_threads = std::thread::hardware_concurrency();
   const auto ranks = mpiRanks(mpi_ranks, static_cast<int>(std::max(1u, hardware_threads)));
   auto config = setUp(common);
@@ -90,9 +164,9 @@ int runBench(int argc, char** argv) {
   const auto frames = std::max<std::uint64_t>(
       static_cast<std::uint64_t>(config.getInt("bench.msp_frames") * scale), 1000);
   const double physics_seconds = std::max(1.0, config.getDouble("bench.physics_seconds") * scale);
+  const double loop_seconds = std::max(45.0, config.getDouble("bench.closed_loop_seconds") * scale);
   const auto model = host::airframeModelFrom(config);
   const auto env = host::environmentFrom(config);
-
   const auto wanted = [&](const char* part) {
     if (only.empty()) return true;
     const std::string list = "," + only + ",";
@@ -110,79 +184,19 @@ int runBench(int argc, char** argv) {
                  model.dt_s);
     out.update(host::toJson(host::benchPhysics(model, env, physics_seconds)));
   }
-  const double loop_seconds = std::max(45.0, config.getDouble("bench.closed_loop_seconds") * scale);
-  if (wanted("closed_loop")) {
-    spdlog::info("bench: closed loop over the loopback, {} simulated s", loop_seconds);
-    out.update(host::toJson(host::benchClosedLoop(config, loop_seconds)));
-    // the same flights with the FC loop at 500 Hz (INAV's loops run at 500 Hz to 1 kHz)
-    auto half_rate = config;
-    half_rate.set("fc.loop_hz", "500", "bench");
-    const auto fc500 = host::benchClosedLoop(half_rate, loop_seconds);
-    out["closed_loop_x_realtime_fc500hz"] = fc500.x_realtime;
-    out["closed_loop_step_ns_fc500hz"] = fc500.step_ns;
-    // the floor, in the same run: a bare ODE body stepped as often, with nothing else
-    const double floor_wall = sim::odeFloorWallSeconds(loop_seconds, model.dt_s);
-    const double floor_x = loop_seconds / floor_wall;
-    out["ode_floor_x_realtime"] = floor_x;
-    out["ode_floor_step_ns"] = floor_wall * 1e9 / (loop_seconds / model.dt_s);
-    out["closed_loop_vs_ode_floor"] = out["closed_loop_x_realtime"].get<double>() / floor_x;
-  }
-  if (wanted("network")) {
-    spdlog::info("bench: network activation");
-    // as pilots run by default (neat.propagation), and in order beside it
-    const auto options = host::pilotIoFrom(config).network;
-    const std::uint64_t activations = quick ? 200000 : 2000000;
-    out.update(host::benchNetwork(10, activations, options));
-    auto in_order = options;
-    in_order.propagation = neat::Propagation::InOrder;
-    out["network_activation_in_order_ns"] =
-        host::benchNetwork(10, activations, in_order)["network_activation_ns"];
-  }
+  if (wanted("closed_loop")) benchLoops(config, loop_seconds, model.dt_s, out);
+  if (wanted("network")) benchNetworks(config, quick, out);
   const int xor_seeds = quick ? 10 : 50;
   if (wanted("xor")) {
     spdlog::info("bench: XOR, population 150, {} seeds", xor_seeds);
     out.update(host::benchXor(xor_seeds));
   }
-  const unsigned cores = std::thread::hardware_concurrency();
-  const int threads = static_cast<int>(cores > 0 ? cores : 1);
-  const int generations = quick ? 5 : 100;
   if (wanted("export")) {
     spdlog::info("bench: export of a 30-hidden-node, 200-connection network");
     out.update(host::benchExport());
   }
-  if (wanted("train")) {
-    spdlog::info("bench: training, population {}, {} generations, {} threads",
-                 config.getInt("neat.population_size"), generations, threads);
-    const auto training = host::benchTraining(config, generations, threads);
-    out.update(training);
-    if (!quick && config.getInt("neat.population_size") == 40) {
-      out["train_paper_run_s"] = training["train_run_s"];
-    }
-  }
-  if (wanted("mpi")) {
-    host::MpiScalingOptions m;
-    m.neatpilot = std::filesystem::read_symlink("/proc/self/exe").string();
-    m.generations = quick ? 2 : 12;
-    m.rounds = quick ? 1 : 3;
-    m.ranks = ranks;
-#ifdef NEATPILOT_HAVE_MPI
-    if (!fwexport::onPath(m.mpirun)) {
-      out["mpi_skipped"] = "no mpirun on PATH (Debian's openmpi-bin)";
-    } else {
-      spdlog::info("bench: train --mpi, population {}, {} generations, {} rounds of 1..{} ranks",
-                   config.getInt("neat.population_size"), m.generations, m.rounds, ranks.back());
-      try {
-        out.update(host::benchMpiScaling(config, m));
-      } catch (const std::runtime_error& e) {
-        // the figures measured before are kept and printed; the run still fails
-        out["mpi_failed"] = e.what();
-        spdlog::error("{}", e.what());
-      }
-    }
-#else
-    out["mpi_skipped"] = "built without MPI (libopenmpi-dev)";
-#endif
-  }
+  if (wanted("train")) benchTrain(config, quick, out);
+  if (wanted("mpi")) benchMpi(config, quick, ranks, out);
   out["peak_rss_mb"] = host::peakRssMb();
   std::cout << out.dump(2) << "\n";
   return out.contains("mpi_failed") ? 1 : 0;

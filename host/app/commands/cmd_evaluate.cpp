@@ -118,9 +118,7 @@ void printTable(const nlohmann::json& rows, const std::string& success_rule) {
       success_rule.c_str());
 }
 
-}  // namespace
-
-int runEvaluate(int argc, char** argv) {
+struct EvaluateArgs {
   CommonOptions common;
   std::string fc = "loopback", pilot_name;
   std::vector<std::string> sweeps;
@@ -128,90 +126,121 @@ int runEvaluate(int argc, char** argv) {
   std::int64_t first_seed = 101;
   bool no_reference = false, provision = false, props_off = false, accept_edited = false;
   ProfileOptions profile;
+  bool help = false;
+};
+
+EvaluateArgs parseEvaluateArgs(int argc, char** argv) {
+  EvaluateArgs a;
   po::options_description desc("evaluate options");
-  addCommonOptions(desc, common);
-  addSitlOption(desc, common);
-  addProfileOptions(desc, profile);
+  addCommonOptions(desc, a.common);
+  addSitlOption(desc, a.common);
+  addProfileOptions(desc, a.profile);
   desc.add_options()(
-      "pilot", po::value(&pilot_name),
+      "pilot", po::value(&a.pilot_name),
       "baseline, genome:FILE (a champion.json of train), exported:DIR or firmware (the "
       "network built into the FC by neatpilot firmware build)")(
-      "fc", po::value(&fc)->default_value("loopback"), host::kFcForms)(
-      "episodes", po::value(&episodes)->default_value(20), "episodes per row")(
-      "first-seed", po::value(&first_seed)->default_value(101),
+      "fc", po::value(&a.fc)->default_value("loopback"), host::kFcForms)(
+      "episodes", po::value(&a.episodes)->default_value(20), "episodes per row")(
+      "first-seed", po::value(&a.first_seed)->default_value(101),
       "episode seeds are first-seed, first-seed + 1, ... (training never uses small seeds)")(
-      "sweep", po::value(&sweeps)->composing(),
+      "sweep", po::value(&a.sweeps)->composing(),
       "section.key=v1,v2,...: one row per value (repeatable: one sweep after another)")(
-      "threads", po::value(&threads), "loopback worker threads (default: all cores)")(
-      "no-reference", po::bool_switch(&no_reference), "leave out the baseline pilot's rows")(
-      "provision", po::bool_switch(&provision), "set a missing ARM range on the FC over MSP")(
-      "props-off", po::bool_switch(&props_off),
+      "threads", po::value(&a.threads), "loopback worker threads (default: all cores)")(
+      "no-reference", po::bool_switch(&a.no_reference), "leave out the baseline pilot's rows")(
+      "provision", po::bool_switch(&a.provision), "set a missing ARM range on the FC over MSP")(
+      "props-off", po::bool_switch(&a.props_off),
       "confirm the propellers are off: needed to arm a real FC")(
-      "accept-edited-export", po::bool_switch(&accept_edited),
+      "accept-edited-export", po::bool_switch(&a.accept_edited),
       "evaluate an exported:DIR whose C differs from what export wrote");
   po::positional_options_description positional;
   positional.add("pilot", 1);
   const auto vm = parse(argc, argv, desc, &positional);
-  if (common.help) {
+  if (a.common.help) {
     printHelp(
         "usage: neatpilot evaluate [--pilot] genome:FILE|exported:DIR|baseline [--episodes N] "
         "[--first-seed S] [--sweep key=v1,v2] [--fc BACKEND] [--json]",
         desc);
-    return 0;
+    a.help = true;
+    return a;
   }
-  if (pilot_name.empty()) throw host::UsageError("give the pilot: --pilot genome:FILE");
-  if (episodes < 1 || episodes > 100000) throw host::UsageError("--episodes must be 1..100000");
-  if (first_seed < 0) throw host::UsageError("--first-seed must be 0 or more");
-  requireGiven(vm, "threads", threads >= 1 && threads <= kMaxThreads, "1 .. 1024");
-  auto base = setUpForPilot(common, profile, pilotFileOf(pilot_name));
-  std::vector<std::pair<std::string, std::string>> variants{{"", ""}};
+  if (a.pilot_name.empty()) throw host::UsageError("give the pilot: --pilot genome:FILE");
+  if (a.episodes < 1 || a.episodes > 100000) {
+    throw host::UsageError("--episodes must be 1..100000");
+  }
+  if (a.first_seed < 0) throw host::UsageError("--first-seed must be 0 or more");
+  requireGiven(vm, "threads", a.threads >= 1 && a.threads <= kMaxThreads, "1 .. 1024");
+  return a;
+}
+
+// one row per swept value, one sweep after another; without a sweep one row as configured
+std::vector<std::pair<std::string, std::string>> variantsOf(
+    const std::vector<std::string>& sweeps) {
+  std::vector<std::pair<std::string, std::string>> variants;
   for (const auto& text : sweeps) {
     const auto s = parseSweep(text);
     for (const auto& v : s.values) variants.emplace_back(s.key, v);
   }
-  if (!sweeps.empty()) variants.erase(variants.begin());
-  std::vector<std::string> pilots{pilot_name};
-  if (!no_reference && pilot_name != "baseline") pilots.push_back("baseline");
-  std::vector<std::uint64_t> seeds;
-  for (int i = 0; i < episodes; ++i) seeds.push_back(static_cast<std::uint64_t>(first_seed + i));
-  const unsigned cores = std::thread::hardware_concurrency();
-  const auto address = host::parseFcAddress(fc);
-  const auto& interrupted = interruptFlag();
+  if (sweeps.empty()) variants.emplace_back("", "");
+  return variants;
+}
 
+// one pilot over the seeds in one variant's configuration
+nlohmann::json evaluateRow(const EvaluateArgs& a, const std::string& name, host::Config& config,
+                           const std::string& variant, const std::vector<std::uint64_t>& seeds,
+                           std::string& success_rule) {
+  auto choice = choosePilot(name, a.fc, config, a.accept_edited);
+  const auto conditions = host::episodeConditionsFrom(config);
+  success_rule = host::successRule(conditions.task);
+  const unsigned cores = std::thread::hardware_concurrency();
+  host::EvaluationPlan plan;
+  plan.config = &config;
+  plan.fc = host::parseFcAddress(a.fc);
+  plan.provision = a.provision;
+  plan.props_off = a.props_off;
+  plan.threads = a.threads > 0 ? a.threads : static_cast<int>(cores > 0 ? cores : 1);
+  plan.onboard = choice.onboard.get();
+  plan.onboard_every = choice.onboard_every;
+  plan.stop = &interruptFlag();
+  plan.on_episode = [&](const host::EpisodeRecord& e) {
+    spdlog::debug("evaluate: {} {} seed {}: {}{}", name, variant, e.seed,
+                  hil::sessionEndName(e.end), e.succeeded ? ", succeeded" : "");
+  };
+  spdlog::info("evaluate: {} over {} episodes{}{}", name, seeds.size(),
+               variant.empty() ? "" : " with ", variant);
+  const host::RobustnessRow row{name, variant,
+                                host::evaluateEpisodes(conditions, choice.make, seeds, plan)};
+  return rowJson(row);
+}
+
+}  // namespace
+
+int runEvaluate(int argc, char** argv) {
+  const auto a = parseEvaluateArgs(argc, argv);
+  if (a.help) return 0;
+  const auto base = setUpForPilot(a.common, a.profile, pilotFileOf(a.pilot_name));
+  const auto variants = variantsOf(a.sweeps);
+  std::vector<std::string> pilots{a.pilot_name};
+  if (!a.no_reference && a.pilot_name != "baseline") pilots.push_back("baseline");
+  std::vector<std::uint64_t> seeds;
+  for (int i = 0; i < a.episodes; ++i) {
+    seeds.push_back(static_cast<std::uint64_t>(a.first_seed + i));
+  }
+  host::parseFcAddress(a.fc);  // a bad --fc is refused before any flight
+  const auto& interrupted = interruptFlag();
   nlohmann::json rows = nlohmann::json::array();
   std::string success_rule;
   for (const auto& [key, value] : variants) {
     auto config = base;
     if (!key.empty()) config.set(key, value, "--sweep");
+    const std::string variant = key.empty() ? "" : key + "=" + value;
     for (const auto& name : pilots) {
-      auto choice = choosePilot(name, fc, config, accept_edited);
-      const auto conditions = host::episodeConditionsFrom(config);
-      success_rule = host::successRule(conditions.task);
-      host::EvaluationPlan plan;
-      plan.config = &config;
-      plan.fc = address;
-      plan.provision = provision;
-      plan.props_off = props_off;
-      plan.threads = threads > 0 ? threads : static_cast<int>(cores > 0 ? cores : 1);
-      plan.onboard = choice.onboard.get();
-      plan.onboard_every = choice.onboard_every;
-      plan.stop = &interrupted;
-      const std::string variant = key.empty() ? "" : key + "=" + value;
-      plan.on_episode = [&](const host::EpisodeRecord& e) {
-        spdlog::debug("evaluate: {} {} seed {}: {}{}", name, variant, e.seed,
-                      hil::sessionEndName(e.end), e.succeeded ? ", succeeded" : "");
-      };
-      spdlog::info("evaluate: {} over {} episodes{}{}", name, seeds.size(),
-                   variant.empty() ? "" : " with ", variant);
-      host::RobustnessRow row{name, variant,
-                              host::evaluateEpisodes(conditions, choice.make, seeds, plan)};
-      rows.push_back(rowJson(row));
+      rows.push_back(evaluateRow(a, name, config, variant, seeds, success_rule));
       if (interrupted.load()) break;
     }
     if (interrupted.load()) break;
   }
-  if (common.json) {
-    std::cout << nlohmann::json{{"fc", fc}, {"first_seed", first_seed}, {"rows", rows}}.dump(2)
+  if (a.common.json) {
+    std::cout << nlohmann::json{{"fc", a.fc}, {"first_seed", a.first_seed}, {"rows", rows}}.dump(2)
               << "\n";
   } else {
     printTable(rows, success_rule);

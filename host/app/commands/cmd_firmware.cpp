@@ -36,34 +36,38 @@ void printSizes(const fwexport::TargetBuild& patched, const fwexport::TargetBuil
   std::cout << "\n";
 }
 
-}  // namespace
-
-int runFirmware(int argc, char** argv) {
+struct FirmwareArgs {
   CommonOptions common;
   std::string action, tree, firmware_name, target, pilot, out;
   bool no_baseline = false, accept_edited = false;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  fwexport::Firmware firmware{};
+  bool help = false;
+};
+
+FirmwareArgs parseFirmwareArgs(int argc, char** argv) {
+  FirmwareArgs a;
   po::options_description desc("firmware options");
-  addCommonOptions(desc, common);
-  desc.add_options()("action", po::value(&action), "build, patch or revert (positional)")(
-      "tree", po::value(&tree), "a git checkout of Betaflight (2025.12 on) or INAV 9.x")(
-      "firmware", po::value(&firmware_name), "betaflight or inav")(
-      "target", po::value(&target)->default_value("SITL"),
+  addCommonOptions(desc, a.common);
+  desc.add_options()("action", po::value(&a.action), "build, patch or revert (positional)")(
+      "tree", po::value(&a.tree), "a git checkout of Betaflight (2025.12 on) or INAV 9.x")(
+      "firmware", po::value(&a.firmware_name), "betaflight or inav")(
+      "target", po::value(&a.target)->default_value("SITL"),
       "SITL, or a board target (Betaflight STM32F405, INAV MATEKF405, ...)")(
-      "pilot", po::value(&pilot), "exported:DIR, a directory neatpilot export wrote")(
-      "out", po::value(&out),
+      "pilot", po::value(&a.pilot), "exported:DIR, a directory neatpilot export wrote")(
+      "out", po::value(&a.out),
       "where build copies the images, the patch, the build log and sizes.json "
       "(default firmware_<firmware>_<target>)")(
-      "no-baseline", po::bool_switch(&no_baseline),
+      "no-baseline", po::bool_switch(&a.no_baseline),
       "skip the unmodified build that the sizes are compared with")(
-      "jobs", po::value(&jobs), "parallel build jobs (default: the cores)")(
-      "accept-edited-export", po::bool_switch(&accept_edited),
+      "jobs", po::value(&a.jobs), "parallel build jobs (default: the cores)")(
+      "accept-edited-export", po::bool_switch(&a.accept_edited),
       "build in an exported:DIR whose C differs from what export wrote (you changed it on "
       "purpose)");
   po::positional_options_description pos;
   pos.add("action", 1);
   parse(argc, argv, desc, &pos);
-  if (common.help) {
+  if (a.common.help) {
     printHelp(
         "usage: neatpilot firmware build|patch|revert --tree PATH --firmware betaflight|inav\n"
         "                          [--target SITL|BOARD] [--pilot exported:DIR] [--out DIR]\n\n"
@@ -75,122 +79,155 @@ int runFirmware(int argc, char** argv) {
         "patch: the integration and its patch alone. In flight the network takes the sticks\n"
         "while AUX2 is high (fly --pilot firmware raises it once the FC has armed).",
         desc);
-    return 0;
+    a.help = true;
+    return a;
   }
-  if (jobs < 1 || jobs > kMaxThreads) throw host::UsageError("--jobs: must be 1 .. 1024");
-  if (action != "build" && action != "patch" && action != "revert") {
+  if (a.jobs < 1 || a.jobs > kMaxThreads) throw host::UsageError("--jobs: must be 1 .. 1024");
+  if (a.action != "build" && a.action != "patch" && a.action != "revert") {
     throw host::UsageError("give build, patch or revert (neatpilot firmware --help)");
   }
-  if (tree.empty()) throw host::UsageError("give --tree PATH (a firmware checkout)");
-  if (!fs::is_directory(tree)) {
-    throw host::UsageError("--tree " + tree + " is not a directory (give a firmware checkout)");
+  if (a.tree.empty()) throw host::UsageError("give --tree PATH (a firmware checkout)");
+  if (!fs::is_directory(a.tree)) {
+    throw host::UsageError("--tree " + a.tree + " is not a directory (give a firmware checkout)");
   }
-  const auto firmware = fwexport::firmwareFromName(firmware_name);
-  if (!firmware) throw host::UsageError("--firmware " + firmware_name + ": use betaflight or inav");
-  setUp(common);
-  if (action == "revert") {
-    fwexport::inspectTree(tree, *firmware, false);
-    const auto done = fwexport::revertIntegration(tree, *firmware);
-    if (done.empty()) {
-      std::cout << "nothing to revert: " << tree << " holds no neatpilot integration\n";
-    }
-    for (const auto& p : done) std::cout << "restored   " << p << "\n";
-    return 0;
+  const auto firmware = fwexport::firmwareFromName(a.firmware_name);
+  if (!firmware) {
+    throw host::UsageError("--firmware " + a.firmware_name + ": use betaflight or inav");
   }
-  if (pilot.rfind("exported:", 0) != 0) {
+  a.firmware = *firmware;
+  return a;
+}
+
+int revertTree(const FirmwareArgs& a) {
+  fwexport::inspectTree(a.tree, a.firmware, false);
+  const auto done = fwexport::revertIntegration(a.tree, a.firmware);
+  if (done.empty()) {
+    std::cout << "nothing to revert: " << a.tree << " holds no neatpilot integration\n";
+  }
+  for (const auto& p : done) std::cout << "restored   " << p << "\n";
+  return 0;
+}
+
+// the exported pilot's sources as export wrote them, checked and copied once into `checked`:
+// the tree gets these bytes. Returns the export's directory.
+std::string checkedExport(const FirmwareArgs& a, const host::PrivateDirectory& checked) {
+  if (a.pilot.rfind("exported:", 0) != 0) {
     throw host::UsageError("give --pilot exported:DIR (neatpilot export writes DIR)");
   }
-  const std::string export_dir = pilot.substr(9);
+  const std::string export_dir = a.pilot.substr(9);
   const auto exported = host::readPilotFile((fs::path(export_dir) / "pilot.json").string());
-  // what goes into the image is what export wrote, read once: the tree gets these bytes
-  const host::PrivateDirectory checked("neatpilot-firmware");
   host::writeSources(
       checked.path(),
-      host::readExportedSources(export_dir, exported, fwexport::integrationSources(*firmware, "np"),
-                                accept_edited));
-  if (*firmware == fwexport::Firmware::Betaflight && !exported.io.extras.empty()) {
+      host::readExportedSources(export_dir, exported,
+                                fwexport::integrationSources(a.firmware, "np"), a.accept_edited));
+  if (a.firmware == fwexport::Firmware::Betaflight && !exported.io.extras.empty()) {
     throw host::UsageError(
         "this pilot reads position inputs, and Betaflight gives it no GPS fix: build it into "
         "INAV (--firmware inav)");
   }
-  const auto info = fwexport::inspectTree(tree, *firmware);
-  if (info.integrated) {
-    throw host::UsageError(tree +
-                           " already holds a neatpilot integration: neatpilot firmware "
-                           "revert --tree " +
-                           tree + " --firmware " + firmware_name + " first");
-  }
-  if (!common.json) {
-    std::cout << "tree       " << tree << ": " << firmware_name << " " << info.version << " at "
-              << info.commit << "\n";
-  }
-  if (out.empty()) out = "firmware_" + firmware_name + "_" + target;
-  fs::create_directories(out);
-  const std::string log = (fs::path(out) / "build.log").string();
-  std::ofstream(log, std::ios::trunc).close();
-  nlohmann::json report{{"firmware", firmware_name},
-                        {"version", info.version},
-                        {"commit", info.commit},
-                        {"target", target},
-                        {"pilot", export_dir}};
-  std::optional<fwexport::TargetBuild> unmodified;
-  if (action == "build" && !no_baseline) {
-    if (!common.json) std::cout << "building   " << target << ", unmodified (log: " << log << ")\n";
-    unmodified = fwexport::buildTarget(tree, *firmware, target, jobs, log);
-    report["unmodified"] = sizesJson(unmodified->sizes);
-    fs::copy_file(unmodified->elf, fs::path(out) / ("unmodified_" + target + ".elf"),
-                  fs::copy_options::overwrite_existing);
-  }
-  const auto integration = fwexport::integrate(tree, *firmware, checked.path().string(), "np");
-  host::writeFileAtomically((fs::path(out) / "integration.patch").string(), integration.patch);
-  const std::string undo =
-      "neatpilot firmware revert --tree " + tree + " --firmware " + firmware_name;
-  if (!common.json) {
-    std::cout << integration.edits_patch;
-    for (const auto& a : integration.added) std::cout << "added      " << a << "\n";
-    std::cout << "patched    " << integration.edited.size() << " files edited, "
-              << integration.added.size() << " added (the whole patch: " << out
-              << "/integration.patch; undo: " << undo << ")\n";
-  }
-  if (action == "patch") return 0;
-  if (!common.json) std::cout << "building   " << target << " with the pilot\n";
+  return export_dir;
+}
+
+void printIntegration(const fwexport::Integration& integration, const std::string& out,
+                      const std::string& undo) {
+  std::cout << integration.edits_patch;
+  for (const auto& added : integration.added) std::cout << "added      " << added << "\n";
+  std::cout << "patched    " << integration.edited.size() << " files edited, "
+            << integration.added.size() << " added (the whole patch: " << out
+            << "/integration.patch; undo: " << undo << ")\n";
+}
+
+// the patched build, its images copied to --out and its sizes into the report
+fwexport::TargetBuild buildPatched(const FirmwareArgs& a, const std::string& log,
+                                   const std::string& undo, nlohmann::json& report) {
   const auto patched = [&] {
     try {
-      return fwexport::buildTarget(tree, *firmware, target, jobs, log);
+      return fwexport::buildTarget(a.tree, a.firmware, a.target, a.jobs, log);
     } catch (const fwexport::TreeError& e) {
       throw fwexport::TreeError(std::string(e.what()) + "\nthe tree still holds the integration; " +
                                 undo + " restores it");
     }
   }();
-  const std::string image = (fs::path(out) / (fs::path(patched.elf).filename())).string();
+  const std::string image = (fs::path(a.out) / (fs::path(patched.elf).filename())).string();
   fs::copy_file(patched.elf, image, fs::copy_options::overwrite_existing);
-  if (!patched.hex.empty()) {
-    fs::copy_file(patched.hex, fs::path(out) / fs::path(patched.hex).filename(),
-                  fs::copy_options::overwrite_existing);
-  }
+  const std::string hex =
+      patched.hex.empty() ? "" : (fs::path(a.out) / fs::path(patched.hex).filename()).string();
+  if (!hex.empty()) fs::copy_file(patched.hex, hex, fs::copy_options::overwrite_existing);
   report["patched"] = sizesJson(patched.sizes);
   report["elf"] = image;
-  report["hex"] =
-      patched.hex.empty() ? "" : (fs::path(out) / fs::path(patched.hex).filename()).string();
+  report["hex"] = hex;
   report["build_seconds"] = patched.seconds;
+  return patched;
+}
+
+int buildOrPatch(FirmwareArgs& a) {
+  const host::PrivateDirectory checked("neatpilot-firmware");
+  const std::string export_dir = checkedExport(a, checked);
+  const auto info = fwexport::inspectTree(a.tree, a.firmware);
+  if (info.integrated) {
+    throw host::UsageError(a.tree +
+                           " already holds a neatpilot integration: neatpilot firmware "
+                           "revert --tree " +
+                           a.tree + " --firmware " + a.firmware_name + " first");
+  }
+  const bool text = !a.common.json;
+  if (text) {
+    std::cout << "tree       " << a.tree << ": " << a.firmware_name << " " << info.version << " at "
+              << info.commit << "\n";
+  }
+  if (a.out.empty()) a.out = "firmware_" + a.firmware_name + "_" + a.target;
+  fs::create_directories(a.out);
+  const std::string log = (fs::path(a.out) / "build.log").string();
+  std::ofstream(log, std::ios::trunc).close();
+  nlohmann::json report{{"firmware", a.firmware_name},
+                        {"version", info.version},
+                        {"commit", info.commit},
+                        {"target", a.target},
+                        {"pilot", export_dir}};
+  std::optional<fwexport::TargetBuild> unmodified;
+  if (a.action == "build" && !a.no_baseline) {
+    if (text) std::cout << "building   " << a.target << ", unmodified (log: " << log << ")\n";
+    unmodified = fwexport::buildTarget(a.tree, a.firmware, a.target, a.jobs, log);
+    report["unmodified"] = sizesJson(unmodified->sizes);
+    fs::copy_file(unmodified->elf, fs::path(a.out) / ("unmodified_" + a.target + ".elf"),
+                  fs::copy_options::overwrite_existing);
+  }
+  const auto integration = fwexport::integrate(a.tree, a.firmware, checked.path().string(), "np");
+  host::writeFileAtomically((fs::path(a.out) / "integration.patch").string(), integration.patch);
+  const std::string undo =
+      "neatpilot firmware revert --tree " + a.tree + " --firmware " + a.firmware_name;
+  if (text) printIntegration(integration, a.out, undo);
+  if (a.action == "patch") return 0;
+  if (text) std::cout << "building   " << a.target << " with the pilot\n";
+  const auto patched = buildPatched(a, log, undo, report);
   if (unmodified) {
     report["added_flash"] = patched.sizes.flash() - unmodified->sizes.flash();
     report["added_ram"] = patched.sizes.ram() - unmodified->sizes.ram();
   }
-  host::writeFileAtomically((fs::path(out) / "sizes.json").string(), report.dump(2) + "\n");
-  if (common.json) {
+  host::writeFileAtomically((fs::path(a.out) / "sizes.json").string(), report.dump(2) + "\n");
+  if (!text) {
     std::cout << report.dump(2) << "\n";
     return 0;
   }
   printSizes(patched, unmodified ? &*unmodified : nullptr);
-  if (target == "SITL") {
+  if (a.target == "SITL") {
     // the image flies at once: neatpilot starts it, arms, and hands the sticks to the network
-    const bool inav = *firmware == fwexport::Firmware::Inav;
+    const bool inav = a.firmware == fwexport::Firmware::Inav;
     std::cout << "fly it     neatpilot fly --fc " << (inav ? "inav-sitl" : "betaflight-sitl")
-              << " --sitl-binary " << image << " --pilot firmware --profile "
-              << (fs::path(export_dir) / "pilot.json").string() << "\n";
+              << " --sitl-binary " << report["elf"].get<std::string>()
+              << " --pilot firmware --profile " << (fs::path(export_dir) / "pilot.json").string()
+              << "\n";
   }
   return 0;
+}
+
+}  // namespace
+
+int runFirmware(int argc, char** argv) {
+  auto a = parseFirmwareArgs(argc, argv);
+  if (a.help) return 0;
+  setUp(a.common);
+  return a.action == "revert" ? revertTree(a) : buildOrPatch(a);
 }
 
 }  // namespace cli

@@ -73,91 +73,83 @@ nlohmann::json estimatesJson(const hil::EstimateAgreement& a, double banked_deg)
   return j;
 }
 
-}  // namespace
-
-int runFly(int argc, char** argv) {
+struct FlyArgs {
   CommonOptions common;
   std::string fc = "loopback", pilot_name = "baseline", telemetry_path;
   double duration = 0;
-  // read as text: episode seeds span all 64 bits, and the number parser would wrap "-1"
-  std::string seed_text = "1";
+  std::uint64_t seed = 1;
   bool provision = false, props_off = false, accept_edited = false;
   ProfileOptions profile;
+  bool help = false;
+};
+
+FlyArgs parseFlyArgs(int argc, char** argv) {
+  FlyArgs a;
+  // read as text: episode seeds span all 64 bits, and the number parser would wrap "-1"
+  std::string seed_text = "1";
   po::options_description desc("fly options");
-  addCommonOptions(desc, common);
-  addSitlOption(desc, common);
-  addProfileOptions(desc, profile);
-  desc.add_options()("fc", po::value(&fc)->default_value("loopback"), host::kFcForms)(
-      "pilot", po::value(&pilot_name)->default_value("baseline"),
+  addCommonOptions(desc, a.common);
+  addSitlOption(desc, a.common);
+  addProfileOptions(desc, a.profile);
+  desc.add_options()("fc", po::value(&a.fc)->default_value("loopback"), host::kFcForms)(
+      "pilot", po::value(&a.pilot_name)->default_value("baseline"),
       "baseline, genome:FILE (a champion.json of train), exported:DIR (neatpilot export) or "
       "firmware (the network built into the FC by neatpilot firmware build)")(
-      "duration", po::value(&duration), "seconds to fly (default scenario.duration_s)")(
+      "duration", po::value(&a.duration), "seconds to fly (default scenario.duration_s)")(
       "seed", po::value(&seed_text)->default_value("1"),
-      "seed of the episode's randomness, 0 .. 2^64 - 1")("telemetry", po::value(&telemetry_path),
+      "seed of the episode's randomness, 0 .. 2^64 - 1")("telemetry", po::value(&a.telemetry_path),
                                                          "write telemetry rows to this CSV file")(
-      "provision", po::bool_switch(&provision), "set a missing ARM range on the FC over MSP")(
-      "props-off", po::bool_switch(&props_off),
+      "provision", po::bool_switch(&a.provision), "set a missing ARM range on the FC over MSP")(
+      "props-off", po::bool_switch(&a.props_off),
       "confirm the propellers are off: needed to arm a real FC")(
-      "accept-edited-export", po::bool_switch(&accept_edited),
+      "accept-edited-export", po::bool_switch(&a.accept_edited),
       "fly an exported:DIR whose C differs from what export wrote (you changed it on purpose)");
   const auto vm = parse(argc, argv, desc);
-  if (common.help) {
+  if (a.common.help) {
     printHelp(
         "usage: neatpilot fly [--fc BACKEND] [--pilot baseline|genome:FILE|exported:DIR] "
         "[--duration S] [--seed N] [--telemetry FILE] [--json]",
         desc);
-    return 0;
+    a.help = true;
+    return a;
   }
   // the arm switch goes up 0.8 s after the start: a shorter flight could never arm
-  requireGiven(vm, "duration", std::isfinite(duration) && duration >= 1,
+  requireGiven(vm, "duration", std::isfinite(a.duration) && a.duration >= 1,
                "a number of seconds, at least 1 (arming takes about a second)");
-  const std::uint64_t seed = parseSeed(seed_text);
-  auto config = setUpForPilot(common, profile, pilotFileOf(pilot_name));
-  if (duration > 0) config.set("scenario.duration_s", shortest(duration), "--duration");
-  auto choice = choosePilot(pilot_name, fc, config, accept_edited);
-  auto conditions = host::episodeConditionsFrom(config);
-  conditions.session.compare_estimates = true;
-  const auto& spec = conditions.session;
-  const auto address = host::parseFcAddress(fc);
-  auto conn = host::openFc(address, config, provision, &interruptFlag());
-  refuseFirmwarePilotOnVirtualFc(choice, *conn, config);
-  host::EpisodeFlier flier(conditions, *conn);
-  flier.setOnboardPilot(choice.onboard.get(), choice.onboard_every);
+  a.seed = parseSeed(seed_text);
+  return a;
+}
+
+// a real-time flight whose host could not keep up: the FC's clock ran ahead of the physics
+void warnIfBehind(const hil::SessionResult& result, hil::FcBackend& backend) {
+  const double x = result.wall_s > 0 ? result.flown_s / result.wall_s : 0.0;
+  if (backend.lockstep() || result.flown_s <= 1 || x >= 0.95 * backend.speed()) return;
+  // only a SITL runs faster than real time; a board or a vfc device at 1x fell behind because
+  // this machine or the link was too slow
+  if (backend.speed() > 1) {
+    spdlog::warn(
+        "fly: the host kept {:.2f}x real time of the {:.2f}x asked, so the FC's clock ran "
+        "ahead of the physics; lower sitl.speed",
+        x, backend.speed());
+  } else {
+    spdlog::warn(
+        "fly: the host kept {:.2f}x real time, so the FC's clock ran ahead of the physics; "
+        "a busy machine or a slow link (see the round trip in link)",
+        x);
+  }
+}
+
+// the flight's summary, the task's measures and the fitness terms: what --json prints
+nlohmann::json flightJson(const host::EpisodeOutcome& outcome, host::EpisodeFlier& flier,
+                          const host::EpisodeConditions& conditions, const FlyArgs& a) {
   auto& backend = flier.backend();
-  std::unique_ptr<host::TelemetryCsv> telemetry;
-  if (!telemetry_path.empty()) telemetry = std::make_unique<host::TelemetryCsv>(telemetry_path);
-  auto pilot = choice.make();
-  spdlog::info("fly: {} with the {} pilot on {}, {} s", conditions.model.spec.name, pilot_name,
-               backend.describe(), spec.duration_s);
-  const auto outcome =
-      flier.fly(*pilot, seed, telemetry.get(), &interruptFlag(),
-                props_off ? nullptr : "remove the propellers, then run again with --props-off");
   const auto& result = outcome.session;
-  if (telemetry) telemetry->finish();
   const auto& fitness = outcome.fitness;
-  const auto& model = flier.lastModel();
-  auto j = summary(outcome, backend.describe(), model.spec.name, backend.linkStats(),
+  auto j = summary(outcome, backend.describe(), flier.lastModel().spec.name, backend.linkStats(),
                    backend.missedReplies());
-  j["pilot"] = pilot_name;
-  if (const auto est = estimatesJson(result.estimates, spec.banked_deg); !est.is_null()) {
-    j["fc_estimates"] = est;
-  }
-  if (const double x = j["x_realtime"].get<double>();
-      !backend.lockstep() && result.flown_s > 1 && x < 0.95 * backend.speed()) {
-    // only a SITL runs faster than real time; a board or a vfc device at 1x fell behind because
-    // this machine or the link was too slow
-    if (backend.speed() > 1) {
-      spdlog::warn(
-          "fly: the host kept {:.2f}x real time of the {:.2f}x asked, so the FC's clock ran "
-          "ahead of the physics; lower sitl.speed",
-          x, backend.speed());
-    } else {
-      spdlog::warn(
-          "fly: the host kept {:.2f}x real time, so the FC's clock ran ahead of the physics; "
-          "a busy machine or a slow link (see the round trip in link)",
-          x);
-    }
-  }
+  j["pilot"] = a.pilot_name;
+  const auto est = estimatesJson(result.estimates, conditions.session.banked_deg);
+  if (!est.is_null()) j["fc_estimates"] = est;
   if (result.end == hil::SessionEnd::FcDisarmed) j["fc_disarm_reason"] = result.reason;
   nlohmann::json terms;
   for (std::size_t k = 0; k < fitness.term_names.size(); ++k) {
@@ -169,47 +161,52 @@ int runFly(int argc, char** argv) {
                {"succeeded", fitness.succeeded},
                {"measures", task_measures}};
   j["fitness"] = {{"total", fitness.total}, {"succeeded", fitness.succeeded}, {"terms", terms}};
-  if (common.json) {
-    std::cout << j.dump(2) << "\n";
-  } else {
-    const auto& e = result.events;
-    std::cout << "flight     " << j["end"].get<std::string>() << " after " << result.flown_s
-              << " s (" << j["x_realtime"].get<double>() << "x real time)"
-              << (result.was_armed ? "" : ", never armed") << "\n"
-              << "task       " << host::taskName(conditions.task)
-              << (fitness.succeeded ? ", succeeded" : ", not succeeded") << ";";
-    for (const auto& m : flier.task().measures()) std::cout << " " << m.name << " " << m.value;
-    std::cout << "\n"
-              << "target     mean " << fitness.mean_distance_m << " m, max "
-              << fitness.max_distance_m << " m from the target after takeoff\n"
-              << "events     " << e.ground_touchdowns << " touchdowns, " << e.boundary_exits
-              << " boundary exits, " << e.deflection_events << " deflections, "
-              << e.alignment_events << " alignment, max tilt " << e.max_tilt_deg << " deg\n";
-    if (!backend.lockstep()) {
-      std::cout << "link       " << result.exchange_hz << " Hz exchanges, "
-                << result.exchange_latency_ms << " ms latency, " << result.exchange_jitter_ms
-                << " ms jitter\n";
-    }
-    if (const auto& a = result.estimates; a.attitude_samples) {
-      std::cout << "estimates  FC attitude off the truth by " << a.attitude_error_mean_deg
-                << " deg on average, " << a.attitude_error_max_deg << " at most (true tilt up to "
-                << a.max_true_tilt_deg << " deg)";
-      if (a.altitude_samples)
-        std::cout << "; altitude by " << a.altitude_error_max_m << " m at most";
-      std::cout << "\n";
-    }
-    std::cout << "fitness    " << fitness.total << " =";
-    for (std::size_t k = 0; k < fitness.term_names.size(); ++k) {
-      std::cout << (k ? " + " : " ") << fitness.terms[k];
-    }
-    std::cout << "\n";
-    if (telemetry)
-      std::cout << "telemetry  " << telemetry_path << " (" << telemetry->rows() << " rows)\n";
+  return j;
+}
+
+void printFlight(const nlohmann::json& j, const host::EpisodeOutcome& outcome,
+                 host::EpisodeFlier& flier, const host::EpisodeConditions& conditions) {
+  const auto& result = outcome.session;
+  const auto& fitness = outcome.fitness;
+  const auto& e = result.events;
+  std::cout << "flight     " << j["end"].get<std::string>() << " after " << result.flown_s << " s ("
+            << j["x_realtime"].get<double>() << "x real time)"
+            << (result.was_armed ? "" : ", never armed") << "\n"
+            << "task       " << host::taskName(conditions.task)
+            << (fitness.succeeded ? ", succeeded" : ", not succeeded") << ";";
+  for (const auto& m : flier.task().measures()) std::cout << " " << m.name << " " << m.value;
+  std::cout << "\n"
+            << "target     mean " << fitness.mean_distance_m << " m, max " << fitness.max_distance_m
+            << " m from the target after takeoff\n"
+            << "events     " << e.ground_touchdowns << " touchdowns, " << e.boundary_exits
+            << " boundary exits, " << e.deflection_events << " deflections, " << e.alignment_events
+            << " alignment, max tilt " << e.max_tilt_deg << " deg\n";
+  if (!flier.backend().lockstep()) {
+    std::cout << "link       " << result.exchange_hz << " Hz exchanges, "
+              << result.exchange_latency_ms << " ms latency, " << result.exchange_jitter_ms
+              << " ms jitter\n";
   }
+  if (const auto& a = result.estimates; a.attitude_samples) {
+    std::cout << "estimates  FC attitude off the truth by " << a.attitude_error_mean_deg
+              << " deg on average, " << a.attitude_error_max_deg << " at most (true tilt up to "
+              << a.max_true_tilt_deg << " deg)";
+    if (a.altitude_samples) std::cout << "; altitude by " << a.altitude_error_max_m << " m at most";
+    std::cout << "\n";
+  }
+  std::cout << "fitness    " << fitness.total << " =";
+  for (std::size_t k = 0; k < fitness.term_names.size(); ++k) {
+    std::cout << (k ? " + " : " ") << fitness.terms[k];
+  }
+  std::cout << "\n";
+}
+
+// what the flight's end means for the exit code, said on stderr when it failed
+int exitCodeOf(const hil::SessionResult& result, host::FcConnection& conn, bool telemetry) {
+  const auto& backend = *conn.backend;
   const bool failed = result.end == hil::SessionEnd::LinkLost ||
                       result.end == hil::SessionEnd::NotArmed ||
                       result.end == hil::SessionEnd::FcDisarmed;
-  if (failed && conn->sitl) conn->sitl->keepLog();
+  if (failed && conn.sitl) conn.sitl->keepLog();
   if (result.end == hil::SessionEnd::LinkLost) {
     std::cerr << "neatpilot fly: " << result.reason << (telemetry ? " (telemetry kept)" : "")
               << "\n";
@@ -225,8 +222,46 @@ int runFly(int argc, char** argv) {
               << result.flown_s << " s: " << result.reason << "\n";
     return 1;
   }
-  if (result.end == hil::SessionEnd::Interrupted) return 130;
-  return 0;
+  return result.end == hil::SessionEnd::Interrupted ? 130 : 0;
+}
+
+}  // namespace
+
+int runFly(int argc, char** argv) {
+  const auto a = parseFlyArgs(argc, argv);
+  if (a.help) return 0;
+  auto config = setUpForPilot(a.common, a.profile, pilotFileOf(a.pilot_name));
+  if (a.duration > 0) config.set("scenario.duration_s", shortest(a.duration), "--duration");
+  auto choice = choosePilot(a.pilot_name, a.fc, config, a.accept_edited);
+  auto conditions = host::episodeConditionsFrom(config);
+  conditions.session.compare_estimates = true;
+  const auto address = host::parseFcAddress(a.fc);
+  auto conn = host::openFc(address, config, a.provision, &interruptFlag());
+  refuseFirmwarePilotOnVirtualFc(choice, *conn, config);
+  host::EpisodeFlier flier(conditions, *conn);
+  flier.setOnboardPilot(choice.onboard.get(), choice.onboard_every);
+  std::unique_ptr<host::TelemetryCsv> telemetry;
+  if (!a.telemetry_path.empty()) {
+    telemetry = std::make_unique<host::TelemetryCsv>(a.telemetry_path);
+  }
+  auto pilot = choice.make();
+  spdlog::info("fly: {} with the {} pilot on {}, {} s", conditions.model.spec.name, a.pilot_name,
+               flier.backend().describe(), conditions.session.duration_s);
+  const auto outcome =
+      flier.fly(*pilot, a.seed, telemetry.get(), &interruptFlag(),
+                a.props_off ? nullptr : "remove the propellers, then run again with --props-off");
+  if (telemetry) telemetry->finish();
+  const auto j = flightJson(outcome, flier, conditions, a);
+  warnIfBehind(outcome.session, flier.backend());
+  if (a.common.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    printFlight(j, outcome, flier, conditions);
+    if (telemetry) {
+      std::cout << "telemetry  " << a.telemetry_path << " (" << telemetry->rows() << " rows)\n";
+    }
+  }
+  return exitCodeOf(outcome.session, *conn, telemetry != nullptr);
 }
 
 }  // namespace cli

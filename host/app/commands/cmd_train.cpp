@@ -28,9 +28,7 @@ std::string minutesSeconds(double s) {
   return buf;
 }
 
-}  // namespace
-
-int runTrain(int argc, char** argv) {
+struct TrainArgs {
   CommonOptions common;
   std::string out, resume, fc;
   int threads = 0, generations = 0, serve = -1;
@@ -38,28 +36,33 @@ int runTrain(int argc, char** argv) {
   double mpi_deadline_s = 300;
   std::int64_t seed = -1;
   report::ReportSources report_sources;
+  bool help = false;
+};
+
+TrainArgs parseTrainArgs(int argc, char** argv) {
+  TrainArgs a;
   po::options_description desc("train options");
-  addCommonOptions(desc, common);
-  addSitlOption(desc, common);
-  addReportOptions(desc, report_sources);
-  desc.add_options()("out", po::value(&out), "run directory to create")(
-      "resume", po::value(&resume), "continue the run in this directory from its checkpoint")(
-      "seed", po::value(&seed), "run seed (train.seed): decides the whole run")(
-      "threads", po::value(&threads),
+  addCommonOptions(desc, a.common);
+  addSitlOption(desc, a.common);
+  addReportOptions(desc, a.report_sources);
+  desc.add_options()("out", po::value(&a.out), "run directory to create")(
+      "resume", po::value(&a.resume), "continue the run in this directory from its checkpoint")(
+      "seed", po::value(&a.seed), "run seed (train.seed): decides the whole run")(
+      "threads", po::value(&a.threads),
       "worker threads (default: all cores); results do not depend on it")(
-      "generations", po::value(&generations),
+      "generations", po::value(&a.generations),
       "generations in total (train.generations); with --resume it may extend the run")(
-      "fc", po::value(&fc),
+      "fc", po::value(&a.fc),
       "FC backend of every episode (train.fc, default loopback); a comma-separated list is a "
       "bench: one worker per FC, --threads aside")(
-      "serve", po::value(&serve),
+      "serve", po::value(&a.serve),
       "serve the live report page on 127.0.0.1:PORT while training (0: any free port)")(
-      "mpi", po::bool_switch(&mpi),
+      "mpi", po::bool_switch(&a.mpi),
       "spread the episodes over the processes of mpirun or srun; rank 0 trains, writes the run")(
-      "mpi-deadline", po::value(&mpi_deadline_s),
+      "mpi-deadline", po::value(&a.mpi_deadline_s),
       "seconds a worker process may take for its part of a batch before it is dropped (300)");
   const auto vm = parse(argc, argv, desc);
-  if (common.help) {
+  if (a.common.help) {
     printHelp(
         "usage: neatpilot train --config configs/experiments/FILE.ini --out DIR [--seed N] "
         "[--threads N] [--generations N]\n"
@@ -67,119 +70,86 @@ int runTrain(int argc, char** argv) {
         "  --serve PORT: watch it at http://127.0.0.1:PORT/ (the champion replayed in 3-D)\n"
         "  mpirun -n N neatpilot train ... --mpi: the same run, its episodes on N processes",
         desc);
-    return 0;
+    a.help = true;
+    return a;
   }
-  requireGiven(vm, "seed", seed >= 0, "0 or more");
-  requireGiven(vm, "threads", threads >= 1 && threads <= kMaxThreads, "1 .. 1024");
-  requireGiven(vm, "generations", generations >= 1, "at least 1");
-  requireGiven(vm, "serve", serve >= 0 && serve <= 65535, "0 .. 65535");
-  requireGiven(vm, "mpi-deadline", mpi_deadline_s > 0, "above 0");
-  checkReportOptions(vm, report_sources);
-  if (serve < 0 && (vm.count("telemetry") || vm.count("title"))) {
+  requireGiven(vm, "seed", a.seed >= 0, "0 or more");
+  requireGiven(vm, "threads", a.threads >= 1 && a.threads <= kMaxThreads, "1 .. 1024");
+  requireGiven(vm, "generations", a.generations >= 1, "at least 1");
+  requireGiven(vm, "serve", a.serve >= 0 && a.serve <= 65535, "0 .. 65535");
+  requireGiven(vm, "mpi-deadline", a.mpi_deadline_s > 0, "above 0");
+  checkReportOptions(vm, a.report_sources);
+  if (a.serve < 0 && (vm.count("telemetry") || vm.count("title"))) {
     throw host::UsageError("--telemetry and --title belong to --serve");
   }
-  if (out.empty() == resume.empty()) {
+  if (a.out.empty() == a.resume.empty()) {
     throw host::UsageError("give either --out DIR (a new run) or --resume DIR");
   }
-  if (!out.empty() && std::filesystem::exists(out) && !std::filesystem::is_directory(out)) {
-    throw host::UsageError("--out " + out + " is a file; a run needs a directory of its own");
+  if (!a.out.empty() && std::filesystem::exists(a.out) && !std::filesystem::is_directory(a.out)) {
+    throw host::UsageError("--out " + a.out + " is a file; a run needs a directory of its own");
   }
-  host::TrainOptions o;
+  return a;
+}
+
+void printGeneration(const host::GenerationReport& r) {
+  const auto& s = r.stats;
+  std::fprintf(stderr,
+               "gen %3d/%d  best %8.1f  mean %8.1f  succeeded %2d  completed %2d  species %2d  "
+               "complexity %5.1f  %5.1f s  ETA %s\n",
+               s.generation + 1, r.generations_total, s.best_fitness, s.mean_fitness,
+               r.tally.succeeded, r.tally.completed, s.species, s.mean_complexity, r.wall_s,
+               minutesSeconds(r.eta_s).c_str());
+  if (!r.reflights.empty()) {
+    const auto& best = r.reflights.front();
+    std::fprintf(stderr, "          re-flown on the bench: best %8.1f there (loopback %8.1f)\n",
+                 best.bench_fitness, best.loopback_fitness);
+  }
+}
+
+// The configuration of a new run (empty for a resumed one, which keeps its own) and the
+// options of train()
+host::Config prepareRun(TrainArgs& a, host::TrainOptions& o) {
   host::Config config;
-  if (!resume.empty()) {
-    if (!common.config_files.empty() || !common.overrides.empty() || seed >= 0 || !fc.empty()) {
-      throw host::UsageError("a resumed run keeps its own " + resume +
+  if (!a.resume.empty()) {
+    if (!a.common.config_files.empty() || !a.common.overrides.empty() || a.seed >= 0 ||
+        !a.fc.empty()) {
+      throw host::UsageError("a resumed run keeps its own " + a.resume +
                              "/config.ini: drop --config, --set, --seed and --fc");
     }
-    setUp(common);
-    o.out_dir = resume;
+    setUp(a.common);
+    o.out_dir = a.resume;
     o.resume = true;
   } else {
-    config = setUp(common);
-    if (seed >= 0) config.set("train.seed", std::to_string(seed), "--seed");
-    if (!fc.empty()) config.set("train.fc", fc, "--fc");
+    config = setUp(a.common);
+    if (a.seed >= 0) config.set("train.seed", std::to_string(a.seed), "--seed");
+    if (!a.fc.empty()) config.set("train.fc", a.fc, "--fc");
     // recorded in the run's config.ini, so that a resumed run ends where this one would
-    if (generations > 0) {
-      config.set("train.generations", std::to_string(generations), "--generations");
-      generations = 0;
+    if (a.generations > 0) {
+      config.set("train.generations", std::to_string(a.generations), "--generations");
+      a.generations = 0;
     }
-    o.out_dir = out;
+    o.out_dir = a.out;
   }
   const unsigned cores = std::thread::hardware_concurrency();
-  o.threads = threads > 0 ? threads : static_cast<int>(cores > 0 ? cores : 1);
-  o.generations = generations;
+  o.threads = a.threads > 0 ? a.threads : static_cast<int>(cores > 0 ? cores : 1);
+  o.generations = a.generations;
   o.stop = &interruptFlag();
-  const bool json = common.json;
-  o.on_generation = [json](const host::GenerationReport& r) {
-    const auto& s = r.stats;
-    if (json) return;
-    std::fprintf(stderr,
-                 "gen %3d/%d  best %8.1f  mean %8.1f  succeeded %2d  completed %2d  species %2d  "
-                 "complexity %5.1f  %5.1f s  ETA %s\n",
-                 s.generation + 1, r.generations_total, s.best_fitness, s.mean_fitness,
-                 r.tally.succeeded, r.tally.completed, s.species, s.mean_complexity, r.wall_s,
-                 minutesSeconds(r.eta_s).c_str());
-    if (!r.reflights.empty()) {
-      const auto& best = r.reflights.front();
-      std::fprintf(stderr, "          re-flown on the bench: best %8.1f there (loopback %8.1f)\n",
-                   best.bench_fitness, best.loopback_fitness);
-    }
-  };
-  const auto run_config = o.resume ? host::runConfig(o.out_dir) : config;
-  if (mpi) {
-    // every rank reads the same arguments, so each refuses this alike before MPI starts
-    const auto fc_name = run_config.getString("train.fc");
-    if (fc_name != "loopback") {
-      throw host::UsageError("--mpi flies its episodes on the loopback; train.fc is " + fc_name);
-    }
-  }
-#ifdef NEATPILOT_HAVE_MPI
-  std::unique_ptr<npmpi::MpiSession> session;
-  if (mpi) {
-    session = std::make_unique<npmpi::MpiSession>(argc, argv);
-    // the other ranks only fly: the configuration comes from rank 0 with the first message
-    if (session->rank() > 0) return npmpi::runWorker(*session, o.threads, o.stop);
-    o.make_farm = [mpi_deadline_s, s = session.get()](host::EvaluatorPool& pool,
-                                                      const std::string& ini) {
-      return std::make_unique<npmpi::MpiFarm>(*s, pool, ini, npmpi::MpiFarmOptions{mpi_deadline_s});
-    };
-  }
-#else
-  if (mpi) {
-    throw host::UsageError(
-        "this neatpilot was built without MPI: install libopenmpi-dev (bash .ci/install-deps) "
-        "and build again");
-  }
-#endif
+  if (!a.common.json) o.on_generation = printGeneration;
+  return config;
+}
+
+void logStart(const host::Config& run_config, const host::TrainOptions& o) {
   const auto fcs = host::parseFcList(run_config.getString("train.fc"));
+  const char* resuming = o.resume ? " (resuming)" : "";
   if (fcs.front().kind != host::FcAddress::Kind::Loopback) {
     spdlog::info("train: {} on a bench of {} FC{}, one episode on each at a time{}", o.out_dir,
-                 fcs.size(), fcs.size() == 1 ? "" : "s", o.resume ? " (resuming)" : "");
+                 fcs.size(), fcs.size() == 1 ? "" : "s", resuming);
   } else {
-    spdlog::info("train: {} with {} threads{}", o.out_dir, o.threads,
-                 o.resume ? " (resuming)" : "");
+    spdlog::info("train: {} with {} threads{}", o.out_dir, o.threads, resuming);
   }
-  std::unique_ptr<LiveReport> live;
-  if (serve >= 0) {
-    report::LiveServerOptions live_options;
-    live_options.port = serve;
-    live_options.sources = report_sources;
-    live_options.sources.run_dirs = {o.out_dir};
-    live = std::make_unique<LiveReport>(live_options, o.stop);
-  }
-#ifdef NEATPILOT_HAVE_MPI
-  host::TrainResult r;
-  try {
-    r = host::train(config, o);
-  } catch (const std::exception& e) {
-    // the worker ranks wait for rank 0: without it they would wait for ever
-    if (!session) throw;
-    std::cerr << "neatpilot train: " << e.what() << std::endl;
-    npmpi::MpiSession::abortAll(1);
-  }
-#else
-  const auto r = host::train(config, o);
-#endif
+}
+
+void printResult(const host::TrainResult& r, const host::TrainOptions& o, bool json) {
   const nlohmann::json j{
       {"dir", o.out_dir},
       {"interrupted", r.interrupted},
@@ -194,21 +164,81 @@ int runTrain(int argc, char** argv) {
       {"wall_s", r.wall_s}};
   if (json) {
     std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << (r.interrupted ? "interrupted" : "done") << " after " << r.generations_done
-              << " generations, " << r.evaluations << " episodes, " << minutesSeconds(r.wall_s)
-              << " wall\n"
-              << (r.champion_generation < 1
-                      ? std::string("champion   none yet (no generation had ended)")
-                      : "champion   fitness " + shortest(r.champion_fitness) + " (generation " +
-                            std::to_string(r.champion_generation) + ")")
-              << (r.interrupted || r.champion_generation < 1 ? ""
-                  : r.champion_breakdown.succeeded           ? ", succeeds in its replay"
-                                                             : ", fails in its replay")
-              << "\n"
-              << "run        " << o.out_dir << (r.interrupted ? " (continue with --resume)" : "")
-              << "\n";
+    return;
   }
+  std::cout << (r.interrupted ? "interrupted" : "done") << " after " << r.generations_done
+            << " generations, " << r.evaluations << " episodes, " << minutesSeconds(r.wall_s)
+            << " wall\n"
+            << (r.champion_generation < 1
+                    ? std::string("champion   none yet (no generation had ended)")
+                    : "champion   fitness " + shortest(r.champion_fitness) + " (generation " +
+                          std::to_string(r.champion_generation) + ")")
+            << (r.interrupted || r.champion_generation < 1 ? ""
+                : r.champion_breakdown.succeeded           ? ", succeeds in its replay"
+                                                           : ", fails in its replay")
+            << "\n"
+            << "run        " << o.out_dir << (r.interrupted ? " (continue with --resume)" : "")
+            << "\n";
+}
+
+std::unique_ptr<LiveReport> liveReport(const TrainArgs& a, const host::TrainOptions& o) {
+  if (a.serve < 0) return nullptr;
+  report::LiveServerOptions live_options;
+  live_options.port = a.serve;
+  live_options.sources = a.report_sources;
+  live_options.sources.run_dirs = {o.out_dir};
+  return std::make_unique<LiveReport>(live_options, o.stop);
+}
+
+}  // namespace
+
+int runTrain(int argc, char** argv) {
+  auto a = parseTrainArgs(argc, argv);
+  if (a.help) return 0;
+  host::TrainOptions o;
+  const host::Config config = prepareRun(a, o);
+  const auto run_config = o.resume ? host::runConfig(o.out_dir) : config;
+  if (a.mpi) {
+    // every rank reads the same arguments, so each refuses this alike before MPI starts
+    const auto fc_name = run_config.getString("train.fc");
+    if (fc_name != "loopback") {
+      throw host::UsageError("--mpi flies its episodes on the loopback; train.fc is " + fc_name);
+    }
+  }
+#ifdef NEATPILOT_HAVE_MPI
+  std::unique_ptr<npmpi::MpiSession> session;
+  if (a.mpi) {
+    session = std::make_unique<npmpi::MpiSession>(argc, argv);
+    // the other ranks only fly: the configuration comes from rank 0 with the first message
+    if (session->rank() > 0) return npmpi::runWorker(*session, o.threads, o.stop);
+    o.make_farm = [deadline_s = a.mpi_deadline_s, s = session.get()](host::EvaluatorPool& pool,
+                                                                     const std::string& ini) {
+      return std::make_unique<npmpi::MpiFarm>(*s, pool, ini, npmpi::MpiFarmOptions{deadline_s});
+    };
+  }
+#else
+  if (a.mpi) {
+    throw host::UsageError(
+        "this neatpilot was built without MPI: install libopenmpi-dev (bash .ci/install-deps) "
+        "and build again");
+  }
+#endif
+  logStart(run_config, o);
+  const auto live = liveReport(a, o);
+#ifdef NEATPILOT_HAVE_MPI
+  host::TrainResult r;
+  try {
+    r = host::train(config, o);
+  } catch (const std::exception& e) {
+    // the worker ranks wait for rank 0: without it they would wait for ever
+    if (!session) throw;
+    std::cerr << "neatpilot train: " << e.what() << std::endl;
+    npmpi::MpiSession::abortAll(1);
+  }
+#else
+  const auto r = host::train(config, o);
+#endif
+  printResult(r, o, a.common.json);
   return r.interrupted ? 130 : 0;
 }
 
