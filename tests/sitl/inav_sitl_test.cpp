@@ -117,7 +117,13 @@ TEST_F(InavSitl, ASitlFreshFromBootArmsAtTheRateOfAUsbBoard) {
   r = nptest::runProcess(
       {NEATPILOT_EXE, "fly", "--fc", "tcp:127.0.0.1:5760", "--duration", "15", "--json"}, 120);
   const auto j = flown(r);
-  EXPECT_NEAR(j["link"]["exchange_hz"].get<double>(), 100, 5);
+  // 100 exchanges per simulated second (a USB board's rate, not the physics' 1 kHz), counted, so
+  // that a busy machine cannot change it; a held start adds its arming exchanges, at most
+  // 10 s (SessionSpec::max_arming_s) of them
+  const double exchanges = j["link"]["exchanges"].get<double>();
+  const double flown_s = j["flown_s"].get<double>();
+  EXPECT_GE(exchanges, 100 * flown_s - 1);
+  EXPECT_LE(exchanges, 100 * (flown_s + 10) + 1);
   EXPECT_GT(j["task"]["measures"]["time_near_target_s"].get<double>(), 0.0);
 }
 
