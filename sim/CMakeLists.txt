@@ -1,13 +1,13 @@
 # np_sim: airframe physics on ODE, the IMU and wind models; frame and unit conventions.
 add_library(np_sim
-  src/compile_airframe.cpp
+  src/airframe/compile_airframe.cpp
+  src/airframe/randomization.cpp
+  src/airframe/rotors.cpp
   src/frames.cpp
-  src/imu_model.cpp
   src/ode_floor.cpp
   src/ode_world.cpp
-  src/randomization.cpp
   src/rng.cpp
-  src/rotors.cpp
+  src/sensors/imu_model.cpp
   src/simulator.cpp
   src/wind.cpp)
 target_include_directories(np_sim PUBLIC include PRIVATE src)

@@ -7,7 +7,7 @@
 
 #include <array>
 
-#include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
 
 namespace sim {
 

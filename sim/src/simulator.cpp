@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "neatpilot/sim/airframe/rotors.hpp"
 #include "neatpilot/sim/rng.hpp"
-#include "neatpilot/sim/rotors.hpp"
 #include "ode_world.hpp"
 
 namespace sim {

@@ -19,8 +19,8 @@
 #include "neatpilot/hil/fc/virtual_fc.hpp"
 #include "neatpilot/hil/pilots/baseline_pilot.hpp"
 #include "neatpilot/hil/session/session.hpp"
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/sim/simulator.hpp"
 
 namespace {

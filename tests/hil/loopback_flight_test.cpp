@@ -10,8 +10,8 @@
 #include "neatpilot/hil/fc/virtual_fc.hpp"
 #include "neatpilot/hil/pilots/baseline_pilot.hpp"
 #include "neatpilot/hil/session/session.hpp"
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/msp/messages.hpp"
 
 namespace {

@@ -5,9 +5,9 @@
 #include <array>
 
 #include "capture.hpp"
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
 #include "neatpilot/msp/fc_flags.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/msp/messages.hpp"
 
 namespace {

@@ -6,10 +6,10 @@
 
 #include "capture.hpp"
 #include "neatpilot/msp/client.hpp"
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
-#include "neatpilot/msp/memory_transport.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/msp/messages.hpp"
+#include "neatpilot/msp/transport/memory_transport.hpp"
 #include "replay_fc.hpp"
 
 namespace {

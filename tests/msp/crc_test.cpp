@@ -3,7 +3,7 @@
 #include <array>
 #include <string_view>
 
-#include "neatpilot/msp/crc.hpp"
+#include "neatpilot/msp/framing/crc.hpp"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "capture.hpp"
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/msp/ids.hpp"
 
 namespace {

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "capture.hpp"
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/msp/ids.hpp"
 
 namespace {

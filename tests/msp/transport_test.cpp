@@ -8,10 +8,10 @@
 #include <array>
 
 #include "neatpilot/msp/client.hpp"
-#include "neatpilot/msp/memory_transport.hpp"
 #include "neatpilot/msp/messages.hpp"
-#include "neatpilot/msp/serial_transport.hpp"
-#include "neatpilot/msp/tcp_transport.hpp"
+#include "neatpilot/msp/transport/memory_transport.hpp"
+#include "neatpilot/msp/transport/serial_transport.hpp"
+#include "neatpilot/msp/transport/tcp_transport.hpp"
 #include "replay_fc.hpp"
 
 namespace {

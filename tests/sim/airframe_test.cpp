@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
 #include "sim_fixtures.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-#include "neatpilot/sim/imu_average.hpp"
+#include "neatpilot/sim/sensors/imu_average.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <vector>
 
-#include "neatpilot/sim/imu_model.hpp"
-#include "neatpilot/sim/randomization.hpp"
+#include "neatpilot/sim/airframe/randomization.hpp"
 #include "neatpilot/sim/rng.hpp"
+#include "neatpilot/sim/sensors/imu_model.hpp"
 #include "neatpilot/sim/wind.hpp"
 #include "sim_fixtures.hpp"
 

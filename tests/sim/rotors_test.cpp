@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "neatpilot/sim/rotors.hpp"
+#include "neatpilot/sim/airframe/rotors.hpp"
 #include "sim_fixtures.hpp"
 
 namespace {

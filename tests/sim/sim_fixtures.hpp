@@ -1,7 +1,7 @@
 // Airframes for physics tests, written out so the tests do not depend on configs/.
 #pragma once
 
-#include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
 #include "neatpilot/sim/simulator.hpp"
 
 namespace simtest {

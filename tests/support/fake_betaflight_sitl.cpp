@@ -15,8 +15,8 @@
 #include <span>
 #include <vector>
 
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/msp/ids.hpp"
 #include "neatpilot/msp/messages.hpp"
 

@@ -13,10 +13,10 @@
 #include <cerrno>
 #include <stdexcept>
 
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
-#include "neatpilot/msp/fd_transport.hpp"
-#include "neatpilot/msp/tcp_transport.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
+#include "neatpilot/msp/transport/fd_transport.hpp"
+#include "neatpilot/msp/transport/tcp_transport.hpp"
 
 namespace nptest {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "capture.hpp"
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace nptest {
 

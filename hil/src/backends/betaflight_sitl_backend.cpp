@@ -16,7 +16,7 @@
 
 #include "neatpilot/msp/fc_flags.hpp"
 #include "neatpilot/msp/messages.hpp"
-#include "neatpilot/msp/tcp_transport.hpp"
+#include "neatpilot/msp/transport/tcp_transport.hpp"
 #include "neatpilot/sim/units.hpp"
 
 namespace hil {

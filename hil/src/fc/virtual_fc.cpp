@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/sim/units.hpp"
 
 namespace hil {

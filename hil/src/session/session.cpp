@@ -11,7 +11,7 @@
 
 #include "neatpilot/hil/session/session_stages.hpp"
 #include "neatpilot/sim/decimator.hpp"
-#include "neatpilot/sim/imu_average.hpp"
+#include "neatpilot/sim/sensors/imu_average.hpp"
 #include "neatpilot/sim/units.hpp"
 
 namespace hil {

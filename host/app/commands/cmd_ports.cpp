@@ -8,7 +8,7 @@
 #include "neatpilot/host/fc/fc_address.hpp"
 #include "neatpilot/msp/client.hpp"
 #include "neatpilot/msp/messages.hpp"
-#include "neatpilot/msp/serial_transport.hpp"
+#include "neatpilot/msp/transport/serial_transport.hpp"
 
 namespace cli {
 namespace {

@@ -18,8 +18,8 @@
 #include "neatpilot/hil/fc/virtual_fc.hpp"
 #include "neatpilot/host/config/sim_config.hpp"
 #include "neatpilot/host/fc/fc_address.hpp"
-#include "neatpilot/msp/fd_transport.hpp"
-#include "neatpilot/msp/tcp_transport.hpp"
+#include "neatpilot/msp/transport/fd_transport.hpp"
+#include "neatpilot/msp/transport/tcp_transport.hpp"
 
 namespace cli {
 namespace {

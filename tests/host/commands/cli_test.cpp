@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "neatpilot/msp/serial_transport.hpp"
+#include "neatpilot/msp/transport/serial_transport.hpp"
 #include "replay_fc.hpp"
 #include "run_process.hpp"
 

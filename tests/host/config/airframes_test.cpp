@@ -5,7 +5,7 @@
 
 #include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/config/sim_config.hpp"
-#include "neatpilot/sim/rotors.hpp"
+#include "neatpilot/sim/airframe/rotors.hpp"
 #include "neatpilot/sim/simulator.hpp"
 
 namespace {

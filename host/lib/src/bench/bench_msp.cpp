@@ -6,8 +6,8 @@
 #include <functional>
 #include <stdexcept>
 
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 #include "neatpilot/msp/messages.hpp"
 
 namespace host {

@@ -2,8 +2,8 @@
 
 #include <charconv>
 
-#include "neatpilot/msp/serial_transport.hpp"
-#include "neatpilot/msp/tcp_transport.hpp"
+#include "neatpilot/msp/transport/serial_transport.hpp"
+#include "neatpilot/msp/transport/tcp_transport.hpp"
 
 namespace host {
 namespace {

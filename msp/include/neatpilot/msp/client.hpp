@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "neatpilot/msp/decoder.hpp"
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
+#include "neatpilot/msp/framing/reader_writer.hpp"
 #include "neatpilot/msp/ids.hpp"
-#include "neatpilot/msp/reader_writer.hpp"
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace msp {
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "neatpilot/msp/framing/reader_writer.hpp"
 #include "neatpilot/msp/ids.hpp"
-#include "neatpilot/msp/reader_writer.hpp"
 
 namespace msp {
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <memory>
 
-#include "neatpilot/sim/airframe.hpp"
-#include "neatpilot/sim/imu_model.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
+#include "neatpilot/sim/sensors/imu_model.hpp"
 #include "neatpilot/sim/sim_state.hpp"
 #include "neatpilot/sim/wind.hpp"
 

@@ -10,8 +10,8 @@
 
 #include "neatpilot/hil/fc/rc_channels.hpp"
 #include "neatpilot/msp/client.hpp"
-#include "neatpilot/sim/airframe.hpp"
-#include "neatpilot/sim/imu_model.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
+#include "neatpilot/sim/sensors/imu_model.hpp"
 
 namespace hil {
 

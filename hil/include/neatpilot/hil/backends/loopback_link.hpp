@@ -5,7 +5,7 @@
 #include <array>
 
 #include "neatpilot/hil/fc/virtual_fc.hpp"
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace hil {
 

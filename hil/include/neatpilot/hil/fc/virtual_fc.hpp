@@ -14,9 +14,9 @@
 #include "neatpilot/hil/fc/flight_core.hpp"
 #include "neatpilot/hil/fc/rc_channels.hpp"
 #include "neatpilot/hil/pilots/onboard_pilot.hpp"
-#include "neatpilot/msp/decoder.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
 #include "neatpilot/msp/messages.hpp"
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 #include "neatpilot/sim/units.hpp"
 
 namespace hil {

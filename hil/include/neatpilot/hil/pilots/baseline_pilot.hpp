@@ -5,7 +5,7 @@
 
 #include "neatpilot/hil/fc/fc_config.hpp"
 #include "neatpilot/hil/pilots/pilot.hpp"
-#include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
 
 namespace hil {
 

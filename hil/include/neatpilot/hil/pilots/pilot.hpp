@@ -1,7 +1,7 @@
 // A pilot: reads the IMU (and, for the baseline, ground truth) and moves four sticks.
 #pragma once
 
-#include "neatpilot/sim/imu_model.hpp"
+#include "neatpilot/sim/sensors/imu_model.hpp"
 #include "neatpilot/sim/sim_state.hpp"
 
 namespace hil {

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
 #include "neatpilot/sim/simulator.hpp"
 
 namespace host {

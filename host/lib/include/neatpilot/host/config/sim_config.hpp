@@ -4,8 +4,8 @@
 #include "neatpilot/hil/fc/fc_config.hpp"
 #include "neatpilot/hil/session/session.hpp"
 #include "neatpilot/host/config/config.hpp"
-#include "neatpilot/sim/airframe.hpp"
-#include "neatpilot/sim/randomization.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
+#include "neatpilot/sim/airframe/randomization.hpp"
 #include "neatpilot/sim/simulator.hpp"
 
 namespace host {

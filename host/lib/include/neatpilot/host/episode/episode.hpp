@@ -13,7 +13,7 @@
 #include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/fc/fc_connection.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
-#include "neatpilot/sim/randomization.hpp"
+#include "neatpilot/sim/airframe/randomization.hpp"
 #include "neatpilot/sim/simulator.hpp"
 
 namespace host {

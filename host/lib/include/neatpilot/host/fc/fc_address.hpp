@@ -10,7 +10,7 @@
 
 #include "neatpilot/host/config/config.hpp"
 #include "neatpilot/msp/client.hpp"
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace host {
 

@@ -4,8 +4,8 @@
 
 #include <cstdint>
 
-#include "neatpilot/sim/airframe.hpp"
-#include "neatpilot/sim/imu_model.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
+#include "neatpilot/sim/sensors/imu_model.hpp"
 #include "neatpilot/sim/wind.hpp"
 
 namespace sim {

@@ -2,7 +2,7 @@
 // wrench. Pure: reads the model, writes only the speeds it is given.
 #pragma once
 
-#include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
 
 namespace sim {
 

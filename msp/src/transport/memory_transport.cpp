@@ -1,4 +1,4 @@
-#include "neatpilot/msp/memory_transport.hpp"
+#include "neatpilot/msp/transport/memory_transport.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "neatpilot/msp/tcp_transport.hpp"
+#include "neatpilot/msp/transport/tcp_transport.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>

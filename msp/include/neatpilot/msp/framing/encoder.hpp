@@ -6,7 +6,7 @@
 #include <optional>
 #include <span>
 
-#include "neatpilot/msp/frame.hpp"
+#include "neatpilot/msp/framing/frame.hpp"
 
 namespace msp {
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace msp {
 

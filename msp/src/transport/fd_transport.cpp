@@ -1,4 +1,4 @@
-#include "neatpilot/msp/fd_transport.hpp"
+#include "neatpilot/msp/transport/fd_transport.hpp"
 
 #include "fd_io.hpp"
 

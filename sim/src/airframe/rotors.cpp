@@ -1,4 +1,4 @@
-#include "neatpilot/sim/rotors.hpp"
+#include "neatpilot/sim/airframe/rotors.hpp"
 
 #include <algorithm>
 #include <cmath>

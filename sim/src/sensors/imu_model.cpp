@@ -1,4 +1,4 @@
-#include "neatpilot/sim/imu_model.hpp"
+#include "neatpilot/sim/sensors/imu_model.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "neatpilot/sim/randomization.hpp"
+#include "neatpilot/sim/airframe/randomization.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "neatpilot/sim/airframe.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
 
 namespace sim {
 namespace {

@@ -1,9 +1,9 @@
-#include "neatpilot/msp/encoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
 
 #include <array>
 #include <cstring>
 
-#include "neatpilot/msp/crc.hpp"
+#include "neatpilot/msp/framing/crc.hpp"
 
 namespace msp {
 namespace {

@@ -1,9 +1,9 @@
-#include "neatpilot/msp/decoder.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
 
 #include <algorithm>
 #include <cstring>
 
-#include "neatpilot/msp/crc.hpp"
+#include "neatpilot/msp/framing/crc.hpp"
 
 namespace msp {
 namespace {

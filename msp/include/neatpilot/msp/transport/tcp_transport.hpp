@@ -4,7 +4,7 @@
 #include <chrono>
 #include <string>
 
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace msp {
 

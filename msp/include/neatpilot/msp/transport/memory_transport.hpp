@@ -6,7 +6,7 @@
 #include <mutex>
 #include <vector>
 
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace msp {
 

@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace msp::detail {
 

@@ -1,4 +1,4 @@
-#include "neatpilot/msp/serial_transport.hpp"
+#include "neatpilot/msp/transport/serial_transport.hpp"
 
 #include "fd_io.hpp"
 

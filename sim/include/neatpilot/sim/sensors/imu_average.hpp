@@ -6,7 +6,7 @@
 // and a mean over 10 ms delays it by 5 ms (seen: INAV at 100 Hz tilting 15 degrees instead of 5).
 #pragma once
 
-#include "neatpilot/sim/imu_model.hpp"
+#include "neatpilot/sim/sensors/imu_model.hpp"
 
 namespace sim {
 

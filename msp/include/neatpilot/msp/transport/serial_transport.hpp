@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "neatpilot/msp/transport.hpp"
+#include "neatpilot/msp/transport/transport.hpp"
 
 namespace msp {
 
