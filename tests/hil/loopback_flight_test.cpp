@@ -16,6 +16,14 @@
 
 namespace {
 
+// INAV HITL against a virtual FC in lockstep: one exchange, one FC loop
+hil::InavHitlOptions lockstepOptions(const hil::VirtualFcRuntime& rt) {
+  hil::InavHitlOptions o;
+  o.lockstep = true;
+  o.period_s = rt.dt_s;
+  return o;
+}
+
 struct Loopback {
   explicit Loopback(const sim::AirframeModel& m, const sim::EnvironmentSpec& e)
       : model(m),
@@ -138,9 +146,7 @@ TEST(LoopbackFlight, ImplausibleMotorValuesEndTheExchangeWithTheReason) {
   hil::VirtualFc fc(rt, true);
   hil::LoopbackLink link(fc);
   MotorCorrupter corrupt(link);
-  hil::InavHitlOptions o;
-  o.lockstep = true;
-  o.period_s = rt.dt_s;
+  auto o = lockstepOptions(rt);
   hil::InavHitlBackend backend(corrupt, o);
   fc.reboot();
   backend.start();
@@ -169,9 +175,7 @@ TEST(LoopbackFlight, FramesCarryAGpsFixOnlyWhenAsked) {
   sensors.position_m = {3, -4, 1.5};
   sensors.velocity_mps = {0.5, 0, 0};
   for (const bool gps : {false, true}) {
-    hil::InavHitlOptions o;
-    o.lockstep = true;
-    o.period_s = rt.dt_s;
+    auto o = lockstepOptions(rt);
     o.send_gps = gps;
     hil::InavHitlBackend backend(tap, o);
     fc.reboot();
@@ -208,9 +212,7 @@ TEST(HitlChecks, ReceiverMustBeMspAndProvisioningSetsIt) {
   msp::Client setup(link);
   setup.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverSerial}});
 
-  hil::InavHitlOptions o;
-  o.lockstep = true;
-  o.period_s = rt.dt_s;
+  auto o = lockstepOptions(rt);
   hil::InavHitlBackend refuse(link, o);
   try {
     refuse.start();

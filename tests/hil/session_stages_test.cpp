@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "neatpilot/hil/session/session.hpp"
 #include "neatpilot/hil/session/session_stages.hpp"
@@ -32,22 +33,27 @@ TEST(SessionStages, TheRcFrameIsAetrWithAuxSwitchesAndClampedSticks) {
   EXPECT_EQ(hil::rcFrame(sticks, 1000, false, true)[5], 2000);
 }
 
-TEST(SessionStages, ATiltPastTheLimitCountsOncePerCrossing) {
+// the events of a flight through these attitudes, with limits of 45 deg tilt and 30 heading
+hil::FlightEvents eventsThrough(std::initializer_list<sim::Quat> attitudes) {
   hil::FlightEventTracker events(45, 30);
-  for (const double roll : {0.0, 20.0, 50.0, 60.0, 30.0, 50.0, 10.0}) events.add(rolled(roll));
+  for (const auto& q : attitudes) events.add(q);
   hil::FlightEvents e;
   events.fill(e);
+  return e;
+}
+
+TEST(SessionStages, ATiltPastTheLimitCountsOncePerCrossing) {
+  const auto e = eventsThrough(
+      {rolled(0), rolled(20), rolled(50), rolled(60), rolled(30), rolled(50), rolled(10)});
   EXPECT_EQ(e.deflection_events, 2u);
   EXPECT_EQ(e.alignment_events, 0u);
   EXPECT_NEAR(e.max_tilt_deg, 60.0, 1e-9);
 }
 
 TEST(SessionStages, AHeadingAwayFromTheStartCountsOncePerCrossing) {
-  hil::FlightEventTracker events(45, 30);
   // 170 deg: the nose points back west, past the limit whichever way it turned
-  for (const double yaw : {0.0, 25.0, 35.0, 40.0, -10.0, -31.0, 170.0, 0.0}) events.add(yawed(yaw));
-  hil::FlightEvents e;
-  events.fill(e);
+  const auto e = eventsThrough(
+      {yawed(0), yawed(25), yawed(35), yawed(40), yawed(-10), yawed(-31), yawed(170), yawed(0)});
   EXPECT_EQ(e.alignment_events, 2u);
   EXPECT_EQ(e.deflection_events, 0u);
   EXPECT_NEAR(e.max_tilt_deg, 0.0, 1e-6);

@@ -201,10 +201,15 @@ sim::EnvironmentSpec noisyEnvironment() {
   return e;
 }
 
-TEST(Determinism, SameSeedIsBitIdenticalAndSeedsDiffer) {
+// the x500 with body drag, at 1 kHz
+sim::AirframeModel draggyX500() {
   auto spec = simtest::x500Spec();
   spec.body_drag_coefficient = {0.15, 0.15, 0.3};
-  const auto m = sim::compileAirframe(spec, 0.001);
+  return sim::compileAirframe(spec, 0.001);
+}
+
+TEST(Determinism, SameSeedIsBitIdenticalAndSeedsDiffer) {
+  const auto m = draggyX500();
   const auto e = noisyEnvironment();
   const auto a = trajectory(m, e, 42);
   const auto b = trajectory(m, e, 42);
@@ -215,9 +220,7 @@ TEST(Determinism, SameSeedIsBitIdenticalAndSeedsDiffer) {
 }
 
 TEST(Determinism, TwoSimulatorsOnTwoThreadsMatchASingleThread) {
-  auto spec = simtest::x500Spec();
-  spec.body_drag_coefficient = {0.15, 0.15, 0.3};
-  const auto m = sim::compileAirframe(spec, 0.001);
+  const auto m = draggyX500();
   const auto e = noisyEnvironment();
   const auto reference7 = trajectory(m, e, 7);
   const auto reference8 = trajectory(m, e, 8);

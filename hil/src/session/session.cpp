@@ -70,13 +70,6 @@ bool holdUntilArmed(const sim::Simulator& sim, FcBackend& fc, const SessionSpec&
   return false;
 }
 
-// an FC that stopped answering lost the link; a wait the user stopped is an interruption
-void endOnClientError(const msp::ClientError& e, SessionResult& result) {
-  const bool stopped = e.kind() == msp::ClientError::Kind::Interrupted;
-  result.end = stopped ? SessionEnd::Interrupted : SessionEnd::LinkLost;
-  result.reason = stopped ? "stopped by the user" : e.what();
-}
-
 }  // namespace
 
 const char* sessionEndName(SessionEnd e) {
@@ -157,15 +150,11 @@ class SessionLoop {
   // a held start: the airframe still at its start pose until the FC has armed
   bool armAtStartPose() {
     bool armed = false;
-    try {
+    const bool linked = talking([&] {
       armed = holdUntilArmed(sim_, fc_, spec_, fc_every_, pilot_every_, result_, stop_);
-    } catch (const msp::TransportError& e) {
-      end(SessionEnd::LinkLost, e.what());
-      return false;
-    } catch (const msp::ClientError& e) {
-      endOnClientError(e, result_);
-      return false;
-    }
+      return true;
+    });
+    if (!linked) return false;
     if (!armed) {
       const bool stopped = stop_ && stop_->load(std::memory_order_relaxed);
       end(stopped ? SessionEnd::Interrupted : SessionEnd::NotArmed,
@@ -184,17 +173,26 @@ class SessionLoop {
 
   // the pilot and FC exchange stages; false ends the flight (the link or the FC let go)
   bool talkToFc(double t, bool pilot_due, bool fc_due) {
-    try {
+    return talking([&] {
       if (pilot_due) sendSticks(t);
-      if (fc_due) return exchange(t);
+      return fc_due ? exchange(t) : true;
+    });
+  }
+
+  // runs a talk with the FC; a link that failed ends the flight: an FC that stopped answering
+  // lost the link, a wait the user stopped is an interruption
+  template <class Talk>
+  bool talking(Talk talk) {
+    try {
+      return talk();
     } catch (const msp::TransportError& e) {
       end(SessionEnd::LinkLost, e.what());
-      return false;
     } catch (const msp::ClientError& e) {
-      endOnClientError(e, result_);
-      return false;
+      const bool stopped = e.kind() == msp::ClientError::Kind::Interrupted;
+      end(stopped ? SessionEnd::Interrupted : SessionEnd::LinkLost,
+          stopped ? "stopped by the user" : e.what());
     }
-    return true;
+    return false;
   }
 
   void sendSticks(double t) {

@@ -239,14 +239,21 @@ TEST(Fly, SerialPtyToASecondProcessArmsHoversAndDisarms) {
   fs::remove(csv);
 }
 
+// a flight over the vfc's pseudo-terminal in the background, its telemetry in `csv` and its
+// output in `log`
+nptest::BackgroundProcess flyOverPty(const std::string& pty, const std::string& csv,
+                                     const std::string& log) {
+  return nptest::BackgroundProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "serial:" + pty, "--telemetry", csv},
+      fs::temp_directory_path().string(), log);
+}
+
 TEST(Fly, KillingTheFcEndsTheFlightAndKeepsTelemetry) {
   VfcProcess vfc;
   ASSERT_FALSE(vfc.path().empty());
   const auto csv = tempPath("killed.csv");
   const auto log = tempPath("killed.log");
-  nptest::BackgroundProcess fly(
-      {NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(), "--telemetry", csv},
-      fs::temp_directory_path().string(), log);
+  auto fly = flyOverPty(vfc.path(), csv, log);
   // killed once the flight has flown 2 s by its own clock (the file is flushed every 0.1 s), so
   // that a slow start on a loaded machine does not shorten the flight the test expects
   double seen_s = 0;
@@ -279,9 +286,7 @@ TEST(Fly, EndingSignalsDisarmAndLeaveHitlBeforeExiting) {
     ASSERT_FALSE(vfc.path().empty());
     const auto log = tempPath("signal.log");
     const auto csv = tempPath("signal.csv");
-    nptest::BackgroundProcess fly(
-        {NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(), "--telemetry", csv},
-        fs::temp_directory_path().string(), log);
+    auto fly = flyOverPty(vfc.path(), csv, log);
     ASSERT_TRUE(waitUntilArmed(csv, 60)) << "the flight never armed";
     fly.signal(sig);
     EXPECT_EQ(fly.waitExit(30), 130);

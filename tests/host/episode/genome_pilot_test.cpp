@@ -32,6 +32,13 @@ void setWeight(neat::Genome& g, int from, int output, double w) {
   }
 }
 
+// the pilot's inputs and outputs as configured with these pilot.extra_inputs
+host::PilotIo ioWithExtras(const char* extras) {
+  host::Config c;
+  c.set("pilot.extra_inputs", extras, "test");
+  return host::pilotIoFrom(c);
+}
+
 double sig(double x) {
   return 1.0 / (1.0 + std::exp(-4.9 * x));
 }
@@ -59,9 +66,7 @@ TEST(GenomePilot, ScalesTheImuAndMapsOutputsToSticks) {
 }
 
 TEST(GenomePilot, ExtraInputsReadTargetOffsetInTheBodyFrame) {
-  host::Config c;
-  c.set("pilot.extra_inputs", "target_body, altitude", "test");
-  const auto io = host::pilotIoFrom(c);
+  const auto io = ioWithExtras("target_body, altitude");
   ASSERT_EQ(io.inputCount(), 10);
   EXPECT_EQ(io.inputNames()[6], "target_body_x");
   EXPECT_EQ(io.inputNames()[9], "altitude");
@@ -80,9 +85,7 @@ TEST(GenomePilot, ExtraInputsReadTargetOffsetInTheBodyFrame) {
 }
 
 TEST(GenomePilot, TargetIntegralAccumulatesTheBodyOffsetClampsAndResets) {
-  host::Config c;
-  c.set("pilot.extra_inputs", "target_integral_body", "test");
-  const auto io = host::pilotIoFrom(c);
+  const auto io = ioWithExtras("target_integral_body");
   ASSERT_EQ(io.inputCount(), 9);
   EXPECT_EQ(io.inputNames()[6], "target_integral_body_x");
   auto g = zeroGenome(9);

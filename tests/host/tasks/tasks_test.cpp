@@ -32,6 +32,15 @@ hil::TaskVerdict hold(hil::Task& task, const sim::Vec3& p, double& t, double sec
   return v;
 }
 
+// a flight that ended as `end` after `flown_s`, having touched the ground once
+hil::SessionResult flightThatTouchedDown(hil::SessionEnd end, double flown_s) {
+  hil::SessionResult r;
+  r.end = end;
+  r.flown_s = flown_s;
+  r.events.ground_touchdowns = 1;
+  return r;
+}
+
 host::WaypointTaskSpec course() {
   host::WaypointTaskSpec w;
   w.course = {{2, 0, 1.5}, {2, 2, 1.5}, {0, 2, 1}};
@@ -113,10 +122,7 @@ TEST_F(WaypointTask, AnUnfinishedCourseScoresItsArrivalsAndACrashFails) {
   crash.ground_touchdowns = 1;
   EXPECT_EQ(hold(task, {2, 1, 0.1}, t, 0.01, true, crash), hil::TaskVerdict::Failed);
   EXPECT_STREQ(task.failure(), "touched the ground");
-  hil::SessionResult r;
-  r.end = hil::SessionEnd::Crashed;
-  r.flown_s = t;
-  r.events.ground_touchdowns = 1;
+  auto r = flightThatTouchedDown(hil::SessionEnd::Crashed, t);
   const auto b = task.score(r);
   EXPECT_FALSE(b.succeeded);
   EXPECT_TRUE(b.crashed);
@@ -174,10 +180,7 @@ TEST(TakeoffLandTask, ClimbsHoldsDescendsAndDisarmsAtTheTouchdown) {
   EXPECT_FALSE(task.armSwitchHigh());  // AUX1 goes low
   EXPECT_DOUBLE_EQ(task.touchdownSpeedMps(), 0.3);
   EXPECT_EQ(hold(task, {0, 0, 0.1}, t, 0.01, false, down), hil::TaskVerdict::Done);
-  hil::SessionResult r;
-  r.end = hil::SessionEnd::Completed;
-  r.flown_s = t;
-  r.events.ground_touchdowns = 1;
+  auto r = flightThatTouchedDown(hil::SessionEnd::Completed, t);
   const auto b = task.score(r);
   EXPECT_TRUE(b.succeeded);
   EXPECT_FALSE(b.crashed);         // the landing's touchdown is not a crash

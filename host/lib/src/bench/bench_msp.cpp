@@ -39,17 +39,24 @@ double timePerIteration(std::uint64_t n, const std::function<std::uint64_t(std::
   return best;
 }
 
-// bytes arrive from a transport in chunks: feed each frame as one chunk
-std::uint64_t feedFrames(msp::Decoder& d, std::span<const std::uint8_t> frame, std::uint64_t n) {
-  std::uint64_t frames = 0;
+// bytes arrive from a transport in chunks: feed each frame as one chunk, `n` times, and hand
+// each decoded frame to on_frame
+template <class OnFrame>
+void feedFrames(msp::Decoder& d, std::span<const std::uint8_t> frame, std::uint64_t n,
+                OnFrame on_frame) {
   for (std::uint64_t i = 0; i < n; ++i) {
     std::size_t pos = 0;
     while (pos < frame.size()) {
       msp::DecodeEvent e;
       pos += d.feed(frame.subspan(pos), e);
-      frames += e == msp::DecodeEvent::Frame;
+      if (e == msp::DecodeEvent::Frame) on_frame(d.frame());
     }
   }
+}
+
+std::uint64_t feedFrames(msp::Decoder& d, std::span<const std::uint8_t> frame, std::uint64_t n) {
+  std::uint64_t frames = 0;
+  feedFrames(d, frame, n, [&](const msp::FrameView&) { ++frames; });
   return frames;
 }
 
@@ -88,16 +95,9 @@ MspBenchResult benchMsp(std::uint64_t frames) {
   // the figure that matters on the hot path: bytes in, typed message out
   r.simulator_full_decode_ns = timePerIteration(frames, [&](std::uint64_t n) {
     std::uint64_t sum = 0;
-    for (std::uint64_t i = 0; i < n; ++i) {
-      std::size_t pos = 0;
-      while (pos < sim_frame.size()) {
-        msp::DecodeEvent e;
-        pos += decoder.feed(sim_frame.subspan(pos), e);
-        if (e == msp::DecodeEvent::Frame) {
-          sum += msp::SimulatorRequest::decode(decoder.frame().payload)->baro_pa;
-        }
-      }
-    }
+    feedFrames(decoder, sim_frame, n, [&](const msp::FrameView& f) {
+      sum += msp::SimulatorRequest::decode(f.payload)->baro_pa;
+    });
     return sum;
   });
 
