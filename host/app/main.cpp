@@ -51,6 +51,20 @@ void usage(std::ostream& out) {
   }
 }
 
+// The one map from an error to the exit code: 2 the input was wrong (arguments, configuration,
+// a pilot or checkpoint file), 130 the user stopped a wait, 1 the world failed (the FC, the port,
+// the firmware tree or its build, the disk).
+int exitCodeFor(const std::exception& e) {
+  const bool bad_input =
+      dynamic_cast<const host::UsageError*>(&e) || dynamic_cast<const host::ConfigError*>(&e) ||
+      dynamic_cast<const neat::FormatError*>(&e) || dynamic_cast<const host::InputTooLarge*>(&e);
+  if (bad_input) return 2;
+  if (const auto* client = dynamic_cast<const msp::ClientError*>(&e)) {
+    return client->kind() == msp::ClientError::Kind::Interrupted ? 130 : 1;
+  }
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,7 +101,7 @@ int main(int argc, char** argv) {
       }
       return code;
     };
-    // one-line reason on stderr; 2 = the input was wrong, 1 = the world was (FC, port, I/O)
+    // one-line reason on stderr, and the exit code its kind calls for
     try {
       const int status = s.run(argc - 1, argv + 1);
       // results that never reached stdout (a full disk, a closed pipe) are a failure
@@ -97,19 +111,8 @@ int main(int argc, char** argv) {
         return 1;
       }
       return status;
-    } catch (const host::UsageError& e) {
-      return fail(e, 2);
-    } catch (const host::ConfigError& e) {
-      return fail(e, 2);
-    } catch (const neat::FormatError& e) {
-      return fail(e, 2);
-    } catch (const host::InputTooLarge& e) {
-      return fail(e, 2);
-    } catch (const msp::ClientError& e) {
-      return fail(e, e.kind() == msp::ClientError::Kind::Interrupted ? 130 : 1);
     } catch (const std::exception& e) {
-      // the FC, the port, the firmware tree or its build, the disk: the world failed
-      return fail(e, 1);
+      return fail(e, exitCodeFor(e));
     }
   }
   std::cerr << "neatpilot: unknown subcommand '" << name << "'\n";
