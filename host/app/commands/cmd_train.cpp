@@ -206,13 +206,13 @@ int runTrain(int argc, char** argv) {
     }
   }
 #ifdef NEATPILOT_HAVE_MPI
-  std::unique_ptr<npmpi::MpiSession> session;
+  std::unique_ptr<npmpi::MpiWorld> world;
   if (a.mpi) {
-    session = std::make_unique<npmpi::MpiSession>(argc, argv);
+    world = std::make_unique<npmpi::MpiWorld>(argc, argv);
     // the other ranks only fly: the configuration comes from rank 0 with the first message
-    if (session->rank() > 0) return npmpi::runWorker(*session, o.threads, o.stop);
-    o.make_farm = [deadline_s = a.mpi_deadline_s, s = session.get()](host::EvaluatorPool& pool,
-                                                                     const std::string& ini) {
+    if (world->rank() > 0) return npmpi::runWorker(*world, o.threads, o.stop);
+    o.make_farm = [deadline_s = a.mpi_deadline_s, s = world.get()](host::EvaluatorPool& pool,
+                                                                   const std::string& ini) {
       return std::make_unique<npmpi::MpiFarm>(*s, pool, ini, npmpi::MpiFarmOptions{deadline_s});
     };
   }
@@ -231,9 +231,9 @@ int runTrain(int argc, char** argv) {
     r = host::train(config, o);
   } catch (const std::exception& e) {
     // the worker ranks wait for rank 0: without it they would wait for ever
-    if (!session) throw;
+    if (!world) throw;
     std::cerr << "neatpilot train: " << e.what() << std::endl;
-    npmpi::MpiSession::abortAll(1);
+    npmpi::MpiWorld::abortAll(1);
   }
 #else
   const auto r = host::train(config, o);

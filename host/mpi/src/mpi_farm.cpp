@@ -64,7 +64,7 @@ std::string chunkText(std::uint64_t id, std::span<const neat::Genome> genomes,
 
 }  // namespace
 
-MpiSession::MpiSession(int& argc, char**& argv) {
+MpiWorld::MpiWorld(int& argc, char**& argv) {
   int provided = 0;
   check(MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided), "MPI_Init_thread");
   if (provided < MPI_THREAD_SERIALIZED) {
@@ -77,17 +77,17 @@ MpiSession::MpiSession(int& argc, char**& argv) {
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
 }
 
-MpiSession::~MpiSession() {
+MpiWorld::~MpiWorld() {
   if (finalize_) MPI_Finalize();
 }
 
-void MpiSession::abortAll(int code) {
+void MpiWorld::abortAll(int code) {
   MPI_Abort(MPI_COMM_WORLD, code);
   std::abort();  // MPI_Abort does not return
 }
 
 struct MpiFarm::State {
-  MpiSession& session;
+  MpiWorld& world;
   host::EvaluatorPool& local;
   MpiFarmOptions options;
   int size = 1;
@@ -95,9 +95,9 @@ struct MpiFarm::State {
   std::vector<std::string> unanswered_sends;  // chunks sent to ranks given up on
 };
 
-MpiFarm::MpiFarm(MpiSession& session, host::EvaluatorPool& local, const std::string& config_ini,
+MpiFarm::MpiFarm(MpiWorld& world, host::EvaluatorPool& local, const std::string& config_ini,
                  MpiFarmOptions options)
-    : state_(std::make_unique<State>(State{session, local, options, 1, {}, {}})) {
+    : state_(std::make_unique<State>(State{world, local, options, 1, {}, {}})) {
   MPI_Comm_size(MPI_COMM_WORLD, &state_->size);
   state_->answering.assign(static_cast<std::size_t>(state_->size), 1);
   std::string text = config_ini;
@@ -110,7 +110,7 @@ MpiFarm::~MpiFarm() {
   // message goes nowhere. The byte says whether one was lost: then nobody finalizes.
   static const char lost[2] = {0, 1};
   const char* flag = lostAWorker() ? &lost[1] : &lost[0];
-  if (lostAWorker()) state_->session.leaveWithoutFinalize();
+  if (lostAWorker()) state_->world.leaveWithoutFinalize();
   for (int r = 1; r < state_->size; ++r) {
     MPI_Request request;
     if (MPI_Isend(flag, 1, MPI_CHAR, r, kTagStop, MPI_COMM_WORLD, &request) == MPI_SUCCESS) {
@@ -372,7 +372,7 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
   return out;
 }
 
-int runWorker(MpiSession& session, int threads, const std::atomic<bool>* stop) {
+int runWorker(MpiWorld& world, int threads, const std::atomic<bool>* stop) {
   std::string ini;
   broadcastText(ini);
   host::Config config;
@@ -397,7 +397,7 @@ int runWorker(MpiSession& session, int threads, const std::atomic<bool>* stop) {
                    MPI_STATUS_IGNORE),
           "receiving from rank 0");
     if (status.MPI_TAG == kTagStop) {
-      if (!text.empty() && text[0] == 1) session.leaveWithoutFinalize();
+      if (!text.empty() && text[0] == 1) world.leaveWithoutFinalize();
       return 0;
     }
     if (status.MPI_TAG != kTagChunk) continue;

@@ -14,12 +14,12 @@
 namespace npmpi {
 
 /// MPI for the life of the process (MPI_Init_thread .. MPI_Finalize).
-class MpiSession {
+class MpiWorld {
  public:
-  MpiSession(int& argc, char**& argv);
-  ~MpiSession();
-  MpiSession(const MpiSession&) = delete;
-  MpiSession& operator=(const MpiSession&) = delete;
+  MpiWorld(int& argc, char**& argv);
+  ~MpiWorld();
+  MpiWorld(const MpiWorld&) = delete;
+  MpiWorld& operator=(const MpiWorld&) = delete;
   int rank() const { return rank_; }
   int size() const { return size_; }
   /// Ends every rank at once (an error on rank 0 before the workers were released).
@@ -43,10 +43,10 @@ struct MpiFarmOptions {
 std::vector<std::size_t> chunkStarts(std::size_t jobs, std::size_t processes);
 
 /// Rank 0's side. Hands the run's configuration to the workers when made, and tells them to
-/// stop when destroyed (and `session` not to finalize when a worker was lost).
+/// stop when destroyed (and `world` not to finalize when a worker was lost).
 class MpiFarm final : public host::EpisodeFarm {
  public:
-  MpiFarm(MpiSession& session, host::EvaluatorPool& local, const std::string& config_ini,
+  MpiFarm(MpiWorld& world, host::EvaluatorPool& local, const std::string& config_ini,
           MpiFarmOptions options);
   ~MpiFarm() override;
   std::vector<host::EpisodeScore> fly(std::span<const neat::Genome> genomes,
@@ -68,7 +68,7 @@ class MpiFarm final : public host::EpisodeFarm {
 };
 
 /// A worker rank's whole life: the configuration from rank 0, then chunks until rank 0 says
-/// stop (0) or the process is interrupted (130). Tells `session` when rank 0 lost a worker.
-int runWorker(MpiSession& session, int threads, const std::atomic<bool>* stop);
+/// stop (0) or the process is interrupted (130). Tells `world` when rank 0 lost a worker.
+int runWorker(MpiWorld& world, int threads, const std::atomic<bool>* stop);
 
 }  // namespace npmpi
