@@ -2,12 +2,12 @@ add_subdirectory(neat)
 
 # np_host_lib: configuration, FC addressing, the commands' logic; only host/ logs and parses CLI
 add_library(np_host_lib
-  lib/src/bench/bench_closed_loop.cpp
-  lib/src/bench/bench_mpi.cpp
-  lib/src/bench/bench_msp.cpp
-  lib/src/bench/bench_neat.cpp
-  lib/src/bench/bench_physics.cpp
-  lib/src/bench/machine_info.cpp
+  lib/src/benchmarks/bench_closed_loop.cpp
+  lib/src/benchmarks/bench_mpi.cpp
+  lib/src/benchmarks/bench_msp.cpp
+  lib/src/benchmarks/bench_neat.cpp
+  lib/src/benchmarks/bench_physics.cpp
+  lib/src/benchmarks/machine_info.cpp
   lib/src/config/closest_name.cpp
   lib/src/config/config.cpp
   lib/src/config/settings_binding.cpp

@@ -1,4 +1,4 @@
-#include "neatpilot/host/bench/bench_msp.hpp"
+#include "neatpilot/host/benchmarks/bench_msp.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "neatpilot/host/bench/bench_neat.hpp"
+#include "neatpilot/host/benchmarks/bench_neat.hpp"
 
 #include <sys/resource.h>
 #include <unistd.h>

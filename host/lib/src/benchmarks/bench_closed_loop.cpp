@@ -1,4 +1,4 @@
-#include "neatpilot/host/bench/bench_closed_loop.hpp"
+#include "neatpilot/host/benchmarks/bench_closed_loop.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "neatpilot/host/bench/bench_physics.hpp"
+#include "neatpilot/host/benchmarks/bench_physics.hpp"
 
 #include <algorithm>
 #include <chrono>

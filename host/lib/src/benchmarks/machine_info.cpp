@@ -1,4 +1,4 @@
-#include "neatpilot/host/bench/machine_info.hpp"
+#include "neatpilot/host/benchmarks/machine_info.hpp"
 
 #include <fstream>
 #include <string>

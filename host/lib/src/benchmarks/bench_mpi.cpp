@@ -1,4 +1,4 @@
-#include "neatpilot/host/bench/bench_mpi.hpp"
+#include "neatpilot/host/benchmarks/bench_mpi.hpp"
 
 #include <unistd.h>
 
