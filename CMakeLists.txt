@@ -13,7 +13,8 @@ option(NEATPILOT_TESTS "Build the GoogleTest suites" ON)
 
 if(NEATPILOT_SANITIZE)
   # -g1: line tables are all the sanitizers' stack traces need; full debug info made a file of
-  # the sanitizer build take 39 s instead of 28
+  # the sanitizer build take 39 s instead of 28. The preset builds it at -O1, as AddressSanitizer
+  # advises: that file took 22 s instead of 33 at -O2
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()

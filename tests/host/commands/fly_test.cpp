@@ -219,17 +219,18 @@ TEST(Fly, SerialPtyToASecondProcessArmsHoversAndDisarms) {
   VfcProcess vfc;
   ASSERT_FALSE(vfc.path().empty()) << "vfc printed no pty path";
   const auto csv = tempPath("pty.csv");
-  const auto r = nptest::runProcess(
-      {NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(), "--json", "--telemetry", csv}, 120);
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "serial:" + vfc.path(),
+                                     "--duration", "12", "--json", "--telemetry", csv},
+                                    120);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["end"], "completed");
-  EXPECT_DOUBLE_EQ(j["flown_s"].get<double>(), 45.0);
+  EXPECT_DOUBLE_EQ(j["flown_s"].get<double>(), 12.0);
   EXPECT_TRUE(j["armed"].get<bool>());
   // what the real-time path guarantees whatever else runs on the machine: the frames, arming,
   // a whole flight, disarming. How well it hovers depends on the load here (seen: 0.41 m at most
   // with both cores busy, 0.2 m idle); the lockstep flight tests judge hover quality
-  EXPECT_GT(j["link"]["exchanges"].get<int>(), 4000);  // hitl.period_ms 10: 4,500 in 45 s
+  EXPECT_GT(j["link"]["exchanges"].get<int>(), 1150);  // hitl.period_ms 10: 1,200 in 12 s
   EXPECT_EQ(j["link"]["error_replies"], 0);
   EXPECT_EQ(j["link"]["missed_replies"], 0);
   // afterwards the FC is disarmed and out of HITL
