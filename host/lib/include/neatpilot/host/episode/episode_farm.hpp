@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "neatpilot/host/episode/evaluator_pool.hpp"
@@ -26,6 +27,7 @@ struct EpisodeScore {
   bool completed = false, succeeded = false, crashed = false, left_box = false;
   std::uint16_t worker = 0;  // the flying process's worker: on a bench, its FC's place in the list
 };
+static_assert(std::is_trivially_copyable_v<EpisodeScore>, "MPI sends EpisodeScore as bytes");
 
 class EpisodeFarm {
  public:
