@@ -34,13 +34,16 @@ if(NEATPILOT_TESTS)
             sim/noise_test.cpp sim/imu_average_test.cpp
     LIBS np_sim)
   np_add_test(test_hil
-    SOURCES hil/inav_units_test.cpp hil/flight_math_test.cpp hil/flight_core_test.cpp
-            hil/loopback_flight_test.cpp hil/sitl_frames_test.cpp hil/inav_setup_test.cpp
-            hil/estimate_agreement_test.cpp hil/sitl_stamps_test.cpp hil/fc_steps_test.cpp
-            hil/session_stages_test.cpp
+    SOURCES hil/fc/fc_steps_test.cpp hil/fc/flight_core_test.cpp hil/fc/flight_math_test.cpp
+            hil/fc/biquad_lowpass_test.cpp
+            hil/backends/inav_setup_test.cpp hil/backends/inav_arming_test.cpp
+            hil/backends/inav_units_test.cpp hil/backends/loopback_flight_test.cpp
+            hil/backends/sitl_frames_test.cpp hil/backends/sitl_stamps_test.cpp
+            hil/session/session_test.cpp hil/session/session_stages_test.cpp
+            hil/session/estimate_agreement_test.cpp
     LIBS np_hil)
   # its own binary: it replaces the global operator new
-  np_add_test(test_allocation SOURCES hil/allocation_test.cpp LIBS np_hil)
+  np_add_test(test_allocation SOURCES hil/session/allocation_test.cpp LIBS np_hil)
   np_add_test(test_neat ALONE
     SOURCES neat/activation_test.cpp neat/operators_test.cpp neat/network_test.cpp
             neat/population_test.cpp neat/genome_json_test.cpp neat/xor_test.cpp

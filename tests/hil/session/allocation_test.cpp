@@ -7,7 +7,7 @@
 #include <new>
 #include <vector>
 
-#include "../sim/sim_fixtures.hpp"
+#include "../../sim/sim_fixtures.hpp"
 #include "neatpilot/hil/backends/inav_hitl_backend.hpp"
 #include "neatpilot/hil/backends/loopback_link.hpp"
 #include "neatpilot/hil/pilots/baseline_pilot.hpp"

@@ -2,7 +2,7 @@
 // physics, with the baseline pilot on MSP_SET_RAW_RC.
 #include <gtest/gtest.h>
 
-#include "../sim/sim_fixtures.hpp"
+#include "../../sim/sim_fixtures.hpp"
 #include "neatpilot/hil/backends/inav_hitl_backend.hpp"
 #include "neatpilot/hil/backends/inav_units.hpp"
 #include "neatpilot/hil/backends/loopback_backend.hpp"

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "neatpilot/hil/backends/inav_units.hpp"
+#include "neatpilot/sim/frames.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace {
 
@@ -68,4 +72,20 @@ TEST(InavUnits, GpsFieldsRoundTripWithinACentimetre) {
   EXPECT_NEAR(req.gps_ground_course_decideg, 995, 1);  // east-south-east, clockwise from north
   EXPECT_LT((hil::enuFromInavGps(req) - p).norm(), 0.01);
   EXPECT_LT((hil::enuVelocityFromInavGps(req) - v).norm(), 0.01);
+}
+
+TEST(InavUnits, TheMagnetometerTurnsWithTheQuad) {
+  // heading east (the start pose): north lies to the left, +y in FLU
+  auto m = hil::inavMagBody(sim::Quat::Identity());
+  EXPECT_EQ(m[0], 0);
+  EXPECT_EQ(m[1], 16000);
+  EXPECT_EQ(m[2], 0);
+  // turned 90 degrees left (nose north): north ahead
+  m = hil::inavMagBody(sim::quatFromEuler({0, 0, sim::kPi / 2}));
+  EXPECT_NEAR(m[0], 16000, 1);
+  EXPECT_NEAR(m[1], 0, 1);
+  // rolled right 30 degrees while heading east: the field gains a body z part
+  m = hil::inavMagBody(sim::quatFromEuler({sim::kPi / 6, 0, 0}));
+  EXPECT_NEAR(m[1], 16000 * std::cos(sim::kPi / 6), 1);
+  EXPECT_NEAR(std::abs(m[2]), 8000, 1);
 }

@@ -1,0 +1,219 @@
+// What neatpilot needs of INAV before HITL: provisioning a fresh eeprom (a fake INAV peer that
+// starts with nothing set), the GPS provider, and the Quad X mixer in INAV's wire format.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "../../sim/sim_fixtures.hpp"
+#include "neatpilot/hil/backends/inav_hitl_backend.hpp"
+#include "neatpilot/hil/backends/inav_setup.hpp"
+#include "neatpilot/hil/backends/inav_units.hpp"
+#include "neatpilot/hil/backends/loopback_link.hpp"
+#include "neatpilot/hil/fc/virtual_fc.hpp"
+#include "neatpilot/hil/pilots/baseline_pilot.hpp"
+#include "neatpilot/hil/session/session.hpp"
+#include "neatpilot/msp/framing/decoder.hpp"
+#include "neatpilot/msp/framing/encoder.hpp"
+#include "neatpilot/sim/simulator.hpp"
+
+namespace {
+
+// INAV as a fresh eeprom leaves it: serial receiver, no mode ranges, an airplane with no motor
+// rules; it answers the requests provisioning makes and remembers what is set
+class FreshInav final : public msp::Transport {
+ public:
+  void write(std::span<const std::uint8_t> bytes) override {
+    std::size_t pos = 0;
+    while (pos < bytes.size()) {
+      msp::DecodeEvent e;
+      pos += decoder_.feed(bytes.subspan(pos), e);
+      if (e == msp::DecodeEvent::Frame) answer(decoder_.frame());
+    }
+  }
+  std::size_t read(std::span<std::uint8_t> out, std::chrono::microseconds) override {
+    const std::size_t n = std::min(out.size(), pending_.size());
+    std::copy_n(pending_.begin(), n, out.begin());
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(n));
+    return n;
+  }
+  std::string describe() const override { return "fresh INAV"; }
+
+  std::uint8_t receiver = msp::kInavReceiverSerial;
+  std::uint8_t gps_provider = 0;      // UBLOX
+  std::uint32_t features = 1u << 10;  // some feature, not GPS
+  std::vector<msp::ModeRange> ranges = std::vector<msp::ModeRange>(20);
+  msp::InavMixer mixer{0, 0, 1 /* airplane */, 0, 0, 12, 16};
+  std::vector<msp::MotorMixRule> rules = std::vector<msp::MotorMixRule>(12);
+  int saves = 0;
+  std::map<std::uint16_t, int> seen;
+
+ private:
+  void answer(const msp::FrameView& f) {
+    ++seen[f.cmd];
+    std::array<std::uint8_t, 512> buf{};
+    msp::Writer w(buf);
+    bool ok = true;
+    switch (f.cmd) {
+      case msp::id::kCommonSetting: {
+        const std::string name(f.payload.begin(), std::find(f.payload.begin(), f.payload.end(), 0));
+        w.u8(name == "gps_provider" ? gps_provider : receiver);
+        break;
+      }
+      case msp::id::kCommonSetSetting: {
+        const auto s = msp::SetCommonSetting::decode(f.payload);
+        ok = s && (s->name == "receiver_type" || s->name == "gps_provider") && s->value.size() == 1;
+        if (ok) (s->name == "receiver_type" ? receiver : gps_provider) = s->value[0];
+        break;
+      }
+      case msp::id::kFeatureConfig:
+        w.u32(features);
+        break;
+      case msp::id::kSetFeatureConfig: {
+        const auto m = msp::FeatureConfig::decode(f.payload);
+        ok = m.has_value();
+        if (ok) features = m->mask;
+        break;
+      }
+      case msp::id::kModeRanges:
+        msp::ModeRanges{ranges}.encode(w);
+        break;
+      case msp::id::kSetModeRange: {
+        const auto m = msp::SetModeRange::decode(f.payload);
+        ok = m && m->slot < ranges.size();
+        if (ok) ranges[m->slot] = m->range;
+        break;
+      }
+      case msp::id::kInavMixer:
+        mixer.encode(w);
+        break;
+      case msp::id::kInavSetMixer: {
+        const auto m = msp::InavMixer::decode(f.payload);
+        ok = m.has_value();
+        if (ok) mixer = *m;
+        break;
+      }
+      case msp::id::kCommonMotorMixer:
+        msp::MotorMixer{rules}.encode(w);
+        break;
+      case msp::id::kCommonSetMotorMixer: {
+        const auto m = msp::SetMotorMixer::decode(f.payload);
+        ok = m && m->index < rules.size();
+        if (ok) rules[m->index] = m->rule;
+        break;
+      }
+      case msp::id::kEepromWrite:
+        ++saves;
+        break;
+      default:
+        ok = false;
+    }
+    std::array<std::uint8_t, 600> frame{};
+    const auto n = msp::encodeFrameBytes(
+        {f.version, ok ? msp::Direction::Response : msp::Direction::Error, f.cmd, 0}, w.written(),
+        frame);
+    pending_.insert(pending_.end(), frame.begin(), frame.begin() + static_cast<long>(n));
+  }
+  msp::Decoder decoder_{msp::kMaxPayload};
+  std::vector<std::uint8_t> pending_;
+};
+
+TEST(InavSetup, AFreshEepromIsProvisionedAndThenComplete) {
+  FreshInav fc;
+  msp::Client client(fc);
+  const auto before = hil::readInavSetup(client);
+  EXPECT_EQ(before.missing().size(), 5u);
+  EXPECT_EQ(before.motors, 0u);
+  const hil::InavTune tune;
+  const auto changed = hil::provisionInav(client, before, tune);
+  EXPECT_EQ(changed.size(), 5u);  // the fake says no throttle_idle, so that is left alone
+  EXPECT_EQ(fc.saves, 1);
+  const auto after = hil::readInavSetup(client);
+  EXPECT_TRUE(after.missing().empty()) << after.missing().front();
+  EXPECT_EQ(after.motors, 4u);
+  EXPECT_EQ(fc.receiver, msp::kInavReceiverMsp);
+  EXPECT_EQ(fc.mixer.platform_type, msp::InavMixer::kPlatformMultirotor);
+  EXPECT_EQ(fc.mixer.max_motors, 12) << "the rest of the mixer settings were kept";
+  // nothing is changed twice
+  EXPECT_TRUE(hil::provisionInav(client, after, tune).empty());
+  EXPECT_EQ(fc.saves, 1);
+}
+
+TEST(InavSetup, HitlGpsTurnsTheFeatureOnAndOnSitlTheMspProvider) {
+  FreshInav fc;
+  msp::Client client(fc);
+  hil::provisionInav(client, hil::readInavSetup(client), hil::InavTune{});
+  // a board: the feature, and the provider its own GPS needs is kept
+  hil::InavTune board;
+  board.gps = true;
+  auto have = hil::readInavSetup(client);
+  EXPECT_FALSE(have.matches(board));
+  EXPECT_EQ(hil::provisionInav(client, have, board).size(), 1u);  // the feature alone
+  EXPECT_EQ(fc.features, (1u << 10) | msp::FeatureConfig::kGps) << "other features were kept";
+  EXPECT_EQ(fc.gps_provider, 0);
+  EXPECT_TRUE(hil::readInavSetup(client).matches(board));
+  // SITL has no GPS port: without the MSP provider INAV would drop the feature at boot
+  hil::InavTune sitl = board;
+  sitl.gps_provider_msp = true;
+  have = hil::readInavSetup(client);
+  EXPECT_FALSE(have.matches(sitl));
+  hil::provisionInav(client, have, sitl);
+  EXPECT_EQ(fc.gps_provider, hil::kInavGpsProviderMsp);
+  EXPECT_TRUE(hil::readInavSetup(client).matches(sitl));
+}
+
+TEST(InavSetup, TheQuadXMixerTurnsTheQuadTheWayTheVirtualFcDoes) {
+  // the rules in Betaflight's motor order must push each axis as the virtual FC's mixer does:
+  // roll right lowers the right motors, pitch (nose down, +y in FLU) raises the rear ones, and
+  // INAV's yaw (its rule negated in the mix) raises the clockwise props 1 and 4 for a left yaw
+  const auto& q = hil::quadXMixer();
+  ASSERT_EQ(q.size(), 4u);
+  const sim::Vec3 hub[4] = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}, {1, 1, 0}};  // RR FR RL FL
+  const bool clockwise[4] = {true, false, false, true};
+  for (int m = 0; m < 4; ++m) {
+    EXPECT_EQ(q[m].throttle, 1.0);
+    EXPECT_EQ(q[m].roll, hub[m].y() > 0 ? 1.0 : -1.0) << m;   // left side up for a right roll
+    EXPECT_EQ(q[m].pitch, hub[m].x() < 0 ? 1.0 : -1.0) << m;  // rear up for nose down
+    EXPECT_EQ(-q[m].yaw, clockwise[m] ? 1.0 : -1.0) << m;     // CW props up for a CCW yaw
+  }
+  // and the virtual FC says it has that mixer, so the checks pass against it too
+  const auto rt = hil::compileFcConfig({});
+  hil::VirtualFc vfc(rt, true);
+  vfc.reboot();
+  hil::LoopbackLink link(vfc);
+  msp::Client client(link);
+  const auto s = hil::readInavSetup(client);
+  EXPECT_TRUE(s.missing().empty());
+  EXPECT_NEAR(s.throttle_idle_pct, 5.5, 1e-5);  // its fc.motor_idle, which provisioning copies
+  EXPECT_TRUE(s.matches(hil::InavTune{}));
+  EXPECT_FALSE(s.matches(hil::InavTune{8.0}));  // INAV's default idle would be set
+}
+
+TEST(InavSetup, MixerRulesRoundTripInInavsWireFormat) {
+  msp::SetMotorMixer m{2, {1.0, -0.5, 0.25, -1.0}};
+  std::array<std::uint8_t, 16> buf{};
+  msp::Writer w(buf);
+  m.encode(w);
+  ASSERT_EQ(w.written().size(), 9u);
+  // (weight + 2) * 1000 as u16: throttle 1.0 -> 3000
+  EXPECT_EQ(w.written()[1] | w.written()[2] << 8, 3000);
+  const auto back = msp::SetMotorMixer::decode(w.written());
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->rule, m.rule);
+  // INAV 9 sends two mixer profiles of 12 rules: the first is kept
+  std::vector<msp::MotorMixRule> two(24);
+  two[0] = {1, 1, 1, 1};
+  two[12] = {1, -1, -1, -1};
+  std::array<std::uint8_t, 256> b2{};
+  msp::Writer w2(b2);
+  msp::MotorMixer{two}.encode(w2);
+  const auto decoded = msp::MotorMixer::decode(w2.written());
+  ASSERT_TRUE(decoded);
+  EXPECT_EQ(decoded->rules.size(), 12u);
+  EXPECT_EQ(decoded->motorCount(), 1u);
+}
+
+}  // namespace
