@@ -19,6 +19,7 @@ add_library(np_host_lib
   lib/src/episode/evaluator_pool.cpp
   lib/src/episode/genome_pilot.cpp
   lib/src/episode/telemetry_csv.cpp
+  lib/src/episode/worker_threads.cpp
   lib/src/evaluation/champion_flight.cpp
   lib/src/evaluation/evaluation.cpp
   lib/src/fc/fc_address.cpp

@@ -1,10 +1,10 @@
 #include "neatpilot/host/evaluation/evaluation.hpp"
 
 #include <algorithm>
-#include <exception>
+#include <memory>
 #include <mutex>
-#include <thread>
 
+#include "neatpilot/host/episode/worker_threads.hpp"
 #include "neatpilot/host/fc/fc_connection.hpp"
 
 namespace host {
@@ -58,48 +58,35 @@ std::vector<EpisodeRecord> evaluateEpisodes(const EpisodeConditions& conditions,
                                             const std::vector<std::uint64_t>& seeds,
                                             const EvaluationPlan& plan) {
   const bool parallel = plan.fc.kind == FcAddress::Kind::Loopback && !plan.onboard;
-  const int workers =
-      parallel ? std::max(1, std::min(plan.threads, static_cast<int>(seeds.size()))) : 1;
+  const auto workers = static_cast<std::size_t>(
+      parallel ? std::max(1, std::min(plan.threads, static_cast<int>(seeds.size()))) : 1);
+  // each worker's own FC and flier, opened at its first episode and kept for the rest
+  std::vector<std::unique_ptr<FcConnection>> fcs(workers);
+  std::vector<std::unique_ptr<EpisodeFlier>> fliers(workers);
   std::vector<EpisodeRecord> out(seeds.size());
-  std::vector<bool> flown(seeds.size(), false);
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+  std::vector<char> flown(seeds.size(), 0);
   std::mutex report;
-  auto work = [&](std::size_t w) {
-    try {
-      auto conn = openFc(plan.fc, *plan.config, plan.provision, plan.stop);
-      EpisodeFlier flier(conditions, *conn);
-      flier.setOnboardPilot(plan.onboard, plan.onboard_every);
-      for (;;) {
-        if (failed.load() || (plan.stop && plan.stop->load())) return;
-        const std::size_t i = next.fetch_add(1);
-        if (i >= seeds.size()) return;
-        auto pilot = make();
-        const auto o = flier.fly(*pilot, seeds[i], nullptr, plan.stop,
-                                 plan.props_off ? nullptr
-                                                : "remove the propellers, then run again "
-                                                  "with --props-off");
-        if (o.session.end == hil::SessionEnd::Interrupted) return;
-        out[i] = recordOf(seeds[i], o);
-        flown[i] = true;
-        if (plan.on_episode) {
-          std::lock_guard lock(report);
-          plan.on_episode(out[i]);
-        }
-      }
-    } catch (...) {
-      errors[w] = std::current_exception();
-      failed.store(true);
+  WorkerThreads threads(workers);
+  threads.run(seeds.size(), [&](std::size_t w, std::size_t i) {
+    if (plan.stop && plan.stop->load()) return;
+    if (!fliers[w]) {
+      fcs[w] = openFc(plan.fc, *plan.config, plan.provision, plan.stop);
+      fliers[w] = std::make_unique<EpisodeFlier>(conditions, *fcs[w]);
+      fliers[w]->setOnboardPilot(plan.onboard, plan.onboard_every);
     }
-  };
-  std::vector<std::thread> threads;
-  for (int w = 1; w < workers; ++w) threads.emplace_back(work, static_cast<std::size_t>(w));
-  work(0);
-  for (auto& t : threads) t.join();
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+    auto pilot = make();
+    const auto o = fliers[w]->fly(*pilot, seeds[i], nullptr, plan.stop,
+                                  plan.props_off ? nullptr
+                                                 : "remove the propellers, then run again "
+                                                   "with --props-off");
+    if (o.session.end == hil::SessionEnd::Interrupted) return;
+    out[i] = recordOf(seeds[i], o);
+    flown[i] = 1;
+    if (plan.on_episode) {
+      std::lock_guard lock(report);
+      plan.on_episode(out[i]);
+    }
+  });
   // a stopped evaluation keeps the episodes that were flown, in seed order
   std::vector<EpisodeRecord> done;
   for (std::size_t i = 0; i < seeds.size(); ++i) {
