@@ -14,10 +14,8 @@ add_library(np_host_lib
   lib/src/config/settings_table.cpp
   lib/src/config/sim_config.cpp
   lib/src/episode/episode.cpp
-  lib/src/episode/episode_farm.cpp
-  lib/src/episode/episode_runner.cpp
-  lib/src/episode/evaluator_pool.cpp
   lib/src/episode/genome_pilot.cpp
+  lib/src/episode/local_farm.cpp
   lib/src/episode/telemetry_csv.cpp
   lib/src/episode/worker_threads.cpp
   lib/src/evaluation/champion_flight.cpp

@@ -211,7 +211,7 @@ int runTrain(int argc, char** argv) {
     world = std::make_unique<npmpi::MpiWorld>(argc, argv);
     // the other ranks only fly: the configuration comes from rank 0 with the first message
     if (world->rank() > 0) return npmpi::runWorker(*world, o.threads, o.stop);
-    o.make_farm = [deadline_s = a.mpi_deadline_s, s = world.get()](host::EvaluatorPool& pool,
+    o.make_farm = [deadline_s = a.mpi_deadline_s, s = world.get()](host::LocalFarm& pool,
                                                                    const std::string& ini) {
       return std::make_unique<npmpi::MpiFarm>(*s, pool, ini, npmpi::MpiFarmOptions{deadline_s});
     };

@@ -88,14 +88,14 @@ void MpiWorld::abortAll(int code) {
 
 struct MpiFarm::State {
   MpiWorld& world;
-  host::EvaluatorPool& local;
+  host::LocalFarm& local;
   MpiFarmOptions options;
   int size = 1;
   std::vector<char> answering;                // by rank; rank 0 is this process
   std::vector<std::string> unanswered_sends;  // chunks sent to ranks given up on
 };
 
-MpiFarm::MpiFarm(MpiWorld& world, host::EvaluatorPool& local, const std::string& config_ini,
+MpiFarm::MpiFarm(MpiWorld& world, host::LocalFarm& local, const std::string& config_ini,
                  MpiFarmOptions options)
     : state_(std::make_unique<State>(State{world, local, options, 1, {}, {}})) {
   MPI_Comm_size(MPI_COMM_WORLD, &state_->size);
@@ -359,7 +359,7 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
     s.local.run(s.local.size(), [&](std::size_t w, std::size_t) {
       while (const auto c = queue.take()) {
         for (std::size_t i = queue.begin(*c); i < queue.end(*c); ++i) {
-          out[i] = host::flyEpisode(s.local.runner(w), genomes[jobs[i].genome], jobs[i].seed, stop);
+          out[i] = s.local.flyJob(w, genomes[jobs[i].genome], jobs[i].seed, stop);
         }
         queue.finish(*c);
       }
@@ -378,7 +378,7 @@ int runWorker(MpiWorld& world, int threads, const std::atomic<bool>* stop) {
   host::Config config;
   config.mergeIniText(ini, "the configuration from rank 0");
   const host::TrainingSetup setup = host::trainingSetupFrom(config, config.getString("train.fc"));
-  host::EvaluatorPool pool(setup, threads);
+  host::LocalFarm pool(setup, threads);
   std::string text;
   std::vector<char> reply;
   for (;;) {
@@ -414,7 +414,7 @@ int runWorker(MpiWorld& world, int threads, const std::atomic<bool>* stop) {
       jobs.push_back({local_index.at(job.at(0).get<std::uint32_t>()),
                       std::stoull(job.at(1).get<std::string>())});
     }
-    const auto scores = host::flyOnPool(pool, genomes, jobs, stop);
+    const auto scores = pool.fly(genomes, jobs, stop);
     reply.resize(sizeof id + scores.size() * sizeof(host::EpisodeScore));
     std::memcpy(reply.data(), &id, sizeof id);
     std::memcpy(reply.data() + sizeof id, scores.data(),

@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "neatpilot/host/episode/local_farm.hpp"
 #include "neatpilot/host/training/generation_scoring.hpp"
 #include "neatpilot/neat/population.hpp"
 
@@ -31,7 +32,7 @@ TEST(RobustTraining, TheSameNetworkScoresTheSameWithinAGeneration) {
   auto twin = genomes[0];
   twin.id = 999;  // another genome id: the episodes must not depend on it
   genomes.push_back(twin);
-  host::EvaluatorPool one(setup, 1);
+  host::LocalFarm one(setup, 1);
   const auto a = host::scoreGeneration(one, setup, genomes, 4, nullptr);
   ASSERT_FALSE(a.interrupted);
   EXPECT_EQ(a.fitness.front(), a.fitness.back());
@@ -41,7 +42,7 @@ TEST(RobustTraining, TheSameNetworkScoresTheSameWithinAGeneration) {
   const auto b = host::scoreGeneration(one, setup, genomes, 5, nullptr);
   EXPECT_NE(a.fitness[0], b.fitness[0]);
   // and the number of workers changes nothing
-  host::EvaluatorPool two(setup, 2);
+  host::LocalFarm two(setup, 2);
   EXPECT_EQ(host::scoreGeneration(two, setup, genomes, 4, nullptr).fitness, a.fitness);
 }
 
@@ -75,12 +76,12 @@ TEST(RobustTraining, ValidationPicksAmongTheBestOnTraining) {
   const auto setup = smallSetup({"train.validation_episodes=3", "train.validation_top=2"});
   neat::Population pop(setup.neat, 3);
   auto genomes = pop.genomes();
-  host::EvaluatorPool pool(setup, 2);
-  const auto scores = host::scoreGeneration(pool, setup, genomes, 0, nullptr);
+  host::LocalFarm farm(setup, 2);
+  const auto scores = host::scoreGeneration(farm, setup, genomes, 0, nullptr);
   for (std::size_t g = 0; g < genomes.size(); ++g) genomes[g].fitness = scores.fitness[g];
   const auto seeds = host::validationEpisodeSeeds(setup);
   ASSERT_EQ(seeds.size(), 3u);
-  const auto v = host::validateBest(pool, setup, genomes, seeds, nullptr);
+  const auto v = host::validateBest(farm, setup, genomes, seeds, nullptr);
   ASSERT_TRUE(v.best.has_value());
   EXPECT_EQ(v.episodes, 6);
   EXPECT_EQ(v.score.episodes, 3);
@@ -89,19 +90,19 @@ TEST(RobustTraining, ValidationPicksAmongTheBestOnTraining) {
   std::sort(sorted.rbegin(), sorted.rend());
   EXPECT_GE(genomes[*v.best].fitness, sorted[1]);
   // flown again, the pick scores the same there: validation episodes are fixed
-  EXPECT_EQ(host::validateBest(pool, setup, genomes, seeds, nullptr).score.fitness,
+  EXPECT_EQ(host::validateBest(farm, setup, genomes, seeds, nullptr).score.fitness,
             v.score.fitness);
 }
 
-// the pool's threads live across batches: every job runs once per batch, on every worker, and a
-// job's exception ends its batch and reaches the caller without stopping the pool
-TEST(EvaluatorPool, RunsEveryJobOnceBatchAfterBatchAndPassesOnAnError) {
+// the farm's threads live across batches: every job runs once per batch, on every worker, and a
+// job's exception ends its batch and reaches the caller without stopping the farm
+TEST(LocalFarm, RunsEveryJobOnceBatchAfterBatchAndPassesOnAnError) {
   const auto setup = smallSetup();
-  host::EvaluatorPool pool(setup, 3);
-  ASSERT_EQ(pool.size(), 3u);
+  host::LocalFarm farm(setup, 3);
+  ASSERT_EQ(farm.size(), 3u);
   for (int batch = 0; batch < 20; ++batch) {
     std::vector<std::atomic<int>> runs(200);
-    pool.run(runs.size(), [&](std::size_t, std::size_t job) { ++runs[job]; });
+    farm.run(runs.size(), [&](std::size_t, std::size_t job) { ++runs[job]; });
     for (const auto& r : runs) {
       ASSERT_EQ(r.load(), 1) << "batch " << batch;
     }
@@ -112,7 +113,7 @@ TEST(EvaluatorPool, RunsEveryJobOnceBatchAfterBatchAndPassesOnAnError) {
   std::condition_variable all_in;
   std::set<std::size_t> workers;
   bool waited_too_long = false;
-  pool.run(30, [&](std::size_t w, std::size_t) {
+  farm.run(30, [&](std::size_t w, std::size_t) {
     std::unique_lock lock(m);
     if (!workers.insert(w).second) return;
     all_in.notify_all();
@@ -122,15 +123,15 @@ TEST(EvaluatorPool, RunsEveryJobOnceBatchAfterBatchAndPassesOnAnError) {
   });
   EXPECT_EQ(workers.size(), 3u);
   EXPECT_FALSE(waited_too_long);
-  EXPECT_THROW(pool.run(50,
+  EXPECT_THROW(farm.run(50,
                         [](std::size_t, std::size_t job) {
                           if (job == 7) throw std::runtime_error("job 7");
                         }),
                std::runtime_error);
   std::atomic<int> after{0};
-  pool.run(10, [&](std::size_t, std::size_t) { ++after; });
+  farm.run(10, [&](std::size_t, std::size_t) { ++after; });
   EXPECT_EQ(after.load(), 10);
-  pool.run(0, [](std::size_t, std::size_t) { FAIL() << "no jobs, no calls"; });
+  farm.run(0, [](std::size_t, std::size_t) { FAIL() << "no jobs, no calls"; });
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "neatpilot/host/episode/episode_runner.hpp"
+#include "neatpilot/host/episode/local_farm.hpp"
 #include "neatpilot/host/episode/telemetry_csv.hpp"
 #include "neatpilot/host/fc/fc_address.hpp"
 #include "neatpilot/host/pilots/pilot_file.hpp"
@@ -19,9 +19,9 @@ std::string flyChampionAgain(const std::string& run_dir, const std::atomic<bool>
   }
   const PilotFile champion = readPilotFile(run.champion().string());
   const TrainingSetup setup = trainingSetupFrom(runConfig(run_dir), "loopback");
-  EpisodeRunner runner(setup, setup.fcs.front());
+  LocalFarm farm(setup, 1);
   TelemetryText telemetry;
-  runner.fly(champion.genome, champion.episode_seed, &telemetry, stop);
+  farm.flyGenome(0, champion.genome, champion.episode_seed, &telemetry, stop);
   return telemetry.text();
 }
 

@@ -38,13 +38,14 @@ void writeSummary(const TrainingRun& run, const EpisodeOutcome& replay, const Tr
 
 }  // namespace
 
-void replayChampion(const TrainingRun& run, EpisodeRunner& runner, TrainResult& result) {
+void replayChampion(const TrainingRun& run, LocalFarm& farm, TrainResult& result) {
   // through a temporary, so that a full disk leaves no half file
   const auto telemetry_path = run.dir.championTelemetry();
   const auto telemetry_tmp = fs::path(telemetry_path.string() + ".tmp");
   TelemetryCsv telemetry(telemetry_tmp.string());
   const auto& pilot = run.champion.pilot;
-  const auto replay = runner.fly(pilot.genome, pilot.episode_seed, &telemetry, run.options.stop);
+  const auto replay =
+      farm.flyGenome(0, pilot.genome, pilot.episode_seed, &telemetry, run.options.stop);
   try {
     telemetry.finish();
   } catch (const std::runtime_error&) {

@@ -39,21 +39,21 @@ class EpisodeEvaluator final : public neat::Evaluator {
   const std::atomic<bool>* stop_;
 };
 
-// Where a run's episodes fly: its farm for training and validation, and in a hybrid run the
-// bench for re-flights, with the set-up and workers that bench needs for as long as it lives.
+// Where a run's episodes fly: its own workers, or the farm made around them (MPI), for
+// training and validation; in a hybrid run the bench for re-flights, with the set-up its
+// workers need for as long as they live.
 struct RunFarms {
-  RunFarms(const TrainingRun& run, EvaluatorPool& runners)
-      : farm(run.options.make_farm ? run.options.make_farm(runners, run.config_ini)
-                                   : std::make_unique<LocalFarm>(runners)),
+  RunFarms(const TrainingRun& run, LocalFarm& local)
+      : made(run.options.make_farm ? run.options.make_farm(local, run.config_ini) : nullptr),
+        farm(made ? made.get() : &local),
         reflight_setup(withFcs(run.setup, run.setup.reflight_fcs)) {
     if (!run.hybrid) return;
-    reflight_pool = std::make_unique<EvaluatorPool>(reflight_setup, workersFor(reflight_setup, 1));
-    reflight_farm = std::make_unique<LocalFarm>(*reflight_pool);
+    reflight_farm = std::make_unique<LocalFarm>(reflight_setup, workersFor(reflight_setup, 1));
   }
-  std::unique_ptr<EpisodeFarm> farm;
+  std::unique_ptr<EpisodeFarm> made;
+  EpisodeFarm* farm;
   const TrainingSetup reflight_setup;
-  std::unique_ptr<EvaluatorPool> reflight_pool;
-  std::unique_ptr<EpisodeFarm> reflight_farm;
+  std::unique_ptr<LocalFarm> reflight_farm;
 };
 
 // After a generation was scored: validate, re-fly, crown, record. False stops the run.
@@ -117,8 +117,8 @@ TrainResult train(const Config& given, const TrainOptions& o) {
   if (o.threads < 1) throw UsageError("--threads must be at least 1");
   TrainingRun run(given, o);
   // the workers' threads live as long as the run
-  EvaluatorPool runners(run.setup, workersFor(run.setup, o.threads));
-  RunFarms farms(run, runners);
+  LocalFarm workers(run.setup, workersFor(run.setup, o.threads));
+  RunFarms farms(run, workers);
   TrainResult result;
   EpisodeEvaluator episodes(*farms.farm, run.setup, o.stop);
   GenerationEta eta;
@@ -143,7 +143,7 @@ TrainResult train(const Config& given, const TrainOptions& o) {
     result.champion_generation = run.champion.pilot.generation;
     result.champion_fitness = run.champion.pilot.genome.fitness;
     result.champion_validation = run.champion.pilot.validation;
-    if (!result.interrupted) replayChampion(run, runners.runner(0), result);
+    if (!result.interrupted) replayChampion(run, workers, result);
   }
   result.wall_s = std::chrono::duration<double>(clock_type::now() - wall_start).count();
   return result;

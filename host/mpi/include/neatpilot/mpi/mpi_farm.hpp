@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "neatpilot/host/episode/episode_farm.hpp"
+#include "neatpilot/host/episode/local_farm.hpp"
 
 namespace npmpi {
 
@@ -46,7 +46,7 @@ std::vector<std::size_t> chunkStarts(std::size_t jobs, std::size_t processes);
 /// stop when destroyed (and `world` not to finalize when a worker was lost).
 class MpiFarm final : public host::EpisodeFarm {
  public:
-  MpiFarm(MpiWorld& world, host::EvaluatorPool& local, const std::string& config_ini,
+  MpiFarm(MpiWorld& world, host::LocalFarm& local, const std::string& config_ini,
           MpiFarmOptions options);
   ~MpiFarm() override;
   std::vector<host::EpisodeScore> fly(std::span<const neat::Genome> genomes,

@@ -1,4 +1,4 @@
-// Where a batch of episodes flies: this process's worker threads, or (with MPI) other
+// Where a batch of episodes flies: this process's workers (local_farm.hpp), or with MPI other
 // processes as well. Results come back by job index, so where a job flew cannot change them.
 #pragma once
 
@@ -8,7 +8,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "neatpilot/host/episode/evaluator_pool.hpp"
 #include "neatpilot/neat/genome.hpp"
 
 namespace host {
@@ -36,28 +35,6 @@ class EpisodeFarm {
   virtual std::vector<EpisodeScore> fly(std::span<const neat::Genome> genomes,
                                         std::span<const EpisodeJob> jobs,
                                         const std::atomic<bool>* stop) = 0;
-};
-
-/// One job flown on one runner.
-EpisodeScore flyEpisode(EpisodeRunner& runner, const neat::Genome& genome, std::uint64_t seed,
-                        const std::atomic<bool>* stop);
-
-/// The jobs on the pool's threads.
-std::vector<EpisodeScore> flyOnPool(EvaluatorPool& pool, std::span<const neat::Genome> genomes,
-                                    std::span<const EpisodeJob> jobs,
-                                    const std::atomic<bool>* stop);
-
-class LocalFarm final : public EpisodeFarm {
- public:
-  explicit LocalFarm(EvaluatorPool& pool) : pool_(pool) {}
-  std::vector<EpisodeScore> fly(std::span<const neat::Genome> genomes,
-                                std::span<const EpisodeJob> jobs,
-                                const std::atomic<bool>* stop) override {
-    return flyOnPool(pool_, genomes, jobs, stop);
-  }
-
- private:
-  EvaluatorPool& pool_;
 };
 
 }  // namespace host

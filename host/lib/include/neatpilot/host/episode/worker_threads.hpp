@@ -1,6 +1,6 @@
 // The project's one worker pool: threads started once and handed one batch of jobs at a time.
 // The caller's thread is worker 0, so one worker means no thread at all. Training keeps one for
-// the whole run (EvaluatorPool); evaluate makes one per row.
+// the whole run (LocalFarm); evaluate makes one per row.
 #pragma once
 
 #include <atomic>

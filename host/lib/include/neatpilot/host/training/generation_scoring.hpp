@@ -50,19 +50,4 @@ ValidationResult validateBest(EpisodeFarm& farm, const TrainingSetup& setup,
                               const std::vector<std::uint64_t>& seeds,
                               const std::atomic<bool>* stop);
 
-/// The same on this process's workers alone.
-inline GenerationScores scoreGeneration(EvaluatorPool& pool, const TrainingSetup& setup,
-                                        std::span<const neat::Genome> genomes, int generation,
-                                        const std::atomic<bool>* stop) {
-  LocalFarm farm(pool);
-  return scoreGeneration(farm, setup, genomes, generation, stop);
-}
-inline ValidationResult validateBest(EvaluatorPool& pool, const TrainingSetup& setup,
-                                     std::span<const neat::Genome> genomes,
-                                     const std::vector<std::uint64_t>& seeds,
-                                     const std::atomic<bool>* stop) {
-  LocalFarm farm(pool);
-  return validateBest(farm, setup, genomes, seeds, stop);
-}
-
 }  // namespace host

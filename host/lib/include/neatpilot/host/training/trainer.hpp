@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "neatpilot/host/config/config.hpp"
-#include "neatpilot/host/episode/episode_farm.hpp"
+#include "neatpilot/host/episode/local_farm.hpp"
 #include "neatpilot/host/pilots/pilot_file.hpp"
 #include "neatpilot/host/tasks/task_spec.hpp"
 #include "neatpilot/host/training/generation_tally.hpp"
@@ -61,8 +61,7 @@ struct TrainOptions {
   std::function<void(const GenerationReport&)> on_generation;
   /// Where the episodes fly, given the run's own workers and its configuration as INI text
   /// (MPI hands it to the other processes); empty: on the run's workers alone.
-  std::function<std::unique_ptr<EpisodeFarm>(EvaluatorPool&, const std::string& config_ini)>
-      make_farm;
+  std::function<std::unique_ptr<EpisodeFarm>(LocalFarm&, const std::string& config_ini)> make_farm;
 };
 
 struct TrainResult {

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "neatpilot/host/config/config.hpp"
-#include "neatpilot/host/episode/episode_runner.hpp"
+#include "neatpilot/host/episode/local_farm.hpp"
 #include "neatpilot/host/training/checkpoint.hpp"
 #include "neatpilot/host/training/generation_scoring.hpp"
 #include "neatpilot/host/training/run_directory.hpp"
@@ -70,6 +70,6 @@ void recordGeneration(const TrainingRun& run, const neat::Population& population
 /// replay: the champion's own episode (the first of its generation's training episodes) flown
 /// again on `runner`, its telemetry written to champion_telemetry.csv and the outcome to
 /// summary.json and `result`.
-void replayChampion(const TrainingRun& run, EpisodeRunner& runner, TrainResult& result);
+void replayChampion(const TrainingRun& run, LocalFarm& farm, TrainResult& result);
 
 }  // namespace host
