@@ -1,6 +1,6 @@
-// The settings table is the one source of settings: every key in it is read by some part of
-// neatpilot, every key the sources read is in it, and every field bound by member pointer starts
-// from the table's default, so no struct default can quietly disagree with what users get.
+// The settings table is the one source of settings: every key in it fills a struct field or is
+// read by some part of neatpilot, every key the sources read is in it, and a declared field's
+// default is its struct's, written so that it reads back as the same number.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,6 +11,8 @@
 
 #include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/config/settings_binding.hpp"
+#include "neatpilot/host/config/sim_config.hpp"
+#include "neatpilot/sim/airframe/airframe.hpp"
 
 namespace {
 
@@ -50,12 +52,23 @@ std::set<std::string> tableKeys() {
 
 TEST(SettingsBinding, EveryTableKeyIsReadAndEveryReadKeyIsInTheTable) {
   auto used = keysReadBySources();
-  const auto bound = host::allBoundDefaults();
-  ASSERT_GT(bound.size(), 100u);
-  for (const auto& b : bound) used.emplace(b.key);
+  std::size_t declared = 0;
+  for (const auto& s : host::settingsTable()) {
+    if (s.field_default.empty()) continue;
+    ++declared;
+    used.emplace(s.key);
+  }
+  ASSERT_GT(declared, 100u);
   const auto table = tableKeys();
   for (const auto& k : table) EXPECT_TRUE(used.count(k)) << k << " is in the table but never read";
   for (const auto& k : used) EXPECT_TRUE(table.count(k)) << k << " is read but not in the table";
+}
+
+TEST(SettingsBinding, TheTableIsSortedAndHoldsEveryKeyOnce) {
+  const auto table = host::settingsTable();
+  for (std::size_t i = 1; i < table.size(); ++i) {
+    EXPECT_LT(table[i - 1].key, table[i].key) << table[i].key;
+  }
 }
 
 // where a library below host/ keeps a default of its own, on purpose; nowhere else
@@ -69,37 +82,33 @@ const std::map<std::string_view, const char*> kLibraryDefaults = {
     {"neat.target_species", "the NEAT library keeps the 2002 paper's fixed threshold"},
 };
 
-TEST(SettingsBinding, EveryBoundFieldStartsFromTheTablesDefault) {
-  const host::Config defaults;
-  const auto table = host::settingsTable();
-  for (const auto& b : host::allBoundDefaults()) {
-    const auto it = std::find_if(table.begin(), table.end(),
-                                 [&](const host::SettingSpec& s) { return s.key == b.key; });
-    ASSERT_NE(it, table.end()) << b.key;
-    double expected = 0;
-    switch (it->type) {
-      case host::SettingType::Double:
-        expected = defaults.getDouble(b.key);
-        break;
-      case host::SettingType::Int:
-        expected = defaults.getInt(b.key);
-        break;
-      case host::SettingType::Bool:
-        expected = defaults.getBool(b.key) ? 1 : 0;
-        break;
-      case host::SettingType::String:
-        FAIL() << b.key << " is a string; strings are not bound by member pointer";
-    }
-    const bool same =
-        std::abs(b.struct_default - expected) <= 1e-12 * std::max(1.0, std::abs(expected));
-    if (const auto lib = kLibraryDefaults.find(b.key); lib != kLibraryDefaults.end()) {
-      EXPECT_FALSE(same) << b.key << " now agrees with the table: drop it from the list ("
-                         << lib->second << ")";
+TEST(SettingsBinding, UsersGetTheStructsDefaultExceptWhereALibraryKeepsItsOwn) {
+  for (const auto& s : host::settingsTable()) {
+    if (s.field_default.empty()) continue;
+    if (kLibraryDefaults.count(s.key)) {
+      EXPECT_NE(s.default_value, s.field_default) << s.key << ": drop it from the list";
     } else {
-      EXPECT_TRUE(same) << b.key << ": the struct says " << b.struct_default << ", the table "
-                        << expected;
+      EXPECT_EQ(s.default_value, s.field_default) << s.key;
     }
   }
+}
+
+TEST(SettingsBinding, ADefaultReadsBackAsTheStructsNumber) {
+  for (const double v :
+       {2.0, 0.1, 8.54858e-6, 1.367773e-7, 1.0 / 3.0, -1e-300, 0.0, 32000.0, 1e100, 1e21}) {
+    EXPECT_EQ(std::stod(host::formatSettingNumber(v)), v) << host::formatSettingNumber(v);
+  }
+  EXPECT_EQ(host::formatSettingNumber(2.0), "2");
+  EXPECT_EQ(host::formatSettingNumber(8.54858e-6), "8.54858e-6");
+  EXPECT_EQ(host::formatSettingNumber(1e100), "1e+100");
+  // through the whole path: the defaults, read into the struct, are the struct's own
+  const sim::AirframeSpec from_config = host::airframeSpecFrom(host::Config());
+  const sim::AirframeSpec struct_default{};
+  EXPECT_EQ(from_config.mass_kg, struct_default.mass_kg);
+  EXPECT_EQ(from_config.thrust_coefficient, struct_default.thrust_coefficient);
+  EXPECT_EQ(from_config.torque_coefficient, struct_default.torque_coefficient);
+  EXPECT_EQ(from_config.rotor_drag_coefficient, struct_default.rotor_drag_coefficient);
+  EXPECT_EQ(from_config.props_out, struct_default.props_out);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ TEST(HoverFitness, DefaultRewardsAddUpTo1520) {
                        f.hover_time_reward + f.proximity_reward + f.final_position_reward +
                        f.level_reward,
                    1520);
-  // and the settings table carries the same defaults
+  // and the configuration starts from the same defaults
   const auto c = host::Config();
   const auto g = host::fitnessSpecFrom(c);
   EXPECT_DOUBLE_EQ(g.hover_time_reward, f.hover_time_reward);

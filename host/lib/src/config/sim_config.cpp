@@ -9,74 +9,163 @@
 namespace host {
 namespace {
 
-constexpr FieldBinding<sim::AirframeSpec> kAirframeFields[] = {
-    {"airframe.mass_kg", &sim::AirframeSpec::mass_kg},
-    {"airframe.rotor_x_m", &sim::AirframeSpec::rotor_x_m},
-    {"airframe.rotor_y_m", &sim::AirframeSpec::rotor_y_m},
-    {"airframe.rotor_z_m", &sim::AirframeSpec::rotor_z_m},
-    {"airframe.props_out", &sim::AirframeSpec::props_out},
-    {"airframe.thrust_coefficient", &sim::AirframeSpec::thrust_coefficient},
-    {"airframe.torque_coefficient", &sim::AirframeSpec::torque_coefficient},
-    {"airframe.max_rotor_speed_radps", &sim::AirframeSpec::max_rotor_speed_radps},
-    {"airframe.motor_tau_up_s", &sim::AirframeSpec::motor_tau_up_s},
-    {"airframe.motor_tau_down_s", &sim::AirframeSpec::motor_tau_down_s},
-    {"airframe.rotor_drag_coefficient", &sim::AirframeSpec::rotor_drag_coefficient},
+constexpr FieldSetting<sim::AirframeSpec> kAirframeFields[] = {
+    {"airframe.mass_kg", &sim::AirframeSpec::mass_kg, 0.005, 50, "kg", "take-off mass"},
+    {"airframe.rotor_x_m", &sim::AirframeSpec::rotor_x_m, 0.001, 2, "m",
+     "rotor hub offset along body x (Quad X)"},
+    {"airframe.rotor_y_m", &sim::AirframeSpec::rotor_y_m, 0.001, 2, "m",
+     "rotor hub offset along body y"},
+    {"airframe.rotor_z_m", &sim::AirframeSpec::rotor_z_m, -1, 1, "m",
+     "rotor plane height above the centre of mass"},
+    {"airframe.props_out", &sim::AirframeSpec::props_out,
+     "reversed spin (Betaflight yaw_motors_reversed); false = props in"},
+    {"airframe.thrust_coefficient", &sim::AirframeSpec::thrust_coefficient, 1e-12, 1, "N/(rad/s)^2",
+     "rotor thrust = coefficient * speed^2"},
+    {"airframe.torque_coefficient", &sim::AirframeSpec::torque_coefficient, 0, 1, "N m/(rad/s)^2",
+     "rotor yaw reaction torque = coefficient * speed^2"},
+    {"airframe.max_rotor_speed_radps", &sim::AirframeSpec::max_rotor_speed_radps, 1, 100000,
+     "rad/s", "rotor speed at full command and nominal voltage"},
+    {"airframe.motor_tau_up_s", &sim::AirframeSpec::motor_tau_up_s, 0, 1, "s",
+     "rotor lag time constant, speeding up"},
+    {"airframe.motor_tau_down_s", &sim::AirframeSpec::motor_tau_down_s, 0, 1, "s",
+     "rotor lag time constant, slowing down"},
+    {"airframe.rotor_drag_coefficient", &sim::AirframeSpec::rotor_drag_coefficient, 0, 1,
+     "N/(m/s)/(rad/s)", "in-plane drag of each rotor, per unit rotor speed"},
+    {"airframe.ixx_kgm2", &sim::AirframeSpec::inertia_kgm2, 0, 1e-8, 10, "kg m^2",
+     "moment of inertia about body x"},
+    {"airframe.iyy_kgm2", &sim::AirframeSpec::inertia_kgm2, 1, 1e-8, 10, "kg m^2",
+     "moment of inertia about body y"},
+    {"airframe.izz_kgm2", &sim::AirframeSpec::inertia_kgm2, 2, 1e-8, 10, "kg m^2",
+     "moment of inertia about body z"},
+    {"airframe.body_drag_x", &sim::AirframeSpec::body_drag_coefficient, 0, 0, 100, "N/(m/s)^2",
+     "quadratic body drag along body x"},
+    {"airframe.body_drag_y", &sim::AirframeSpec::body_drag_coefficient, 1, 0, 100, "N/(m/s)^2",
+     "quadratic body drag along body y"},
+    {"airframe.body_drag_z", &sim::AirframeSpec::body_drag_coefficient, 2, 0, 100, "N/(m/s)^2",
+     "quadratic body drag along body z"},
+    {"airframe.collision_x_m", &sim::AirframeSpec::collision_box_m, 0, 0.001, 5, "m",
+     "collision box length"},
+    {"airframe.collision_y_m", &sim::AirframeSpec::collision_box_m, 1, 0.001, 5, "m",
+     "collision box width"},
+    {"airframe.collision_z_m", &sim::AirframeSpec::collision_box_m, 2, 0.001, 5, "m",
+     "collision box height"},
 };
-constexpr FieldBinding<sim::BatterySpec> kBatteryFields[] = {
-    {"airframe.battery_enabled", &sim::BatterySpec::enabled},
-    {"airframe.battery_cells", &sim::BatterySpec::cells},
-    {"airframe.battery_capacity_ah", &sim::BatterySpec::capacity_ah},
-    {"airframe.battery_internal_resistance_ohm", &sim::BatterySpec::internal_resistance_ohm},
-    {"airframe.battery_efficiency", &sim::BatterySpec::efficiency},
+constexpr FieldSetting<sim::BatterySpec> kBatteryFields[] = {
+    {"airframe.battery_enabled", &sim::BatterySpec::enabled,
+     "model voltage sag under load (off: the rotors always see the nominal voltage)"},
+    {"airframe.battery_cells", &sim::BatterySpec::cells, 1, 14, "cells",
+     "lithium-polymer cells in series"},
+    {"airframe.battery_capacity_ah", &sim::BatterySpec::capacity_ah, 0.01, 100, "Ah",
+     "pack capacity"},
+    {"airframe.battery_internal_resistance_ohm", &sim::BatterySpec::internal_resistance_ohm, 0, 10,
+     "ohm", "whole pack"},
+    {"airframe.battery_efficiency", &sim::BatterySpec::efficiency, 0.05, 1, "",
+     "shaft power over electrical power"},
 };
-constexpr FieldBinding<sim::ImuSpec> kImuFields[] = {
-    {"imu.rate_hz", &sim::ImuSpec::rate_hz},
-    {"imu.gyro_noise_density", &sim::ImuSpec::gyro_noise_density},
-    {"imu.gyro_random_walk", &sim::ImuSpec::gyro_random_walk},
-    {"imu.gyro_bias_sigma", &sim::ImuSpec::gyro_bias_sigma},
-    {"imu.acc_noise_density", &sim::ImuSpec::acc_noise_density},
-    {"imu.acc_random_walk", &sim::ImuSpec::acc_random_walk},
-    {"imu.acc_bias_sigma", &sim::ImuSpec::acc_bias_sigma},
-    {"imu.gyro_lsb_radps", &sim::ImuSpec::gyro_lsb_radps},
-    {"imu.acc_lsb_mps2", &sim::ImuSpec::acc_lsb_mps2},
-    {"imu.gyro_range_radps", &sim::ImuSpec::gyro_range_radps},
-    {"imu.acc_range_mps2", &sim::ImuSpec::acc_range_mps2},
+constexpr FieldSetting<sim::ImuSpec> kImuFields[] = {
+    {"imu.rate_hz", &sim::ImuSpec::rate_hz, 1, 100000, "Hz",
+     "IMU sample rate; must divide 1 / sim.dt_s"},
+    FieldSetting<sim::ImuSpec>{"imu.gyro_noise_density", &sim::ImuSpec::gyro_noise_density, 0, 1,
+                               "rad/s/sqrt(Hz)", "gyro white noise"}
+        .withDefault("0.0003394"),
+    FieldSetting<sim::ImuSpec>{"imu.gyro_random_walk", &sim::ImuSpec::gyro_random_walk, 0, 1,
+                               "rad/s^2/sqrt(Hz)", "gyro bias random walk"}
+        .withDefault("3.8785e-5"),
+    FieldSetting<sim::ImuSpec>{"imu.gyro_bias_sigma", &sim::ImuSpec::gyro_bias_sigma, 0, 1, "rad/s",
+                               "gyro turn-on bias (1 sigma)"}
+        .withDefault("0.0087"),
+    FieldSetting<sim::ImuSpec>{"imu.acc_noise_density", &sim::ImuSpec::acc_noise_density, 0, 1,
+                               "m/s^2/sqrt(Hz)", "accelerometer white noise"}
+        .withDefault("0.004"),
+    FieldSetting<sim::ImuSpec>{"imu.acc_random_walk", &sim::ImuSpec::acc_random_walk, 0, 1,
+                               "m/s^3/sqrt(Hz)", "accelerometer bias random walk"}
+        .withDefault("0.006"),
+    FieldSetting<sim::ImuSpec>{"imu.acc_bias_sigma", &sim::ImuSpec::acc_bias_sigma, 0, 10, "m/s^2",
+                               "accelerometer turn-on bias (1 sigma)"}
+        .withDefault("0.196"),
+    {"imu.gyro_lsb_radps", &sim::ImuSpec::gyro_lsb_radps, 0, 1, "rad/s",
+     "gyro quantisation step (0 = none)"},
+    {"imu.acc_lsb_mps2", &sim::ImuSpec::acc_lsb_mps2, 0, 1, "m/s^2",
+     "accelerometer quantisation step (0 = none)"},
+    {"imu.gyro_range_radps", &sim::ImuSpec::gyro_range_radps, 0.1, 200, "rad/s",
+     "gyro full scale (2000 deg/s)"},
+    {"imu.acc_range_mps2", &sim::ImuSpec::acc_range_mps2, 1, 2000, "m/s^2",
+     "accelerometer full scale (16 g)"},
 };
-constexpr FieldBinding<sim::WindSpec> kWindFields[] = {
-    {"wind.gust_sigma_mps", &sim::WindSpec::gust_sigma_mps},
-    {"wind.gust_tau_s", &sim::WindSpec::gust_tau_s},
+constexpr FieldSetting<sim::WindSpec> kWindFields[] = {
+    {"wind.gust_sigma_mps", &sim::WindSpec::gust_sigma_mps, 0, 30, "m/s",
+     "gust standard deviation per axis"},
+    {"wind.gust_tau_s", &sim::WindSpec::gust_tau_s, 0.01, 100, "s",
+     "gust correlation time (Dryden L / V)"},
+    {"wind.mean_x_mps", &sim::WindSpec::mean_mps, 0, -50, 50, "m/s", "mean wind toward world east"},
+    {"wind.mean_y_mps", &sim::WindSpec::mean_mps, 1, -50, 50, "m/s",
+     "mean wind toward world north"},
+    {"wind.mean_z_mps", &sim::WindSpec::mean_mps, 2, -50, 50, "m/s", "mean wind upward"},
 };
-constexpr FieldBinding<sim::EnvironmentSpec> kEnvironmentFields[] = {
-    {"sim.ground_friction", &sim::EnvironmentSpec::ground_friction},
+constexpr FieldSetting<sim::BoundsSpec> kBoundsFields[] = {
+    {"bounds.min_x_m", &sim::BoundsSpec::min_m, 0, -1e4, 1e4, "m", "bounding box, world east"},
+    {"bounds.min_y_m", &sim::BoundsSpec::min_m, 1, -1e4, 1e4, "m", "bounding box, world north"},
+    {"bounds.min_z_m", &sim::BoundsSpec::min_m, 2, -1e4, 1e4, "m",
+     "bounding box, world up (the ground is at 0)"},
+    {"bounds.max_x_m", &sim::BoundsSpec::max_m, 0, -1e4, 1e4, "m", "bounding box, world east"},
+    {"bounds.max_y_m", &sim::BoundsSpec::max_m, 1, -1e4, 1e4, "m", "bounding box, world north"},
+    {"bounds.max_z_m", &sim::BoundsSpec::max_m, 2, -1e4, 1e4, "m", "bounding box, world up"},
 };
-constexpr FieldBinding<sim::RandomizationSpec> kRandomizationFields[] = {
-    {"randomize.enabled", &sim::RandomizationSpec::enabled},
-    {"randomize.mass_fraction", &sim::RandomizationSpec::mass_fraction},
-    {"randomize.inertia_fraction", &sim::RandomizationSpec::inertia_fraction},
-    {"randomize.thrust_fraction", &sim::RandomizationSpec::thrust_fraction},
-    {"randomize.torque_fraction", &sim::RandomizationSpec::torque_fraction},
-    {"randomize.motor_tau_fraction", &sim::RandomizationSpec::motor_tau_fraction},
-    {"randomize.imu_bias_scale", &sim::RandomizationSpec::imu_bias_scale},
-    {"randomize.wind_speed_mps", &sim::RandomizationSpec::wind_speed_mps},
+constexpr FieldSetting<sim::EnvironmentSpec> kEnvironmentFields[] = {
+    {"sim.ground_friction", &sim::EnvironmentSpec::ground_friction, 0, 5, "",
+     "Coulomb friction of the ground contact"},
 };
-constexpr FieldBinding<hil::VirtualFcConfig> kFcFields[] = {
-    {"fc.loop_hz", &hil::VirtualFcConfig::loop_hz},
-    {"fc.angle_limit_deg", &hil::VirtualFcConfig::angle_limit_deg},
-    {"fc.level_p", &hil::VirtualFcConfig::level_p},
-    {"fc.dterm_lpf_hz", &hil::VirtualFcConfig::dterm_lpf_hz},
-    {"fc.attitude_hz", &hil::VirtualFcConfig::attitude_hz},
-    {"fc.level_lpf_hz", &hil::VirtualFcConfig::level_lpf_hz},
-    {"fc.rc_smoothing_hz", &hil::VirtualFcConfig::rc_smoothing_hz},
-    {"fc.motor_idle", &hil::VirtualFcConfig::motor_idle},
-    {"fc.airmode", &hil::VirtualFcConfig::airmode},
+constexpr FieldSetting<sim::RandomizationSpec> kRandomizationFields[] = {
+    {"randomize.enabled", &sim::RandomizationSpec::enabled,
+     "per-episode spread of airframe, IMU and wind"},
+    {"randomize.mass_fraction", &sim::RandomizationSpec::mass_fraction, 0, 0.5, "",
+     "mass scaled by 1 + U(-f, f)"},
+    {"randomize.inertia_fraction", &sim::RandomizationSpec::inertia_fraction, 0, 0.5, "",
+     "each moment scaled by 1 + U(-f, f)"},
+    {"randomize.thrust_fraction", &sim::RandomizationSpec::thrust_fraction, 0, 0.5, "",
+     "thrust coefficient scaled by 1 + U(-f, f)"},
+    {"randomize.torque_fraction", &sim::RandomizationSpec::torque_fraction, 0, 0.5, "",
+     "torque coefficient scaled by 1 + U(-f, f)"},
+    {"randomize.motor_tau_fraction", &sim::RandomizationSpec::motor_tau_fraction, 0, 0.9, "",
+     "motor lag scaled by 1 + U(-f, f)"},
+    {"randomize.imu_bias_scale", &sim::RandomizationSpec::imu_bias_scale, 0, 10, "",
+     "bias sigmas scaled by 1 + U(0, s)"},
+    {"randomize.wind_speed_mps", &sim::RandomizationSpec::wind_speed_mps, 0, 30, "m/s",
+     "extra mean wind U(0, s), random heading"},
 };
-constexpr FieldBinding<hil::SessionSpec> kSessionFields[] = {
-    {"scenario.duration_s", &hil::SessionSpec::duration_s},
-    {"scenario.pilot_hz", &hil::SessionSpec::pilot_hz},
-    {"scenario.telemetry_hz", &hil::SessionSpec::telemetry_hz},
-    {"scenario.arm_at_s", &hil::SessionSpec::arm_at_s},
-    {"scenario.deflection_limit_deg", &hil::SessionSpec::deflection_limit_deg},
-    {"scenario.alignment_limit_deg", &hil::SessionSpec::alignment_limit_deg},
+constexpr FieldSetting<hil::VirtualFcConfig> kFcFields[] = {
+    {"fc.loop_hz", &hil::VirtualFcConfig::loop_hz, 10, 32000, "Hz",
+     "virtual FC loop rate; must divide the physics rate"},
+    {"fc.angle_limit_deg", &hil::VirtualFcConfig::angle_limit_deg, 5, 85, "deg",
+     "angle mode: full stick tilt"},
+    {"fc.level_p", &hil::VirtualFcConfig::level_p, 0, 200, "",
+     "angle mode gain: level_p / 10 deg/s per degree"},
+    {"fc.dterm_lpf_hz", &hil::VirtualFcConfig::dterm_lpf_hz, 0, 1000, "Hz",
+     "D-term low-pass cutoff (0 = off)"},
+    {"fc.attitude_hz", &hil::VirtualFcConfig::attitude_hz, 1, 32000, "Hz",
+     "attitude estimate updates (Betaflight in angle mode: acc rate / imu_process_denom 2); at "
+     "most once per loop"},
+    {"fc.level_lpf_hz", &hil::VirtualFcConfig::level_lpf_hz, 0, 1000, "Hz",
+     "PT3 low-pass on angle mode's rate output (0 = off; Betaflight: 50)"},
+    {"fc.rc_smoothing_hz", &hil::VirtualFcConfig::rc_smoothing_hz, 0, 500, "Hz",
+     "setpoint smoothing cutoff (0 = off)"},
+    {"fc.motor_idle", &hil::VirtualFcConfig::motor_idle, 0, 0.5, "",
+     "armed idle output (dshot_idle_value 5.5 %)"},
+    {"fc.airmode", &hil::VirtualFcConfig::airmode, "keep full mixer authority at zero throttle"},
+};
+constexpr FieldSetting<hil::SessionSpec> kSessionFields[] = {
+    {"scenario.duration_s", &hil::SessionSpec::duration_s, 0.1, 36000, "s",
+     "episode length (the paper: 45 s)"},
+    {"scenario.pilot_hz", &hil::SessionSpec::pilot_hz, 1, 1000, "Hz",
+     "pilot and RC rate; must divide the physics rate"},
+    {"scenario.telemetry_hz", &hil::SessionSpec::telemetry_hz, 1, 1000, "Hz",
+     "telemetry rows per second"},
+    {"scenario.arm_at_s", &hil::SessionSpec::arm_at_s, 0, 10, "s",
+     "AUX1 goes high (the FC arms) at this time"},
+    {"scenario.deflection_limit_deg", &hil::SessionSpec::deflection_limit_deg, 1, 180, "deg",
+     "tilt beyond this is a deflection event"},
+    {"scenario.alignment_limit_deg", &hil::SessionSpec::alignment_limit_deg, 1, 180, "deg",
+     "heading away from the start beyond this is an alignment event"},
 };
 
 }  // namespace
@@ -86,13 +175,6 @@ sim::AirframeSpec airframeSpecFrom(const Config& c) {
   bindFields<sim::AirframeSpec>(c, kAirframeFields, s);
   bindFields<sim::BatterySpec>(c, kBatteryFields, s.battery);
   s.name = c.getString("airframe.name");
-  s.inertia_kgm2 = {c.getDouble("airframe.ixx_kgm2"), c.getDouble("airframe.iyy_kgm2"),
-                    c.getDouble("airframe.izz_kgm2")};
-  s.body_drag_coefficient = {c.getDouble("airframe.body_drag_x"),
-                             c.getDouble("airframe.body_drag_y"),
-                             c.getDouble("airframe.body_drag_z")};
-  s.collision_box_m = {c.getDouble("airframe.collision_x_m"), c.getDouble("airframe.collision_y_m"),
-                       c.getDouble("airframe.collision_z_m")};
   return s;
 }
 
@@ -101,12 +183,7 @@ sim::EnvironmentSpec environmentFrom(const Config& c) {
   bindFields<sim::ImuSpec>(c, kImuFields, e.imu);
   bindFields<sim::WindSpec>(c, kWindFields, e.wind);
   bindFields<sim::EnvironmentSpec>(c, kEnvironmentFields, e);
-  e.wind.mean_mps = {c.getDouble("wind.mean_x_mps"), c.getDouble("wind.mean_y_mps"),
-                     c.getDouble("wind.mean_z_mps")};
-  e.bounds.min_m = {c.getDouble("bounds.min_x_m"), c.getDouble("bounds.min_y_m"),
-                    c.getDouble("bounds.min_z_m")};
-  e.bounds.max_m = {c.getDouble("bounds.max_x_m"), c.getDouble("bounds.max_y_m"),
-                    c.getDouble("bounds.max_z_m")};
+  bindFields<sim::BoundsSpec>(c, kBoundsFields, e.bounds);
   if ((e.bounds.min_m.array() >= e.bounds.max_m.array()).any()) {
     throw ConfigError("[bounds]: every min_*_m must be below its max_*_m");
   }
@@ -174,15 +251,16 @@ sim::InitialPose startPoseFrom(const Config& c, const sim::AirframeModel& model)
 
 namespace host {
 
-void appendSimBoundDefaults(std::vector<BoundDefault>& out) {
-  appendBoundDefaults<sim::AirframeSpec>(kAirframeFields, out);
-  appendBoundDefaults<sim::BatterySpec>(kBatteryFields, out);
-  appendBoundDefaults<sim::ImuSpec>(kImuFields, out);
-  appendBoundDefaults<sim::WindSpec>(kWindFields, out);
-  appendBoundDefaults<sim::EnvironmentSpec>(kEnvironmentFields, out);
-  appendBoundDefaults<sim::RandomizationSpec>(kRandomizationFields, out);
-  appendBoundDefaults<hil::VirtualFcConfig>(kFcFields, out);
-  appendBoundDefaults<hil::SessionSpec>(kSessionFields, out);
+void appendSimSettings(std::vector<SettingSpec>& out) {
+  appendFieldSettings<sim::AirframeSpec>(kAirframeFields, out);
+  appendFieldSettings<sim::BatterySpec>(kBatteryFields, out);
+  appendFieldSettings<sim::ImuSpec>(kImuFields, out);
+  appendFieldSettings<sim::WindSpec>(kWindFields, out);
+  appendFieldSettings<sim::BoundsSpec>(kBoundsFields, out);
+  appendFieldSettings<sim::EnvironmentSpec>(kEnvironmentFields, out);
+  appendFieldSettings<sim::RandomizationSpec>(kRandomizationFields, out);
+  appendFieldSettings<hil::VirtualFcConfig>(kFcFields, out);
+  appendFieldSettings<hil::SessionSpec>(kSessionFields, out);
 }
 
 }  // namespace host

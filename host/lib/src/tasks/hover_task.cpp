@@ -8,30 +8,44 @@
 namespace host {
 namespace {
 
-constexpr FieldBinding<FitnessSpec> kFitnessFields[] = {
-    {"fitness.flight_time_reward", &FitnessSpec::flight_time_reward},
-    {"fitness.survival_reward", &FitnessSpec::survival_reward},
-    {"fitness.altitude_time_reward", &FitnessSpec::altitude_time_reward},
-    {"fitness.hover_time_reward", &FitnessSpec::hover_time_reward},
-    {"fitness.proximity_reward", &FitnessSpec::proximity_reward},
-    {"fitness.final_position_reward", &FitnessSpec::final_position_reward},
-    {"fitness.level_reward", &FitnessSpec::level_reward},
-    {"fitness.crash_penalty", &FitnessSpec::crash_penalty},
-    {"fitness.boundary_penalty", &FitnessSpec::boundary_penalty},
-    {"fitness.deflection_penalty", &FitnessSpec::deflection_penalty},
-    {"fitness.alignment_penalty", &FitnessSpec::alignment_penalty},
-    {"fitness.hover_fraction", &FitnessSpec::hover_fraction},
+constexpr FieldSetting<FitnessSpec> kFitnessFields[] = {
+    {"fitness.flight_time_reward", &FitnessSpec::flight_time_reward, 0, 1e6, "",
+     "Ft1: times the fraction of the episode flown (TF / TA)"},
+    {"fitness.survival_reward", &FitnessSpec::survival_reward, 0, 1e6, "",
+     "Ft2: for completing the episode without crashing or leaving the box"},
+    {"fitness.altitude_time_reward", &FitnessSpec::altitude_time_reward, 0, 1e6, "",
+     "Ft3: times the fraction of the episode within the hover radius of the target height"},
+    {"fitness.hover_time_reward", &FitnessSpec::hover_time_reward, 0, 1e6, "",
+     "Ft4: times the fraction of the episode within the hover radius (TH / TA)"},
+    {"fitness.proximity_reward", &FitnessSpec::proximity_reward, 0, 1e6, "",
+     "Ft5: times the mean over the episode of max(0, 1 - distance / proximity scale)"},
+    {"fitness.final_position_reward", &FitnessSpec::final_position_reward, 0, 1e6, "",
+     "Ft6: times (1 - final distance / proximity scale), for a completed episode"},
+    {"fitness.level_reward", &FitnessSpec::level_reward, 0, 1e6, "",
+     "Ft7: times (1 - max tilt / deflection limit) times TF / TA"},
+    {"fitness.crash_penalty", &FitnessSpec::crash_penalty, 0, 1e6, "",
+     "Ft8: subtracted when the quad touches the ground after takeoff"},
+    {"fitness.boundary_penalty", &FitnessSpec::boundary_penalty, 0, 1e6, "",
+     "Ft9: subtracted when the quad leaves the bounding box"},
+    {"fitness.deflection_penalty", &FitnessSpec::deflection_penalty, 0, 1e6, "",
+     "Ft10: subtracted per deflection event (tilt beyond scenario.deflection_limit_deg)"},
+    {"fitness.alignment_penalty", &FitnessSpec::alignment_penalty, 0, 1e6, "",
+     "Ft11: subtracted per alignment event (heading beyond scenario.alignment_limit_deg)"},
+    {"fitness.hover_fraction", &FitnessSpec::hover_fraction, 0, 1, "",
+     "a hover succeeded when it completed the episode this long near the target"},
 };
-constexpr FieldBinding<HoverTaskSpec> kHoverFields[] = {
-    {"scenario.hover_radius_m", &HoverTaskSpec::hover_radius_m},
-    {"scenario.proximity_scale_m", &HoverTaskSpec::proximity_scale_m},
+constexpr FieldSetting<HoverTaskSpec> kHoverFields[] = {
+    {"scenario.hover_radius_m", &HoverTaskSpec::hover_radius_m, 0.01, 100, "m",
+     "within this of the target counts as near it (hover time, success)"},
+    {"scenario.proximity_scale_m", &HoverTaskSpec::proximity_scale_m, 0.01, 1000, "m",
+     "proximity falls from 1 at the target to 0 at this distance (fitness Ft5, Ft6)"},
 };
 
 }  // namespace
 
-void appendHoverBoundDefaults(std::vector<BoundDefault>& out) {
-  appendBoundDefaults<FitnessSpec>(kFitnessFields, out);
-  appendBoundDefaults<HoverTaskSpec>(kHoverFields, out);
+void appendHoverSettings(std::vector<SettingSpec>& out) {
+  appendFieldSettings<FitnessSpec>(kFitnessFields, out);
+  appendFieldSettings<HoverTaskSpec>(kHoverFields, out);
 }
 
 FitnessSpec fitnessSpecFrom(const Config& c) {

@@ -10,27 +10,41 @@
 namespace host {
 namespace {
 
-constexpr FieldBinding<TakeoffLandTaskSpec> kTakeoffLandFields[] = {
-    {"takeoff_land.arrival_radius_m", &TakeoffLandTaskSpec::arrival_radius_m},
-    {"takeoff_land.hold_s", &TakeoffLandTaskSpec::hold_s},
-    {"takeoff_land.descent_mps", &TakeoffLandTaskSpec::descent_mps},
-    {"takeoff_land.landing_speed_limit_mps", &TakeoffLandTaskSpec::landing_speed_limit_mps},
-    {"takeoff_land.landing_radius_m", &TakeoffLandTaskSpec::landing_radius_m},
-    {"takeoff_land.touchdown_speed_scale_mps", &TakeoffLandTaskSpec::touchdown_speed_scale_mps},
-    {"takeoff_land.proximity_scale_m", &TakeoffLandTaskSpec::proximity_scale_m},
-    {"takeoff_land.takeoff_limit_s", &TakeoffLandTaskSpec::takeoff_limit_s},
-    {"takeoff_land.flight_time_reward", &TakeoffLandTaskSpec::flight_time_reward},
-    {"takeoff_land.proximity_reward", &TakeoffLandTaskSpec::proximity_reward},
-    {"takeoff_land.stage_reward", &TakeoffLandTaskSpec::stage_reward},
-    {"takeoff_land.touchdown_reward", &TakeoffLandTaskSpec::touchdown_reward},
-    {"takeoff_land.level_reward", &TakeoffLandTaskSpec::level_reward},
-    {"takeoff_land.spool_up_reward", &TakeoffLandTaskSpec::spool_up_reward},
+constexpr FieldSetting<TakeoffLandTaskSpec> kTakeoffLandFields[] = {
+    {"takeoff_land.arrival_radius_m", &TakeoffLandTaskSpec::arrival_radius_m, 0.01, 10, "m",
+     "takeoff_land: the climb ends within this of the hover point (scenario.target_*)"},
+    {"takeoff_land.hold_s", &TakeoffLandTaskSpec::hold_s, 0, 3600, "s",
+     "takeoff_land: time within arrival_radius_m of the hover point before the descent"},
+    {"takeoff_land.descent_mps", &TakeoffLandTaskSpec::descent_mps, 0.05, 5, "m/s",
+     "takeoff_land: how fast the target sinks during the descent"},
+    {"takeoff_land.landing_speed_limit_mps", &TakeoffLandTaskSpec::landing_speed_limit_mps, 0.01,
+     10, "m/s", "takeoff_land: a touchdown slower than this, then a disarm, is a landing"},
+    {"takeoff_land.landing_radius_m", &TakeoffLandTaskSpec::landing_radius_m, 0.01, 100, "m",
+     "takeoff_land: a landing touches down within this of the pad (horizontally)"},
+    {"takeoff_land.touchdown_speed_scale_mps", &TakeoffLandTaskSpec::touchdown_speed_scale_mps,
+     0.01, 100, "m/s", "takeoff_land: a touchdown this fast earns no touchdown reward"},
+    {"takeoff_land.proximity_scale_m", &TakeoffLandTaskSpec::proximity_scale_m, 0.01, 1000, "m",
+     "takeoff_land: proximity falls from 1 at the target to 0 at this distance"},
+    {"takeoff_land.takeoff_limit_s", &TakeoffLandTaskSpec::takeoff_limit_s, 0.1, 600, "s",
+     "takeoff_land: not 0.2 m up this long after arming fails the episode"},
+    {"takeoff_land.flight_time_reward", &TakeoffLandTaskSpec::flight_time_reward, 0, 1e6, "",
+     "takeoff_land: for the share of the episode in the air (a finished landing: all)"},
+    {"takeoff_land.proximity_reward", &TakeoffLandTaskSpec::proximity_reward, 0, 1e6, "",
+     "takeoff_land: for closeness to the (climbing, holding, sinking) target"},
+    {"takeoff_land.stage_reward", &TakeoffLandTaskSpec::stage_reward, 0, 1e6, "",
+     "takeoff_land: for each stage reached (climbed, held, touched down, disarmed)"},
+    {"takeoff_land.touchdown_reward", &TakeoffLandTaskSpec::touchdown_reward, 0, 1e6, "",
+     "takeoff_land: times 1 - touchdown speed / touchdown_speed_scale_mps"},
+    {"takeoff_land.level_reward", &TakeoffLandTaskSpec::level_reward, 0, 1e6, "",
+     "takeoff_land: for a small maximum tilt"},
+    {"takeoff_land.spool_up_reward", &TakeoffLandTaskSpec::spool_up_reward, 0, 1e6, "",
+     "takeoff_land: times the rotors' thrust over the weight while resting (1 once up)"},
 };
 
 }  // namespace
 
-void appendTakeoffLandBoundDefaults(std::vector<BoundDefault>& out) {
-  appendBoundDefaults<TakeoffLandTaskSpec>(kTakeoffLandFields, out);
+void appendTakeoffLandSettings(std::vector<SettingSpec>& out) {
+  appendFieldSettings<TakeoffLandTaskSpec>(kTakeoffLandFields, out);
 }
 
 namespace {

@@ -13,25 +13,37 @@
 namespace host {
 namespace {
 
-constexpr FieldBinding<WaypointTaskSpec> kWaypointFields[] = {
-    {"waypoints.jitter_m", &WaypointTaskSpec::jitter_m},
-    {"waypoints.arrival_radius_m", &WaypointTaskSpec::arrival_radius_m},
-    {"waypoints.dwell_s", &WaypointTaskSpec::dwell_s},
-    {"waypoints.lead_m", &WaypointTaskSpec::lead_m},
-    {"waypoints.proximity_scale_m", &WaypointTaskSpec::proximity_scale_m},
-    {"waypoints.path_error_scale_m", &WaypointTaskSpec::path_error_scale_m},
-    {"waypoints.flight_time_reward", &WaypointTaskSpec::flight_time_reward},
-    {"waypoints.arrival_reward", &WaypointTaskSpec::arrival_reward},
-    {"waypoints.course_time_reward", &WaypointTaskSpec::course_time_reward},
-    {"waypoints.proximity_reward", &WaypointTaskSpec::proximity_reward},
-    {"waypoints.level_reward", &WaypointTaskSpec::level_reward},
-    {"waypoints.path_error_penalty", &WaypointTaskSpec::path_error_penalty},
+constexpr FieldSetting<WaypointTaskSpec> kWaypointFields[] = {
+    {"waypoints.jitter_m", &WaypointTaskSpec::jitter_m, 0, 100, "m",
+     "waypoints: each episode moves every waypoint by up to this per axis"},
+    {"waypoints.arrival_radius_m", &WaypointTaskSpec::arrival_radius_m, 0.01, 10, "m",
+     "waypoints: within this of a waypoint for dwell_s is an arrival"},
+    {"waypoints.dwell_s", &WaypointTaskSpec::dwell_s, 0, 600, "s",
+     "waypoints: time within arrival_radius_m that counts as an arrival"},
+    {"waypoints.lead_m", &WaypointTaskSpec::lead_m, 0.05, 1000, "m",
+     "waypoints: the pilot sees the active waypoint no farther away than this"},
+    {"waypoints.proximity_scale_m", &WaypointTaskSpec::proximity_scale_m, 0.01, 1000, "m",
+     "waypoints: proximity falls from 1 at the waypoint to 0 at this distance"},
+    {"waypoints.path_error_scale_m", &WaypointTaskSpec::path_error_scale_m, 0.01, 1000, "m",
+     "waypoints: a mean distance from the leg this large costs the whole penalty"},
+    {"waypoints.flight_time_reward", &WaypointTaskSpec::flight_time_reward, 0, 1e6, "",
+     "waypoints: for the share of the episode flown (a finished course: all)"},
+    {"waypoints.arrival_reward", &WaypointTaskSpec::arrival_reward, 0, 1e6, "",
+     "waypoints: times the share of waypoints reached"},
+    {"waypoints.course_time_reward", &WaypointTaskSpec::course_time_reward, 0, 1e6, "",
+     "waypoints: times 1 - finish time / episode length, for a finished course"},
+    {"waypoints.proximity_reward", &WaypointTaskSpec::proximity_reward, 0, 1e6, "",
+     "waypoints: for closeness to the active waypoint (1 after the finish)"},
+    {"waypoints.level_reward", &WaypointTaskSpec::level_reward, 0, 1e6, "",
+     "waypoints: for a small maximum tilt"},
+    {"waypoints.path_error_penalty", &WaypointTaskSpec::path_error_penalty, 0, 1e6, "",
+     "waypoints: times the mean distance from the leg over path_error_scale_m (at most 1)"},
 };
 
 }  // namespace
 
-void appendWaypointBoundDefaults(std::vector<BoundDefault>& out) {
-  appendBoundDefaults<WaypointTaskSpec>(kWaypointFields, out);
+void appendWaypointSettings(std::vector<SettingSpec>& out) {
+  appendFieldSettings<WaypointTaskSpec>(kWaypointFields, out);
 }
 
 namespace {

@@ -39,7 +39,7 @@ GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
                                  std::span<const neat::Genome> genomes, int generation,
                                  const std::atomic<bool>* stop) {
   // common random numbers: the same K episodes for every genome of this generation
-  const auto k = static_cast<std::size_t>(setup.trials);
+  const auto k = static_cast<std::size_t>(setup.episodes.trials);
   std::vector<EpisodeJob> jobs;
   jobs.reserve(genomes.size() * k);
   for (std::size_t g = 0; g < genomes.size(); ++g) {
@@ -82,7 +82,7 @@ ValidationResult validateBest(EpisodeFarm& farm, const TrainingSetup& setup,
                               const std::atomic<bool>* stop) {
   ValidationResult r;
   if (seeds.empty()) return r;
-  const auto top = bestGenomes(genomes, setup.validation_top);
+  const auto top = bestGenomes(genomes, setup.episodes.validation_top);
   std::vector<EpisodeJob> jobs;
   for (const auto g : top) {
     for (const auto seed : seeds) jobs.push_back({static_cast<std::uint32_t>(g), seed});

@@ -11,8 +11,8 @@ ReflightResult reflyBest(EpisodeFarm& bench, const TrainingSetup& setup,
                          std::span<const neat::Genome> genomes, int generation,
                          const std::atomic<bool>* stop) {
   ReflightResult r;
-  const auto order = bestGenomes(genomes, setup.reflight_top);
-  const auto k = static_cast<std::size_t>(setup.trials);
+  const auto order = bestGenomes(genomes, setup.episodes.reflight_top);
+  const auto k = static_cast<std::size_t>(setup.episodes.trials);
   std::vector<EpisodeJob> jobs;
   for (const auto g : order) {
     for (std::size_t t = 0; t < k; ++t) {

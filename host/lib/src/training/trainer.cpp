@@ -71,7 +71,7 @@ bool finishGeneration(TrainingRun& run, RunFarms& farms, const EpisodeEvaluator&
   }
   run.evaluations += validated.episodes;
   GenerationReport r;
-  if (run.hybrid && (gen + 1) % run.setup.reflight_every == 0) {
+  if (run.hybrid && (gen + 1) % run.setup.episodes.reflight_every == 0) {
     auto reflown = reflyBest(*farms.reflight_farm, run.setup, genomes, gen, stop);
     if (reflown.interrupted) {
       result.interrupted = true;

@@ -10,46 +10,102 @@
 namespace host {
 namespace {
 
-constexpr FieldBinding<neat::NeatParams> kNeatFields[] = {
-    {"neat.population_size", &neat::NeatParams::population_size},
-    {"neat.per_node_activation", &neat::NeatParams::per_node_activation},
-    {"neat.mutate_activation_prob", &neat::NeatParams::mutate_activation_prob},
-    {"neat.recurrent", &neat::NeatParams::recurrent},
-    {"neat.excess_coefficient", &neat::NeatParams::excess_coefficient},
-    {"neat.disjoint_coefficient", &neat::NeatParams::disjoint_coefficient},
-    {"neat.weight_coefficient", &neat::NeatParams::weight_coefficient},
-    {"neat.compatibility_threshold", &neat::NeatParams::compatibility_threshold},
-    {"neat.target_species", &neat::NeatParams::target_species},
-    {"neat.threshold_step", &neat::NeatParams::threshold_step},
-    {"neat.threshold_min", &neat::NeatParams::threshold_min},
-    {"neat.normalise_below_genes", &neat::NeatParams::normalise_below_genes},
-    {"neat.stagnation_generations", &neat::NeatParams::stagnation_generations},
-    {"neat.protected_species", &neat::NeatParams::protected_species},
-    {"neat.ties_prefer_smaller", &neat::NeatParams::ties_prefer_smaller},
-    {"neat.population_stagnation_generations",
-     &neat::NeatParams::population_stagnation_generations},
-    {"neat.elitism_min_species_size", &neat::NeatParams::elitism_min_species_size},
-    {"neat.survival_threshold", &neat::NeatParams::survival_threshold},
-    {"neat.mutate_only_prob", &neat::NeatParams::mutate_only_prob},
-    {"neat.mate_only_prob", &neat::NeatParams::mate_only_prob},
-    {"neat.interspecies_mate_prob", &neat::NeatParams::interspecies_mate_prob},
-    {"neat.disable_inherit_prob", &neat::NeatParams::disable_inherit_prob},
-    {"neat.weight_mutate_prob", &neat::NeatParams::weight_mutate_prob},
-    {"neat.weight_perturb_prob", &neat::NeatParams::weight_perturb_prob},
-    {"neat.weight_connection_prob", &neat::NeatParams::weight_connection_prob},
-    {"neat.weight_perturb_power", &neat::NeatParams::weight_perturb_power},
-    {"neat.weight_init_range", &neat::NeatParams::weight_init_range},
-    {"neat.weight_max", &neat::NeatParams::weight_max},
-    {"neat.add_node_prob", &neat::NeatParams::add_node_prob},
-    {"neat.add_connection_prob", &neat::NeatParams::add_connection_prob},
-    {"neat.toggle_enable_prob", &neat::NeatParams::toggle_enable_prob},
-    {"neat.delete_connection_prob", &neat::NeatParams::delete_connection_prob},
+constexpr FieldSetting<neat::NeatParams> kNeatFields[] = {
+    {"neat.population_size", &neat::NeatParams::population_size, 2, 100000, "genomes",
+     "genomes per generation (the quadcopter paper: 40)"},
+    {"neat.per_node_activation", &neat::NeatParams::per_node_activation,
+     "hidden nodes may carry their own activation function"},
+    {"neat.mutate_activation_prob", &neat::NeatParams::mutate_activation_prob, 0, 1, "",
+     "with per_node_activation: chance an offspring changes one hidden node's function"},
+    {"neat.recurrent", &neat::NeatParams::recurrent,
+     "let add-connection close cycles (read with a one-step delay)"},
+    {"neat.excess_coefficient", &neat::NeatParams::excess_coefficient, 0, 100, "",
+     "c1 of the distance"},
+    {"neat.disjoint_coefficient", &neat::NeatParams::disjoint_coefficient, 0, 100, "",
+     "c2 of the distance"},
+    {"neat.weight_coefficient", &neat::NeatParams::weight_coefficient, 0, 100, "",
+     "c3 of the distance (mean weight difference of matching genes)"},
+    {"neat.compatibility_threshold", &neat::NeatParams::compatibility_threshold, 0.01, 1000, "",
+     "speciation distance threshold (the start value when target_species > 0)"},
+    FieldSetting<neat::NeatParams>{
+        "neat.target_species", &neat::NeatParams::target_species, 0, 100000, "species",
+        "steer the threshold towards this species count (0: fixed threshold)"}
+        .withDefault("5"),
+    {"neat.threshold_step", &neat::NeatParams::threshold_step, 0, 1000, "",
+     "the dynamic threshold's change per generation"},
+    {"neat.threshold_min", &neat::NeatParams::threshold_min, 0.001, 1000, "",
+     "the dynamic threshold's floor"},
+    {"neat.normalise_below_genes", &neat::NeatParams::normalise_below_genes, 1, 100000, "genes",
+     "N = 1 in the distance when both genomes have fewer genes"},
+    {"neat.stagnation_generations", &neat::NeatParams::stagnation_generations, 1, 100000,
+     "generations", "a species not improving this long stops reproducing"},
+    {"neat.protected_species", &neat::NeatParams::protected_species, 0, 1000, "species",
+     "the best species by best-ever fitness never die of stagnation"},
+    {"neat.ties_prefer_smaller", &neat::NeatParams::ties_prefer_smaller,
+     "parents of equal fitness: the smaller alone passes on its unmatched genes (NEAT's reference "
+     "code); false: the first's all and half of the other's"},
+    {"neat.population_stagnation_generations", &neat::NeatParams::population_stagnation_generations,
+     0, 100000, "generations",
+     "when the best genome has not improved for this long, only the two best species reproduce "
+     "(the NEAT paper: 20; 0: off)"},
+    {"neat.elitism_min_species_size", &neat::NeatParams::elitism_min_species_size, 1, 100000,
+     "genomes", "species at least this big pass their champion on unchanged (paper: more than 5)"},
+    {"neat.survival_threshold", &neat::NeatParams::survival_threshold, 0.01, 1, "",
+     "fraction of each species (best first) allowed to breed"},
+    {"neat.mutate_only_prob", &neat::NeatParams::mutate_only_prob, 0, 1, "",
+     "offspring made by mutation alone, without crossover"},
+    {"neat.mate_only_prob", &neat::NeatParams::mate_only_prob, 0, 1, "",
+     "chance a crossover offspring is not mutated"},
+    {"neat.interspecies_mate_prob", &neat::NeatParams::interspecies_mate_prob, 0, 1, "",
+     "chance a crossover takes its second parent from another species"},
+    {"neat.disable_inherit_prob", &neat::NeatParams::disable_inherit_prob, 0, 1, "",
+     "a gene disabled in either parent is disabled in the child with this chance"},
+    {"neat.weight_mutate_prob", &neat::NeatParams::weight_mutate_prob, 0, 1, "",
+     "chance an offspring's weights are mutated"},
+    {"neat.weight_perturb_prob", &neat::NeatParams::weight_perturb_prob, 0, 1, "",
+     "per weight: perturbed with this chance, else replaced"},
+    {"neat.weight_connection_prob", &neat::NeatParams::weight_connection_prob, 0, 1, "",
+     "per connection: its weight is mutated when the genome's weights are (paper: all)"},
+    {"neat.weight_perturb_power", &neat::NeatParams::weight_perturb_power, 0, 100, "",
+     "a perturbed weight moves uniformly within +-this"},
+    {"neat.weight_init_range", &neat::NeatParams::weight_init_range, 0.001, 100, "",
+     "initial and replacement weights are uniform in +-this"},
+    {"neat.weight_max", &neat::NeatParams::weight_max, 0.001, 1000, "",
+     "weights are clamped to +-this"},
+    {"neat.add_node_prob", &neat::NeatParams::add_node_prob, 0, 1, "",
+     "chance an offspring splits a connection with a new node"},
+    {"neat.add_connection_prob", &neat::NeatParams::add_connection_prob, 0, 1, "",
+     "chance an offspring gains a connection (NEAT paper, small populations)"},
+    {"neat.toggle_enable_prob", &neat::NeatParams::toggle_enable_prob, 0, 1, "",
+     "chance an offspring flips one connection's enabled flag"},
+    {"neat.delete_connection_prob", &neat::NeatParams::delete_connection_prob, 0, 1, "",
+     "chance an offspring loses a connection (not in the paper)"},
+};
+
+constexpr FieldSetting<EpisodeCounts> kEpisodeCountFields[] = {
+    {"train.trials", &EpisodeCounts::trials, 1, 1000, "episodes",
+     "episodes per genome; every genome of a generation meets the same ones"},
+    {"train.reflight_top", &EpisodeCounts::reflight_top, 1, 100000, "genomes",
+     "hybrid: how many of each generation's best genomes re-fly on train.reflight_fc"},
+    {"train.reflight_every", &EpisodeCounts::reflight_every, 1, 100000, "generations",
+     "hybrid: re-fly on the bench every this many generations (real-time flights are slow: 45 s "
+     "episodes at 1x)"},
+    {"train.validation_episodes", &EpisodeCounts::validation_episodes, 0, 10000, "episodes",
+     "held-out episodes, the same all run, that pick the champion (0: training picks)"},
+    {"train.validation_top", &EpisodeCounts::validation_top, 0, 100000, "genomes",
+     "the best genomes of each generation by training fitness that fly validation"},
+};
+constexpr FieldSetting<AggregateSpec> kAggregateFields[] = {
+    {"train.aggregate_quantile", &AggregateSpec::quantile, 0, 1, "",
+     "with aggregate = quantile: this quantile of the episode fitnesses"},
 };
 
 }  // namespace
 
-void appendNeatBoundDefaults(std::vector<BoundDefault>& out) {
-  appendBoundDefaults<neat::NeatParams>(kNeatFields, out);
+void appendTrainingSettings(std::vector<SettingSpec>& out) {
+  appendFieldSettings<neat::NeatParams>(kNeatFields, out);
+  appendFieldSettings<EpisodeCounts>(kEpisodeCountFields, out);
+  appendFieldSettings<AggregateSpec>(kAggregateFields, out);
 }
 
 neat::NeatParams neatParamsFrom(const Config& c, int inputs) {
@@ -85,8 +141,7 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
   } catch (const UsageError& e) {
     throw ConfigError(e.what());
   }
-  s.reflight_top = c.getInt("train.reflight_top");
-  s.reflight_every = c.getInt("train.reflight_every");
+  bindFields<EpisodeCounts>(c, kEpisodeCountFields, s.episodes);
   if (!s.reflight_fcs.empty() && s.reflight_fcs.front().kind == FcAddress::Kind::Loopback) {
     throw ConfigError(
         "train.reflight_fc: the re-flights go to FCs outside the loopback (serial:, tcp:, "
@@ -96,7 +151,6 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
     throw ConfigError("train.reflight_fc re-flies loopback training on a bench; train.fc is " + fc +
                       ", already a bench");
   }
-  s.trials = c.getInt("train.trials");
   const std::string aggregate = c.getString("train.aggregate");
   if (aggregate == "mean") {
     s.aggregate.kind = Aggregate::Mean;
@@ -107,10 +161,8 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
   } else {
     throw ConfigError("train.aggregate: '" + aggregate + "' is not one of mean, min, quantile");
   }
-  s.aggregate.quantile = c.getDouble("train.aggregate_quantile");
-  s.validation_episodes = c.getInt("train.validation_episodes");
-  s.validation_top = c.getInt("train.validation_top");
-  if (s.validation_episodes > 0 && s.validation_top < 1) {
+  bindFields<AggregateSpec>(c, kAggregateFields, s.aggregate);
+  if (s.episodes.validation_episodes > 0 && s.episodes.validation_top < 1) {
     throw ConfigError("train.validation_top must be at least 1 when train.validation_episodes > 0");
   }
   s.seed = static_cast<std::uint64_t>(c.getInt("train.seed"));
@@ -165,7 +217,8 @@ std::uint64_t validationEpisodeSeed(std::uint64_t run_seed, int index) {
 
 std::vector<std::uint64_t> validationEpisodeSeeds(const TrainingSetup& s) {
   std::vector<std::uint64_t> seeds;
-  for (int v = 0; v < s.validation_episodes; ++v) seeds.push_back(validationEpisodeSeed(s.seed, v));
+  for (int v = 0; v < s.episodes.validation_episodes; ++v)
+    seeds.push_back(validationEpisodeSeed(s.seed, v));
   return seeds;
 }
 

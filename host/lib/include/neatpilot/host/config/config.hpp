@@ -1,6 +1,7 @@
 // Layered configuration: built-in defaults, then INI files in order, then --set overrides.
-// Every key is declared once in the settings table (settings_table.cpp) with its type, default,
-// range, unit and help; loading rejects unknown keys and bad values with file and line.
+// Every key is declared once, with its type, default, range, unit and help: beside the struct
+// field it fills (settings_binding.hpp) or, if read one by one, in settings_table.cpp. Loading
+// rejects unknown keys and bad values with file and line.
 #pragma once
 
 #include <map>
@@ -16,15 +17,16 @@ enum class SettingType { Int, Double, Bool, String };
 
 struct SettingSpec {
   std::string_view key;  // "section.name"
-  SettingType type;
-  std::string_view default_value;
+  SettingType type = SettingType::String;
+  std::string default_value;
   double min = 0;  // numeric types only
   double max = 0;
   std::string_view unit;
   std::string_view help;
+  std::string field_default;  // a setting that fills a struct field: the struct's default
 };
 
-/// All settings neatpilot knows, sorted by key.
+/// All settings neatpilot knows, sorted by key; built on first use, read-only afterwards.
 std::span<const SettingSpec> settingsTable();
 
 class ConfigError : public std::runtime_error {

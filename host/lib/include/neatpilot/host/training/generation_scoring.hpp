@@ -44,7 +44,7 @@ std::vector<std::size_t> bestGenomes(std::span<const neat::Genome> genomes, int 
 /// aggregated as training aggregates.
 ValidationScore scoreEpisodes(std::span<const EpisodeScore> episodes, const AggregateSpec& a);
 
-/// The `setup.validation_top` genomes with the best fitness fly every seed in `seeds`.
+/// The `setup.episodes.validation_top` genomes with the best fitness fly every seed in `seeds`.
 ValidationResult validateBest(EpisodeFarm& farm, const TrainingSetup& setup,
                               std::span<const neat::Genome> genomes,
                               const std::vector<std::uint64_t>& seeds,

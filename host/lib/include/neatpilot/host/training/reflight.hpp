@@ -22,7 +22,7 @@ struct ReflightResult {
   std::int64_t episodes = 0;
 };
 
-/// The `setup.reflight_top` genomes with the best fitness fly the generation's training
+/// The `setup.episodes.reflight_top` genomes with the best fitness fly the generation's training
 /// episodes on `bench`. `generation` counts from 0, as scoreGeneration's does.
 ReflightResult reflyBest(EpisodeFarm& bench, const TrainingSetup& setup,
                          std::span<const neat::Genome> genomes, int generation,

@@ -26,6 +26,20 @@ struct AggregateSpec {
 
 double aggregateFitness(std::span<const double> episodes, const AggregateSpec& a);
 
+/// How many episodes each part of a generation flies.
+struct EpisodeCounts {
+  // common random numbers: every genome of a generation flies the same `trials` episodes
+  int trials = 1;
+  // held out: the best `validation_top` genomes of each generation fly `validation_episodes`
+  // fixed episodes that training never sees; the champion is the best of them there
+  int validation_episodes = 0;
+  int validation_top = 5;
+  // hybrid: the best `reflight_top` genomes of every `reflight_every`th generation fly its
+  // training episodes again on the setup's reflight_fcs
+  int reflight_top = 1;
+  int reflight_every = 1;  // generations
+};
+
 struct TrainingSetup {
   Config config;
   EpisodeConditions conditions;
@@ -33,18 +47,11 @@ struct TrainingSetup {
   neat::NeatParams neat;
   // `loopback` alone, or a bench: one worker per FC, each flying one episode at a time
   std::vector<FcAddress> fcs;
-  // hybrid: the best `reflight_top` genomes of each generation fly its training episodes again
-  // on these FCs (empty: none), so that the loopback's and the firmware's fitness stand together
+  // hybrid: the re-flights' FCs (empty: none), so that the loopback's and the firmware's fitness
+  // stand together
   std::vector<FcAddress> reflight_fcs;
-  int reflight_top = 0;
-  int reflight_every = 1;  // generations
-  // common random numbers: every genome of a generation flies the same `trials` episodes
-  int trials = 1;
+  EpisodeCounts episodes;
   AggregateSpec aggregate;
-  // held out: the best `validation_top` genomes of each generation fly `validation_episodes`
-  // fixed episodes that training never sees; the champion is the best of them there
-  int validation_episodes = 0;
-  int validation_top = 0;
   std::uint64_t seed = 1;
 };
 
