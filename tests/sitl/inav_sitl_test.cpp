@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "neatpilot/hil/session/session.hpp"
 #include "pty_tcp_bridge.hpp"
 #include "run_process.hpp"
 #include "sitl_binary.hpp"
@@ -119,11 +120,12 @@ TEST_F(InavSitl, ASitlFreshFromBootArmsAtTheRateOfAUsbBoard) {
   const auto j = flown(r);
   // 100 exchanges per simulated second (a USB board's rate, not the physics' 1 kHz), counted, so
   // that a busy machine cannot change it; a held start adds its arming exchanges, at most
-  // 10 s (SessionSpec::max_arming_s) of them
+  // max_arming_s of them
   const double exchanges = j["link"]["exchanges"].get<double>();
   const double flown_s = j["flown_s"].get<double>();
+  const double max_arming_s = hil::SessionSpec{}.max_arming_s;
   EXPECT_GE(exchanges, 100 * flown_s - 1);
-  EXPECT_LE(exchanges, 100 * (flown_s + 10) + 1);
+  EXPECT_LE(exchanges, 100 * (flown_s + max_arming_s) + 1);
   EXPECT_GT(j["task"]["measures"]["time_near_target_s"].get<double>(), 0.0);
 }
 

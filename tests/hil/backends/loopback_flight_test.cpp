@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "../../sim/sim_fixtures.hpp"
+#include "../rig.hpp"
 #include "neatpilot/hil/backends/inav_hitl_backend.hpp"
 #include "neatpilot/hil/backends/inav_units.hpp"
 #include "neatpilot/hil/backends/loopback_backend.hpp"
@@ -17,13 +18,6 @@
 namespace {
 
 // INAV HITL against a virtual FC in lockstep: one exchange, one FC loop
-hil::InavHitlOptions lockstepOptions(const hil::VirtualFcRuntime& rt) {
-  hil::InavHitlOptions o;
-  o.lockstep = true;
-  o.period_s = rt.dt_s;
-  return o;
-}
-
 struct Loopback {
   explicit Loopback(const sim::AirframeModel& m, const sim::EnvironmentSpec& e)
       : model(m),
@@ -142,13 +136,11 @@ class MotorCorrupter final : public msp::Transport {
 
 // an FC whose motors read 65535 is broken, not at full throttle: the exchange says so
 TEST(LoopbackFlight, ImplausibleMotorValuesEndTheExchangeWithTheReason) {
-  const auto rt = hil::compileFcConfig({});
-  hil::VirtualFc fc(rt, true);
-  hil::LoopbackLink link(fc);
-  MotorCorrupter corrupt(link);
-  auto o = lockstepOptions(rt);
+  hiltest::Rig rig;
+  MotorCorrupter corrupt(rig.link);
+  auto o = rig.options();
   hil::InavHitlBackend backend(corrupt, o);
-  fc.reboot();
+  rig.fc.reboot();
   backend.start();
   hil::FcSensors sensors;
   sensors.imu.specific_force_mps2 = {0, 0, sim::kStandardGravity};
@@ -165,20 +157,18 @@ TEST(LoopbackFlight, ImplausibleMotorValuesEndTheExchangeWithTheReason) {
 // a GPS fix goes out only when asked for (hitl.gps); the truth attitude never does, since INAV
 // skips the block under USE_IMU
 TEST(LoopbackFlight, FramesCarryAGpsFixOnlyWhenAsked) {
-  const auto rt = hil::compileFcConfig({});
-  hil::VirtualFc fc(rt, true);
-  hil::LoopbackLink link(fc);
-  SimulatorTap tap(link);
+  hiltest::Rig rig;
+  SimulatorTap tap(rig.link);
   hil::FcSensors sensors;
   sensors.imu.specific_force_mps2 = {0, 0, sim::kStandardGravity};
   sensors.attitude = sim::quatFromEuler({0.2, -0.1, 1.0});
   sensors.position_m = {3, -4, 1.5};
   sensors.velocity_mps = {0.5, 0, 0};
   for (const bool gps : {false, true}) {
-    auto o = lockstepOptions(rt);
+    auto o = rig.options();
     o.send_gps = gps;
     hil::InavHitlBackend backend(tap, o);
-    fc.reboot();
+    rig.fc.reboot();
     backend.start();
     tap.last.reset();
     backend.exchange(sensors);
@@ -205,15 +195,13 @@ namespace {
 
 // the checks INAV HITL makes before flying, against the virtual FC (same code as for a board)
 TEST(HitlChecks, ReceiverMustBeMspAndProvisioningSetsIt) {
-  const auto rt = hil::compileFcConfig({});
-  hil::VirtualFc fc(rt, true);
-  fc.reboot();
-  hil::LoopbackLink link(fc);
-  msp::Client setup(link);
+  hiltest::Rig rig;
+  rig.fc.reboot();
+  msp::Client setup(rig.link);
   setup.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverSerial}});
 
-  auto o = lockstepOptions(rt);
-  hil::InavHitlBackend refuse(link, o);
+  auto o = rig.options();
+  hil::InavHitlBackend refuse(rig.link, o);
   try {
     refuse.start();
     FAIL() << "a serial receiver must be refused";
@@ -221,10 +209,10 @@ TEST(HitlChecks, ReceiverMustBeMspAndProvisioningSetsIt) {
     EXPECT_NE(std::string(e.what()).find("receiver_type = MSP"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("--provision"), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(fc.hitlActive());
+  EXPECT_FALSE(rig.fc.hitlActive());
 
   o.provision = true;
-  hil::InavHitlBackend provision(link, o);
+  hil::InavHitlBackend provision(rig.link, o);
   EXPECT_THROW(provision.start(), hil::FcNotReady);  // set, saved, rebooting: run again
   std::array<std::uint8_t, 32> buf{};
   msp::Writer w(buf);
@@ -232,11 +220,11 @@ TEST(HitlChecks, ReceiverMustBeMspAndProvisioningSetsIt) {
   const auto reply = setup.request(msp::id::kCommonSetting, w.written());
   ASSERT_EQ(reply.payload.size(), 1u);
   EXPECT_EQ(reply.payload[0], msp::kInavReceiverMsp);
-  hil::InavHitlBackend ok(link, o);
+  hil::InavHitlBackend ok(rig.link, o);
   EXPECT_NO_THROW(ok.start());
-  EXPECT_TRUE(fc.hitlActive());
+  EXPECT_TRUE(rig.fc.hitlActive());
   ok.stop();
-  EXPECT_FALSE(fc.hitlActive());
+  EXPECT_FALSE(rig.fc.hitlActive());
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ struct RunFarms {
       : made(run.options.make_farm ? run.options.make_farm(local, run.config_ini) : nullptr),
         farm(made ? made.get() : &local),
         reflight_setup(withFcs(run.setup, run.setup.reflight_fcs)) {
-    if (!run.hybrid) return;
+    if (!run.hybrid()) return;
     reflight_farm = std::make_unique<LocalFarm>(reflight_setup, workersFor(reflight_setup, 1));
   }
   std::unique_ptr<EpisodeFarm> made;
@@ -71,7 +71,7 @@ bool finishGeneration(TrainingRun& run, RunFarms& farms, const EpisodeEvaluator&
   }
   run.evaluations += validated.episodes;
   GenerationReport r;
-  if (run.hybrid && (gen + 1) % run.setup.episodes.reflight_every == 0) {
+  if (run.hybrid() && (gen + 1) % run.setup.episodes.reflight_every == 0) {
     auto reflown = reflyBest(*farms.reflight_farm, run.setup, genomes, gen, stop);
     if (reflown.interrupted) {
       result.interrupted = true;

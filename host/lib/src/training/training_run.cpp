@@ -21,7 +21,6 @@ TrainingRun::TrainingRun(const Config& given, const TrainOptions& o)
       setup(trainingSetupFrom(config, config.getString("train.fc"))),
       total_generations(o.generations > 0 ? o.generations : config.getInt("train.generations")),
       dir(fs::path(o.out_dir)),
-      hybrid(!setup.reflight_fcs.empty()),
       validation_seeds(validationEpisodeSeeds(setup)) {
   // two trains on one directory would interleave their rows: the second is refused
   if (!o.resume) fs::create_directories(dir.path());
@@ -39,7 +38,7 @@ void TrainingRun::start() {
                      options.out_dir + " or choose another --out");
   }
   writeFileAtomically(dir.config().string(), config_ini);
-  dir.startCsvFiles(hybrid);
+  dir.startCsvFiles(hybrid());
   population = std::make_unique<neat::Population>(setup.neat, setup.seed);
   std::string seeds = "index,seed\n";
   for (std::size_t i = 0; i < validation_seeds.size(); ++i) {
@@ -70,7 +69,7 @@ void TrainingRun::resume() {
   population = std::make_unique<neat::Population>(setup.neat, std::move(saved.population));
   champion = std::move(saved.champion);
   evaluations = saved.evaluations;
-  dir.keepCsvRows(population->generation(), hybrid);
+  dir.keepCsvRows(population->generation(), hybrid());
 }
 
 }  // namespace host

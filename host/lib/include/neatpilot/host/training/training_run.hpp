@@ -42,8 +42,10 @@ struct TrainingRun {
   const TrainingSetup setup;
   const int total_generations;
   const RunDirectory dir;
-  const bool hybrid;  // re-flies its best genomes on bench FCs
   const std::vector<std::uint64_t> validation_seeds;
+
+  /// Re-flies its best genomes on bench FCs.
+  bool hybrid() const { return !setup.reflight_fcs.empty(); }
 
   std::unique_ptr<neat::Population> population;
   Champion champion;
