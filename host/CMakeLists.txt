@@ -23,6 +23,7 @@ add_library(np_host_lib
   lib/src/fc/fc_address.cpp
   lib/src/fc/fc_connection.cpp
   lib/src/fc/fc_info.cpp
+  lib/src/fc/fc_settings.cpp
   lib/src/fc/inav_sitl.cpp
   lib/src/fc/managed_sitl.cpp
   lib/src/pilots/export_pilot.cpp

@@ -274,7 +274,9 @@ BetaflightSitlBackend::Readiness BetaflightSitlBackend::connectAndWaitUntilArmab
     m.has_link = true;
     client_->set(m);
   }
-  if (options_.angle_limit_deg > 0) setAngleLimit(options_.angle_limit_deg);
+  if (options_.tune) {
+    setAngleLimit(static_cast<int>(std::lround(options_.tune->angle_limit_deg)));
+  }
   // feed a quad at rest with AUX1 low until nothing blocks arming (boot grace, calibration)
   const auto begun = std::chrono::steady_clock::now();
   const auto deadline = begun + std::chrono::duration<double>(options_.ready_timeout_s);

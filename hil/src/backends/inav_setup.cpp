@@ -59,9 +59,19 @@ bool InavSetup::gpsReady(const InavTune& t) const {
          (!t.gps_provider_msp || gps_provider < 0 || gps_provider == kInavGpsProviderMsp);
 }
 
+double inavThrottleIdlePct(const FcTune& t) {
+  return t.motor_idle * 100.0;
+}
+
+int inavAngleLimitDecideg(const FcTune& t) {
+  return static_cast<int>(std::lround(t.angle_limit_deg * 10));
+}
+
 bool InavSetup::matches(const InavTune& t) const {
-  auto same_limit = [&](int have) { return have < 0 || have == t.angle_limit_decideg; };
-  return (throttle_idle_pct < 0 || std::abs(throttle_idle_pct - t.throttle_idle_pct) < 0.05) &&
+  const int limit = inavAngleLimitDecideg(t.shared);
+  const double idle = inavThrottleIdlePct(t.shared);
+  auto same_limit = [&](int have) { return have < 0 || have == limit; };
+  return (throttle_idle_pct < 0 || std::abs(throttle_idle_pct - idle) < 0.05) &&
          same_limit(roll_limit_decideg) && same_limit(pitch_limit_decideg) &&
          (!t.gps || gpsReady(t));
 }
@@ -129,24 +139,25 @@ InavSetup readInavSetup(msp::Client& client) {
 std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have,
                                        const InavTune& tune) {
   std::vector<std::string> changed;
-  if (have.throttle_idle_pct >= 0 &&
-      std::abs(have.throttle_idle_pct - tune.throttle_idle_pct) >= 0.05) {
-    const auto v = static_cast<float>(tune.throttle_idle_pct);
+  const double idle = inavThrottleIdlePct(tune.shared);
+  const int limit_decideg = inavAngleLimitDecideg(tune.shared);
+  if (have.throttle_idle_pct >= 0 && std::abs(have.throttle_idle_pct - idle) >= 0.05) {
+    const auto v = static_cast<float>(idle);
     std::vector<std::uint8_t> bytes(4);
     std::memcpy(bytes.data(), &v, 4);
     client.set(msp::SetCommonSetting{"throttle_idle", bytes});
     char text[48];
-    std::snprintf(text, sizeof text, "throttle_idle = %.1f %%", tune.throttle_idle_pct);
+    std::snprintf(text, sizeof text, "throttle_idle = %.1f %%", idle);
     changed.push_back(text);
   }
   for (const auto& [limit, name] :
        {std::pair{have.roll_limit_decideg, "max_angle_inclination_rll"},
         std::pair{have.pitch_limit_decideg, "max_angle_inclination_pit"}}) {
-    if (limit < 0 || limit == tune.angle_limit_decideg) continue;
-    const auto v = static_cast<std::uint16_t>(tune.angle_limit_decideg);
+    if (limit < 0 || limit == limit_decideg) continue;
+    const auto v = static_cast<std::uint16_t>(limit_decideg);
     client.set(msp::SetCommonSetting{
         name, {static_cast<std::uint8_t>(v & 0xFF), static_cast<std::uint8_t>(v >> 8)}});
-    changed.push_back(std::string(name) + " = " + std::to_string(tune.angle_limit_decideg));
+    changed.push_back(std::string(name) + " = " + std::to_string(limit_decideg));
   }
   if (!have.receiver_msp) {
     client.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});

@@ -34,12 +34,13 @@ int runFcInfo(int argc, char** argv) {
     throw host::UsageError(
         "--fc is required, e.g. --fc serial:/dev/ttyACM0 or --fc tcp:127.0.0.1:5761");
   const auto address = host::parseFcAddress(fc);
+  const auto settings = host::fcSettingsFrom(config);
   std::unique_ptr<host::ManagedSitl> sitl;
-  if (const auto managed = host::managedSitlFor(address, config, &interruptFlag())) {
+  if (const auto managed = host::managedSitlFor(address, settings, &interruptFlag())) {
     sitl = std::make_unique<host::ManagedSitl>(*managed);
   }
-  auto transport = host::openMspTransport(address, config);
-  msp::Client client(*transport, host::clientOptionsFrom(config, &interruptFlag()));
+  auto transport = host::openMspTransport(address, settings);
+  msp::Client client(*transport, host::clientOptionsFrom(settings, &interruptFlag()));
   host::FcInfo info;
   // a SITL or vfc device that has just opened its port answers MSP once its start-up is done,
   // which takes seconds on a loaded machine; a serial port answers at once or not at all

@@ -64,7 +64,7 @@ PilotChoice choosePilot(const std::string& name, const std::string& fc, host::Co
 void refuseFirmwarePilotOnVirtualFc(const PilotChoice& choice, host::FcConnection& connection,
                                     const host::Config& config) {
   if (choice.name != "firmware" || !connection.transport) return;
-  msp::Client probe(*connection.transport, host::clientOptionsFrom(config));
+  msp::Client probe(*connection.transport, host::clientOptionsFrom(host::fcSettingsFrom(config)));
   if (probe.get<msp::FcVariant>().code == hil::kVirtualFcVariant) {
     throw host::UsageError(
         "--pilot firmware flies the network built into the FC's firmware; neatpilot's virtual "

@@ -189,7 +189,7 @@ TEST(InavSetup, TheQuadXMixerTurnsTheQuadTheWayTheVirtualFcDoes) {
   EXPECT_TRUE(s.missing().empty());
   EXPECT_NEAR(s.throttle_idle_pct, 5.5, 1e-5);  // its fc.motor_idle, which provisioning copies
   EXPECT_TRUE(s.matches(hil::InavTune{}));
-  EXPECT_FALSE(s.matches(hil::InavTune{8.0}));  // INAV's default idle would be set
+  EXPECT_FALSE(s.matches(hil::InavTune{{60, 0.08}}));  // INAV's default idle would be set
 }
 
 TEST(InavSetup, MixerRulesRoundTripInInavsWireFormat) {

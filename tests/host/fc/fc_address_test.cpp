@@ -67,7 +67,7 @@ TEST(FcAddress, RefusesABenchListItCannotFly) {
 }
 
 TEST(FcAddress, LoopbackHasNoMspPort) {
-  EXPECT_THROW(host::openMspTransport(host::parseFcAddress("loopback"), host::Config{}),
+  EXPECT_THROW(host::openMspTransport(host::parseFcAddress("loopback"), host::FcSettings{}),
                host::UsageError);
 }
 

@@ -18,6 +18,7 @@ void appendTrainingSettings(std::vector<SettingSpec>& out);
 void appendHoverSettings(std::vector<SettingSpec>& out);
 void appendWaypointSettings(std::vector<SettingSpec>& out);
 void appendTakeoffLandSettings(std::vector<SettingSpec>& out);
+void appendFcSettings(std::vector<SettingSpec>& out);
 
 namespace {
 
@@ -59,24 +60,6 @@ constexpr std::array kReadSettings{
     ReadSetting{"fc.yaw_f", T::Double, "120", 0, 2000, "", "yaw feedforward"},
     ReadSetting{"fc.yaw_i", T::Double, "80", 0, 500, "", "yaw I"},
     ReadSetting{"fc.yaw_p", T::Double, "45", 0, 500, "", "yaw P"},
-    ReadSetting{"hitl.acc_lpf_hz", T::Double, "15", 0, 500, "Hz",
-                "real INAV: low-pass on the HITL accelerometer, as INAV's acc_lpf_hz applies to a "
-                "board's own and skips for HITL (0 = off; the virtual FC filters its own)"},
-    ReadSetting{"hitl.gps", T::Bool, "false", 0, 0, "",
-                "a GPS fix from truth in every MSP_SIMULATOR frame (INAV's GPS modes need it; "
-                "on by itself for an on-board pilot with position inputs)"},
-    ReadSetting{
-        "hitl.lockstep", T::Bool, "false", 0, 0, "",
-        "serial: and tcp: FCs run one loop per MSP_SIMULATOR frame and power up afresh "
-        "for each episode (neatpilot vfc --lockstep only): a bench run equals the loopback's"},
-    ReadSetting{"hitl.period_ms", T::Double, "10", 1, 100, "ms",
-                "exchange period with a real-time FC (USB INAV, the vfc device): 10 ms = 100 Hz"},
-    ReadSetting{"msp.retries", T::Int, "2", 0, 10, "",
-                "extra attempts after a request got no reply"},
-    ReadSetting{"msp.timeout_ms", T::Int, "250", 1, 10000, "ms",
-                "how long to wait for each reply (a USB FC answers in 3..15 ms)"},
-    ReadSetting{"msp.version", T::Int, "1", 1, 2, "",
-                "MSP framing for commands below 255 (commands above always use v2)"},
     ReadSetting{"neat.activation", T::String, "steepened_sigmoid", 0, 0, "",
                 "node function: steepened_sigmoid (1/(1+e^-4.9x)), sigmoid, gaussian, tanh, relu, "
                 "identity"},
@@ -109,22 +92,11 @@ constexpr std::array kReadSettings{
     ReadSetting{"scenario.target_x_m", T::Double, "0", -1e4, 1e4, "m", "hover target, world east"},
     ReadSetting{"scenario.target_y_m", T::Double, "0", -1e4, 1e4, "m", "hover target, world north"},
     ReadSetting{"scenario.target_z_m", T::Double, "1.5", 0, 1e4, "m", "hover target, up"},
-    ReadSetting{"serial.baud", T::Int, "115200", 1200, 4000000, "baud",
-                "serial line rate for serial: backends (USB VCP boards ignore it)"},
     ReadSetting{"sim.dt_s", T::Double, "0.001", 1e-5, 0.01, "s", "physics step"},
     ReadSetting{"sitl.binary", T::String, "", 0, 0, "",
                 "a Betaflight or INAV SITL binary that --fc betaflight-sitl / inav-sitl starts in "
                 "a fresh directory and stops at the end (empty: NEATPILOT_BETAFLIGHT_SITL or "
                 "NEATPILOT_INAV_SITL, else fly a SITL you started)"},
-    ReadSetting{"sitl.inav_period_ms", T::Double, "2", 1, 100, "ms",
-                "INAV SITL (--fc inav-sitl) exchange period: 2 ms = 500 Hz; INAV's rate loop runs "
-                "on the HITL gyro as it arrives, and at 100 Hz an x500 wobbles by 10 degrees"},
-    ReadSetting{"sitl.keep_eeprom", T::Bool, "false", 0, 0, "",
-                "a started SITL keeps its eeprom between runs (under ~/.local/state/neatpilot) "
-                "instead of a fresh one each time"},
-    ReadSetting{"sitl.speed", T::Double, "1", 0.1, 50, "x real time",
-                "Betaflight SITL: its clock follows our timestamps, so it can fly faster than real "
-                "time when both processes keep up (see fly's x_realtime)"},
     ReadSetting{"task.kind", T::String, "hover", 0, 0, "",
                 "what an episode asks of the pilot: hover, waypoints or takeoff_land"},
     ReadSetting{"train.aggregate", T::String, "mean", 0, 0, "",
@@ -158,6 +130,7 @@ std::vector<SettingSpec> assembleTable() {
   appendHoverSettings(table);
   appendWaypointSettings(table);
   appendTakeoffLandSettings(table);
+  appendFcSettings(table);
   std::sort(table.begin(), table.end(),
             [](const SettingSpec& a, const SettingSpec& b) { return a.key < b.key; });
   const auto twice =

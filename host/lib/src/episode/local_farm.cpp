@@ -8,7 +8,7 @@ namespace host {
 
 struct LocalFarm::Worker {
   Worker(const TrainingSetup& setup, const FcAddress& address)
-      : fc(openFc(address, setup.config, false)), flier(setup.conditions, *fc) {}
+      : fc(openFc(address, setup.fc, false)), flier(setup.conditions, *fc) {}
   std::unique_ptr<FcConnection> fc;
   EpisodeFlier flier;
 };

@@ -61,6 +61,7 @@ std::vector<EpisodeRecord> evaluateEpisodes(const EpisodeConditions& conditions,
   const auto workers = static_cast<std::size_t>(
       parallel ? std::max(1, std::min(plan.threads, static_cast<int>(seeds.size()))) : 1);
   // each worker's own FC and flier, opened at its first episode and kept for the rest
+  const FcSettings fc_settings = fcSettingsFrom(*plan.config);
   std::vector<std::unique_ptr<FcConnection>> fcs(workers);
   std::vector<std::unique_ptr<EpisodeFlier>> fliers(workers);
   std::vector<EpisodeRecord> out(seeds.size());
@@ -70,7 +71,7 @@ std::vector<EpisodeRecord> evaluateEpisodes(const EpisodeConditions& conditions,
   threads.run(seeds.size(), [&](std::size_t w, std::size_t i) {
     if (plan.stop && plan.stop->load()) return;
     if (!fliers[w]) {
-      fcs[w] = openFc(plan.fc, *plan.config, plan.provision, plan.stop);
+      fcs[w] = openFc(plan.fc, fc_settings, plan.provision, plan.stop);
       fliers[w] = std::make_unique<EpisodeFlier>(conditions, *fcs[w]);
       fliers[w]->setOnboardPilot(plan.onboard, plan.onboard_every);
     }

@@ -93,19 +93,11 @@ std::vector<FcAddress> parseFcList(std::string_view text) {
   return list;
 }
 
-msp::ClientOptions clientOptionsFrom(const Config& config, const std::atomic<bool>* stop) {
-  msp::ClientOptions o;
-  o.stop = stop;
-  o.timeout = std::chrono::milliseconds(config.getInt("msp.timeout_ms"));
-  o.retries = config.getInt("msp.retries");
-  o.version = config.getInt("msp.version") == 2 ? msp::Version::V2 : msp::Version::V1;
-  return o;
-}
-
-std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const Config& config) {
+std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address,
+                                                 const FcSettings& settings) {
   switch (address.kind) {
     case FcAddress::Kind::Serial:
-      return std::make_unique<msp::SerialTransport>(address.path, config.getInt("serial.baud"));
+      return std::make_unique<msp::SerialTransport>(address.path, settings.serial_baud);
     case FcAddress::Kind::Tcp:
       return std::make_unique<msp::TcpTransport>(address.host, address.port);
     case FcAddress::Kind::BetaflightSitl:

@@ -6,7 +6,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include "neatpilot/host/config/sim_config.hpp"
 #include "neatpilot/host/fc/inav_sitl.hpp"
 
 namespace host {
@@ -17,38 +16,43 @@ constexpr std::chrono::milliseconds kLockstepReplyTimeout{10000};
 
 std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config, bool provision,
                                      const std::atomic<bool>* stop) {
+  return openFc(address, fcSettingsFrom(config), provision, stop);
+}
+
+std::unique_ptr<FcConnection> openFc(const FcAddress& address, const FcSettings& settings,
+                                     bool provision, const std::atomic<bool>* stop) {
   auto c = std::make_unique<FcConnection>();
-  if (const auto managed = managedSitlFor(address, config, stop)) {
+  if (const auto managed = managedSitlFor(address, settings, stop)) {
     c->sitl = std::make_unique<ManagedSitl>(*managed);
   }
   hil::InavHitlOptions o;
   o.provision = provision;
-  o.client = clientOptionsFrom(config, stop);
-  o.send_gps = config.getBool("hitl.gps");
-  o.inav_acc_lpf_hz = config.getDouble("hitl.acc_lpf_hz");
-  o.tune = inavTuneFrom(config);
+  o.client = clientOptionsFrom(settings, stop);
+  o.send_gps = settings.hitl_gps;
+  o.inav_acc_lpf_hz = settings.hitl_acc_lpf_hz;
+  o.tune = inavTuneFrom(settings);
   o.notice = [](const std::string& text) { spdlog::info("{}", text); };
   switch (address.kind) {
     case FcAddress::Kind::Loopback: {
-      auto loopback = std::make_unique<hil::LoopbackBackend>(fcConfigFrom(config), o);
+      auto loopback = std::make_unique<hil::LoopbackBackend>(settings.virtual_fc, o);
       c->loopback = loopback.get();
       c->backend = std::move(loopback);
       return c;
     }
     case FcAddress::Kind::InavSitl:
-      c->provisioned = prepareInavSitl(address, config, stop);
-      c->transport = openMspTransport(address, config);
+      c->provisioned = prepareInavSitl(address, settings, stop);
+      c->transport = openMspTransport(address, settings);
       o.lockstep = false;
-      o.period_s = config.getDouble("sitl.inav_period_ms") / 1000.0;
+      o.period_s = settings.sitl_inav_period_ms / 1000.0;
       break;
     case FcAddress::Kind::Serial:
     case FcAddress::Kind::Tcp:
-      c->transport = openMspTransport(address, config);
-      o.lockstep = config.getBool("hitl.lockstep");
+      c->transport = openMspTransport(address, settings);
+      o.lockstep = settings.hitl_lockstep;
       if (o.lockstep) {
         // as the loopback: one exchange per FC loop, no clock, a fresh FC each episode
         o.reboot_each_start = true;
-        o.period_s = 1.0 / config.getDouble("fc.loop_hz");
+        o.period_s = 1.0 / settings.virtual_fc.loop_hz;
         o.client.measure_rtt = false;
         // a resent MSP_SIMULATOR would run the device's FC loop twice and fork the flight from
         // the loopback's, so wait instead of retrying: with no clock, a late answer costs only
@@ -56,16 +60,16 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& con
         o.client.retries = 0;
         o.client.timeout = std::max(o.client.timeout, kLockstepReplyTimeout);
       } else {
-        o.period_s = config.getDouble("hitl.period_ms") / 1000.0;
+        o.period_s = settings.hitl_period_ms / 1000.0;
       }
       break;
     case FcAddress::Kind::BetaflightSitl: {
       hil::BetaflightSitlOptions b;
       b.host = address.host;
       b.client = o.client;
-      b.speed = config.getDouble("sitl.speed");
+      b.speed = settings.sitl_speed;
       // the pilot was trained with the virtual FC's angle limit; Betaflight's default is 60
-      b.angle_limit_deg = static_cast<int>(std::lround(config.getDouble("fc.angle_limit_deg")));
+      b.tune = o.tune.shared;
       b.notice = o.notice;
       if (c->sitl) b.restart_sitl = [sitl = c->sitl.get()] { sitl->restart(); };
       c->backend = std::make_unique<hil::BetaflightSitlBackend>(b);

@@ -14,7 +14,7 @@ namespace {
 using clock_type = std::chrono::steady_clock;
 
 // after a reboot the SITL closes its sockets and opens them again
-std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config& config,
+std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const FcSettings& settings,
                                           double timeout_s, const std::atomic<bool>* stop,
                                           const char* after) {
   const auto deadline = clock_type::now() + std::chrono::duration<double>(timeout_s);
@@ -22,8 +22,8 @@ std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config
   while (clock_type::now() < deadline) {
     msp::throwIfStopped(stop, address.text);
     try {
-      auto t = openMspTransport(address, config);
-      msp::Client probe(*t, clientOptionsFrom(config, stop));
+      auto t = openMspTransport(address, settings);
+      msp::Client probe(*t, clientOptionsFrom(settings, stop));
       (void)probe.get<msp::FcVariant>();
       return t;
     } catch (const msp::ClientError& e) {
@@ -43,25 +43,16 @@ std::unique_ptr<msp::Transport> reconnect(const FcAddress& address, const Config
 
 }  // namespace
 
-hil::InavTune inavTuneFrom(const Config& config) {
-  hil::InavTune t;
-  t.throttle_idle_pct = config.getDouble("fc.motor_idle") * 100.0;
-  t.angle_limit_decideg =
-      static_cast<int>(std::lround(config.getDouble("fc.angle_limit_deg") * 10));
-  t.gps = config.getBool("hitl.gps");
-  return t;
-}
-
-std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config,
+std::vector<std::string> prepareInavSitl(const FcAddress& address, const FcSettings& settings,
                                          const std::atomic<bool>* stop) {
   // a SITL just started listens before it answers: give it the time a reboot gets
-  auto transport = reconnect(address, config, 10.0, stop, "within 10 s");
-  auto tune = inavTuneFrom(config);
+  auto transport = reconnect(address, settings, 10.0, stop, "within 10 s");
+  auto tune = inavTuneFrom(settings);
   // SITL has no GPS port: only the MSP provider keeps the feature HITL's fix needs
   tune.gps_provider_msp = tune.gps;
   std::vector<std::string> changed;
   {
-    msp::Client client(*transport, clientOptionsFrom(config, stop));
+    msp::Client client(*transport, clientOptionsFrom(settings, stop));
     const auto variant = client.get<msp::FcVariant>().code;
     const auto board = client.get<msp::BoardInfo>();
     if (variant != "INAV" || board.board_id != "SITL") {
@@ -75,8 +66,8 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config&
   }
   transport.reset();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  auto again = reconnect(address, config, 20.0, stop, "after the reboot");
-  msp::Client client(*again, clientOptionsFrom(config, stop));
+  auto again = reconnect(address, settings, 20.0, stop, "after the reboot");
+  msp::Client client(*again, clientOptionsFrom(settings, stop));
   const auto after = hil::readInavSetup(client).missing();
   if (!after.empty()) {
     std::string list;

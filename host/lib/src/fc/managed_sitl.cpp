@@ -157,7 +157,8 @@ std::string stateDir(FcAddress::Kind kind) {
 
 }  // namespace
 
-std::optional<ManagedSitlOptions> managedSitlFor(const FcAddress& address, const Config& config,
+std::optional<ManagedSitlOptions> managedSitlFor(const FcAddress& address,
+                                                 const FcSettings& settings,
                                                  const std::atomic<bool>* stop) {
   if (address.kind != FcAddress::Kind::BetaflightSitl &&
       address.kind != FcAddress::Kind::InavSitl) {
@@ -165,7 +166,7 @@ std::optional<ManagedSitlOptions> managedSitlFor(const FcAddress& address, const
   }
   ManagedSitlOptions o;
   o.kind = address.kind;
-  o.binary = config.getString("sitl.binary");
+  o.binary = settings.sitl_binary;
   // a SITL on another host or in a network namespace is the user's to start
   const bool here = address.text == "betaflight-sitl" || address.text == "inav-sitl";
   if (o.binary.empty()) {
@@ -180,7 +181,7 @@ std::optional<ManagedSitlOptions> managedSitlFor(const FcAddress& address, const
         ", or leave sitl.binary and " + envVarOf(address.kind) +
         " unset and start that SITL yourself");
   }
-  o.keep_eeprom = config.getBool("sitl.keep_eeprom");
+  o.keep_eeprom = settings.sitl_keep_eeprom;
   o.stop = stop;
   return o;
 }

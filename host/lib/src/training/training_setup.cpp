@@ -131,6 +131,7 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
   TrainingSetup s;
   s.config = c;
   s.conditions = episodeConditionsFrom(c);
+  s.fc = fcSettingsFrom(c);  // rejects a bad [fc] tune before any episode
   s.conditions.session.end_on_crash = c.getBool("train.end_on_crash");
   s.io = pilotIoFrom(c);
   s.neat = neatParamsFrom(c, s.io.inputCount());
@@ -166,7 +167,6 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
     throw ConfigError("train.validation_top must be at least 1 when train.validation_episodes > 0");
   }
   s.seed = static_cast<std::uint64_t>(c.getInt("train.seed"));
-  (void)fcConfigFrom(c);  // reject a bad [fc] tune before any episode
   return s;
 }
 

@@ -18,10 +18,12 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "neatpilot/hil/backends/fc_backend.hpp"
 #include "neatpilot/hil/backends/sitl_stamps.hpp"
+#include "neatpilot/hil/fc/fc_tune.hpp"
 #include "neatpilot/msp/client.hpp"
 
 namespace hil {
@@ -57,7 +59,7 @@ struct BetaflightSitlOptions {
   double period_s = 0.002;  // a whole number of physics steps; SITL wants fdm less than 20 ms apart
   double ready_timeout_s = 30;  // boot grace and calibration before arming is possible
   double speed = 1.0;           // simulated seconds per wall second once start() has returned
-  int angle_limit_deg = 0;      // angle mode's full-stick tilt; 0 leaves Betaflight's (60)
+  std::optional<FcTune> tune;   // its angle limit set over MSP; empty: Betaflight's (60)
   msp::ClientOptions client{};
   /// Stops the SITL and starts it again, waiting for its ports (set when neatpilot started it):
   /// called when its gyro loop never ran (gyroLoopNeverRan), at most 3 times.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "neatpilot/hil/fc/fc_tune.hpp"
 #include "neatpilot/hil/fc/rc_channels.hpp"
 #include "neatpilot/msp/client.hpp"
 #include "neatpilot/msp/messages.hpp"
@@ -19,18 +20,19 @@ const std::vector<msp::MotorMixRule>& quadXMixer();
 
 /// Tuning that provisioning matches to the airframe (not required to fly, so never refused).
 struct InavTune {
-  // INAV's throttle_idle (percent of the motor range): the virtual FC's fc.motor_idle, so that a
-  // stick position gives the same thrust on both and a pilot trained on one flies the other
-  double throttle_idle_pct = 5.5;
-  // INAV's max_angle_inclination_rll and _pit: the virtual FC's fc.angle_limit_deg, so that full
-  // stick tilts the quad as far on both (INAV's default is 45 degrees)
-  int angle_limit_decideg = 600;
+  // as INAV's throttle_idle (percent) and max_angle_inclination_rll and _pit (decidegrees;
+  // INAV's default is 45 degrees): inavThrottleIdlePct, inavAngleLimitDecideg
+  FcTune shared;
   // the GPS feature, without which INAV ignores the fix in HITL frames (hitl.gps)
   bool gps = false;
   // gps_provider = MSP: with a serial protocol and no GPS port (SITL) INAV drops the feature at
   // boot; a board keeps the provider its own GPS needs
   bool gps_provider_msp = false;
 };
+
+/// The shared tune in INAV's units.
+double inavThrottleIdlePct(const FcTune& t);
+int inavAngleLimitDecideg(const FcTune& t);
 
 /// INAV's gps_provider for MSP (UBLOX 0, MSP 1, FAKE 2).
 inline constexpr int kInavGpsProviderMsp = 1;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "neatpilot/host/config/config.hpp"
+#include "neatpilot/host/fc/fc_settings.hpp"
 #include "neatpilot/msp/client.hpp"
 #include "neatpilot/msp/transport/transport.hpp"
 
@@ -47,10 +48,8 @@ inline constexpr std::uint16_t kBetaflightSitlMspPort = 5761;
 /// INAV SITL serves MSP on UART1 = TCP 5760 (and UART2 = 5761).
 inline constexpr std::uint16_t kInavSitlMspPort = 5760;
 
-/// The [msp] settings as client options.
-msp::ClientOptions clientOptionsFrom(const Config& config, const std::atomic<bool>* stop = nullptr);
-
 /// Opens the MSP byte stream of a serial, TCP or SITL backend (the loopback has none).
-std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address, const Config& config);
+std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address,
+                                                 const FcSettings& settings);
 
 }  // namespace host

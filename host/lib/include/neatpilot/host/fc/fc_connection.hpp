@@ -11,6 +11,7 @@
 #include "neatpilot/hil/backends/loopback_backend.hpp"
 #include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/fc/fc_settings.hpp"
 #include "neatpilot/host/fc/managed_sitl.hpp"
 
 namespace host {
@@ -28,6 +29,9 @@ struct FcConnection {
 /// Throws UsageError for backends this build cannot drive yet, TransportError when the port or
 /// host cannot be opened. Every wait on a real FC gives up once `stop` turns true
 /// (ClientError(Interrupted)); the in-process loopback never waits.
+std::unique_ptr<FcConnection> openFc(const FcAddress& address, const FcSettings& settings,
+                                     bool provision, const std::atomic<bool>* stop = nullptr);
+/// The same with the settings compiled from `config`.
 std::unique_ptr<FcConnection> openFc(const FcAddress& address, const Config& config, bool provision,
                                      const std::atomic<bool>* stop = nullptr);
 

@@ -6,19 +6,15 @@
 #include <string>
 #include <vector>
 
-#include "neatpilot/hil/backends/inav_setup.hpp"
-#include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/fc/fc_settings.hpp"
 
 namespace host {
-
-/// What provisioning matches on an INAV FC to the virtual FC's tune ([fc]).
-hil::InavTune inavTuneFrom(const Config& config);
 
 /// Provisions the INAV SITL at `address` if it needs it and waits until it answers again.
 /// Returns what it changed (empty when nothing was missing). Throws hil::FcNotReady when the
 /// peer is not INAV SITL, msp::TransportError when it cannot be reached.
-std::vector<std::string> prepareInavSitl(const FcAddress& address, const Config& config,
+std::vector<std::string> prepareInavSitl(const FcAddress& address, const FcSettings& settings,
                                          const std::atomic<bool>* stop = nullptr);
 
 }  // namespace host

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "neatpilot/host/config/config.hpp"
 #include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/fc/fc_settings.hpp"
 
 namespace host {
 
@@ -32,9 +32,10 @@ struct ManagedSitlOptions {
   const std::atomic<bool>* stop = nullptr;
 };
 
-/// The SITL binary to start for `address` under `config`: sitl.binary, else the environment
-/// variable of its firmware; none for other backends or a SITL on another host.
-std::optional<ManagedSitlOptions> managedSitlFor(const FcAddress& address, const Config& config,
+/// The SITL binary to start for `address`: sitl.binary, else the environment variable of its
+/// firmware; none for other backends or a SITL on another host.
+std::optional<ManagedSitlOptions> managedSitlFor(const FcAddress& address,
+                                                 const FcSettings& settings,
                                                  const std::atomic<bool>* stop = nullptr);
 
 /// What listens on a local port: "pid 123 (betaflight_SITL)", or empty when nothing does.

@@ -11,6 +11,7 @@
 #include "neatpilot/host/episode/episode.hpp"
 #include "neatpilot/host/episode/genome_pilot.hpp"
 #include "neatpilot/host/fc/fc_address.hpp"
+#include "neatpilot/host/fc/fc_settings.hpp"
 #include "neatpilot/neat/params.hpp"
 
 namespace host {
@@ -43,6 +44,7 @@ struct EpisodeCounts {
 struct TrainingSetup {
   Config config;
   EpisodeConditions conditions;
+  FcSettings fc;  // how each worker opens its FC
   PilotIo io;
   neat::NeatParams neat;
   // `loopback` alone, or a bench: one worker per FC, each flying one episode at a time
