@@ -10,7 +10,6 @@ add_library(np_host_lib
   lib/src/benchmarks/machine_info.cpp
   lib/src/config/closest_name.cpp
   lib/src/config/config.cpp
-  lib/src/config/settings_binding.cpp
   lib/src/config/settings_table.cpp
   lib/src/config/sim_config.cpp
   lib/src/episode/episode.cpp

@@ -66,12 +66,6 @@ void requireGiven(const po::variables_map& vm, const char* name, bool ok, const 
   }
 }
 
-std::string shortest(double value) {
-  std::array<char, 32> buf{};
-  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
-  return ec == std::errc() ? std::string(buf.data(), end) : std::to_string(value);
-}
-
 std::uint64_t parseSeed(const std::string& text) {
   const bool digits =
       !text.empty() && text.size() <= 20 &&

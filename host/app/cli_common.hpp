@@ -40,8 +40,6 @@ inline constexpr int kMaxThreads = 1024;
 /// Throws UsageError ("--NAME: must be WHAT") when the user gave option NAME and `ok` is false:
 /// a number outside its range is refused, never replaced by the default.
 void requireGiven(const po::variables_map& vm, const char* name, bool ok, const char* what);
-/// The shortest text that reads back as the same double ("1e+308", not 309 digits).
-std::string shortest(double value);
 /// A --seed given as text: decimal digits only, 0 .. 2^64 - 1; anything else is a UsageError.
 std::uint64_t parseSeed(const std::string& text);
 

@@ -39,4 +39,7 @@ class BackgroundProcess {
 /// Waits until something accepts TCP connections on 127.0.0.1:port.
 bool waitForTcpPort(int port, double timeout_s);
 
+/// Waits until the file at `path` holds `text` (a program's log says it got that far).
+bool waitForFileText(const std::string& path, const std::string& text, double timeout_s);
+
 }  // namespace nptest

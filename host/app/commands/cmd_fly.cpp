@@ -231,7 +231,8 @@ int runFly(int argc, char** argv) {
   const auto a = parseFlyArgs(argc, argv);
   if (a.help) return 0;
   auto config = setUpForPilot(a.common, a.profile, pilotFileOf(a.pilot_name));
-  if (a.duration > 0) config.set("scenario.duration_s", shortest(a.duration), "--duration");
+  if (a.duration > 0)
+    config.set("scenario.duration_s", host::shortestText(a.duration), "--duration");
   auto choice = choosePilot(a.pilot_name, a.fc, config, a.accept_edited);
   auto conditions = host::episodeConditionsFrom(config);
   conditions.session.compare_estimates = true;

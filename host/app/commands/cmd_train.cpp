@@ -171,8 +171,8 @@ void printResult(const host::TrainResult& r, const host::TrainOptions& o, bool j
             << " wall\n"
             << (r.champion_generation < 1
                     ? std::string("champion   none yet (no generation had ended)")
-                    : "champion   fitness " + shortest(r.champion_fitness) + " (generation " +
-                          std::to_string(r.champion_generation) + ")")
+                    : "champion   fitness " + host::shortestText(r.champion_fitness) +
+                          " (generation " + std::to_string(r.champion_generation) + ")")
             << (r.interrupted || r.champion_generation < 1 ? ""
                 : r.champion_breakdown.succeeded           ? ", succeeds in its replay"
                                                            : ", fails in its replay")

@@ -352,9 +352,10 @@ TEST(Cli, ExitCodesFollowOneRule) {
   EXPECT_NE(busy.err.find("cannot listen"), std::string::npos) << busy.err;
   ::close(holder);
   // a device stopped with Ctrl-C says it was interrupted
-  nptest::BackgroundProcess vfc({NEATPILOT_EXE, "vfc", "--pty"}, dir.string(),
-                                (dir / "vfc.log").string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto vfc_log = (dir / "vfc.log").string();
+  nptest::BackgroundProcess vfc({NEATPILOT_EXE, "vfc", "--pty"}, dir.string(), vfc_log);
+  // serving: its pty path is printed once the device is up (a minute: a loaded machine is slow)
+  ASSERT_TRUE(nptest::waitForFileText(vfc_log, "/dev/pts/", 60));
   vfc.signal(SIGINT);
   EXPECT_EQ(vfc.waitExit(10), 130);
   std::filesystem::remove_all(dir);
@@ -412,7 +413,8 @@ TEST(Cli, AnInterruptedRunBeforeItsFirstGenerationNamesNoChampion) {
     nptest::BackgroundProcess train({NEATPILOT_EXE, "train", "--out", (dir / "run").string(),
                                      "--threads", "1", "--set", "neat.population_size=200"},
                                     dir.string(), log);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    // interrupted once it is training, however long a loaded machine takes to get there
+    ASSERT_TRUE(nptest::waitForFileText(log, "train: ", 60));
     train.signal(SIGINT);
     EXPECT_EQ(train.waitExit(60), 130);
   }

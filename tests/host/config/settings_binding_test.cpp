@@ -96,11 +96,11 @@ TEST(SettingsBinding, UsersGetTheStructsDefaultExceptWhereALibraryKeepsItsOwn) {
 TEST(SettingsBinding, ADefaultReadsBackAsTheStructsNumber) {
   for (const double v :
        {2.0, 0.1, 8.54858e-6, 1.367773e-7, 1.0 / 3.0, -1e-300, 0.0, 32000.0, 1e100, 1e21}) {
-    EXPECT_EQ(std::stod(host::formatSettingNumber(v)), v) << host::formatSettingNumber(v);
+    EXPECT_EQ(std::stod(host::shortestText(v)), v) << host::shortestText(v);
   }
-  EXPECT_EQ(host::formatSettingNumber(2.0), "2");
-  EXPECT_EQ(host::formatSettingNumber(8.54858e-6), "8.54858e-6");
-  EXPECT_EQ(host::formatSettingNumber(1e100), "1e+100");
+  EXPECT_EQ(host::shortestText(2.0), "2");
+  EXPECT_EQ(host::shortestText(8.54858e-6), "8.54858e-6");
+  EXPECT_EQ(host::shortestText(1e100), "1e+100");
   // through the whole path: the defaults, read into the struct, are the struct's own
   const sim::AirframeSpec from_config = host::airframeSpecFrom(host::Config());
   const sim::AirframeSpec struct_default{};

@@ -29,6 +29,9 @@ struct SettingSpec {
 /// All settings neatpilot knows, sorted by key; built on first use, read-only afterwards.
 std::span<const SettingSpec> settingsTable();
 
+/// The shortest text that reads back as exactly `v`, written as people do ("2", "8.54858e-6").
+std::string shortestText(double v);
+
 class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -51,9 +51,6 @@ struct FieldSetting {
   std::string_view users_default;  // empty: the struct's
 };
 
-/// The shortest text that reads back as exactly `v` ("2", "8.54858e-6").
-std::string formatSettingNumber(double v);
-
 /// Sets each declared field of `out` from `c`.
 template <class S>
 void bindFields(const Config& c, std::span<const FieldSetting<S>> fields, S& out) {
@@ -78,10 +75,10 @@ void appendFieldSettings(std::span<const FieldSetting<S>> fields, std::vector<Se
     s.help = f.help;
     if (f.real) {
       s.type = SettingType::Double;
-      s.field_default = formatSettingNumber(defaults.*f.real);
+      s.field_default = shortestText(defaults.*f.real);
     } else if (f.vector) {
       s.type = SettingType::Double;
-      s.field_default = formatSettingNumber((defaults.*f.vector)[f.axis]);
+      s.field_default = shortestText((defaults.*f.vector)[f.axis]);
     } else if (f.integer) {
       s.type = SettingType::Int;
       s.field_default = std::to_string(defaults.*f.integer);
