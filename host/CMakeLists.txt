@@ -29,6 +29,9 @@ add_library(np_host_lib
   lib/src/pilots/pilot_file.cpp
   lib/src/pilots/pilot_profile.cpp
   lib/src/pilots/private_directory.cpp
+  lib/src/response/fc_response.cpp
+  lib/src/response/response_analysis.cpp
+  lib/src/response/stick_programme.cpp
   lib/src/tasks/hover_task.cpp
   lib/src/tasks/takeoff_land_task.cpp
   lib/src/tasks/task_spec.cpp
@@ -61,14 +64,15 @@ add_executable(neatpilot
   app/commands/cmd_dump_config.cpp
   app/commands/cmd_evaluate.cpp
   app/commands/cmd_export.cpp
-  app/commands/cmd_fc_info.cpp
   app/commands/cmd_firmware.cpp
   app/commands/cmd_fly.cpp
-  app/commands/cmd_ports.cpp
   app/commands/cmd_report.cpp
   app/commands/cmd_serve.cpp
   app/commands/cmd_train.cpp
-  app/commands/cmd_vfc.cpp
+  app/commands/fc/cmd_fc_info.cpp
+  app/commands/fc/cmd_fc_response.cpp
+  app/commands/fc/cmd_ports.cpp
+  app/commands/fc/cmd_vfc.cpp
   app/interrupt.cpp
   app/main.cpp
   app/pilots/pilot_choice.cpp

@@ -61,5 +61,6 @@ int runVfc(int argc, char** argv);
 int runEvaluate(int argc, char** argv);
 int runReport(int argc, char** argv);
 int runServe(int argc, char** argv);
+int runFcResponse(int argc, char** argv);
 
 }  // namespace cli

@@ -32,6 +32,8 @@ constexpr Subcommand kSubcommands[] = {
     {"evaluate", cli::runEvaluate,
      "fly one pilot over many fresh episodes (and sweeps); prints a robustness table"},
     {"fly", cli::runFly, "fly one pilot against one FC backend; prints the flight summary"},
+    {"fc-response", cli::runFcResponse,
+     "fly a standard stick programme and measure the FC's step and frequency response"},
     {"vfc", cli::runVfc,
      "run the virtual FC as an MSP device: --pty prints its path, --tcp PORT listens"},
     {"ports", cli::runPorts, "list serial ports, optionally probe each for an MSP FC"},

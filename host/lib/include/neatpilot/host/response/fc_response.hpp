@@ -1,0 +1,89 @@
+// `fc-response`: the stick programme flown on any backend and the FC's answer measured. The
+// programme's setpoints become sticks through the tune the pilots train on (the virtual FC's
+// rate curves and angle limit), and the recorded sticks become setpoints again, so that every
+// backend is measured against the same input.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "neatpilot/hil/fc/fc_config.hpp"
+#include "neatpilot/hil/pilots/baseline_pilot.hpp"
+#include "neatpilot/hil/session/session.hpp"
+#include "neatpilot/host/response/response_analysis.hpp"
+#include "neatpilot/host/response/stick_programme.hpp"
+
+namespace host {
+
+/// The setpoint a stick asks for under `fc`'s tune: angle mode's tilt in degrees for roll and
+/// pitch, the yaw rate in deg/s.
+double setpointOfStick(const hil::VirtualFcConfig& fc, ResponseAxis axis, double stick_us);
+/// The stick that asks for `setpoint` (clamped to full stick).
+double stickForSetpoint(const hil::VirtualFcConfig& fc, ResponseAxis axis, double setpoint);
+
+/// Flies the programme's parts over the baseline pilot, which holds the hover between them.
+class ProgrammePilot final : public hil::Pilot {
+ public:
+  ProgrammePilot(const StickProgramme& programme, const hil::VirtualFcConfig& fc,
+                 const sim::AirframeModel& model);
+  void reset() override { baseline_.reset(); }
+  hil::Sticks act(const hil::PilotInput& in) override;
+  /// What a chirp added to each axis's setpoint (roll, pitch, yaw) in the sticks last sent.
+  const std::array<double, 3>& added() const { return added_; }
+
+ private:
+  const StickProgramme& programme_;
+  hil::VirtualFcConfig fc_;
+  hil::BaselinePilot baseline_;
+  std::array<double, 3> added_{};
+};
+
+/// One recorded instant: per axis (roll, pitch, yaw) the setpoint of the stick sent, the part
+/// of it a chirp added, and what the quad did (tilt in degrees; yaw rate in deg/s, clockwise
+/// seen from above positive, as the stick's).
+struct ResponseSample {
+  double time_s = 0;
+  std::array<double, 3> setpoint{};
+  std::array<double, 3> added{};
+  std::array<double, 3> measured{};
+};
+
+/// Keeps every telemetry row as a ResponseSample (reserved up front: no allocation in flight).
+class ResponseRecorder final : public hil::TelemetrySink {
+ public:
+  ResponseRecorder(const hil::VirtualFcConfig& fc, const ProgrammePilot& pilot,
+                   std::size_t expected_rows);
+  void record(const hil::TelemetryRow& row) override;
+  std::span<const ResponseSample> samples() const { return samples_; }
+
+ private:
+  hil::VirtualFcConfig fc_;
+  const ProgrammePilot& pilot_;
+  std::vector<ResponseSample> samples_;
+};
+
+struct AxisResponse {
+  ResponseAxis axis = ResponseAxis::Roll;
+  std::vector<double> step_sizes;  // each step's setpoint
+  std::vector<StepMetrics> steps;
+  StepMetrics step;  // their mean
+  std::vector<FrequencyPoint> frequency_response;
+};
+
+/// Each programmed axis's steps and chirp, from the recorded samples (uniformly spaced).
+/// Throws std::runtime_error when a part is missing from the record (the flight ended early).
+std::vector<AxisResponse> analyseResponse(const StickProgramme& programme,
+                                          std::span<const ResponseSample> samples,
+                                          const SpectralOptions& options = {});
+
+/// {"fc": ..., "mode": ..., "axes": {"roll": {"step": {...}, "steps": [...],
+/// "frequency_response": [...]}, ...}}
+nlohmann::json responseJson(const std::string& fc, const std::string& mode,
+                            std::span<const AxisResponse> axes);
+
+}  // namespace host

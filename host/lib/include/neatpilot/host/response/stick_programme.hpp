@@ -1,0 +1,63 @@
+// The standard stick programme of `fc-response`: for each axis in turn, steps of two sizes in
+// both directions and a logarithmic chirp, each asked of the FC as a setpoint (degrees of tilt in
+// angle mode, deg/s of yaw rate). A step is the first half of a doublet (the setpoint held, then
+// as long the other way, so that the quad ends nearly at rest), after which the baseline pilot
+// brings it back over its start; the chirp is added to the baseline's own setpoint, which keeps
+// the hover while it plays.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace host {
+
+enum class ResponseAxis { Roll, Pitch, Yaw };
+const char* responseAxisName(ResponseAxis a);
+/// "roll", "pitch" or "yaw"; nullopt for anything else.
+std::optional<ResponseAxis> responseAxisFromName(const std::string& name);
+
+struct StickProgrammeSpec {
+  std::vector<ResponseAxis> axes{ResponseAxis::Roll, ResponseAxis::Pitch, ResponseAxis::Yaw};
+  double settle_s = 2;         // the baseline's hover before the first part
+  double step_hold_s = 1.0;    // a step's setpoint held this long, then as long the other way
+  double step_centre_s = 0.5;  // then the axis centred (setpoint 0) this long
+  double recover_s = 3;        // then the baseline's again
+  std::vector<double> angle_steps_deg{4, 8};
+  // a large quad's yaw authority is small: larger yaw steps saturate its motors
+  std::vector<double> yaw_steps_dps{15, 30};
+  // beyond the reported bands (0.3 to 20 Hz) on both sides, so that none sits at an end
+  double chirp_s = 40;
+  double chirp_from_hz = 0.2;
+  double chirp_to_hz = 25;
+  double chirp_angle_deg = 6;
+  double chirp_yaw_dps = 10;
+};
+
+struct ProgrammePart {
+  enum class Kind { Step, Chirp };
+  ResponseAxis axis = ResponseAxis::Roll;
+  Kind kind = Kind::Step;
+  double start_s = 0;    // the setpoint applies from here
+  double end_s = 0;      // to here (a step: its first hold; the reverse and the centring follow)
+  double amplitude = 0;  // a step's setpoint; a chirp's peak
+};
+
+class StickProgramme {
+ public:
+  explicit StickProgramme(const StickProgrammeSpec& spec);
+  const StickProgrammeSpec& spec() const { return spec_; }
+  const std::vector<ProgrammePart>& parts() const { return parts_; }
+  double duration_s() const { return duration_s_; }
+  /// The setpoint a step holds on `axis` at `time_s`; nullopt while the baseline flies it.
+  std::optional<double> heldSetpoint(ResponseAxis axis, double time_s) const;
+  /// What a chirp adds to the baseline's setpoint on `axis` at `time_s` (0 outside one).
+  double addedSetpoint(ResponseAxis axis, double time_s) const;
+
+ private:
+  StickProgrammeSpec spec_;
+  std::vector<ProgrammePart> parts_;
+  double duration_s_ = 0;
+};
+
+}  // namespace host

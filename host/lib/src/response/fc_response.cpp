@@ -1,0 +1,179 @@
+#include "neatpilot/host/response/fc_response.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "neatpilot/hil/fc/flight_math.hpp"
+
+namespace host {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+std::size_t indexOf(ResponseAxis a) {
+  return static_cast<std::size_t>(a);
+}
+
+const hil::AxisRates& ratesOf(const hil::VirtualFcConfig& fc, ResponseAxis a) {
+  return fc.rates[indexOf(a)];
+}
+
+// the first sample at or after `time_s`
+std::size_t firstAt(std::span<const ResponseSample> s, double time_s) {
+  const auto it = std::lower_bound(s.begin(), s.end(), time_s - 1e-9,
+                                   [](const ResponseSample& r, double t) { return r.time_s < t; });
+  return static_cast<std::size_t>(it - s.begin());
+}
+
+StepMetrics measureStep(const ProgrammePart& p, std::span<const ResponseSample> s, double dt_s) {
+  const auto a = indexOf(p.axis);
+  const double tolerance = 1e-3 * std::abs(p.amplitude) + 1e-9;
+  // the step begins where the sticks first ask for it (the pilot's next tick)
+  std::size_t k0 = firstAt(s, p.start_s - 0.5);
+  const std::size_t end = firstAt(s, p.end_s);
+  while (k0 < end && std::abs(s[k0].setpoint[a] - p.amplitude) > tolerance) ++k0;
+  const std::size_t lead = std::min<std::size_t>(k0, 20);
+  if (end <= k0 + 10 || lead == 0) {
+    throw std::runtime_error(std::string("the ") + responseAxisName(p.axis) + " step at " +
+                             std::to_string(p.start_s) + " s is not in the record");
+  }
+  double before = 0;
+  for (std::size_t k = k0 - lead; k < k0; ++k) before += s[k].measured[a];
+  before /= static_cast<double>(lead);
+  std::vector<double> out;
+  out.reserve(end - k0);
+  for (std::size_t k = k0; k < end; ++k) out.push_back(s[k].measured[a]);
+  return stepMetrics(out, before, dt_s);
+}
+
+nlohmann::json stepJson(const StepMetrics& m) {
+  return {{"delay_ms", m.delay_ms},
+          {"rise_ms", m.rise_ms},
+          {"overshoot_pct", m.overshoot_pct},
+          {"settle_ms", m.settle_ms}};
+}
+
+}  // namespace
+
+double setpointOfStick(const hil::VirtualFcConfig& fc, ResponseAxis axis, double stick_us) {
+  const auto& r = ratesOf(fc, axis);
+  const double rate = hil::actualRate(r, hil::stickDeflection(stick_us));
+  if (axis == ResponseAxis::Yaw) return rate;
+  return fc.angle_limit_deg * rate / hil::actualRate(r, 1.0);
+}
+
+double stickForSetpoint(const hil::VirtualFcConfig& fc, ResponseAxis axis, double setpoint) {
+  const auto& r = ratesOf(fc, axis);
+  const double rate = axis == ResponseAxis::Yaw
+                          ? setpoint
+                          : setpoint / fc.angle_limit_deg * hil::actualRate(r, 1.0);
+  return 1500.0 + 500.0 * hil::deflectionForRate(r, rate);
+}
+
+ProgrammePilot::ProgrammePilot(const StickProgramme& programme, const hil::VirtualFcConfig& fc,
+                               const sim::AirframeModel& model)
+    : programme_(programme), fc_(fc), baseline_(fc, model) {}
+
+hil::Sticks ProgrammePilot::act(const hil::PilotInput& in) {
+  hil::Sticks s = baseline_.act(in);
+  for (const auto axis : programme_.spec().axes) {
+    double& stick = axis == ResponseAxis::Roll    ? s.roll_us
+                    : axis == ResponseAxis::Pitch ? s.pitch_us
+                                                  : s.yaw_us;
+    const double added = programme_.addedSetpoint(axis, in.time_s);
+    added_[indexOf(axis)] = added;
+    if (const auto held = programme_.heldSetpoint(axis, in.time_s)) {
+      stick = stickForSetpoint(fc_, axis, *held);
+    } else if (added != 0) {
+      stick = stickForSetpoint(fc_, axis, setpointOfStick(fc_, axis, stick) + added);
+    }
+  }
+  return s;
+}
+
+ResponseRecorder::ResponseRecorder(const hil::VirtualFcConfig& fc, const ProgrammePilot& pilot,
+                                   std::size_t expected_rows)
+    : fc_(fc), pilot_(pilot) {
+  samples_.reserve(expected_rows);
+}
+
+void ResponseRecorder::record(const hil::TelemetryRow& row) {
+  ResponseSample s;
+  s.time_s = row.time_s;
+  s.setpoint = {setpointOfStick(fc_, ResponseAxis::Roll, row.sticks.roll_us),
+                setpointOfStick(fc_, ResponseAxis::Pitch, row.sticks.pitch_us),
+                setpointOfStick(fc_, ResponseAxis::Yaw, row.sticks.yaw_us)};
+  s.added = pilot_.added();
+  // a right yaw stick turns the nose clockwise seen from above: about -z in FLU
+  s.measured = {row.roll_deg, row.pitch_deg, -row.rates_radps.z() * kRadToDeg};
+  samples_.push_back(s);
+}
+
+std::vector<AxisResponse> analyseResponse(const StickProgramme& programme,
+                                          std::span<const ResponseSample> samples,
+                                          const SpectralOptions& options) {
+  if (samples.size() < 2) throw std::runtime_error("the flight recorded nothing");
+  const double dt_s = samples[1].time_s - samples[0].time_s;
+  std::vector<AxisResponse> out;
+  for (const auto axis : programme.spec().axes) {
+    AxisResponse r;
+    r.axis = axis;
+    for (const auto& p : programme.parts()) {
+      if (p.axis != axis) continue;
+      if (p.kind == ProgrammePart::Kind::Step) {
+        r.step_sizes.push_back(p.amplitude);
+        r.steps.push_back(measureStep(p, samples, dt_s));
+        continue;
+      }
+      const auto a = indexOf(axis);
+      const std::size_t begin = firstAt(samples, p.start_s), end = firstAt(samples, p.end_s);
+      if (end <= begin ||
+          end - begin < static_cast<std::size_t>(0.9 * (p.end_s - p.start_s) / dt_s)) {
+        throw std::runtime_error(std::string("the ") + responseAxisName(axis) +
+                                 " chirp is not in the record");
+      }
+      std::vector<double> x, y, c;
+      x.reserve(end - begin);
+      y.reserve(end - begin);
+      c.reserve(end - begin);
+      for (std::size_t k = begin; k < end; ++k) {
+        x.push_back(samples[k].setpoint[a]);
+        y.push_back(samples[k].measured[a]);
+        c.push_back(samples[k].added[a]);
+      }
+      // the baseline flies on under the chirp: the chirp is the excitation
+      r.frequency_response = frequencyResponse(x, y, dt_s, options, c);
+    }
+    r.step = meanStepMetrics(r.steps);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+nlohmann::json responseJson(const std::string& fc, const std::string& mode,
+                            std::span<const AxisResponse> axes) {
+  nlohmann::json j{{"fc", fc}, {"mode", mode}, {"axes", nlohmann::json::object()}};
+  for (const auto& a : axes) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (std::size_t i = 0; i < a.steps.size(); ++i) {
+      auto s = stepJson(a.steps[i]);
+      s["setpoint"] = a.step_sizes[i];
+      steps.push_back(s);
+    }
+    nlohmann::json bands = nlohmann::json::array();
+    for (const auto& p : a.frequency_response) {
+      bands.push_back({{"hz", p.hz},
+                       {"gain_db", p.gain_db},
+                       {"phase_deg", p.phase_deg},
+                       {"coherence", p.coherence}});
+    }
+    j["axes"][responseAxisName(a.axis)] = {{"unit", a.axis == ResponseAxis::Yaw ? "deg/s" : "deg"},
+                                           {"step", stepJson(a.step)},
+                                           {"steps", steps},
+                                           {"frequency_response", bands}};
+  }
+  return j;
+}
+
+}  // namespace host

@@ -1,0 +1,69 @@
+#include "neatpilot/host/response/stick_programme.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace host {
+
+const char* responseAxisName(ResponseAxis a) {
+  switch (a) {
+    case ResponseAxis::Roll:
+      return "roll";
+    case ResponseAxis::Pitch:
+      return "pitch";
+    case ResponseAxis::Yaw:
+      return "yaw";
+  }
+  return "roll";
+}
+
+std::optional<ResponseAxis> responseAxisFromName(const std::string& name) {
+  for (const auto a : {ResponseAxis::Roll, ResponseAxis::Pitch, ResponseAxis::Yaw}) {
+    if (name == responseAxisName(a)) return a;
+  }
+  return std::nullopt;
+}
+
+StickProgramme::StickProgramme(const StickProgrammeSpec& spec) : spec_(spec) {
+  double t = spec.settle_s;
+  for (const auto axis : spec.axes) {
+    const bool yaw = axis == ResponseAxis::Yaw;
+    for (const double size : yaw ? spec.yaw_steps_dps : spec.angle_steps_deg) {
+      for (const double sign : {1.0, -1.0}) {
+        parts_.push_back({axis, ProgrammePart::Kind::Step, t, t + spec.step_hold_s, sign * size});
+        t += 2 * spec.step_hold_s + spec.step_centre_s + spec.recover_s;
+      }
+    }
+    parts_.push_back({axis, ProgrammePart::Kind::Chirp, t, t + spec.chirp_s,
+                      yaw ? spec.chirp_yaw_dps : spec.chirp_angle_deg});
+    t += spec.chirp_s + spec.recover_s;
+  }
+  duration_s_ = t;
+}
+
+std::optional<double> StickProgramme::heldSetpoint(ResponseAxis axis, double time_s) const {
+  for (const auto& p : parts_) {
+    if (p.axis != axis || p.kind != ProgrammePart::Kind::Step || time_s < p.start_s) continue;
+    const double into = time_s - p.start_s;
+    if (into < spec_.step_hold_s) return p.amplitude;
+    if (into < 2 * spec_.step_hold_s) return -p.amplitude;
+    if (into < 2 * spec_.step_hold_s + spec_.step_centre_s) return 0.0;
+  }
+  return std::nullopt;
+}
+
+double StickProgramme::addedSetpoint(ResponseAxis axis, double time_s) const {
+  for (const auto& p : parts_) {
+    if (p.axis != axis || p.kind != ProgrammePart::Kind::Chirp) continue;
+    if (time_s < p.start_s || time_s >= p.end_s) continue;
+    // frequency f0 * k^(t / T), k = f1 / f0: the phase is its integral
+    const double tau = time_s - p.start_s;
+    const double k = spec_.chirp_to_hz / spec_.chirp_from_hz;
+    const double phase = 2 * std::numbers::pi * spec_.chirp_from_hz * spec_.chirp_s / std::log(k) *
+                         (std::pow(k, tau / spec_.chirp_s) - 1);
+    return p.amplitude * std::sin(phase);
+  }
+  return 0;
+}
+
+}  // namespace host

@@ -1,0 +1,73 @@
+// `neatpilot fc-response` on the loopback: the programme flies to the end, every axis has its
+// steps and bands, the virtual FC answers as an angle-mode loop does (unity gain and small lag
+// at low frequency, more lag higher up), and the same seed gives the same figures.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "run_process.hpp"
+
+namespace {
+
+nptest::ProcessResult fcResponse(std::vector<std::string> args) {
+  args.insert(args.begin(), {NEATPILOT_EXE, "fc-response"});
+  return nptest::runProcess(args, 300);
+}
+
+TEST(FcResponse, TheVirtualFcAnswersLikeAnAngleModeLoop) {
+  const auto r = fcResponse({"--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mode"], "angle");
+  for (const char* axis : {"roll", "pitch", "yaw"}) {
+    SCOPED_TRACE(axis);
+    const auto& a = j["axes"][axis];
+    ASSERT_EQ(a["steps"].size(), 4u);
+    const auto& step = a["step"];
+    EXPECT_GT(step["delay_ms"].get<double>(), 0.0);
+    EXPECT_GT(step["rise_ms"].get<double>(), 5.0);
+    EXPECT_LT(step["rise_ms"].get<double>(), 1000.0);
+    const auto& bands = a["frequency_response"];
+    ASSERT_EQ(bands.size(), 14u);
+    // the lowest band: the loop reaches its setpoint; higher up it lags more and more
+    EXPECT_NEAR(bands[0]["gain_db"].get<double>(), 0.0, 3.0);
+    EXPECT_GT(bands[0]["phase_deg"].get<double>(), -60.0);
+    EXPECT_LT(bands[11]["phase_deg"].get<double>(), bands[0]["phase_deg"].get<double>() - 20.0);
+    EXPECT_LT(bands[11]["gain_db"].get<double>(), bands[0]["gain_db"].get<double>() - 10.0);
+    for (const auto& b : bands) {
+      const double hz = b["hz"].get<double>();
+      if (hz <= 4.0) {
+        EXPECT_GT(b["coherence"].get<double>(), 0.9) << hz << " Hz";
+      }
+    }
+  }
+  // roll and pitch: angle mode's tilt loop; a 4 and 8 degree step settle within the hold
+  for (const char* axis : {"roll", "pitch"}) {
+    EXPECT_LT(j["axes"][axis]["step"]["overshoot_pct"].get<double>(), 20.0) << axis;
+    EXPECT_LT(j["axes"][axis]["step"]["settle_ms"].get<double>(), 1000.0) << axis;
+  }
+}
+
+TEST(FcResponse, TheSameSeedGivesTheSameFiguresAndOneAxisCanBeAsked) {
+  const auto a = fcResponse({"--json", "--axes", "pitch", "--seed", "4"});
+  const auto b = fcResponse({"--json", "--axes", "pitch", "--seed", "4"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["axes"].size(), 1u);
+  EXPECT_TRUE(j["axes"].contains("pitch"));
+}
+
+TEST(FcResponse, RefusesWhatItCannotMeasureWithTheReason) {
+  auto r = fcResponse({"--axes", "roll,throttle"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("'throttle' is not one of roll, pitch, yaw"), std::string::npos) << r.err;
+  r = fcResponse({"--mode", "acro"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not measured yet"), std::string::npos) << r.err;
+  r = fcResponse({"--axes", "roll,roll"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("given twice"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -1,0 +1,146 @@
+// fc-response's measurements on systems whose answer is known: a first-order lag with and
+// without dead time, an underdamped second-order step, and the first-order lag driven by the
+// programme's own chirp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <vector>
+
+#include "neatpilot/host/response/response_analysis.hpp"
+#include "neatpilot/host/response/stick_programme.hpp"
+
+namespace {
+
+constexpr double kDt = 0.001;
+
+// the first-order lag tau dy/dt = x - y, exact for a sample-and-hold input, x delayed by `delay`
+// samples
+std::vector<double> firstOrder(const std::vector<double>& x, double tau_s, std::size_t delay = 0) {
+  const double a = 1 - std::exp(-kDt / tau_s);
+  std::vector<double> y(x.size());
+  double state = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    y[k] = state;
+    const double in = k >= delay ? x[k - delay] : 0.0;
+    state += a * (in - state);
+  }
+  return y;
+}
+
+TEST(StepMetrics, AFirstOrderLagRisesIn2Point2TimeConstants) {
+  const double tau = 0.05;
+  std::vector<double> y(1500);
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    y[k] = 3.0 * (1 - std::exp(-static_cast<double>(k) * kDt / tau));
+  }
+  const auto m = host::stepMetrics(y, 0.0, kDt);
+  EXPECT_NEAR(m.rise_ms, std::log(9.0) * tau * 1000, 0.02 * std::log(9.0) * tau * 1000);
+  EXPECT_NEAR(m.delay_ms, -std::log(0.9) * tau * 1000, 0.02 * -std::log(0.9) * tau * 1000);
+  EXPECT_NEAR(m.settle_ms, -std::log(0.05) * tau * 1000, 0.02 * -std::log(0.05) * tau * 1000);
+  EXPECT_NEAR(m.overshoot_pct, 0.0, 1e-9);
+}
+
+TEST(StepMetrics, DeadTimeIsDelayAndADownwardStepMeasuresAlike) {
+  const double tau = 0.03;
+  std::vector<double> x(1200, -2.0);
+  const auto y = firstOrder(x, tau, 12);
+  const auto m = host::stepMetrics(y, 0.0, kDt);
+  // 12 samples of dead time, then 10 % of the lag
+  const double expected_delay = 12 + -std::log(0.9) * tau * 1000;
+  EXPECT_NEAR(m.delay_ms, expected_delay, 0.02 * expected_delay);
+  EXPECT_NEAR(m.rise_ms, std::log(9.0) * tau * 1000, 0.02 * std::log(9.0) * tau * 1000);
+}
+
+TEST(StepMetrics, AnUnderdampedSecondOrderOvershootsAsTheTextbookSays) {
+  const double zeta = 0.5, wn = 2 * std::numbers::pi * 4;
+  const double wd = wn * std::sqrt(1 - zeta * zeta);
+  std::vector<double> y(3000);
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    const double t = static_cast<double>(k) * kDt;
+    y[k] = 1 - std::exp(-zeta * wn * t) *
+                   (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
+  }
+  const auto m = host::stepMetrics(y, 0.0, kDt);
+  const double expected = 100 * std::exp(-std::numbers::pi * zeta / std::sqrt(1 - zeta * zeta));
+  EXPECT_NEAR(m.overshoot_pct, expected, 0.3);
+  EXPECT_GT(m.settle_ms, m.rise_ms + m.delay_ms);
+}
+
+TEST(StepMetrics, RefusesARecordThatCannotBeAStep) {
+  EXPECT_THROW(host::stepMetrics(std::vector<double>(5, 1.0), 0.0, kDt), std::invalid_argument);
+  EXPECT_THROW(host::stepMetrics(std::vector<double>(100, 1.0), 1.0, kDt), std::invalid_argument);
+}
+
+TEST(FrequencyResponse, RecoversAFirstOrderLagFromTheProgrammesChirp) {
+  host::StickProgrammeSpec spec;
+  spec.axes = {host::ResponseAxis::Roll};
+  const host::StickProgramme programme(spec);
+  const auto& chirp = programme.parts().back();
+  ASSERT_EQ(chirp.kind, host::ProgrammePart::Kind::Chirp);
+  std::vector<double> x;
+  for (double t = chirp.start_s; t < chirp.end_s; t += kDt) {
+    x.push_back(programme.addedSetpoint(host::ResponseAxis::Roll, t));
+  }
+  const double tau = 0.03;
+  const auto y = firstOrder(x, tau);
+  const auto bands = host::frequencyResponse(x, y, kDt);
+  ASSERT_EQ(bands.size(), host::SpectralOptions{}.bands_hz.size());
+  const double a = 1 - std::exp(-kDt / tau);
+  for (const auto& b : bands) {
+    // the lag as sampled: a z^-1 / (1 - (1 - a) z^-1)
+    const auto z = std::polar(1.0, 2 * std::numbers::pi * b.hz * kDt);
+    const auto h = a / (z - (1 - a));
+    const double gain = std::pow(10.0, b.gain_db / 20);
+    EXPECT_NEAR(gain / std::abs(h), 1.0, 0.02) << b.hz << " Hz";
+    const double phase = std::arg(h) * 180 / std::numbers::pi;
+    EXPECT_NEAR(b.phase_deg, phase, std::max(0.5, 0.02 * std::abs(phase))) << b.hz << " Hz";
+    EXPECT_GT(b.coherence, 0.99) << b.hz << " Hz";
+  }
+}
+
+TEST(FrequencyResponse, NoiseTheInputDoesNotExplainLowersTheCoherence) {
+  host::StickProgrammeSpec spec;
+  spec.axes = {host::ResponseAxis::Pitch};
+  const host::StickProgramme programme(spec);
+  const auto& chirp = programme.parts().back();
+  std::vector<double> x;
+  for (double t = chirp.start_s; t < chirp.end_s; t += kDt) {
+    x.push_back(programme.addedSetpoint(host::ResponseAxis::Pitch, t));
+  }
+  auto y = firstOrder(x, 0.03);
+  std::uint64_t state = 7;
+  for (auto& v : y) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    v += 8.0 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
+  }
+  const auto bands = host::frequencyResponse(x, y, kDt);
+  ASSERT_FALSE(bands.empty());
+  EXPECT_LT(bands.back().coherence, 0.9);  // 20 Hz: the lag has left little of the input
+}
+
+TEST(StickProgramme, EachAxisHasItsStepsAndChirpInTurnAndStartsAndEndsOnTheBaseline) {
+  const host::StickProgramme p({});
+  ASSERT_EQ(p.parts().size(), 15u);  // 3 axes x (2 sizes x 2 signs + a chirp)
+  EXPECT_FALSE(p.heldSetpoint(host::ResponseAxis::Roll, 0.5).has_value());
+  EXPECT_FALSE(p.heldSetpoint(host::ResponseAxis::Yaw, p.duration_s() - 0.5).has_value());
+  EXPECT_EQ(p.addedSetpoint(host::ResponseAxis::Yaw, p.duration_s() - 0.5), 0.0);
+  const auto& first = p.parts().front();
+  const double hold = p.spec().step_hold_s;
+  EXPECT_EQ(first.axis, host::ResponseAxis::Roll);
+  EXPECT_EQ(*p.heldSetpoint(host::ResponseAxis::Roll, first.start_s + 0.1), first.amplitude);
+  EXPECT_EQ(*p.heldSetpoint(host::ResponseAxis::Roll, first.end_s + 0.1), -first.amplitude);
+  EXPECT_EQ(*p.heldSetpoint(host::ResponseAxis::Roll, first.end_s + hold + 0.1), 0.0);
+  EXPECT_FALSE(p.heldSetpoint(host::ResponseAxis::Roll, first.end_s + hold + 1.0).has_value());
+  EXPECT_FALSE(p.heldSetpoint(host::ResponseAxis::Pitch, first.start_s + 0.1).has_value());
+  const auto& chirp = p.parts()[4];
+  ASSERT_EQ(chirp.kind, host::ProgrammePart::Kind::Chirp);
+  EXPECT_FALSE(p.heldSetpoint(host::ResponseAxis::Roll, chirp.start_s + 1).has_value());
+  EXPECT_NE(p.addedSetpoint(host::ResponseAxis::Roll, chirp.start_s + 1), 0.0);
+  for (std::size_t i = 1; i < p.parts().size(); ++i) {
+    EXPECT_GE(p.parts()[i].start_s, p.parts()[i - 1].end_s);
+  }
+}
+
+}  // namespace
