@@ -1,20 +1,17 @@
 #include "neatpilot/host/response/stick_programme.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
 namespace host {
 
+namespace {
+constexpr std::array<const char*, 3> kAxisNames{"roll", "pitch", "yaw"};  // ResponseAxis' order
+}  // namespace
+
 const char* responseAxisName(ResponseAxis a) {
-  switch (a) {
-    case ResponseAxis::Roll:
-      return "roll";
-    case ResponseAxis::Pitch:
-      return "pitch";
-    case ResponseAxis::Yaw:
-      return "yaw";
-  }
-  return "roll";
+  return kAxisNames[static_cast<std::size_t>(a)];
 }
 
 std::optional<ResponseAxis> responseAxisFromName(const std::string& name) {
