@@ -96,7 +96,8 @@ if(NEATPILOT_TESTS)
   add_executable(fake_betaflight_sitl support/fake_betaflight_sitl.cpp)
   target_link_libraries(fake_betaflight_sitl PRIVATE np_msp np_warnings)
   add_executable(test_sitl sitl/betaflight_sitl_test.cpp sitl/inav_sitl_test.cpp
-                           sitl/managed_sitl_test.cpp sitl/firmware_build_test.cpp)
+                           sitl/managed_sitl_test.cpp sitl/firmware_build_test.cpp
+                           sitl/fc_response_sitl_test.cpp)
   target_link_libraries(test_sitl PRIVATE np_test_support np_fwexport np_hil GTest::gtest_main
                                           np_warnings)
   target_compile_definitions(test_sitl PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"

@@ -107,8 +107,10 @@ int runFcResponse(int argc, char** argv) {
   host::StickProgrammeSpec spec;
   spec.axes = axesFrom(a.axes);
   const host::StickProgramme programme(spec);
-  // a hover held at the start pose until armed, no airframe spread: the FC alone is measured
-  const double rate_hz = 1.0 / config.getDouble("sim.dt_s");
+  // a hover held at the start pose until armed, no airframe spread: the FC alone is measured;
+  // a row every physics step, or every few where that is above telemetry's 1 kHz
+  const double dt_s = config.getDouble("sim.dt_s");
+  const double rate_hz = 1.0 / (dt_s * std::ceil(0.001 / dt_s - 1e-9));
   for (const auto& [key, value] :
        {std::pair<const char*, std::string>{"task.kind", "hover"},
         {"scenario.start_z_m", "1.5"},

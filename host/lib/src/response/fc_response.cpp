@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "neatpilot/hil/fc/flight_math.hpp"
@@ -9,7 +10,7 @@
 namespace host {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::size_t indexOf(ResponseAxis a) {
   return static_cast<std::size_t>(a);
