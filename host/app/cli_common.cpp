@@ -31,6 +31,22 @@ void addSitlOption(po::options_description& desc, CommonOptions& c) {
                      "starts it in a fresh directory and stops it at the end (sitl.binary)");
 }
 
+void addFlightOptions(po::options_description& desc, CommonOptions& common, FcTargetOptions& t,
+                      const char* seed_help) {
+  addCommonOptions(desc, common);
+  addSitlOption(desc, common);
+  desc.add_options()("fc", po::value(&t.fc)->default_value("loopback"), host::kFcForms)(
+      "provision", po::bool_switch(&t.provision), "set a missing ARM range on the FC over MSP")(
+      "props-off", po::bool_switch(&t.props_off),
+      "confirm the propellers are off: needed to arm a real FC");
+  if (!seed_help) return;
+  // read as text: episode seeds span all 64 bits, and the number parser would wrap "-1"
+  desc.add_options()("seed",
+                     po::value<std::string>()->default_value("1")->notifier(
+                         [&t](const std::string& text) { t.seed = parseSeed(text); }),
+                     seed_help);
+}
+
 std::vector<std::string> overridesOf(const CommonOptions& c) {
   auto out = c.overrides;
   if (!c.sitl_binary.empty()) out.push_back("sitl.binary=" + c.sitl_binary);
@@ -98,8 +114,10 @@ host::Config setUp(const CommonOptions& c) {
   return host::Config::load(c.config_files, overridesOf(c));
 }
 
-void printHelp(const char* usage, const po::options_description& desc) {
-  std::cout << usage << "\n\n" << desc << "\n";
+bool helpShown(const CommonOptions& common, const char* usage,
+               const po::options_description& desc) {
+  if (common.help) std::cout << usage << "\n\n" << desc << "\n";
+  return common.help;
 }
 
 }  // namespace cli

@@ -26,6 +26,24 @@ void addCommonOptions(po::options_description& desc, CommonOptions& common);
 
 /// Adds --sitl-binary (for the subcommands that fly or query an FC).
 void addSitlOption(po::options_description& desc, CommonOptions& common);
+/// How a flying command (fly, evaluate, fc-response) reaches its FC and may use it.
+struct FcTargetOptions {
+  std::string fc = "loopback";  // --fc: a backend address (host::kFcForms)
+  bool provision = false;       // --provision: set a missing ARM range over MSP
+  bool props_off = false;       // --props-off: the user says a real FC may arm
+  std::uint64_t seed = 1;       // --seed of a one-flight command
+
+  /// What a flight that would arm a real FC without --props-off tells the user (null: may arm).
+  const char* armRefusal() const {
+    return props_off ? nullptr : "remove the propellers, then run again with --props-off";
+  }
+};
+
+/// Adds the common options and --fc, --provision, --props-off, --sitl-binary; --seed too where
+/// `seed_help` says what the seed decides.
+void addFlightOptions(po::options_description& desc, CommonOptions& common, FcTargetOptions& target,
+                      const char* seed_help = nullptr);
+
 /// --set's overrides with --sitl-binary's setting last.
 std::vector<std::string> overridesOf(const CommonOptions& common);
 
@@ -47,7 +65,8 @@ host::Config setUp(const CommonOptions& common);
 /// The log level and format alone (for a command that loads its configuration itself).
 void setUpLogging(const CommonOptions& common);
 
-void printHelp(const char* usage, const po::options_description& desc);
+/// With --help: prints the usage and the options, and returns true (the command then ends).
+bool helpShown(const CommonOptions& common, const char* usage, const po::options_description& desc);
 
 int runPorts(int argc, char** argv);
 int runFcInfo(int argc, char** argv);

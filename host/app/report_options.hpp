@@ -21,4 +21,19 @@ inline void checkReportOptions(const po::variables_map& vm, const report::Report
                "above 0 and at most 1000");
 }
 
+/// report's and serve's run directories: --run DIR, repeatable, or given bare.
+inline void addRunDirectories(po::options_description& desc,
+                              po::positional_options_description& positional,
+                              report::ReportSources& s) {
+  desc.add_options()("run", po::value(&s.run_dirs)->composing(),
+                     "run directory (or give them bare)");
+  positional.add("run", -1);
+}
+
+/// checkReportOptions, and at least one run directory.
+inline void checkPageSources(const po::variables_map& vm, const report::ReportSources& s) {
+  checkReportOptions(vm, s);
+  if (s.run_dirs.empty()) throw host::UsageError("give at least one run directory");
+}
+
 }  // namespace cli

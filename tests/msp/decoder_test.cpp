@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -41,6 +42,14 @@ FeedResult feedAll(msp::Decoder& d, const std::vector<std::uint8_t>& bytes) {
   return r;
 }
 
+// the one frame a fresh decoder finds in `bytes`, or none when it finds another count or an error
+std::optional<Decoded> soleFrame(const std::vector<std::uint8_t>& bytes) {
+  msp::Decoder d;
+  auto r = feedAll(d, bytes);
+  if (r.frames.size() != 1 || !r.errors.empty()) return std::nullopt;
+  return r.frames.front();
+}
+
 std::vector<std::uint8_t> frameBytes(msp::FrameHeader h, const std::vector<std::uint8_t>& payload) {
   std::array<std::uint8_t, msp::kMaxFrame> buf{};
   const auto n = msp::encodeFrame(h, payload, buf);
@@ -48,31 +57,28 @@ std::vector<std::uint8_t> frameBytes(msp::FrameHeader h, const std::vector<std::
 }
 
 TEST(Decoder, V1Reply) {
-  msp::Decoder d;
-  const auto r = feedAll(d, fromHex("244D3E030100013132"));
-  ASSERT_EQ(r.frames.size(), 1u);
-  EXPECT_EQ(r.frames[0].version, msp::Version::V1);
-  EXPECT_EQ(r.frames[0].direction, msp::Direction::Response);
-  EXPECT_EQ(r.frames[0].cmd, msp::id::kApiVersion);
-  EXPECT_EQ(r.frames[0].payload, (std::vector<std::uint8_t>{0x00, 0x01, 0x31}));
+  const auto f = soleFrame(fromHex("244D3E030100013132"));
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->version, msp::Version::V1);
+  EXPECT_EQ(f->direction, msp::Direction::Response);
+  EXPECT_EQ(f->cmd, msp::id::kApiVersion);
+  EXPECT_EQ(f->payload, (std::vector<std::uint8_t>{0x00, 0x01, 0x31}));
 }
 
 TEST(Decoder, V2SimulatorRequest) {
-  msp::Decoder d;
-  const auto r = feedAll(d, fromHex("24583C001F200200020 17A"));
-  ASSERT_EQ(r.frames.size(), 1u);
-  EXPECT_EQ(r.frames[0].version, msp::Version::V2);
-  EXPECT_EQ(r.frames[0].cmd, msp::id::kInavSimulator);
-  EXPECT_EQ(r.frames[0].payload, (std::vector<std::uint8_t>{0x02, 0x01}));
+  const auto f = soleFrame(fromHex("24583C001F200200020 17A"));
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->version, msp::Version::V2);
+  EXPECT_EQ(f->cmd, msp::id::kInavSimulator);
+  EXPECT_EQ(f->payload, (std::vector<std::uint8_t>{0x02, 0x01}));
 }
 
 TEST(Decoder, V2OverV1UnwrapsInnerFrame) {
-  msp::Decoder d;
-  const auto r = feedAll(d, fromHex("244D3C06FF000100000045BD"));
-  ASSERT_EQ(r.frames.size(), 1u);
-  EXPECT_EQ(r.frames[0].version, msp::Version::V2OverV1);
-  EXPECT_EQ(r.frames[0].cmd, msp::id::kApiVersion);
-  EXPECT_TRUE(r.frames[0].payload.empty());
+  const auto f = soleFrame(fromHex("244D3C06FF000100000045BD"));
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->version, msp::Version::V2OverV1);
+  EXPECT_EQ(f->cmd, msp::id::kApiVersion);
+  EXPECT_TRUE(f->payload.empty());
 }
 
 TEST(Decoder, V2OverV1WithBadInnerCrcIsAChecksumError) {
@@ -89,12 +95,11 @@ TEST(Decoder, V2OverV1WithBadInnerCrcIsAChecksumError) {
 TEST(Decoder, JumboReply) {
   std::vector<std::uint8_t> payload(287);
   for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<std::uint8_t>(i);
-  msp::Decoder d;
-  const auto r =
-      feedAll(d, frameBytes({msp::Version::V1Jumbo, msp::Direction::Response, 116, 0}, payload));
-  ASSERT_EQ(r.frames.size(), 1u);
-  EXPECT_EQ(r.frames[0].version, msp::Version::V1Jumbo);
-  EXPECT_EQ(r.frames[0].payload, payload);
+  const auto f =
+      soleFrame(frameBytes({msp::Version::V1Jumbo, msp::Direction::Response, 116, 0}, payload));
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->version, msp::Version::V1Jumbo);
+  EXPECT_EQ(f->payload, payload);
 }
 
 TEST(Decoder, ErrorRepliesOfBothVersions) {

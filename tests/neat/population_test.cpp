@@ -32,6 +32,29 @@ void evaluate(neat::Population& pop) {
   }
 }
 
+// `n` generations: each scored by `score_all`, speciated and reproduced
+void runGenerations(neat::Population& pop, int n, void (*score_all)(neat::Population&)) {
+  for (int gen = 0; gen < n; ++gen) {
+    score_all(pop);
+    pop.speciate();
+    pop.reproduce();
+  }
+}
+
+// `before` generations, a checkpoint through JSON text, then `after` more of the original and of
+// the restored copy: both end the same (each has its own random stream, so one after the other
+// equals side by side)
+void expectCheckpointContinuesIdentically(const neat::NeatParams& p, std::uint64_t seed, int before,
+                                          int after, void (*score_all)(neat::Population&)) {
+  neat::Population a(p, seed);
+  runGenerations(a, before, score_all);
+  const auto text = neat::populationToJson(a.save()).dump();
+  neat::Population b(p, neat::populationFromJson(nlohmann::json::parse(text), "checkpoint"));
+  runGenerations(a, after, score_all);
+  runGenerations(b, after, score_all);
+  EXPECT_EQ(neat::populationToJson(a.save()).dump(), neat::populationToJson(b.save()).dump());
+}
+
 TEST(Population, KeepsItsSizeAndUniqueIdsOverGenerations) {
   neat::Population pop(params(40), 1);
   std::set<std::int64_t> ids;
@@ -152,34 +175,13 @@ TEST(Population, SavedAndRestoredContinuesIdentically) {
   auto p = params(30);
   p.add_node_prob = 0.2;
   p.add_connection_prob = 0.3;
-  neat::Population a(p, 7);
-  for (int gen = 0; gen < 5; ++gen) {
-    evaluate(a);
-    a.speciate();
-    a.reproduce();
-  }
-  // through JSON text, as a checkpoint goes
-  const auto text = neat::populationToJson(a.save()).dump();
-  neat::Population b(p, neat::populationFromJson(nlohmann::json::parse(text), "checkpoint"));
-  for (int gen = 0; gen < 5; ++gen) {
-    evaluate(a);
-    evaluate(b);
-    a.speciate();
-    b.speciate();
-    a.reproduce();
-    b.reproduce();
-  }
-  EXPECT_EQ(neat::populationToJson(a.save()).dump(), neat::populationToJson(b.save()).dump());
+  expectCheckpointContinuesIdentically(p, 7, 5, 5, evaluate);
 }
 
 TEST(Population, SameSeedSameRunOtherSeedOtherRun) {
   auto run = [](std::uint64_t seed) {
     neat::Population pop(params(20), seed);
-    for (int gen = 0; gen < 5; ++gen) {
-      evaluate(pop);
-      pop.speciate();
-      pop.reproduce();
-    }
+    runGenerations(pop, 5, evaluate);
     return neat::populationToJson(pop.save()).dump();
   };
   EXPECT_EQ(run(1), run(1));
@@ -260,24 +262,7 @@ TEST(Population, AStalledPopulationBreedsFromItsTwoBestSpeciesOnly) {
 }
 
 TEST(Population, TheStallClockSurvivesACheckpoint) {
-  const auto p = manySpecies(3);
-  neat::Population a(p, 4);
-  for (int gen = 0; gen < 2; ++gen) {
-    scoreFlat(a);
-    a.speciate();
-    a.reproduce();
-  }
-  const auto text = neat::populationToJson(a.save()).dump();
-  neat::Population b(p, neat::populationFromJson(nlohmann::json::parse(text), "checkpoint"));
-  for (int gen = 0; gen < 4; ++gen) {
-    scoreFlat(a);
-    scoreFlat(b);
-    a.speciate();
-    b.speciate();
-    a.reproduce();
-    b.reproduce();
-  }
-  EXPECT_EQ(neat::populationToJson(a.save()).dump(), neat::populationToJson(b.save()).dump());
+  expectCheckpointContinuesIdentically(manySpecies(3), 4, 2, 4, scoreFlat);
 }
 
 }  // namespace

@@ -150,12 +150,11 @@ int runBench(int argc, char** argv) {
       "mpi-ranks", po::value(&mpi_ranks),
       "mpi: the process counts to compare, from 1 (default 1, 2, 4, ... and the cores)");
   parse(argc, argv, desc);
-  if (common.help) {
-    printHelp(
-        "usage: neatpilot bench [--quick]\n\nPrints one JSON object; units are in the key names.",
-        desc);
+  if (helpShown(
+          common,
+          "usage: neatpilot bench [--quick]\n\nPrints one JSON object; units are in the key names.",
+          desc))
     return 0;
-  }
   checkParts(only);
   const unsigned hardware_threads = std::thread::hardware_concurrency();
   const auto ranks = mpiRanks(mpi_ranks, static_cast<int>(std::max(1u, hardware_threads)));

@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <iostream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -8,18 +9,12 @@
 namespace cli {
 namespace {
 
+// the JSON type of each host::SettingType, in the enum's order
+constexpr const char* kTypeNames[] = {"int", "number", "bool", "string"};
+static_assert(std::size(kTypeNames) == static_cast<std::size_t>(host::SettingType::String) + 1);
+
 const char* typeName(host::SettingType t) {
-  switch (t) {
-    case host::SettingType::Int:
-      return "int";
-    case host::SettingType::Double:
-      return "number";
-    case host::SettingType::Bool:
-      return "bool";
-    case host::SettingType::String:
-      return "string";
-  }
-  return "string";
+  return kTypeNames[static_cast<std::size_t>(t)];
 }
 
 // every setting with its effective value and what the table says of it
@@ -94,15 +89,15 @@ int runDumpConfig(int argc, char** argv) {
   desc.add_options()("markdown", po::bool_switch(&markdown),
                      "print the settings reference (docs/settings.md) instead");
   parse(argc, argv, desc);
-  if (common.help) {
-    printHelp(
-        "usage: neatpilot dump-config [--config FILE]... [--set section.key=value]... [--json]\n\n"
-        "Prints the effective configuration as INI, every key with its help, range and unit;\n"
-        "--json prints each key's value, default, type, range, unit and help as JSON;\n"
-        "--markdown prints the defaults as the reference page docs/settings.md.",
-        desc);
+  if (helpShown(
+          common,
+          "usage: neatpilot dump-config [--config FILE]... [--set section.key=value]... "
+          "[--json]\n\n"
+          "Prints the effective configuration as INI, every key with its help, range and unit;\n"
+          "--json prints each key's value, default, type, range, unit and help as JSON;\n"
+          "--markdown prints the defaults as the reference page docs/settings.md.",
+          desc))
     return 0;
-  }
   if (markdown) {
     std::cout << settingsMarkdown();
     return 0;

@@ -120,26 +120,24 @@ void printTable(const nlohmann::json& rows, const std::string& success_rule) {
 
 struct EvaluateArgs {
   CommonOptions common;
-  std::string fc = "loopback", pilot_name;
+  FcTargetOptions target;
+  std::string pilot_name;
   std::vector<std::string> sweeps;
   int episodes = 20, threads = 0;
   std::int64_t first_seed = 101;
-  bool no_reference = false, provision = false, props_off = false, accept_edited = false;
+  bool no_reference = false, accept_edited = false;
   ProfileOptions profile;
-  bool help = false;
 };
 
 EvaluateArgs parseEvaluateArgs(int argc, char** argv) {
   EvaluateArgs a;
   po::options_description desc("evaluate options");
-  addCommonOptions(desc, a.common);
-  addSitlOption(desc, a.common);
+  addFlightOptions(desc, a.common, a.target);
   addProfileOptions(desc, a.profile);
   desc.add_options()(
       "pilot", po::value(&a.pilot_name),
       "baseline, genome:FILE (a champion.json of train), exported:DIR or firmware (the "
       "network built into the FC by neatpilot firmware build)")(
-      "fc", po::value(&a.fc)->default_value("loopback"), host::kFcForms)(
       "episodes", po::value(&a.episodes)->default_value(20), "episodes per row")(
       "first-seed", po::value(&a.first_seed)->default_value(101),
       "episode seeds are first-seed, first-seed + 1, ... (training never uses small seeds)")(
@@ -147,22 +145,17 @@ EvaluateArgs parseEvaluateArgs(int argc, char** argv) {
       "section.key=v1,v2,...: one row per value (repeatable: one sweep after another)")(
       "threads", po::value(&a.threads), "loopback worker threads (default: all cores)")(
       "no-reference", po::bool_switch(&a.no_reference), "leave out the baseline pilot's rows")(
-      "provision", po::bool_switch(&a.provision), "set a missing ARM range on the FC over MSP")(
-      "props-off", po::bool_switch(&a.props_off),
-      "confirm the propellers are off: needed to arm a real FC")(
       "accept-edited-export", po::bool_switch(&a.accept_edited),
       "evaluate an exported:DIR whose C differs from what export wrote");
   po::positional_options_description positional;
   positional.add("pilot", 1);
   const auto vm = parse(argc, argv, desc, &positional);
-  if (a.common.help) {
-    printHelp(
-        "usage: neatpilot evaluate [--pilot] genome:FILE|exported:DIR|baseline [--episodes N] "
-        "[--first-seed S] [--sweep key=v1,v2] [--fc BACKEND] [--json]",
-        desc);
-    a.help = true;
+  if (helpShown(
+          a.common,
+          "usage: neatpilot evaluate [--pilot] genome:FILE|exported:DIR|baseline [--episodes N] "
+          "[--first-seed S] [--sweep key=v1,v2] [--fc BACKEND] [--json]",
+          desc))
     return a;
-  }
   if (a.pilot_name.empty()) throw host::UsageError("give the pilot: --pilot genome:FILE");
   if (a.episodes < 1 || a.episodes > 100000) {
     throw host::UsageError("--episodes must be 1..100000");
@@ -188,15 +181,15 @@ std::vector<std::pair<std::string, std::string>> variantsOf(
 nlohmann::json evaluateRow(const EvaluateArgs& a, const std::string& name, host::Config& config,
                            const std::string& variant, const std::vector<std::uint64_t>& seeds,
                            std::string& success_rule) {
-  auto choice = choosePilot(name, a.fc, config, a.accept_edited);
+  auto choice = choosePilot(name, a.target.fc, config, a.accept_edited);
   const auto conditions = host::episodeConditionsFrom(config);
   success_rule = host::successRule(conditions.task);
   const unsigned cores = std::thread::hardware_concurrency();
   host::EvaluationPlan plan;
   plan.config = &config;
-  plan.fc = host::parseFcAddress(a.fc);
-  plan.provision = a.provision;
-  plan.props_off = a.props_off;
+  plan.fc = host::parseFcAddress(a.target.fc);
+  plan.provision = a.target.provision;
+  plan.props_off = a.target.props_off;
   plan.threads = a.threads > 0 ? a.threads : static_cast<int>(cores > 0 ? cores : 1);
   plan.onboard = choice.onboard.get();
   plan.onboard_every = choice.onboard_every;
@@ -216,7 +209,7 @@ nlohmann::json evaluateRow(const EvaluateArgs& a, const std::string& name, host:
 
 int runEvaluate(int argc, char** argv) {
   const auto a = parseEvaluateArgs(argc, argv);
-  if (a.help) return 0;
+  if (a.common.help) return 0;
   const auto base = setUpForPilot(a.common, a.profile, pilotFileOf(a.pilot_name));
   const auto variants = variantsOf(a.sweeps);
   std::vector<std::string> pilots{a.pilot_name};
@@ -225,7 +218,7 @@ int runEvaluate(int argc, char** argv) {
   for (int i = 0; i < a.episodes; ++i) {
     seeds.push_back(static_cast<std::uint64_t>(a.first_seed + i));
   }
-  host::parseFcAddress(a.fc);  // a bad --fc is refused before any flight
+  host::parseFcAddress(a.target.fc);  // a bad --fc is refused before any flight
   const auto& interrupted = interruptFlag();
   nlohmann::json rows = nlohmann::json::array();
   std::string success_rule;
@@ -240,8 +233,9 @@ int runEvaluate(int argc, char** argv) {
     if (interrupted.load()) break;
   }
   if (a.common.json) {
-    std::cout << nlohmann::json{{"fc", a.fc}, {"first_seed", a.first_seed}, {"rows", rows}}.dump(2)
-              << "\n";
+    std::cout
+        << nlohmann::json{{"fc", a.target.fc}, {"first_seed", a.first_seed}, {"rows", rows}}.dump(2)
+        << "\n";
   } else {
     printTable(rows, success_rule);
   }

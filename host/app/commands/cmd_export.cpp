@@ -27,15 +27,14 @@ int runExport(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("genome", 1);
   parse(argc, argv, desc, &pos);
-  if (common.help) {
-    printHelp(
-        "usage: neatpilot export GENOME --out DIR [--format c99] [--config FILE]\n\n"
-        "GENOME is a champion.json of train. The recorded flight that checks the export flies\n"
-        "the profile the champion carries (--config and --set override it, each override\n"
-        "printed); the export's pilot.json records the profile it was made for.",
-        desc);
+  if (helpShown(
+          common,
+          "usage: neatpilot export GENOME --out DIR [--format c99] [--config FILE]\n\n"
+          "GENOME is a champion.json of train. The recorded flight that checks the export flies\n"
+          "the profile the champion carries (--config and --set override it, each override\n"
+          "printed); the export's pilot.json records the profile it was made for.",
+          desc))
     return 0;
-  }
   if (genome.empty() || out.empty()) throw host::UsageError("give GENOME and --out DIR");
   if (format != "c99") throw host::UsageError("--format " + format + ": only c99 exists");
   const auto config = setUpForPilot(common, profile, genome);

@@ -42,7 +42,6 @@ struct FirmwareArgs {
   bool no_baseline = false, accept_edited = false;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   fwexport::Firmware firmware{};
-  bool help = false;
 };
 
 FirmwareArgs parseFirmwareArgs(int argc, char** argv) {
@@ -67,21 +66,19 @@ FirmwareArgs parseFirmwareArgs(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("action", 1);
   parse(argc, argv, desc, &pos);
-  if (a.common.help) {
-    printHelp(
-        "usage: neatpilot firmware build|patch|revert --tree PATH --firmware betaflight|inav\n"
-        "                          [--target SITL|BOARD] [--pilot exported:DIR] [--out DIR]\n\n"
-        "build: checks that the tree is clean and of a known version, builds it unmodified,\n"
-        "copies the exported network and its glue into src/main/neatpilot/, applies the\n"
-        "integration (three edits: the build's source list, rx/rx.c's include and its call\n"
-        "at the end of rxInit), prints that patch, builds the target again and reports what\n"
-        "the pilot adds to flash and RAM. The tree stays patched; revert restores it.\n"
-        "patch: the integration and its patch alone. In flight the network takes the sticks\n"
-        "while AUX2 is high (fly --pilot firmware raises it once the FC has armed).",
-        desc);
-    a.help = true;
+  if (helpShown(
+          a.common,
+          "usage: neatpilot firmware build|patch|revert --tree PATH --firmware betaflight|inav\n"
+          "                          [--target SITL|BOARD] [--pilot exported:DIR] [--out DIR]\n\n"
+          "build: checks that the tree is clean and of a known version, builds it unmodified,\n"
+          "copies the exported network and its glue into src/main/neatpilot/, applies the\n"
+          "integration (three edits: the build's source list, rx/rx.c's include and its call\n"
+          "at the end of rxInit), prints that patch, builds the target again and reports what\n"
+          "the pilot adds to flash and RAM. The tree stays patched; revert restores it.\n"
+          "patch: the integration and its patch alone. In flight the network takes the sticks\n"
+          "while AUX2 is high (fly --pilot firmware raises it once the FC has armed).",
+          desc))
     return a;
-  }
   if (a.jobs < 1 || a.jobs > kMaxThreads) throw host::UsageError("--jobs: must be 1 .. 1024");
   if (a.action != "build" && a.action != "patch" && a.action != "revert") {
     throw host::UsageError("give build, patch or revert (neatpilot firmware --help)");
@@ -225,7 +222,7 @@ int buildOrPatch(FirmwareArgs& a) {
 
 int runFirmware(int argc, char** argv) {
   auto a = parseFirmwareArgs(argc, argv);
-  if (a.help) return 0;
+  if (a.common.help) return 0;
   setUp(a.common);
   return a.action == "revert" ? revertTree(a) : buildOrPatch(a);
 }

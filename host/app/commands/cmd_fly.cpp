@@ -75,48 +75,35 @@ nlohmann::json estimatesJson(const hil::EstimateAgreement& a, double banked_deg)
 
 struct FlyArgs {
   CommonOptions common;
-  std::string fc = "loopback", pilot_name = "baseline", telemetry_path;
+  FcTargetOptions target;
+  std::string pilot_name = "baseline", telemetry_path;
   double duration = 0;
-  std::uint64_t seed = 1;
-  bool provision = false, props_off = false, accept_edited = false;
+  bool accept_edited = false;
   ProfileOptions profile;
-  bool help = false;
 };
 
 FlyArgs parseFlyArgs(int argc, char** argv) {
   FlyArgs a;
-  // read as text: episode seeds span all 64 bits, and the number parser would wrap "-1"
-  std::string seed_text = "1";
   po::options_description desc("fly options");
-  addCommonOptions(desc, a.common);
-  addSitlOption(desc, a.common);
+  addFlightOptions(desc, a.common, a.target, "seed of the episode's randomness, 0 .. 2^64 - 1");
   addProfileOptions(desc, a.profile);
-  desc.add_options()("fc", po::value(&a.fc)->default_value("loopback"), host::kFcForms)(
+  desc.add_options()(
       "pilot", po::value(&a.pilot_name)->default_value("baseline"),
       "baseline, genome:FILE (a champion.json of train), exported:DIR (neatpilot export) or "
       "firmware (the network built into the FC by neatpilot firmware build)")(
       "duration", po::value(&a.duration), "seconds to fly (default scenario.duration_s)")(
-      "seed", po::value(&seed_text)->default_value("1"),
-      "seed of the episode's randomness, 0 .. 2^64 - 1")("telemetry", po::value(&a.telemetry_path),
-                                                         "write telemetry rows to this CSV file")(
-      "provision", po::bool_switch(&a.provision), "set a missing ARM range on the FC over MSP")(
-      "props-off", po::bool_switch(&a.props_off),
-      "confirm the propellers are off: needed to arm a real FC")(
+      "telemetry", po::value(&a.telemetry_path), "write telemetry rows to this CSV file")(
       "accept-edited-export", po::bool_switch(&a.accept_edited),
       "fly an exported:DIR whose C differs from what export wrote (you changed it on purpose)");
   const auto vm = parse(argc, argv, desc);
-  if (a.common.help) {
-    printHelp(
-        "usage: neatpilot fly [--fc BACKEND] [--pilot baseline|genome:FILE|exported:DIR] "
-        "[--duration S] [--seed N] [--telemetry FILE] [--json]",
-        desc);
-    a.help = true;
+  if (helpShown(a.common,
+                "usage: neatpilot fly [--fc BACKEND] [--pilot baseline|genome:FILE|exported:DIR] "
+                "[--duration S] [--seed N] [--telemetry FILE] [--json]",
+                desc))
     return a;
-  }
   // the arm switch goes up 0.8 s after the start: a shorter flight could never arm
   requireGiven(vm, "duration", std::isfinite(a.duration) && a.duration >= 1,
                "a number of seconds, at least 1 (arming takes about a second)");
-  a.seed = parseSeed(seed_text);
   return a;
 }
 
@@ -229,15 +216,15 @@ int exitCodeOf(const hil::SessionResult& result, host::FcConnection& conn, bool 
 
 int runFly(int argc, char** argv) {
   const auto a = parseFlyArgs(argc, argv);
-  if (a.help) return 0;
+  if (a.common.help) return 0;
   auto config = setUpForPilot(a.common, a.profile, pilotFileOf(a.pilot_name));
   if (a.duration > 0)
     config.set("scenario.duration_s", host::shortestText(a.duration), "--duration");
-  auto choice = choosePilot(a.pilot_name, a.fc, config, a.accept_edited);
+  auto choice = choosePilot(a.pilot_name, a.target.fc, config, a.accept_edited);
   auto conditions = host::episodeConditionsFrom(config);
   conditions.session.compare_estimates = true;
-  const auto address = host::parseFcAddress(a.fc);
-  auto conn = host::openFc(address, config, a.provision, &interruptFlag());
+  const auto address = host::parseFcAddress(a.target.fc);
+  auto conn = host::openFc(address, config, a.target.provision, &interruptFlag());
   refuseFirmwarePilotOnVirtualFc(choice, *conn, config);
   host::EpisodeFlier flier(conditions, *conn);
   flier.setOnboardPilot(choice.onboard.get(), choice.onboard_every);
@@ -249,8 +236,7 @@ int runFly(int argc, char** argv) {
   spdlog::info("fly: {} with the {} pilot on {}, {} s", conditions.model.spec.name, a.pilot_name,
                flier.backend().describe(), conditions.session.duration_s);
   const auto outcome =
-      flier.fly(*pilot, a.seed, telemetry.get(), &interruptFlag(),
-                a.props_off ? nullptr : "remove the propellers, then run again with --props-off");
+      flier.fly(*pilot, a.target.seed, telemetry.get(), &interruptFlag(), a.target.armRefusal());
   if (telemetry) telemetry->finish();
   const auto j = flightJson(outcome, flier, conditions, a);
   warnIfBehind(outcome.session, flier.backend());

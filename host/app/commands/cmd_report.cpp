@@ -19,22 +19,19 @@ int runReport(int argc, char** argv) {
   po::options_description desc("report options");
   addCommonOptions(desc, common);
   addReportOptions(desc, sources);
-  desc.add_options()("out,o", po::value(&out), "the HTML file to write (default: DIR/report.html)")(
-      "run", po::value(&sources.run_dirs)->composing(), "run directory (or give them bare)");
+  desc.add_options()("out,o", po::value(&out), "the HTML file to write (default: DIR/report.html)");
   po::positional_options_description positional;
-  positional.add("run", -1);
+  addRunDirectories(desc, positional, sources);
   const auto vm = parse(argc, argv, desc, &positional);
-  if (common.help) {
-    printHelp(
-        "usage: neatpilot report DIR [DIR...] [-o FILE.html] [--telemetry FILE.csv]\n"
-        "  one page for any number of run directories: their runs overlaid where they differ\n"
-        "  only in the seed, each run's figures, network and flight, and a 3-D replay",
-        desc);
+  if (helpShown(
+          common,
+          "usage: neatpilot report DIR [DIR...] [-o FILE.html] [--telemetry FILE.csv]\n"
+          "  one page for any number of run directories: their runs overlaid where they differ\n"
+          "  only in the seed, each run's figures, network and flight, and a 3-D replay",
+          desc))
     return 0;
-  }
   setUp(common);
-  checkReportOptions(vm, sources);
-  if (sources.run_dirs.empty()) throw host::UsageError("give at least one run directory");
+  checkPageSources(vm, sources);
   if (out.empty()) out = (std::filesystem::path(sources.run_dirs.front()) / "report.html").string();
   const auto data = report::reportJson(sources, false);
   host::writeFileAtomically(out, report::renderPage(data));

@@ -20,23 +20,18 @@ int runServe(int argc, char** argv) {
   addCommonOptions(desc, common);
   addReportOptions(desc, options.sources);
   desc.add_options()("port", po::value(&options.port)->default_value(8080),
-                     "port on 127.0.0.1 (0: any free port)")(
-      "run", po::value(&options.sources.run_dirs)->composing(),
-      "run directory (or give them bare)");
+                     "port on 127.0.0.1 (0: any free port)");
   po::positional_options_description positional;
-  positional.add("run", -1);
+  addRunDirectories(desc, positional, options.sources);
   const auto vm = parse(argc, argv, desc, &positional);
-  if (common.help) {
-    printHelp(
-        "usage: neatpilot serve DIR [DIR...] [--port N]\n"
-        "  the report page on 127.0.0.1, following the runs as they train (Ctrl-C ends it)",
-        desc);
+  if (helpShown(common,
+                "usage: neatpilot serve DIR [DIR...] [--port N]\n"
+                "  the report page on 127.0.0.1, following the runs as they train (Ctrl-C ends it)",
+                desc))
     return 0;
-  }
   setUp(common);
-  checkReportOptions(vm, options.sources);
+  checkPageSources(vm, options.sources);
   requireGiven(vm, "port", options.port >= 0 && options.port <= 65535, "0 .. 65535");
-  if (options.sources.run_dirs.empty()) throw host::UsageError("give at least one run directory");
   // a directory may wait for its run (serve first, train after); one that holds something else
   // is refused now rather than on the page
   for (const auto& dir : options.sources.run_dirs) {

@@ -36,7 +36,6 @@ struct TrainArgs {
   double mpi_deadline_s = 300;
   std::int64_t seed = -1;
   report::ReportSources report_sources;
-  bool help = false;
 };
 
 TrainArgs parseTrainArgs(int argc, char** argv) {
@@ -62,17 +61,15 @@ TrainArgs parseTrainArgs(int argc, char** argv) {
       "mpi-deadline", po::value(&a.mpi_deadline_s),
       "seconds a worker process may take for its part of a batch before it is dropped (300)");
   const auto vm = parse(argc, argv, desc);
-  if (a.common.help) {
-    printHelp(
-        "usage: neatpilot train --config configs/experiments/FILE.ini --out DIR [--seed N] "
-        "[--threads N] [--generations N]\n"
-        "       neatpilot train --resume DIR [--threads N] [--generations N]\n"
-        "  --serve PORT: watch it at http://127.0.0.1:PORT/ (the champion replayed in 3-D)\n"
-        "  mpirun -n N neatpilot train ... --mpi: the same run, its episodes on N processes",
-        desc);
-    a.help = true;
+  if (helpShown(
+          a.common,
+          "usage: neatpilot train --config configs/experiments/FILE.ini --out DIR [--seed N] "
+          "[--threads N] [--generations N]\n"
+          "       neatpilot train --resume DIR [--threads N] [--generations N]\n"
+          "  --serve PORT: watch it at http://127.0.0.1:PORT/ (the champion replayed in 3-D)\n"
+          "  mpirun -n N neatpilot train ... --mpi: the same run, its episodes on N processes",
+          desc))
     return a;
-  }
   requireGiven(vm, "seed", a.seed >= 0, "0 or more");
   requireGiven(vm, "threads", a.threads >= 1 && a.threads <= kMaxThreads, "1 .. 1024");
   requireGiven(vm, "generations", a.generations >= 1, "at least 1");
@@ -194,7 +191,7 @@ std::unique_ptr<LiveReport> liveReport(const TrainArgs& a, const host::TrainOpti
 
 int runTrain(int argc, char** argv) {
   auto a = parseTrainArgs(argc, argv);
-  if (a.help) return 0;
+  if (a.common.help) return 0;
   host::TrainOptions o;
   const host::Config config = prepareRun(a, o);
   const auto run_config = o.resume ? host::runConfig(o.out_dir) : config;

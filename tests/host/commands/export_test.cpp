@@ -49,6 +49,24 @@ class ExportTest : public ::testing::Test {
     fs::remove_all(root_);
   }
   void TearDown() override { fs::remove_all(root_); }
+
+  // `neatpilot export --json` of `genome` with `preset` into DIR, without the Cortex-M build
+  nlohmann::json exportReport(const std::string& genome, const std::string& preset,
+                              const std::string& dir) {
+    const auto r = nptest::runProcess({NEATPILOT_EXE, "export", genome, "--out", dir, "--config",
+                                       preset, "--no-cortex-m", "--json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  }
+
+  // `neatpilot fly --json` with these options; its summary
+  static nlohmann::json flown(std::vector<std::string> options) {
+    options.insert(options.begin(), {NEATPILOT_EXE, "fly", "--json"});
+    const auto r = nptest::runProcess(options);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  }
+
   fs::path root_;
 };
 
@@ -309,16 +327,10 @@ TEST_F(ExportTest, ExportedPilotFliesOnBoardTheVirtualFcLikeTheHostPilot) {
   const auto genome = genomePath("hover_position.json");
   const auto preset = presetPath("hover_position.ini");
   const auto dir = (root_ / "onboard").string();
-  auto r = nptest::runProcess({NEATPILOT_EXE, "export", genome, "--out", dir, "--config", preset,
-                               "--no-cortex-m", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto seed = host::readPilotFile(genome).episode_seed;
+  ASSERT_FALSE(exportReport(genome, preset, dir).is_null());
+  const auto seed = std::to_string(host::readPilotFile(genome).episode_seed);
   auto fly = [&](const std::string& pilot, const std::string& csv) {
-    const auto p =
-        nptest::runProcess({NEATPILOT_EXE, "fly", "--pilot", pilot, "--config", preset, "--seed",
-                            std::to_string(seed), "--telemetry", csv, "--json"});
-    EXPECT_EQ(p.exit_code, 0) << p.err;
-    return nlohmann::json::parse(p.out);
+    return flown({"--pilot", pilot, "--config", preset, "--seed", seed, "--telemetry", csv});
   };
   const auto host_csv = (root_ / "host.csv").string(), board_csv = (root_ / "board.csv").string();
   const auto on_host = fly("genome:" + genome, host_csv);
@@ -349,9 +361,9 @@ TEST_F(ExportTest, ExportedPilotFliesOnBoardTheVirtualFcLikeTheHostPilot) {
   EXPECT_LT(worst, 0.1);
   std::cout << "[ trajectory ] host vs on board: mean " << sum / rows << " m, at most " << worst
             << " m apart over 45 s; fitness " << fh << " vs " << fb << "\n";
-  r = nptest::runProcess(
+  const auto missing = nptest::runProcess(
       {NEATPILOT_EXE, "fly", "--pilot", "exported:" + (root_ / "none").string()});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(missing.exit_code, 0);
 }
 
 TEST_F(ExportTest, TheRobustPresetsPilotExportsWithItsIntegralAndCentredYaw) {
@@ -360,10 +372,8 @@ TEST_F(ExportTest, TheRobustPresetsPilotExportsWithItsIntegralAndCentredYaw) {
   const auto genome = genomePath("hover_robust.json");
   const auto preset = presetPath("hover_robust.ini");
   const auto dir = (root_ / "robust").string();
-  auto r = nptest::runProcess({NEATPILOT_EXE, "export", genome, "--out", dir, "--config", preset,
-                               "--no-cortex-m", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto report = nlohmann::json::parse(r.out);
+  const auto report = exportReport(genome, preset, dir);
+  ASSERT_FALSE(report.is_null());
   EXPECT_LT(report["worst_error_us_flight"].get<double>(), 1.0);
   const std::string code = read(fs::path(dir) / "np_net.c");
   EXPECT_NE(code.find("rc_us[1] = 1500;"), std::string::npos);
@@ -373,10 +383,7 @@ TEST_F(ExportTest, TheRobustPresetsPilotExportsWithItsIntegralAndCentredYaw) {
   // Betaflight has no GPS fix for it: its glue stops the build
   EXPECT_NE(read(fs::path(dir) / "betaflight_rx_neatpilot.c").find("#error"), std::string::npos);
   auto fly = [&](const std::string& pilot) {
-    const auto p = nptest::runProcess(
-        {NEATPILOT_EXE, "fly", "--pilot", pilot, "--config", preset, "--seed", "101", "--json"});
-    EXPECT_EQ(p.exit_code, 0) << p.err;
-    return nlohmann::json::parse(p.out);
+    return flown({"--pilot", pilot, "--config", preset, "--seed", "101"});
   };
   const auto on_host = fly("genome:" + genome);
   const auto on_board = fly("exported:" + dir);
@@ -385,7 +392,7 @@ TEST_F(ExportTest, TheRobustPresetsPilotExportsWithItsIntegralAndCentredYaw) {
   const double fh = on_host["fitness"]["total"], fb = on_board["fitness"]["total"];
   EXPECT_NEAR(fb, fh, 0.02 * std::abs(fh));
   // a pilot flown by firmware needs a firmware: the virtual FC has no network built in
-  r = nptest::runProcess({NEATPILOT_EXE, "fly", "--pilot", "firmware"});
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--pilot", "firmware"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("firmware build"), std::string::npos) << r.err;
 }

@@ -22,13 +22,11 @@ int runFcInfo(int argc, char** argv) {
   addSitlOption(desc, common);
   desc.add_options()("fc", po::value(&fc), host::kFcForms);
   parse(argc, argv, desc);
-  if (common.help) {
-    printHelp(
-        "usage: neatpilot fc-info --fc BACKEND [--json]\n\n"
-        "Asks an FC over MSP who it is and what blocks arming. Sends MSP requests only.",
-        desc);
+  if (helpShown(common,
+                "usage: neatpilot fc-info --fc BACKEND [--json]\n\n"
+                "Asks an FC over MSP who it is and what blocks arming. Sends MSP requests only.",
+                desc))
     return 0;
-  }
   const auto config = setUp(common);
   if (fc.empty())
     throw host::UsageError(

@@ -19,11 +19,9 @@ namespace {
 
 struct ResponseArgs {
   CommonOptions common;
-  std::string fc = "loopback";
+  FcTargetOptions target;
   std::string mode = "angle";
   std::string axes = "roll,pitch,yaw";
-  std::uint64_t seed = 1;
-  bool provision = false, props_off = false, help = false;
 };
 
 std::vector<host::ResponseAxis> axesFrom(const std::string& text) {
@@ -47,34 +45,24 @@ std::vector<host::ResponseAxis> axesFrom(const std::string& text) {
 
 ResponseArgs parseResponseArgs(int argc, char** argv) {
   ResponseArgs a;
-  std::string seed_text = "1";
   po::options_description desc("fc-response options");
-  addCommonOptions(desc, a.common);
-  addSitlOption(desc, a.common);
-  desc.add_options()("fc", po::value(&a.fc)->default_value("loopback"), host::kFcForms)(
-      "mode", po::value(&a.mode)->default_value("angle"),
-      "the FC's flight mode: angle (acro is not measured yet)")(
+  addFlightOptions(desc, a.common, a.target, "seed of the flight's sensor noise, 0 .. 2^64 - 1");
+  desc.add_options()("mode", po::value(&a.mode)->default_value("angle"),
+                     "the FC's flight mode: angle (acro is not measured yet)")(
       "axes", po::value(&a.axes)->default_value("roll,pitch,yaw"),
-      "comma-separated: roll, pitch, yaw")("seed", po::value(&seed_text)->default_value("1"),
-                                           "seed of the flight's sensor noise, 0 .. 2^64 - 1")(
-      "provision", po::bool_switch(&a.provision), "set a missing ARM range on the FC over MSP")(
-      "props-off", po::bool_switch(&a.props_off),
-      "confirm the propellers are off: needed to arm a real FC");
+      "comma-separated: roll, pitch, yaw");
   parse(argc, argv, desc);
-  if (a.common.help) {
-    printHelp(
-        "usage: neatpilot fc-response [--fc BACKEND] [--mode angle] [--axes roll,pitch,yaw] "
-        "[--seed N] [--json]",
-        desc);
-    a.help = true;
+  if (helpShown(
+          a.common,
+          "usage: neatpilot fc-response [--fc BACKEND] [--mode angle] [--axes roll,pitch,yaw] "
+          "[--seed N] [--json]",
+          desc))
     return a;
-  }
   if (a.mode == "acro") {
     throw host::UsageError(
         "--mode acro: not measured yet (the hover between the parts is flown in angle mode)");
   }
   if (a.mode != "angle") throw host::UsageError("--mode: '" + a.mode + "' is not angle");
-  a.seed = parseSeed(seed_text);
   return a;
 }
 
@@ -102,7 +90,7 @@ void printResponse(const nlohmann::json& j) {
 
 int runFcResponse(int argc, char** argv) {
   const auto a = parseResponseArgs(argc, argv);
-  if (a.help) return 0;
+  if (a.common.help) return 0;
   auto config = setUp(a.common);
   host::StickProgrammeSpec spec;
   spec.axes = axesFrom(a.axes);
@@ -124,7 +112,8 @@ int runFcResponse(int argc, char** argv) {
   }
   const auto conditions = host::episodeConditionsFrom(config);
   const auto fc = host::fcConfigFrom(config);
-  auto conn = host::openFc(host::parseFcAddress(a.fc), config, a.provision, &interruptFlag());
+  auto conn =
+      host::openFc(host::parseFcAddress(a.target.fc), config, a.target.provision, &interruptFlag());
   host::EpisodeFlier flier(conditions, *conn);
   host::ProgrammePilot pilot(programme, fc, conditions.model);
   host::ResponseRecorder recorder(
@@ -132,8 +121,7 @@ int runFcResponse(int argc, char** argv) {
   spdlog::info("fc-response: {} s of stick programme on {}", programme.duration_s(),
                flier.backend().describe());
   const auto outcome =
-      flier.fly(pilot, a.seed, &recorder, &interruptFlag(),
-                a.props_off ? nullptr : "remove the propellers, then run again with --props-off");
+      flier.fly(pilot, a.target.seed, &recorder, &interruptFlag(), a.target.armRefusal());
   const auto& session = outcome.session;
   if (session.end == hil::SessionEnd::Interrupted) return 130;
   if (session.end != hil::SessionEnd::Completed) {

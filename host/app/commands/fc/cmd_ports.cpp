@@ -51,10 +51,7 @@ int runPorts(int argc, char** argv) {
       "port", po::value(&extra)->composing(),
       "also probe this device path (e.g. a pty); repeatable");
   parse(argc, argv, desc);
-  if (common.help) {
-    printHelp("usage: neatpilot ports [--probe] [--port PATH]...", desc);
-    return 0;
-  }
+  if (helpShown(common, "usage: neatpilot ports [--probe] [--port PATH]...", desc)) return 0;
   const auto config = setUp(common);
   auto ports = msp::listSerialPorts();
   for (const auto& p : extra) {

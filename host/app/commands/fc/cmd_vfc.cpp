@@ -122,14 +122,12 @@ int runVfc(int argc, char** argv) {
       "start without an ARM mode range, like a freshly configured board (fly --provision sets "
       "one)");
   parse(argc, argv, desc);
-  if (common.help) {
-    printHelp(
-        "usage: neatpilot vfc (--pty | --tcp PORT) [--lockstep] [--no-arm-range]\n\n"
-        "Runs neatpilot's virtual FC as an MSP device until Ctrl-C. Fly it with\n"
-        "neatpilot fly --fc serial:PATH (or tcp:127.0.0.1:PORT).",
-        desc);
+  if (helpShown(common,
+                "usage: neatpilot vfc (--pty | --tcp PORT) [--lockstep] [--no-arm-range]\n\n"
+                "Runs neatpilot's virtual FC as an MSP device until Ctrl-C. Fly it with\n"
+                "neatpilot fly --fc serial:PATH (or tcp:127.0.0.1:PORT).",
+                desc))
     return 0;
-  }
   const auto config = setUp(common);
   if (pty == (tcp_port != 0)) throw host::UsageError("give exactly one of --pty and --tcp PORT");
   if (tcp_port < 0 || tcp_port > 65535)
