@@ -11,6 +11,7 @@ add_library(np_hil
   src/fc/biquad_lowpass.cpp
   src/fc/fc_config.cpp
   src/fc/flight_core.cpp
+  src/fc/stick_feedforward.cpp
   src/fc/flight_math.cpp
   src/fc/virtual_fc.cpp
   src/fc/virtual_fc_hitl.cpp

@@ -11,6 +11,7 @@ add_library(np_host_lib
   lib/src/config/closest_name.cpp
   lib/src/config/config.cpp
   lib/src/config/settings_table.cpp
+  lib/src/config/settings_history.cpp
   lib/src/config/sim_config.cpp
   lib/src/episode/episode.cpp
   lib/src/episode/genome_pilot.cpp

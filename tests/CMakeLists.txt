@@ -35,7 +35,7 @@ if(NEATPILOT_TESTS)
     LIBS np_sim)
   np_add_test(test_hil
     SOURCES hil/fc/fc_steps_test.cpp hil/fc/flight_core_test.cpp hil/fc/flight_math_test.cpp
-            hil/fc/biquad_lowpass_test.cpp
+            hil/fc/biquad_lowpass_test.cpp hil/fc/stick_feedforward_test.cpp
             hil/backends/inav_setup_test.cpp hil/backends/inav_arming_test.cpp
             hil/backends/inav_units_test.cpp hil/backends/loopback_flight_test.cpp
             hil/backends/sitl_frames_test.cpp hil/backends/sitl_stamps_test.cpp

@@ -32,6 +32,14 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   rt.small_angle_cos = std::cos(c.small_angle_deg * sim::kPi / 180.0);
   rt.level_alpha = c.level_lpf_hz > 0 ? pt3Alpha(c.level_lpf_hz, rt.dt_s) : 1.0;
   for (std::size_t a = 0; a < 3; ++a) rt.full_rate_dps[a] = actualRate(c.rates[a], 1.0);
+  if (c.angle_feedforward_smoothing_ms > 0) {
+    rt.angle_feedforward_alpha =
+        pt3Alpha(1000.0 / (2.0 * sim::kPi * c.angle_feedforward_smoothing_ms), rt.dt_s);
+  }
+  // Betaflight normalises the smooth factor to a 250 Hz link: the PT1's delay in seconds
+  const double smooth = std::clamp(c.feedforward_smooth_factor / 100.0, 0.0, 0.99);
+  rt.feedforward_smoothing_tau_s = (smooth / 250.0) / (1.0 - smooth);
+  rt.feedforward_rc_cutoff_factor = 1.5 / (1.0 + c.rc_smoothing_auto_factor / 10.0);
   return rt;
 }
 

@@ -29,6 +29,9 @@ void FlightCore::reset() {
 
 void FlightCore::receiveRc(std::span<const std::uint16_t> raw, double now_s) {
   receiveRcFrame(st_.rx, raw.data(), raw.size(), now_s);
+  if (st_.rc_frame_s >= 0) st_.rc_interval_s = now_s - st_.rc_frame_s;
+  st_.rc_frame_s = now_s;
+  st_.rc_frame_new = true;
 }
 
 void FlightCore::setSensors(const sim::Vec3& gyro_radps, const sim::Vec3& acc_mps2) {
@@ -78,10 +81,23 @@ std::array<double, 3> FlightCore::setpointsDps() {
   if (c.mode == FlightMode::Angle) {
     // self-level: the stick commands an angle (the acro curve normalised, as Betaflight 4.5);
     // the angle error commands a rate
+    if (st_.rc_frame_new && c.level_f > 0) {
+      // Betaflight's RC smoothing cutoff follows the RC rate, 15 Hz at the least
+      const double rc_hz = 1.0 / std::max(st_.rc_interval_s, 1e-3);
+      st_.rc_ff_alpha =
+          pt3Alpha(std::max(15.0, rc_hz * rt_.feedforward_rc_cutoff_factor), rt_.dt_s);
+      for (std::size_t a = 0; a < 2; ++a) {
+        stickFeedforwardOnFrame(rt_, st_.stick_ff[a], deflection[a] * 500.0, st_.curve_dps[a],
+                                rt_.full_rate_dps[a], st_.rc_interval_s);
+      }
+    }
     for (std::size_t a = 0; a < 2; ++a) {
       const double target = c.angle_limit_deg * st_.smoothed_setpoint_dps[a] / rt_.full_rate_dps[a];
-      // the PT3 smooths the attitude's steps (it updates slower than the loop) and RC steps
       double rate = (target - st_.attitude_deg[a]) * rt_.level_gain;
+      if (c.level_f > 0) {
+        rate += angleFeedforwardDps(rt_, st_.stick_ff[a], st_.rc_ff_alpha, rt_.full_rate_dps[a]);
+      }
+      // the PT3 smooths the attitude's steps (it updates slower than the loop) and RC steps
       for (double& stage : st_.level_pt3[a]) rate = stage += rt_.level_alpha * (rate - stage);
       sp[a] = rate;
     }
@@ -90,6 +106,7 @@ std::array<double, 3> FlightCore::setpointsDps() {
   }
   // yaw stick right turns the nose right: clockwise, negative about FLU z
   sp[2] = -st_.smoothed_setpoint_dps[2];
+  st_.rc_frame_new = false;
   return sp;
 }
 
@@ -117,7 +134,9 @@ void FlightCore::update(double now_s) {
   for (std::size_t a = 0; a < 3; ++a) {
     const double gyro_dps = gyro_radps_[static_cast<Eigen::Index>(a)] * kRadToDeg;
     const double limit = a == 2 ? c.pidsum_limit_yaw : c.pidsum_limit;
-    sums[a] = ratePidStep(rt_.pid[a], st_.pid[a], sp[a], gyro_dps, integrate, rt_, limit);
+    // Betaflight 4.5 on: angle mode's axes get their feedforward from the stick, not the rate PID
+    const bool rate_ff = a == 2 || c.mode != FlightMode::Angle || c.angle_rate_feedforward;
+    sums[a] = ratePidStep(rt_.pid[a], st_.pid[a], sp[a], gyro_dps, integrate, rt_, limit, rate_ff);
   }
   st_.mixer_in = {sums[0] / 1000.0, sums[1] / 1000.0, sums[2] / 1000.0, throttle};
   if (st_.arming.armed) {

@@ -35,6 +35,9 @@ std::string genomePath(const char* name) {
 std::string presetPath(const char* name) {
   return std::string(NEATPILOT_SOURCE_DIR) + "/configs/experiments/" + name;
 }
+// the test genomes were evolved on the virtual FC before its angle mode had stick feedforward
+const std::string kTheirFc = genomePath("before_angle_feedforward.ini");
+
 std::string read(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
@@ -54,7 +57,7 @@ class ExportTest : public ::testing::Test {
   nlohmann::json exportReport(const std::string& genome, const std::string& preset,
                               const std::string& dir) {
     const auto r = nptest::runProcess({NEATPILOT_EXE, "export", genome, "--out", dir, "--config",
-                                       preset, "--no-cortex-m", "--json"});
+                                       preset, "--config", kTheirFc, "--no-cortex-m", "--json"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
   }
@@ -330,7 +333,8 @@ TEST_F(ExportTest, ExportedPilotFliesOnBoardTheVirtualFcLikeTheHostPilot) {
   ASSERT_FALSE(exportReport(genome, preset, dir).is_null());
   const auto seed = std::to_string(host::readPilotFile(genome).episode_seed);
   auto fly = [&](const std::string& pilot, const std::string& csv) {
-    return flown({"--pilot", pilot, "--config", preset, "--seed", seed, "--telemetry", csv});
+    return flown({"--pilot", pilot, "--config", preset, "--config", kTheirFc, "--seed", seed,
+                  "--telemetry", csv});
   };
   const auto host_csv = (root_ / "host.csv").string(), board_csv = (root_ / "board.csv").string();
   const auto on_host = fly("genome:" + genome, host_csv);
@@ -383,7 +387,7 @@ TEST_F(ExportTest, TheRobustPresetsPilotExportsWithItsIntegralAndCentredYaw) {
   // Betaflight has no GPS fix for it: its glue stops the build
   EXPECT_NE(read(fs::path(dir) / "betaflight_rx_neatpilot.c").find("#error"), std::string::npos);
   auto fly = [&](const std::string& pilot) {
-    return flown({"--pilot", pilot, "--config", preset, "--seed", "101"});
+    return flown({"--pilot", pilot, "--config", preset, "--config", kTheirFc, "--seed", "101"});
   };
   const auto on_host = fly("genome:" + genome);
   const auto on_board = fly("exported:" + dir);

@@ -43,9 +43,23 @@ TEST(FcResponse, TheVirtualFcAnswersLikeAnAngleModeLoop) {
   }
   // roll and pitch: angle mode's tilt loop; a 4 and 8 degree step settle within the hold
   for (const char* axis : {"roll", "pitch"}) {
-    EXPECT_LT(j["axes"][axis]["step"]["overshoot_pct"].get<double>(), 20.0) << axis;
     EXPECT_LT(j["axes"][axis]["step"]["settle_ms"].get<double>(), 1000.0) << axis;
   }
+}
+
+// Angle mode's stick feedforward (fc.level_f, Betaflight 4.5 on) speeds the tilt step at the
+// price of overshoot; without it the level loop alone is a lag of about 0.2 s (level_p 50)
+TEST(FcResponse, AngleModesStickFeedforwardSpeedsTheStep) {
+  const auto with = fcResponse({"--json", "--axes", "roll"});
+  const auto without = fcResponse({"--json", "--axes", "roll", "--set", "fc.level_f=0"});
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  const auto a = nlohmann::json::parse(with.out)["axes"]["roll"]["step"];
+  const auto b = nlohmann::json::parse(without.out)["axes"]["roll"]["step"];
+  EXPECT_GT(b["rise_ms"].get<double>(), 300.0);
+  EXPECT_LT(b["overshoot_pct"].get<double>(), 10.0);
+  EXPECT_LT(a["rise_ms"].get<double>(), 0.5 * b["rise_ms"].get<double>());
+  EXPECT_GT(a["overshoot_pct"].get<double>(), b["overshoot_pct"].get<double>() + 10.0);
 }
 
 TEST(FcResponse, TheSameSeedGivesTheSameFiguresAndOneAxisCanBeAsked) {

@@ -209,6 +209,20 @@ TEST(PilotFile, CarriesItsProfileAndRefusesABadOne) {
   fs::remove(path);
 }
 
+// A profile written before a setting existed flew without it: the setting takes the value of
+// that time (no stick feedforward in angle mode), not today's default; a profile that has the key
+// keeps its value, and a file without a profile flies the defaults
+TEST(PilotFile, AProfileOlderThanASettingFliesTheFcItWasTrainedOn) {
+  auto profile = host::profileOf(host::Config());
+  EXPECT_EQ(host::configForPilot(profile, {}, {}).config.getDouble("fc.level_f"), 50.0);
+  profile.erase("fc.level_f");
+  profile.erase("fc.angle_rate_feedforward");
+  const auto old = host::configForPilot(profile, {}, {}).config;
+  EXPECT_EQ(old.getDouble("fc.level_f"), 0.0);
+  EXPECT_TRUE(old.getBool("fc.angle_rate_feedforward"));
+  EXPECT_EQ(host::configForPilot({}, {}, {}).config.getDouble("fc.level_f"), 50.0);
+}
+
 // a pilot file is checked as the settings are: reversed or out-of-range sticks and bad scales
 // are refused when it is read, so fly and evaluate refuse what export refuses
 // a champion written before "succeeded" was the outcome's one word says "hovered"

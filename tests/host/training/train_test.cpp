@@ -210,6 +210,48 @@ TEST_F(TrainTest, ARunDirectoryInUseIsRefusedWithTheHoldersPid) {
   EXPECT_EQ(r.err.find("in use"), std::string::npos) << r.err;
 }
 
+// the lines of an INI text but those setting `keys`
+std::string withoutKeys(const std::string& ini, const std::vector<std::string>& keys) {
+  std::istringstream in(ini);
+  std::string out, line;
+  while (std::getline(in, line)) {
+    const bool drop = std::any_of(keys.begin(), keys.end(), [&](const std::string& k) {
+      return line.rfind(k + " =", 0) == 0;
+    });
+    if (!drop) out += line + "\n";
+  }
+  return out;
+}
+
+// A run made before a setting existed records no value for it: resumed, it neither counts as
+// edited nor flies the setting's new default, but the FC it began with (here: angle mode without
+// stick feedforward), and ends as a run made with that FC from the start
+TEST_F(TrainTest, ARunFromBeforeANewSettingResumesWithTheFcItBeganWith) {
+  const std::vector<std::string> before{
+      "--set", "fc.level_f=0", "--set", "fc.angle_rate_feedforward=true", "--threads", "2"};
+  auto args = before;
+  args.insert(args.end(), {"--generations", "3"});
+  const auto whole = (root_ / "whole").string(), old = (root_ / "old").string();
+  ASSERT_EQ(train(whole, args).exit_code, 0);
+  args = before;
+  args.insert(args.end(), {"--generations", "2"});
+  ASSERT_EQ(train(old, args).exit_code, 0);
+  // as an older neatpilot wrote them: without the two keys
+  const std::vector<std::string> keys{"level_f", "angle_rate_feedforward"};
+  const auto ini = fs::path(old) / "config.ini";
+  const auto ini_text = withoutKeys(read(ini), keys);  // read before the file is opened anew
+  std::ofstream(ini, std::ios::binary) << ini_text;
+  const auto cp = fs::path(old) / "checkpoint.json";
+  auto j = nlohmann::json::parse(read(cp));
+  j["config"] = withoutKeys(j["config"].get<std::string>(), keys);
+  std::ofstream(cp, std::ios::binary) << j.dump();
+
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "train", "--resume", old, "--generations", "3", "--threads", "2"}, 240);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read(fs::path(old) / "generations.csv"), read(fs::path(whole) / "generations.csv"));
+}
+
 TEST_F(TrainTest, FlyReplaysTheChampionsEpisodeExactly) {
   const auto dir = (root_ / "run").string();
   ASSERT_EQ(train(dir, {"--threads", "2", "--generations", "3"}).exit_code, 0);

@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "neatpilot/host/config/settings_history.hpp"
+
 namespace host {
 namespace {
 
@@ -44,7 +46,8 @@ std::string profileProblem(const PilotProfile& profile) {
 
 PilotConfig configForPilot(const PilotProfile& profile, const std::vector<std::string>& files,
                            const std::vector<std::string>& overrides) {
-  Config base;
+  // a file without a profile flies the configuration it is given
+  Config base = profile.empty() ? Config() : configBeforeNewerSettings();
   for (const auto& [key, value] : profile) base.set(key, value, "the pilot's profile");
   PilotConfig out{Config::load(files, overrides, base), {}};
   for (const auto& [key, value] : profile) {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <utility>
 
+#include "neatpilot/host/config/settings_history.hpp"
 #include "neatpilot/host/training/reflight.hpp"
 #include "neatpilot/host/training/training_run.hpp"
 #include "neatpilot/neat/evolve.hpp"
@@ -101,7 +102,7 @@ bool finishGeneration(TrainingRun& run, RunFarms& farms, const EpisodeEvaluator&
 Config runConfig(const std::string& dir) {
   const fs::path ini = fs::path(dir) / "config.ini";
   if (!fs::exists(ini)) throw UsageError(dir + " holds no run (no config.ini)");
-  return Config::load({ini.string()}, {});
+  return Config::load({ini.string()}, {}, configBeforeNewerSettings());
 }
 
 double GenerationEta::secondsLeft(int generations_left) const {

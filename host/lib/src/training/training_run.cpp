@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <utility>
 
+#include "neatpilot/host/config/settings_history.hpp"
+
 namespace host {
 namespace {
 
@@ -53,8 +55,11 @@ void TrainingRun::resume() {
   if (!fs::exists(dir.checkpoint()))
     throw UsageError(out + " has no checkpoint.json to resume from");
   auto saved = readCheckpoint(dir.checkpoint(), setup.io);
-  // a config.ini edited since the run began would continue a different run than it started
-  if (!saved.config_ini.empty() && saved.config_ini != config_ini) {
+  // a config.ini edited since the run began would continue a different run than it started;
+  // both are read alike, so that a setting added since then does not count as an edit
+  Config recorded = configBeforeNewerSettings();
+  if (!saved.config_ini.empty()) recorded.mergeIniText(saved.config_ini, "checkpoint.json");
+  if (!saved.config_ini.empty() && recorded.toIni() != config_ini) {
     throw UsageError(out +
                      "/config.ini is not the configuration this run was made with; "
                      "restore it, or start a new run with --config " +

@@ -27,6 +27,18 @@ struct VirtualFcConfig {
   std::array<AxisRates, 3> rates{};
   double angle_limit_deg = 60;
   double level_p = 50;  // angle mode: 5 deg/s of rate per degree of error
+  // angle mode's stick feedforward (Betaflight 4.5 and later): level_f / 100 of the stick's
+  // angle speed added to the level rate, through a PT3 of angle_feedforward_smoothing_ms;
+  // 0 = off, as before 4.5
+  double level_f = 50;
+  double angle_feedforward_smoothing_ms = 80;
+  // the rate PID's F on angle mode's rate output: Betaflight 4.5 and later leave it off
+  bool angle_rate_feedforward = false;
+  // how the stick's speed is taken from RC frames (Betaflight's feedforward_* defaults)
+  double feedforward_smooth_factor = 65;  // percent: PT1 on the speed, normalised to 250 Hz RC
+  double feedforward_jitter_factor = 7;   // RC steps below which feedforward is attenuated
+  double feedforward_boost = 15;          // tenths: share of the stick's acceleration added
+  double rc_smoothing_auto_factor = 30;   // feedforward PT3 cutoff = RC rate * 1.5 / (1 + f/10)
   double pidsum_limit = 500;
   double pidsum_limit_yaw = 400;
   double iterm_limit = 400;
@@ -64,11 +76,14 @@ struct VirtualFcRuntime {
   std::array<AxisCoefficients, 3> pid{};
   double dterm_alpha = 1;  // PT1 coefficient at the loop rate
   double rc_smooth_alpha = 1;
-  std::array<double, 3> full_rate_dps{};  // each axis's rate at full stick
-  double level_gain = 5;                  // deg/s per degree
-  int attitude_every = 2;                 // loops per attitude update
-  double level_alpha = 1;                 // each PT3 stage on angle mode's rate output
-  double small_angle_cos = 0;             // cos(small_angle_deg): the arming tilt test
+  std::array<double, 3> full_rate_dps{};        // each axis's rate at full stick
+  double level_gain = 5;                        // deg/s per degree
+  int attitude_every = 2;                       // loops per attitude update
+  double level_alpha = 1;                       // each PT3 stage on angle mode's rate output
+  double angle_feedforward_alpha = 1;           // each PT3 stage on angle mode's stick feedforward
+  double feedforward_smoothing_tau_s = 0;       // the stick speed's PT1, as a delay
+  double feedforward_rc_cutoff_factor = 0.375;  // of the RC rate: the feedforward's PT3 cutoff
+  double small_angle_cos = 0;                   // cos(small_angle_deg): the arming tilt test
 };
 
 /// Throws std::invalid_argument on a config Betaflight would not accept.

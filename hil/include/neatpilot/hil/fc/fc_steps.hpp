@@ -73,10 +73,12 @@ struct RatePidAxis {
 };
 
 /// One axis of the rate PID at the loop rate: P on the error, I only while `integrate` (else
-/// reset), D on the low-passed measurement, F on the setpoint's change; the sum clamped to
-/// +-sum_limit. Betaflight's scaled gains; the result is in its PID-sum units.
+/// reset), D on the low-passed measurement, F on the setpoint's change (unless `feedforward` is
+/// false); the sum clamped to +-sum_limit. Betaflight's scaled gains; the result is in its
+/// PID-sum units.
 double ratePidStep(const AxisCoefficients& k, RatePidAxis& s, double setpoint_dps, double gyro_dps,
-                   bool integrate, const VirtualFcRuntime& rt, double sum_limit);
+                   bool integrate, const VirtualFcRuntime& rt, double sum_limit,
+                   bool feedforward = true);
 
 // defined here so that the loop inlines them: they run every FC loop
 namespace fc_steps_detail {
@@ -175,7 +177,7 @@ inline bool updateArmSwitch(ArmingState& a, std::uint32_t blockers, bool switch_
 
 inline double ratePidStep(const AxisCoefficients& k, RatePidAxis& s, double setpoint_dps,
                           double gyro_dps, bool integrate, const VirtualFcRuntime& rt,
-                          double sum_limit) {
+                          double sum_limit, bool feedforward) {
   const auto& c = rt.config;
   const double error = setpoint_dps - gyro_dps;
   if (integrate) {
@@ -186,7 +188,7 @@ inline double ratePidStep(const AxisCoefficients& k, RatePidAxis& s, double setp
   const double previous = s.dterm_gyro_dps;
   s.dterm_gyro_dps += rt.dterm_alpha * (gyro_dps - s.dterm_gyro_dps);
   const double d = -k.kd * (s.dterm_gyro_dps - previous) * c.loop_hz;  // on measurement
-  const double f = k.kf * (setpoint_dps - s.previous_setpoint_dps) * c.loop_hz;
+  const double f = feedforward ? k.kf * (setpoint_dps - s.previous_setpoint_dps) * c.loop_hz : 0.0;
   s.previous_setpoint_dps = setpoint_dps;
   return std::clamp(k.kp * error + s.iterm + d + f, -sum_limit, sum_limit);
 }

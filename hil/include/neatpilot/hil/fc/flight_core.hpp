@@ -12,6 +12,7 @@
 #include "neatpilot/hil/fc/fc_config.hpp"
 #include "neatpilot/hil/fc/fc_steps.hpp"
 #include "neatpilot/hil/fc/flight_math.hpp"
+#include "neatpilot/hil/fc/stick_feedforward.hpp"
 #include "neatpilot/sim/frames.hpp"
 
 namespace hil {
@@ -36,6 +37,12 @@ struct FlightCoreState {
   std::array<double, 3> curve_dps{};
   std::array<double, 3> smoothed_setpoint_dps{};
   std::array<std::array<double, 3>, 2> level_pt3{};  // roll, pitch: the three stages
+  // angle mode's stick feedforward: taken on each new RC frame, smoothed every loop
+  std::array<StickFeedforwardAxis, 2> stick_ff{};
+  bool rc_frame_new = false;
+  double rc_frame_s = -1;       // when the last RC frame came
+  double rc_interval_s = 0.01;  // the time between the last two
+  double rc_ff_alpha = 1;       // the feedforward's RC PT3, from that interval
   std::array<RatePidAxis, 3> pid{};
   MixerInput mixer_in{};
   std::array<double, 4> motors{};

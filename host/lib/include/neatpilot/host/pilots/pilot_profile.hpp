@@ -31,6 +31,8 @@ struct ProfileOverride {
 
 /// The configuration a pilot flies with: the defaults, then its profile, then `files` and
 /// `overrides` in order. Each profile key those change is listed in the result's `overrides`.
+/// A setting newer than the profile takes the value the pilot was trained with (the FC's
+/// behaviour before the setting existed), not today's default.
 struct PilotConfig {
   Config config;
   std::vector<ProfileOverride> overrides;
