@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -46,11 +47,13 @@ std::vector<std::string> configArgs() {
           "--set", "scenario.duration_s=3"};
 }
 
-// a virtual FC in its own process on a fresh pty, tuned as the runs are
-nptest::VfcDevice startVfc(const fs::path& dir, const std::string& log, bool lockstep) {
+// a virtual FC in its own process on a fresh pty, tuned as the runs are (and then `retune`)
+nptest::VfcDevice startVfc(const fs::path& dir, const std::string& log, bool lockstep,
+                           const std::vector<std::string>& retune = {}) {
   std::vector<std::string> argv = {NEATPILOT_EXE, "vfc", "--pty"};
   if (lockstep) argv.push_back("--lockstep");
   for (const auto& a : configArgs()) argv.push_back(a);
+  argv.insert(argv.end(), retune.begin(), retune.end());
   return nptest::VfcDevice(argv, dir.string(), (dir / log).string());
 }
 
@@ -158,6 +161,49 @@ TEST(TrainBench, HybridRunReflightsLogBothFitnessesAndLeaveTrainingAsItWas) {
   EXPECT_EQ(resumed.back()[0], "3");
   EXPECT_GT(a.stopAndCountFrames(), 1000);
   EXPECT_GT(b.stopAndCountFrames(), 1000);
+  fs::remove_all(dir);
+}
+
+// train.crown = reflight: the champion is the re-flown genome that did best on the bench. The
+// device here is another FC than the loopback (angle mode without stick feedforward), so the
+// two fitness values part; the champion is the best bench row of all generations, and its bench
+// fitness is kept in the checkpoint for a resumed run to beat
+TEST(TrainBench, AHybridRunCanCrownByTheReflights) {
+  const auto dir = scratch("crown");
+  auto a = startVfc(dir, "a.log", true, {"--set", "fc.level_f=0"});
+  ASSERT_FALSE(a.path().empty()) << "the vfc printed no pty path";
+  const auto run = nptest::runProcess(
+      trainArgs(dir / "run", {"--set", "train.reflight_fc=" + a.fc(), "--set",
+                              "train.reflight_top=4", "--set", "train.crown=reflight"}),
+      300);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto rows = csvRows(dir / "run" / "reflights.csv");
+  ASSERT_EQ(rows.size(), 1u + 2 * 4);
+  std::size_t best = 1;
+  bool parted = false;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (std::stod(rows[i][4]) > std::stod(rows[best][4])) best = i;
+    parted = parted || rows[i][3] != rows[i][4];
+  }
+  EXPECT_TRUE(parted) << "the device flew as the loopback: the test shows nothing";
+  const auto champion = nlohmann::json::parse(fileText(dir / "run" / "champion.json"));
+  EXPECT_EQ(std::to_string(champion["genome"]["id"].get<long long>()), rows[best][2]);
+  // crowned as a plain run is (by validation), the same run has another champion here
+  const auto plain = nptest::runProcess(
+      trainArgs(dir / "plain",
+                {"--set", "train.reflight_fc=" + a.fc(), "--set", "train.reflight_top=4"}),
+      300);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_NE(nlohmann::json::parse(fileText(dir / "plain" / "champion.json"))["genome"]["id"],
+            champion["genome"]["id"]);
+  const auto checkpoint = nlohmann::json::parse(fileText(dir / "run" / "checkpoint.json"));
+  EXPECT_NEAR(checkpoint["champion"]["reflight_fitness"].get<double>(), std::stod(rows[best][4]),
+              1e-5);
+
+  const auto refused =
+      nptest::runProcess(trainArgs(dir / "refused", {"--set", "train.crown=reflight"}), 60);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("train.reflight_fc"), std::string::npos) << refused.err;
   fs::remove_all(dir);
 }
 

@@ -103,6 +103,9 @@ constexpr std::array kReadSettings{
                 "how a genome's episodes make one fitness: mean, min, or quantile"},
     ReadSetting{"train.checkpoint_every", T::Int, "1", 1, 100000, "generations",
                 "write the population to checkpoint.json this often"},
+    ReadSetting{"train.crown", T::String, "loopback", 0, 0, "",
+                "how the champion is chosen: loopback (validation, else training fitness) or "
+                "reflight (hybrid: the best bench fitness of the re-flown genomes)"},
     ReadSetting{"train.end_on_crash", T::Bool, "true", 0, 0, "",
                 "end an episode at its first touchdown or boundary exit (the rest scores nothing)"},
     ReadSetting{"train.fc", T::String, "loopback", 0, 0, "",

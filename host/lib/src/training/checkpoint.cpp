@@ -21,6 +21,7 @@ void writeCheckpoint(const std::filesystem::path& path, const neat::Population& 
                      {"episode_seed", std::to_string(champion.pilot.episode_seed)},
                      {"validation", validationToJson(champion.pilot.validation)},
                      {"genome", neat::genomeToJson(champion.pilot.genome)}};
+    if (champion.reflight_fitness) champion_json["reflight_fitness"] = *champion.reflight_fitness;
   }
   const nlohmann::json j{
       {"format", kCheckpointFormat}, {"version", kCheckpointVersion},
@@ -66,6 +67,10 @@ Checkpoint readCheckpoint(const std::filesystem::path& path, const PilotIo& io) 
     }
     if (!ch.contains("genome")) fail("champion.genome is missing");
     c.champion.pilot.genome = neat::genomeFromJson(ch["genome"], where + ": champion.genome");
+    if (ch.contains("reflight_fitness")) {
+      if (!ch["reflight_fitness"].is_number()) fail("champion.reflight_fitness is not a number");
+      c.champion.reflight_fitness = ch["reflight_fitness"].get<double>();
+    }
     c.champion.pilot.io = io;
   }
   return c;

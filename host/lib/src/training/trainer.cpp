@@ -80,7 +80,7 @@ bool finishGeneration(TrainingRun& run, RunFarms& farms, const EpisodeEvaluator&
     }
     r.reflights = std::move(reflown.rows);
   }
-  crownChampion(run, genomes, gen, validated, stats.best_index);
+  crownChampion(run, genomes, gen, validated, stats.best_index, r.reflights);
   r.stats = stats;
   r.generations_total = run.total_generations;
   r.tally = episodes.scores.tally;

@@ -152,6 +152,16 @@ TrainingSetup trainingSetupFrom(const Config& c, const std::string& fc) {
     throw ConfigError("train.reflight_fc re-flies loopback training on a bench; train.fc is " + fc +
                       ", already a bench");
   }
+  const std::string crown = c.getString("train.crown");
+  if (crown != "loopback" && crown != "reflight") {
+    throw ConfigError("train.crown: '" + crown + "' is not loopback or reflight");
+  }
+  s.crown_by_reflight = crown == "reflight";
+  if (s.crown_by_reflight && s.reflight_fcs.empty()) {
+    throw ConfigError(
+        "train.crown = reflight crowns by the re-flights: give train.reflight_fc the FCs that "
+        "re-fly");
+  }
   const std::string aggregate = c.getString("train.aggregate");
   if (aggregate == "mean") {
     s.aggregate.kind = Aggregate::Mean;

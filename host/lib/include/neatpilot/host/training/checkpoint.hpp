@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "neatpilot/host/pilots/pilot_file.hpp"
@@ -15,6 +16,8 @@ namespace host {
 struct Champion {
   bool present = false;
   PilotFile pilot;
+  // crowned by its re-flight (train.crown = reflight): its fitness on the bench
+  std::optional<double> reflight_fitness;
 };
 
 struct Checkpoint {

@@ -58,10 +58,12 @@ struct TrainingRun {
 };
 
 /// crown: the generation's best (on validation when the run validates, else by training
-/// fitness) replaces the champion when it does better, and champion.json is written. The
-/// champion file carries the flight it was bred for, so that it flies alone.
+/// fitness; with train.crown = reflight, by bench fitness among `reflights`) replaces the
+/// champion when it does better, and champion.json is written. The champion file carries the
+/// flight it was bred for, so that it flies alone.
 void crownChampion(TrainingRun& run, std::span<const neat::Genome> genomes, int generation,
-                   const ValidationResult& validated, std::size_t best_index);
+                   const ValidationResult& validated, std::size_t best_index,
+                   std::span<const ReflightRow> reflights);
 
 /// record: the generation's row in generations.csv, its re-flights in reflights.csv and its
 /// wall time in timing.csv (`episodes`: the training episodes it flew).

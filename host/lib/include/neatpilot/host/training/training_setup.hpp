@@ -52,6 +52,9 @@ struct TrainingSetup {
   // hybrid: the re-flights' FCs (empty: none), so that the loopback's and the firmware's fitness
   // stand together
   std::vector<FcAddress> reflight_fcs;
+  // train.crown = reflight: the champion is the re-flown genome with the best bench fitness, not
+  // the loopback's best
+  bool crown_by_reflight = false;
   EpisodeCounts episodes;
   AggregateSpec aggregate;
   std::uint64_t seed = 1;
