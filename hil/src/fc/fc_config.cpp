@@ -40,6 +40,8 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   const double smooth = std::clamp(c.feedforward_smooth_factor / 100.0, 0.0, 0.99);
   rt.feedforward_smoothing_tau_s = (smooth / 250.0) / (1.0 - smooth);
   rt.feedforward_rc_cutoff_factor = 1.5 / (1.0 + c.rc_smoothing_auto_factor / 10.0);
+  rt.inav_level_gain = c.inav_level_p / 6.56;
+  rt.inav_level_alpha = pt1Alpha(c.inav_level_lpf_hz, rt.dt_s);
   return rt;
 }
 

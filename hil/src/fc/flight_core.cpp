@@ -78,29 +78,10 @@ std::array<double, 3> FlightCore::setpointsDps() {
         rt_.rc_smooth_alpha * (st_.curve_dps[a] - st_.smoothed_setpoint_dps[a]);
   }
   std::array<double, 3> sp{};
-  if (c.mode == FlightMode::Angle) {
-    // self-level: the stick commands an angle (the acro curve normalised, as Betaflight 4.5);
-    // the angle error commands a rate
-    if (st_.rc_frame_new && c.level_f > 0) {
-      // Betaflight's RC smoothing cutoff follows the RC rate, 15 Hz at the least
-      const double rc_hz = 1.0 / std::max(st_.rc_interval_s, 1e-3);
-      st_.rc_ff_alpha =
-          pt3Alpha(std::max(15.0, rc_hz * rt_.feedforward_rc_cutoff_factor), rt_.dt_s);
-      for (std::size_t a = 0; a < 2; ++a) {
-        stickFeedforwardOnFrame(rt_, st_.stick_ff[a], deflection[a] * 500.0, st_.curve_dps[a],
-                                rt_.full_rate_dps[a], st_.rc_interval_s);
-      }
-    }
-    for (std::size_t a = 0; a < 2; ++a) {
-      const double target = c.angle_limit_deg * st_.smoothed_setpoint_dps[a] / rt_.full_rate_dps[a];
-      double rate = (target - st_.attitude_deg[a]) * rt_.level_gain;
-      if (c.level_f > 0) {
-        rate += angleFeedforwardDps(rt_, st_.stick_ff[a], st_.rc_ff_alpha, rt_.full_rate_dps[a]);
-      }
-      // the PT3 smooths the attitude's steps (it updates slower than the loop) and RC steps
-      for (double& stage : st_.level_pt3[a]) rate = stage += rt_.level_alpha * (rate - stage);
-      sp[a] = rate;
-    }
+  if (c.mode == FlightMode::Angle && c.model == FcModel::Inav) {
+    for (std::size_t a = 0; a < 2; ++a) sp[a] = inavLevelRate(a, deflection[a]);
+  } else if (c.mode == FlightMode::Angle) {
+    betaflightLevelRates(deflection, sp);
   } else {
     for (std::size_t a = 0; a < 2; ++a) sp[a] = st_.smoothed_setpoint_dps[a];
   }
@@ -108,6 +89,42 @@ std::array<double, 3> FlightCore::setpointsDps() {
   sp[2] = -st_.smoothed_setpoint_dps[2];
   st_.rc_frame_new = false;
   return sp;
+}
+
+// self-level as Betaflight 4.5 on: the stick commands an angle (the acro curve normalised), the
+// angle error commands a rate, and the stick's angle speed joins it (its feedforward)
+void FlightCore::betaflightLevelRates(const double (&deflection)[3], std::array<double, 3>& sp) {
+  const auto& c = rt_.config;
+  if (st_.rc_frame_new && c.level_f > 0) {
+    // Betaflight's RC smoothing cutoff follows the RC rate, 15 Hz at the least
+    const double rc_hz = 1.0 / std::max(st_.rc_interval_s, 1e-3);
+    st_.rc_ff_alpha = pt3Alpha(std::max(15.0, rc_hz * rt_.feedforward_rc_cutoff_factor), rt_.dt_s);
+    for (std::size_t a = 0; a < 2; ++a) {
+      stickFeedforwardOnFrame(rt_, st_.stick_ff[a], deflection[a] * 500.0, st_.curve_dps[a],
+                              rt_.full_rate_dps[a], st_.rc_interval_s);
+    }
+  }
+  for (std::size_t a = 0; a < 2; ++a) {
+    const double target = c.angle_limit_deg * st_.smoothed_setpoint_dps[a] / rt_.full_rate_dps[a];
+    double rate = (target - st_.attitude_deg[a]) * rt_.level_gain;
+    if (c.level_f > 0) {
+      rate += angleFeedforwardDps(rt_, st_.stick_ff[a], st_.rc_ff_alpha, rt_.full_rate_dps[a]);
+    }
+    // the PT3 smooths the attitude's steps (it updates slower than the loop) and RC steps
+    for (double& stage : st_.level_pt3[a]) rate = stage += rt_.level_alpha * (rate - stage);
+    sp[a] = rate;
+  }
+}
+
+// self-level as INAV's pidLevel: the stick's tilt through rc_expo's curve, the angle error times
+// the level gain, clamped to the stabilised rate and low-passed; no stick feedforward
+double FlightCore::inavLevelRate(std::size_t a, double deflection) {
+  const auto& c = rt_.config;
+  auto& target = st_.inav_target_deg[a];
+  target += rt_.rc_smooth_alpha * (angleTargetDeg(c, a, deflection) - target);
+  const double rate = std::clamp((target - st_.attitude_deg[a]) * rt_.inav_level_gain,
+                                 -c.inav_max_rate_dps, c.inav_max_rate_dps);
+  return st_.inav_level_pt1[a] += rt_.inav_level_alpha * (rate - st_.inav_level_pt1[a]);
 }
 
 void FlightCore::update(double now_s) {
@@ -135,7 +152,8 @@ void FlightCore::update(double now_s) {
     const double gyro_dps = gyro_radps_[static_cast<Eigen::Index>(a)] * kRadToDeg;
     const double limit = a == 2 ? c.pidsum_limit_yaw : c.pidsum_limit;
     // Betaflight 4.5 on: angle mode's axes get their feedforward from the stick, not the rate PID
-    const bool rate_ff = a == 2 || c.mode != FlightMode::Angle || c.angle_rate_feedforward;
+    const bool rate_ff = a == 2 || c.mode != FlightMode::Angle || c.angle_rate_feedforward ||
+                         c.model == FcModel::Inav;
     sums[a] = ratePidStep(rt_.pid[a], st_.pid[a], sp[a], gyro_dps, integrate, rt_, limit, rate_ff);
   }
   st_.mixer_in = {sums[0] / 1000.0, sums[1] / 1000.0, sums[2] / 1000.0, throttle};

@@ -49,6 +49,31 @@ double deflectionForRate(const AxisRates& r, double rate_dps) {
   return 0.5 * (lo + hi);
 }
 
+double inavExpo(double x, double expo) {
+  const double e = expo / 100.0;
+  return x * (1.0 - e + e * x * x);
+}
+
+double angleTargetDeg(const VirtualFcConfig& c, std::size_t axis, double deflection) {
+  if (c.model == FcModel::Inav) return c.angle_limit_deg * inavExpo(deflection, c.inav_rc_expo);
+  const auto& r = c.rates[axis];
+  return c.angle_limit_deg * actualRate(r, deflection) / actualRate(r, 1.0);
+}
+
+double deflectionForAngle(const VirtualFcConfig& c, std::size_t axis, double angle_deg) {
+  const double want = std::clamp(angle_deg / c.angle_limit_deg, -1.0, 1.0);
+  if (c.model == FcModel::Inav) {
+    double lo = -1, hi = 1;  // monotonic for expo up to 100
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (inavExpo(mid, c.inav_rc_expo) < want ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+  const auto& r = c.rates[axis];
+  return deflectionForRate(r, want * actualRate(r, 1.0));
+}
+
 double throttleFromRc(double channel_us, int mincheck_us) {
   const double rc = std::clamp(channel_us, static_cast<double>(mincheck_us), 2000.0);
   return (rc - mincheck_us) / (2000.0 - mincheck_us);

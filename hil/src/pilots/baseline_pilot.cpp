@@ -23,11 +23,8 @@ void BaselinePilot::reset() {
   last_time_s_ = 0;
 }
 
-// angle mode: target = limit * rate(x) / rate(1), so x is where the curve gives that fraction
 double BaselinePilot::stickForAngle(int axis, double angle_deg) const {
-  const auto& r = fc_.rates[static_cast<std::size_t>(axis)];
-  const double want = std::clamp(angle_deg / fc_.angle_limit_deg, -1.0, 1.0);
-  return 1500.0 + 500.0 * deflectionForRate(r, want * actualRate(r, 1.0));
+  return 1500.0 + 500.0 * deflectionForAngle(fc_, static_cast<std::size_t>(axis), angle_deg);
 }
 
 Sticks BaselinePilot::act(const PilotInput& in) {

@@ -36,6 +36,30 @@ TEST(Rates, DeflectionForRateInvertsTheCurve) {
   EXPECT_NEAR(hil::deflectionForRate(linear, 35.0), 0.5, 1e-12);
 }
 
+// INAV's rcLookup at rc_expo 70: the stick's centre is soft (0.3 of linear), full stick is full
+TEST(Rates, InavExpoCurve) {
+  EXPECT_DOUBLE_EQ(hil::inavExpo(1.0, 70), 1.0);
+  EXPECT_DOUBLE_EQ(hil::inavExpo(-1.0, 70), -1.0);
+  EXPECT_NEAR(hil::inavExpo(0.1, 70), 0.1 * (0.3 + 0.7 * 0.01), 1e-12);
+  EXPECT_DOUBLE_EQ(hil::inavExpo(0.4, 0), 0.4);
+}
+
+// The tilt a stick asks for and the stick for a tilt invert each other, for Betaflight's curve
+// and INAV's, and the two models map the same stick to different tilts
+TEST(Rates, AngleTargetAndDeflectionInvertEachOtherForBothModels) {
+  hil::VirtualFcConfig bf, inav;
+  inav.model = hil::FcModel::Inav;
+  for (const auto& c : {bf, inav}) {
+    for (const double angle : {-55.0, -8.0, -0.5, 0.0, 4.0, 30.0, 59.0}) {
+      const double x = hil::deflectionForAngle(c, 0, angle);
+      EXPECT_NEAR(hil::angleTargetDeg(c, 0, x), angle, 1e-6) << angle;
+    }
+    EXPECT_NEAR(hil::angleTargetDeg(c, 1, 1.0), c.angle_limit_deg, 1e-12);
+    EXPECT_NEAR(hil::deflectionForAngle(c, 1, 500.0), 1.0, 1e-9);  // clamped to the limit
+  }
+  EXPECT_GT(std::abs(hil::angleTargetDeg(bf, 0, 0.2) - hil::angleTargetDeg(inav, 0, 0.2)), 0.5);
+}
+
 TEST(Attitude, Atan2ApproxMatchesTheLibraryInEveryQuadrant) {
   double worst = 0;
   for (int i = -3600; i <= 3600; ++i) {

@@ -62,6 +62,23 @@ TEST(FcResponse, AngleModesStickFeedforwardSpeedsTheStep) {
   EXPECT_GT(a["overshoot_pct"].get<double>(), b["overshoot_pct"].get<double>() + 10.0);
 }
 
+// fc.model = inav: INAV's level loop (20 / 6.56 deg/s per degree, a 15 Hz PT1, no stick
+// feedforward) is a slower lag than Betaflight's, with hardly any overshoot; the programme's
+// sticks go through INAV's curve, so the low band still reaches its setpoint's gain
+TEST(FcResponse, TheInavModelAnswersWithInavsLevelLoop) {
+  const auto r = fcResponse({"--json", "--axes", "roll", "--set", "fc.model=inav"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto roll = nlohmann::json::parse(r.out)["axes"]["roll"];
+  // a first-order lag of 1 / 3.05 s: 10 to 90 % of the hold's end in about 0.57 s
+  EXPECT_GT(roll["step"]["rise_ms"].get<double>(), 500.0);
+  EXPECT_LT(roll["step"]["rise_ms"].get<double>(), 650.0);
+  EXPECT_LT(roll["step"]["overshoot_pct"].get<double>(), 10.0);
+  EXPECT_NEAR(roll["frequency_response"][0]["gain_db"].get<double>(), 0.0, 3.0);
+  const auto bad = fcResponse({"--set", "fc.model=ardupilot"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("fc.model"), std::string::npos) << bad.err;
+}
+
 TEST(FcResponse, TheSameSeedGivesTheSameFiguresAndOneAxisCanBeAsked) {
   const auto a = fcResponse({"--json", "--axes", "pitch", "--seed", "4"});
   const auto b = fcResponse({"--json", "--axes", "pitch", "--seed", "4"});

@@ -153,6 +153,14 @@ constexpr FieldSetting<hil::VirtualFcConfig> kFcFields[] = {
      "RC steps", "stick steps smaller than this get less feedforward (Betaflight: 7)"},
     {"fc.feedforward_boost", &hil::VirtualFcConfig::feedforward_boost, 0, 50, "",
      "tenths of the stick's acceleration added to its feedforward (Betaflight: 15)"},
+    {"fc.inav_level_p", &hil::VirtualFcConfig::inav_level_p, 0, 255, "",
+     "fc.model = inav: INAV's P of LEVEL, inav_level_p / 6.56 deg/s per degree"},
+    {"fc.inav_level_lpf_hz", &hil::VirtualFcConfig::inav_level_lpf_hz, 0, 255, "Hz",
+     "fc.model = inav: PT1 on the level rate (INAV's I of LEVEL; 0 = off)"},
+    {"fc.inav_rc_expo", &hil::VirtualFcConfig::inav_rc_expo, 0, 100, "%",
+     "fc.model = inav: INAV's rc_expo, the stick's curve to its tilt"},
+    {"fc.inav_max_rate_dps", &hil::VirtualFcConfig::inav_max_rate_dps, 10, 1800, "deg/s",
+     "fc.model = inav: the level rate's bound (INAV: 10 times roll_rate / pitch_rate)"},
     {"fc.dterm_lpf_hz", &hil::VirtualFcConfig::dterm_lpf_hz, 0, 1000, "Hz",
      "D-term low-pass cutoff (0 = off)"},
     {"fc.attitude_hz", &hil::VirtualFcConfig::attitude_hz, 1, 32000, "Hz",
@@ -232,6 +240,7 @@ hil::VirtualFcConfig fcConfigFrom(const Config& c) {
   } else {
     throw ConfigError("fc.mode: '" + mode + "' is neither angle nor acro");
   }
+  f.model = c.getString("fc.model") == "inav" ? hil::FcModel::Inav : hil::FcModel::Betaflight;
   // each key written out, so that a test finds every key this reads
   f.pid[0] = {c.getDouble("fc.roll_p"), c.getDouble("fc.roll_i"), c.getDouble("fc.roll_d"),
               c.getDouble("fc.roll_f")};

@@ -59,17 +59,17 @@ nlohmann::json stepJson(const StepMetrics& m) {
 
 double setpointOfStick(const hil::VirtualFcConfig& fc, ResponseAxis axis, double stick_us) {
   const auto& r = ratesOf(fc, axis);
-  const double rate = hil::actualRate(r, hil::stickDeflection(stick_us));
-  if (axis == ResponseAxis::Yaw) return rate;
-  return fc.angle_limit_deg * rate / hil::actualRate(r, 1.0);
+  if (axis != ResponseAxis::Yaw) {
+    return hil::angleTargetDeg(fc, static_cast<std::size_t>(axis), hil::stickDeflection(stick_us));
+  }
+  return hil::actualRate(r, hil::stickDeflection(stick_us));
 }
 
 double stickForSetpoint(const hil::VirtualFcConfig& fc, ResponseAxis axis, double setpoint) {
-  const auto& r = ratesOf(fc, axis);
-  const double rate = axis == ResponseAxis::Yaw
-                          ? setpoint
-                          : setpoint / fc.angle_limit_deg * hil::actualRate(r, 1.0);
-  return 1500.0 + 500.0 * hil::deflectionForRate(r, rate);
+  if (axis != ResponseAxis::Yaw) {
+    return 1500.0 + 500.0 * hil::deflectionForAngle(fc, static_cast<std::size_t>(axis), setpoint);
+  }
+  return 1500.0 + 500.0 * hil::deflectionForRate(ratesOf(fc, axis), setpoint);
 }
 
 ProgrammePilot::ProgrammePilot(const StickProgramme& programme, const hil::VirtualFcConfig& fc,

@@ -8,6 +8,10 @@ namespace hil {
 
 enum class FlightMode { Angle, Acro };
 
+/// Whose angle mode the virtual FC flies: Betaflight's (4.5 on), or INAV's level loop and stick
+/// curve (fc.model = inav; the rate loop, estimator and mixer stay Betaflight's so far).
+enum class FcModel { Betaflight, Inav };
+
 struct AxisPid {
   double p, i, d, f;  // Betaflight's integer gains
 };
@@ -22,6 +26,7 @@ struct AxisRates {
 struct VirtualFcConfig {
   double loop_hz = 1000;  // PID loop; in lockstep each loop is one MSP_SIMULATOR exchange
   FlightMode mode = FlightMode::Angle;
+  FcModel model = FcModel::Betaflight;
   // roll, pitch, yaw (Betaflight 4.5 defaults)
   std::array<AxisPid, 3> pid{{{45, 80, 40, 120}, {47, 84, 46, 125}, {45, 80, 0, 120}}};
   std::array<AxisRates, 3> rates{};
@@ -38,7 +43,14 @@ struct VirtualFcConfig {
   double feedforward_smooth_factor = 65;  // percent: PT1 on the speed, normalised to 250 Hz RC
   double feedforward_jitter_factor = 7;   // RC steps below which feedforward is attenuated
   double feedforward_boost = 15;          // tenths: share of the stick's acceleration added
-  double rc_smoothing_auto_factor = 30;   // feedforward PT3 cutoff = RC rate * 1.5 / (1 + f/10)
+  double rc_smoothing_auto_factor = 30;
+  // fc.model = inav: INAV 9's multirotor defaults. The stick's tilt is the limit times rc_expo's
+  // curve; the level loop gives inav_level_p / 6.56 deg/s per degree, clamped to 10 times the
+  // stabilised rate, through a PT1 at inav_level_lpf_hz (INAV's I of LEVEL)
+  double inav_level_p = 20;
+  double inav_level_lpf_hz = 15;
+  double inav_rc_expo = 70;
+  double inav_max_rate_dps = 200;  // feedforward PT3 cutoff = RC rate * 1.5 / (1 + f/10)
   double pidsum_limit = 500;
   double pidsum_limit_yaw = 400;
   double iterm_limit = 400;
@@ -83,6 +95,8 @@ struct VirtualFcRuntime {
   double angle_feedforward_alpha = 1;           // each PT3 stage on angle mode's stick feedforward
   double feedforward_smoothing_tau_s = 0;       // the stick speed's PT1, as a delay
   double feedforward_rc_cutoff_factor = 0.375;  // of the RC rate: the feedforward's PT3 cutoff
+  double inav_level_gain = 20 / 6.56;           // deg/s per degree (FP_PID_LEVEL_P_MULTIPLIER)
+  double inav_level_alpha = 1;                  // the PT1 on INAV's level rate
   double small_angle_cos = 0;                   // cos(small_angle_deg): the arming tilt test
 };
 

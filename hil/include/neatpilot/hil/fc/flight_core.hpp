@@ -43,6 +43,9 @@ struct FlightCoreState {
   double rc_frame_s = -1;       // when the last RC frame came
   double rc_interval_s = 0.01;  // the time between the last two
   double rc_ff_alpha = 1;       // the feedforward's RC PT3, from that interval
+  // fc.model = inav: the smoothed tilt target and the level rate's PT1
+  std::array<double, 2> inav_target_deg{};
+  std::array<double, 2> inav_level_pt1{};
   std::array<RatePidAxis, 3> pid{};
   MixerInput mixer_in{};
   std::array<double, 4> motors{};
@@ -94,6 +97,8 @@ class FlightCore {
  private:
   void updateAttitude();
   std::array<double, 3> setpointsDps();
+  void betaflightLevelRates(const double (&deflection)[3], std::array<double, 3>& sp);
+  double inavLevelRate(std::size_t axis, double deflection);
 
   const VirtualFcRuntime& rt_;
   AttitudeEstimator estimator_;

@@ -18,6 +18,15 @@ double actualRate(const AxisRates& r, double deflection);
 /// without expo, bisection with it.
 double deflectionForRate(const AxisRates& r, double rate_dps);
 
+/// INAV's rc expo (rcLookup) on a deflection in [-1, 1]: x (1 - e + e x^2), e = expo / 100.
+double inavExpo(double x, double expo);
+/// Angle mode's tilt target in degrees for a roll (0) or pitch (1) deflection: Betaflight's
+/// rate curve as a share of its full-stick rate, or INAV's expo curve (fc.model = inav), times
+/// the angle limit.
+double angleTargetDeg(const VirtualFcConfig& c, std::size_t axis, double deflection);
+/// The deflection whose tilt target is `angle_deg` (clamped to the limit).
+double deflectionForAngle(const VirtualFcConfig& c, std::size_t axis, double angle_deg);
+
 /// Throttle in [0, 1] from the throttle channel: (rc - mincheck) / (2000 - mincheck).
 double throttleFromRc(double channel_us, int mincheck_us);
 
