@@ -13,6 +13,8 @@ inline void addReportOptions(po::options_description& desc, report::ReportSource
                      "(repeatable)")(
       "telemetry-hz", po::value(&s.telemetry_hz)->default_value(50),
       "telemetry rows kept per second of flight (the files hold 100)")(
+      "fc-response", po::value(&s.response_files)->composing(),
+      "an fc-response --json file to overlay as step and Bode plots (repeatable)")(
       "title", po::value(&s.title), "the page's title (default: the runs' names)");
 }
 
@@ -30,10 +32,15 @@ inline void addRunDirectories(po::options_description& desc,
   positional.add("run", -1);
 }
 
-/// checkReportOptions, and at least one run directory.
-inline void checkPageSources(const po::variables_map& vm, const report::ReportSources& s) {
+/// checkReportOptions, and at least one run directory (or, where `responses_alone`, an
+/// fc-response file instead).
+inline void checkPageSources(const po::variables_map& vm, const report::ReportSources& s,
+                             bool responses_alone = false) {
   checkReportOptions(vm, s);
-  if (s.run_dirs.empty()) throw host::UsageError("give at least one run directory");
+  if (s.run_dirs.empty() && !(responses_alone && !s.response_files.empty())) {
+    throw host::UsageError(responses_alone ? "give at least one run directory or --fc-response"
+                                           : "give at least one run directory");
+  }
 }
 
 }  // namespace cli

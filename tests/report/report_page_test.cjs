@@ -1,6 +1,7 @@
 // The report page in headless Chromium: a report of small real runs loads with no console
 // errors and no network requests, its plots hold the runs' numbers, the replay's quad moves when
-// played, and the live page of `train --serve` updates as generations finish.
+// played, fc-response files overlay as step and Bode plots with their numbers, and the live page
+// of `train --serve` updates as generations finish.
 //
 //   node report_page_test.cjs --neatpilot BIN --source SRC_DIR --work DIR
 //        [--screenshots DIR] [--showcase "RUN_DIR RUN_DIR ..."]
@@ -238,6 +239,67 @@ async function staticReport(browser) {
   await page.close();
 }
 
+// two fc-response files of the loopback (with and without angle mode's stick feedforward), and
+// one written before the step's trace was recorded: the page overlays their numbers
+async function responseReport(browser) {
+  const files = [];
+  for (const [name, extra] of [['feedforward.json', []], ['no_feedforward.json', ['--set', 'fc.level_f=0']]]) {
+    const file = path.join(work, name);
+    fs.writeFileSync(file, execFileSync(args.neatpilot, ['fc-response', '--axes', 'roll,yaw', '--json', ...extra]));
+    files.push(file);
+  }
+  const older = JSON.parse(fs.readFileSync(files[1], 'utf8'));
+  delete older.axes.roll.step_response;
+  delete older.axes.yaw;
+  files.push(path.join(work, 'older.json'));
+  fs.writeFileSync(files[2], JSON.stringify(older));
+  const html = path.join(work, 'responses.html');
+  execFileSync(args.neatpilot, ['report', ...files.flatMap((f) => ['--fc-response', f]), '-o', html], { stdio: 'inherit' });
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1200, height: 900 });
+  const seen = watch(page);
+  await page.goto(`file://${html}`);
+  await page.waitForFunction('window.neatpilotReport && window.neatpilotReport.ready', { timeout: 30000 });
+  const drawn = await page.evaluate(() => ({
+    plots: Object.fromEntries(Object.entries(window.neatpilotReport.plots).map(([k, p]) => [k, { data: p.data, labels: p.series.map((s) => s.label) }])),
+    rows: document.querySelectorAll('table.response-figures tr').length,
+  }));
+  const j = files.slice(0, 2).map((f) => JSON.parse(fs.readFileSync(f, 'utf8')));
+  const p = drawn.plots;
+  const roll = j.map((x) => x.axes.roll);
+  check(p.response_roll_step && p.response_roll_step.labels.length === 3 && p.response_roll_step.labels[1] === 'feedforward.json',
+    `fc-response step plot: one line per file with a trace (${p.response_roll_step ? p.response_roll_step.labels.slice(1).join(', ') : 'none'})`);
+  const step = p.response_roll_step ? p.response_roll_step.data : [[], []];
+  const shown = step[0].length;
+  check(shown > 900 && near(step[0][1], roll[0].step_response.dt_ms) && sameSeries(step[1], roll[0].step_response.normalised.slice(0, shown)) &&
+        sameSeries(step[2], roll[1].step_response.normalised.slice(0, shown)),
+  `fc-response step plot: each file's normalised response from the step on (${shown} points)`);
+  const gain = p.response_roll_gain ? p.response_roll_gain.data : [[]];
+  check(gain.length === 4 && sameSeries(gain[0], roll[0].frequency_response.map((b) => b.hz)) &&
+        [0, 1].every((i) => sameSeries(gain[1 + i], roll[i].frequency_response.map((b) => b.gain_db))) &&
+        sameSeries(gain[3], older.axes.roll.frequency_response.map((b) => b.gain_db)),
+  'fc-response gain plot: every file\'s bands, the older one\'s too');
+  const phase = p.response_roll_phase ? p.response_roll_phase.data : [[]];
+  check(phase.length === 4 && sameSeries(phase[1], roll[0].frequency_response.map((b) => b.phase_deg)),
+    'fc-response phase plot: the bands\' phase');
+  check(p.response_yaw_gain && p.response_yaw_gain.data.length === 3, 'fc-response: the yaw axis drawn for the two files that have it');
+  // the table: its header, then a row per file and axis (2 + 2 + 1)
+  check(drawn.rows === 6, `fc-response table: a row per file and axis (${drawn.rows - 1})`);
+  check(seen.errors.length === 0, `fc-response report: no console errors${seen.errors.length ? ': ' + seen.errors.join(' | ') : ''}`);
+  await page.screenshot({ path: path.join(shots, 'report_fc_response.png'), clip: { x: 0, y: 0, width: 1200, height: 900 } });
+  await page.close();
+  // a file that is not fc-response output: a clear error naming it
+  const bad = path.join(work, 'bad.json');
+  fs.writeFileSync(bad, JSON.stringify({ fc: 'x', axes: { roll: { step: {} } } }));
+  let message = '';
+  try {
+    execFileSync(args.neatpilot, ['report', '--fc-response', bad, '-o', path.join(work, 'bad.html')], { stdio: 'pipe' });
+  } catch (e) {
+    message = String(e.stderr);
+  }
+  check(message.includes('bad.json') && message.includes('frequency_response'), `fc-response: a malformed file is refused by name (${message.trim()})`);
+}
+
 // text from runs (a setting's value, a directory's name) reaches the page as text, never as
 // markup, and the page's policy refuses inline handlers that would come in any other way
 async function hostileReport(browser) {
@@ -315,6 +377,7 @@ async function livePage(browser) {
   const browser = await launch();
   try {
     await staticReport(browser);
+    await responseReport(browser);
     await hostileReport(browser);
     await livePage(browser);
     if (showcaseDirs.length) await showcase(browser, showcaseDirs);

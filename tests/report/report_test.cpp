@@ -102,6 +102,58 @@ TEST(ReportData, RefusesADirectoryWithoutARun) {
   EXPECT_THROW(report::reportJson(s, false), host::UsageError);
 }
 
+// fc-response files: a good one passes through with its name; each missing part is named
+TEST(ReportData, AnFcResponseFileIsCheckedPartByPart) {
+  const auto d = freshDir("responses");
+  const std::string band = R"({"hz":1,"gain_db":-1,"phase_deg":-30,"coherence":0.99})";
+  const std::string step = R"({"delay_ms":5,"rise_ms":90,"overshoot_pct":20,"settle_ms":400})";
+  const auto file = [&](const std::string& name, const std::string& roll) {
+    write(d / name, R"({"fc":"the virtual FC","mode":"angle","axes":{"roll":)" + roll + "}}");
+    return (d / name).string();
+  };
+  const auto good = report::responseFileJson(
+      file("good.json", R"({"unit":"deg","step":)" + step + R"(,"frequency_response":[)" + band +
+                            R"(],"step_response":{"dt_ms":1,"normalised":[0,0.5,1]}})"));
+  EXPECT_EQ(good["name"], "good.json");
+  EXPECT_EQ(good["fc"], "the virtual FC");
+  EXPECT_EQ(good["axes"]["roll"]["step_response"]["normalised"].size(), 3u);
+  // written before the step's trace was recorded: the figures alone are enough
+  EXPECT_NO_THROW(report::responseFileJson(
+      file("older.json", R"({"step":)" + step + R"(,"frequency_response":[)" + band + "]}")));
+  const auto refusal = [&](const std::string& name, const std::string& roll) {
+    try {
+      report::responseFileJson(file(name, roll));
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("a.json", R"({"step":)" + step + "}").find("a.json: not an fc-response"),
+            std::string::npos);
+  EXPECT_NE(refusal("b.json", R"({"step":)" + step + R"(,"frequency_response":[{"hz":1}]})")
+                .find("no number 'gain_db'"),
+            std::string::npos);
+  EXPECT_NE(refusal("c.json", R"({"frequency_response":[]})").find("no \"step\""),
+            std::string::npos);
+  EXPECT_NE(refusal("e.json", R"({"step":)" + step +
+                                  R"(,"frequency_response":[],"step_response":{"dt_ms":1,)"
+                                  R"("normalised":[0,"x"]}})")
+                .find("non-number"),
+            std::string::npos);
+  write(d / "f.json", R"({"fc":"x"})");
+  EXPECT_THROW(report::responseFileJson((d / "f.json").string()), std::runtime_error);
+  write(d / "g.json", "{not json");
+  EXPECT_THROW(report::responseFileJson((d / "g.json").string()), std::runtime_error);
+  EXPECT_THROW(report::responseFileJson((d / "missing.json").string()), host::UsageError);
+  // a report of responses alone: no runs, the files in order
+  report::ReportSources s;
+  s.response_files = {(d / "good.json").string(), (d / "older.json").string()};
+  const auto j = report::reportJson(s, false);
+  EXPECT_EQ(j["runs"].size(), 0u);
+  ASSERT_EQ(j["responses"].size(), 2u);
+  EXPECT_EQ(j["responses"][1]["name"], "older.json");
+}
+
 TEST(ReportPage, DataCannotEndItsScriptElement) {
   const auto run = fakeRun("script", 2);
   write(run / "config.ini", "[task]\nkind = </script><script>alert(1)</script>\n");

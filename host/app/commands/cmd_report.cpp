@@ -26,20 +26,38 @@ int runReport(int argc, char** argv) {
   if (helpShown(
           common,
           "usage: neatpilot report DIR [DIR...] [-o FILE.html] [--telemetry FILE.csv]\n"
+          "                        [--fc-response FILE.json ...]\n"
           "  one page for any number of run directories: their runs overlaid where they differ\n"
-          "  only in the seed, each run's figures, network and flight, and a 3-D replay",
+          "  only in the seed, each run's figures, network and flight, and a 3-D replay; and\n"
+          "  fc-response --json files overlaid as step and Bode plots (alone, or with runs)",
           desc))
     return 0;
   setUp(common);
-  checkPageSources(vm, sources);
-  if (out.empty()) out = (std::filesystem::path(sources.run_dirs.front()) / "report.html").string();
+  checkPageSources(vm, sources, true);
+  if (out.empty()) {
+    out = sources.run_dirs.empty()
+              ? std::filesystem::path(sources.response_files.front())
+                    .replace_extension(".html")
+                    .string()
+              : (std::filesystem::path(sources.run_dirs.front()) / "report.html").string();
+  }
   const auto data = report::reportJson(sources, false);
   host::writeFileAtomically(out, report::renderPage(data));
   if (common.json) {
-    std::cout << nlohmann::json{{"out", out}, {"runs", sources.run_dirs.size()}}.dump(2) << "\n";
+    std::cout << nlohmann::json{{"out", out},
+                                {"runs", sources.run_dirs.size()},
+                                {"fc_responses", sources.response_files.size()}}
+                     .dump(2)
+              << "\n";
   } else {
-    std::cout << "wrote " << out << " (" << sources.run_dirs.size() << " run"
-              << (sources.run_dirs.size() == 1 ? "" : "s") << ")\n";
+    const auto plural = [](std::size_t n, const char* what) {
+      return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+    };
+    std::cout << "wrote " << out << " (" << plural(sources.run_dirs.size(), "run")
+              << (sources.response_files.empty()
+                      ? ""
+                      : ", " + plural(sources.response_files.size(), "FC response"))
+              << ")\n";
   }
   return 0;
 }

@@ -31,7 +31,54 @@ std::string runName(const fs::path& dir) {
   return name.empty() ? clean.string() : name;
 }
 
+// a number where a file of `what` must have one
+void requireNumber(const nlohmann::json& j, const char* key, const std::string& what) {
+  if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) {
+    throw std::runtime_error(what + " has no number '" + key + "'");
+  }
+}
+
 }  // namespace
+
+nlohmann::json responseFileJson(const std::string& file) {
+  if (!fs::exists(file)) throw host::UsageError(file + ": no such fc-response file");
+  const auto j = jsonFile(file);
+  const auto where = file + ": not an fc-response --json file: ";
+  if (!j.is_object() || !j.contains("axes") || !j["axes"].is_object() || j["axes"].empty()) {
+    throw std::runtime_error(where + "it has no \"axes\" object");
+  }
+  for (const auto& [axis, a] : j["axes"].items()) {
+    const auto what = where + "axis " + axis;
+    if (!a.is_object() || !a.contains("frequency_response") ||
+        !a["frequency_response"].is_array()) {
+      throw std::runtime_error(what + " has no \"frequency_response\" list");
+    }
+    for (const auto& band : a["frequency_response"]) {
+      for (const char* key : {"hz", "gain_db", "phase_deg", "coherence"}) {
+        requireNumber(band, key, what + "'s band");
+      }
+    }
+    if (!a.contains("step")) throw std::runtime_error(what + " has no \"step\"");
+    for (const char* key : {"delay_ms", "rise_ms", "overshoot_pct", "settle_ms"}) {
+      requireNumber(a["step"], key, what + "'s step");
+    }
+    // files written before the step's trace was recorded have the figures only
+    if (a.contains("step_response")) {
+      const auto& t = a["step_response"];
+      requireNumber(t, "dt_ms", what + "'s step_response");
+      if (!t.contains("normalised") || !t["normalised"].is_array()) {
+        throw std::runtime_error(what + "'s step_response has no \"normalised\" list");
+      }
+      for (const auto& v : t["normalised"]) {
+        if (!v.is_number()) throw std::runtime_error(what + "'s step_response holds a non-number");
+      }
+    }
+  }
+  return {{"name", fs::path(file).filename().string()},
+          {"fc", j.value("fc", std::string("?"))},
+          {"mode", j.value("mode", std::string("?"))},
+          {"axes", j["axes"]}};
+}
 
 std::string thinTelemetry(const std::string& csv, double hz, const std::string& where) {
   std::istringstream in(csv);
@@ -111,6 +158,8 @@ nlohmann::json reportJson(const ReportSources& sources, bool live) {
         {{"name", fs::path(file).filename().string()},
          {"telemetry_csv", thinTelemetry(host::readFileText(file), sources.telemetry_hz, file)}});
   }
+  nlohmann::json responses = nlohmann::json::array();
+  for (const auto& file : sources.response_files) responses.push_back(responseFileJson(file));
   std::string title = sources.title;
   if (title.empty()) {
     title = "neatpilot";
@@ -118,13 +167,15 @@ nlohmann::json reportJson(const ReportSources& sources, bool live) {
       title += (i ? ", " : ": ") + runs[i]["name"].get<std::string>();
     }
     if (runs.size() > 3) title += " and " + std::to_string(runs.size() - 3) + " more";
+    if (runs.empty()) title += ": FC response";
   }
   return {{"format", "neatpilot-report"},
           {"version", 1},
           {"live", live},
           {"title", title},
           {"runs", runs},
-          {"flights", flights}};
+          {"flights", flights},
+          {"responses", responses}};
 }
 
 }  // namespace report

@@ -41,9 +41,19 @@ TEST(FcResponse, TheVirtualFcAnswersLikeAnAngleModeLoop) {
       }
     }
   }
-  // roll and pitch: angle mode's tilt loop; a 4 and 8 degree step settle within the hold
+  // roll and pitch: angle mode's tilt loop; a 4 and 8 degree step settle within the hold, and
+  // the steps' mean trace (report's overlay) starts at rest and reaches the setpoint (the true
+  // tilt goes on beyond it while the hold lasts: the estimator's accelerometer correction reads
+  // the quad's sideways acceleration as less tilt)
   for (const char* axis : {"roll", "pitch"}) {
-    EXPECT_LT(j["axes"][axis]["step"]["settle_ms"].get<double>(), 1000.0) << axis;
+    const auto& a = j["axes"][axis];
+    EXPECT_LT(a["step"]["settle_ms"].get<double>(), 1000.0) << axis;
+    EXPECT_DOUBLE_EQ(a["step_response"]["dt_ms"].get<double>(), 1.0);
+    const auto trace = a["step_response"]["normalised"].get<std::vector<double>>();
+    ASSERT_GT(trace.size(), 900u) << axis;
+    EXPECT_NEAR(trace.front(), 0.0, 0.05) << axis;
+    EXPECT_GT(trace.back(), 0.9) << axis;
+    EXPECT_LT(trace.back(), 3.0) << axis;
   }
 }
 

@@ -27,7 +27,14 @@ std::size_t firstAt(std::span<const ResponseSample> s, double time_s) {
   return static_cast<std::size_t>(it - s.begin());
 }
 
-StepMetrics measureStep(const ProgrammePart& p, std::span<const ResponseSample> s, double dt_s) {
+// one step's record: the samples from the first that asks for the step to the hold's end, and
+// the output's mean over the 20 samples before it
+struct StepWindow {
+  std::size_t begin = 0, end = 0;
+  double before = 0;
+};
+
+StepWindow stepWindow(const ProgrammePart& p, std::span<const ResponseSample> s) {
   const auto a = indexOf(p.axis);
   const double tolerance = 1e-3 * std::abs(p.amplitude) + 1e-9;
   // the step begins where the sticks first ask for it (the pilot's next tick)
@@ -41,11 +48,32 @@ StepMetrics measureStep(const ProgrammePart& p, std::span<const ResponseSample> 
   }
   double before = 0;
   for (std::size_t k = k0 - lead; k < k0; ++k) before += s[k].measured[a];
-  before /= static_cast<double>(lead);
+  return {k0, end, before / static_cast<double>(lead)};
+}
+
+StepMetrics measureStep(const StepWindow& w, std::size_t axis, std::span<const ResponseSample> s,
+                        double dt_s) {
   std::vector<double> out;
-  out.reserve(end - k0);
-  for (std::size_t k = k0; k < end; ++k) out.push_back(s[k].measured[a]);
-  return stepMetrics(out, before, dt_s);
+  out.reserve(w.end - w.begin);
+  for (std::size_t k = w.begin; k < w.end; ++k) out.push_back(s[k].measured[axis]);
+  return stepMetrics(out, w.before, dt_s);
+}
+
+// the steps' mean response, each as a share of its setpoint, over the shortest hold
+std::vector<double> meanStepTrace(std::span<const StepWindow> windows,
+                                  std::span<const double> sizes, std::size_t axis,
+                                  std::span<const ResponseSample> s) {
+  if (windows.empty()) return {};
+  std::size_t length = windows.front().end - windows.front().begin;
+  for (const auto& w : windows) length = std::min(length, w.end - w.begin);
+  std::vector<double> trace(length, 0.0);
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    for (std::size_t k = 0; k < length; ++k) {
+      trace[k] += (s[windows[i].begin + k].measured[axis] - windows[i].before) / sizes[i];
+    }
+  }
+  for (auto& v : trace) v /= static_cast<double>(windows.size());
+  return trace;
 }
 
 nlohmann::json stepJson(const StepMetrics& m) {
@@ -120,14 +148,17 @@ std::vector<AxisResponse> analyseResponse(const StickProgramme& programme,
   for (const auto axis : programme.spec().axes) {
     AxisResponse r;
     r.axis = axis;
+    r.dt_s = dt_s;
+    const auto a = indexOf(axis);
+    std::vector<StepWindow> windows;
     for (const auto& p : programme.parts()) {
       if (p.axis != axis) continue;
       if (p.kind == ProgrammePart::Kind::Step) {
+        windows.push_back(stepWindow(p, samples));
         r.step_sizes.push_back(p.amplitude);
-        r.steps.push_back(measureStep(p, samples, dt_s));
+        r.steps.push_back(measureStep(windows.back(), a, samples, dt_s));
         continue;
       }
-      const auto a = indexOf(axis);
       const std::size_t begin = firstAt(samples, p.start_s), end = firstAt(samples, p.end_s);
       if (end <= begin ||
           end - begin < static_cast<std::size_t>(0.9 * (p.end_s - p.start_s) / dt_s)) {
@@ -147,6 +178,7 @@ std::vector<AxisResponse> analyseResponse(const StickProgramme& programme,
       r.frequency_response = frequencyResponse(x, y, dt_s, options, c);
     }
     r.step = meanStepMetrics(r.steps);
+    r.step_trace = meanStepTrace(windows, r.step_sizes, a, samples);
     out.push_back(std::move(r));
   }
   return out;
@@ -169,10 +201,12 @@ nlohmann::json responseJson(const std::string& fc, const std::string& mode,
                        {"phase_deg", p.phase_deg},
                        {"coherence", p.coherence}});
     }
-    j["axes"][responseAxisName(a.axis)] = {{"unit", a.axis == ResponseAxis::Yaw ? "deg/s" : "deg"},
-                                           {"step", stepJson(a.step)},
-                                           {"steps", steps},
-                                           {"frequency_response", bands}};
+    j["axes"][responseAxisName(a.axis)] = {
+        {"unit", a.axis == ResponseAxis::Yaw ? "deg/s" : "deg"},
+        {"step", stepJson(a.step)},
+        {"steps", steps},
+        {"step_response", {{"dt_ms", a.dt_s * 1000}, {"normalised", a.step_trace}}},
+        {"frequency_response", bands}};
   }
   return j;
 }

@@ -5,6 +5,7 @@ import { parseCsv } from './csv.js';
 import { drawNetwork } from './network.js';
 import { colour, lineChart, stackedSpec } from './plots.js';
 import { Replay } from './replay.js';
+import { renderResponses } from './responses.js';
 import { groupRuns, loadRun, speciesSeries, spread } from './runs.js';
 
 const report = { plots: {}, runs: [], series: [], replay: null, generationsShown: 0, ready: false, updates: 0 };
@@ -338,6 +339,11 @@ function render(data) {
     `${report.runs.length} runs in ${report.series.length} series, ` +
     `${lengths.length === 1 ? lengths[0] : `${Math.min(...lengths)}-${Math.max(...lengths)}`} generations each`;
   if (report.runs.length > 1) renderSeries(root);
+  if ((data.responses || []).length > 0) {
+    renderResponses(section(root, 'FC response',
+      'fc-response files overlaid: the steps\' mean response and the chirp\'s gain, phase and coherence per axis'),
+    data.responses, report.plots);
+  }
   const picker = $('run-picker');
   picker.textContent = '';
   report.runs.forEach((r, i) => {
@@ -347,12 +353,13 @@ function render(data) {
     picker.appendChild(o);
   });
   picker.parentElement.style.display = report.runs.length > 1 ? '' : 'none';
+  if (report.runs.length === 0 && (data.responses || []).length > 0) header.textContent = `${data.responses.length} FC response file${data.responses.length === 1 ? '' : 's'}`;
   const runRoot = document.createElement('div');
   root.appendChild(runRoot);
   const showRun = (i) => {
     runRoot.textContent = '';
     for (const k of Object.keys(report.plots)) {
-      if (!k.startsWith('series_')) {
+      if (!k.startsWith('series_') && !k.startsWith('response_')) {
         report.plots[k].destroy();
         delete report.plots[k];
       }

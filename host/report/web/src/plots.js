@@ -15,14 +15,15 @@ function widthOf(el) {
   return Math.max(320, Math.min(el.clientWidth || 640, 900) - 10);
 }
 
-// one chart: x and any number of series, an optional second y axis for counts
-export function lineChart(el, { title, xLabel, yLabel, y2Label, x, series, bands, height, legend }) {
+// one chart: x (logarithmic where xLog) and any number of series, an optional second y axis for
+// counts
+export function lineChart(el, { title, xLabel, yLabel, y2Label, x, xLog, series, bands, height, legend }) {
   const hasY2 = series.some((s) => s.scale === 'y2');
   const opts = {
     title,
     width: widthOf(el),
     height: height || 260,
-    scales: { x: { time: false }, ...(hasY2 ? { y2: { auto: true } } : {}) },
+    scales: { x: xLog ? { time: false, distr: 3, log: 10 } : { time: false }, ...(hasY2 ? { y2: { auto: true } } : {}) },
     series: [{ label: xLabel }, ...series.map((s) => ({
       label: s.label,
       stroke: s.stroke,
@@ -31,7 +32,8 @@ export function lineChart(el, { title, xLabel, yLabel, y2Label, x, series, bands
       dash: s.dash,
       scale: s.scale || 'y',
       points: { show: s.points ?? false },
-      spanGaps: false,
+      // a series on another's x values (an overlay of files) bridges the points it lacks
+      spanGaps: s.spanGaps ?? false,
     }))],
     axes: [
       // generations are whole numbers: no tick between two of them

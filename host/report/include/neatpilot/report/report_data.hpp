@@ -12,6 +12,7 @@ namespace report {
 struct ReportSources {
   std::vector<std::string> run_dirs;
   std::vector<std::string> telemetry_files;  // extra flights for the replay
+  std::vector<std::string> response_files;   // fc-response --json outputs to overlay
   double telemetry_hz = 50;                  // rows kept per second of flight
   std::string title;
 };
@@ -20,8 +21,12 @@ struct ReportSources {
 /// std::runtime_error naming the file when one is unreadable or malformed.
 nlohmann::json runJson(const std::string& dir, double telemetry_hz);
 
-/// Every run and flight of `sources`, with `live` telling the page to poll its server (and a
-/// directory whose run has not begun left out rather than refused).
+/// One `fc-response --json` file as the page draws it: its name, FC, mode and axes. Throws
+/// std::runtime_error naming the file and what is missing when it is not such a file.
+nlohmann::json responseFileJson(const std::string& file);
+
+/// Every run, flight and FC response of `sources`, with `live` telling the page to poll its server
+/// (and a directory whose run has not begun left out rather than refused).
 nlohmann::json reportJson(const ReportSources& sources, bool live);
 
 /// Telemetry CSV with at most `hz` rows a second (the first and last rows always kept).

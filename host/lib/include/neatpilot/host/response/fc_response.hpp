@@ -72,6 +72,10 @@ struct AxisResponse {
   std::vector<double> step_sizes;  // each step's setpoint
   std::vector<StepMetrics> steps;
   StepMetrics step;  // their mean
+  // the steps' mean response as a share of each one's setpoint, a sample every dt_s from the
+  // step on, over the shortest hold: what report overlays
+  std::vector<double> step_trace;
+  double dt_s = 0;
   std::vector<FrequencyPoint> frequency_response;
 };
 
@@ -82,7 +86,7 @@ std::vector<AxisResponse> analyseResponse(const StickProgramme& programme,
                                           const SpectralOptions& options = {});
 
 /// {"fc": ..., "mode": ..., "axes": {"roll": {"step": {...}, "steps": [...],
-/// "frequency_response": [...]}, ...}}
+/// "step_response": {"dt_ms": ..., "normalised": [...]}, "frequency_response": [...]}, ...}}
 nlohmann::json responseJson(const std::string& fc, const std::string& mode,
                             std::span<const AxisResponse> axes);
 
