@@ -28,6 +28,17 @@ if(NEATPILOT_WERROR)
   target_compile_options(np_warnings INTERFACE -Werror)
 endif()
 
+# The many-file targets (the command line, the test binaries) compile in batches of a few
+# sources, one translation unit each: the headers they share (JSON, GoogleTest, program
+# options, spdlog) are parsed and their templates compiled once a batch rather than once a file.
+# A batch's files share one anonymous namespace, so their file-local names must differ.
+option(NEATPILOT_BATCH "Compile the many-file targets in batches (unity builds)" ON)
+function(np_batch_sources target)
+  if(NEATPILOT_BATCH)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
+  endif()
+endfunction()
+
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSERIALPORT REQUIRED IMPORTED_TARGET libserialport)

@@ -87,6 +87,9 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJEC
 set_property(SOURCE app/main.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              NEATPILOT_VERSION="${PROJECT_VERSION}" NEATPILOT_COMMIT="${NEATPILOT_COMMIT}"
              NEATPILOT_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# main.cpp alone: a new commit recompiles it, not a batch of commands
+set_property(SOURCE app/main.cpp PROPERTY SKIP_UNITY_BUILD_INCLUSION ON)
+np_batch_sources(neatpilot)
 if(NEATPILOT_MPI)
   target_link_libraries(neatpilot PRIVATE np_host_mpi)
   target_compile_definitions(neatpilot PRIVATE NEATPILOT_HAVE_MPI=1)

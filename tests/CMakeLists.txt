@@ -21,6 +21,7 @@ if(NEATPILOT_TESTS)
     else()
       target_link_libraries(${name} PRIVATE ${T_LIBS} np_test_support GTest::gtest_main np_warnings)
     endif()
+    np_batch_sources(${name})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endfunction()
 
@@ -105,6 +106,7 @@ if(NEATPILOT_TESTS)
                                                NEATPILOT_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/tests/testdata"
                                                FAKE_BETAFLIGHT_SITL="$<TARGET_FILE:fake_betaflight_sitl>")
   add_dependencies(test_sitl neatpilot fake_betaflight_sitl)
+  np_batch_sources(test_sitl)
   gtest_discover_tests(test_sitl DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 1800 RESOURCE_LOCK sitl_tcp_ports)
 endif()
