@@ -210,7 +210,9 @@ nlohmann::json evaluateRow(const EvaluateArgs& a, const std::string& name, host:
 int runEvaluate(int argc, char** argv) {
   const auto a = parseEvaluateArgs(argc, argv);
   if (a.common.help) return 0;
-  const auto base = setUpForPilot(a.common, a.profile, pilotFileOf(a.pilot_name));
+  auto base = setUpForPilot(a.common, a.profile, pilotFileOf(a.pilot_name));
+  // a bad --fc is refused before any flight
+  host::resolveFcModel(base, {host::parseFcAddress(a.target.fc)});
   const auto variants = variantsOf(a.sweeps);
   std::vector<std::string> pilots{a.pilot_name};
   if (!a.no_reference && a.pilot_name != "baseline") pilots.push_back("baseline");
@@ -218,7 +220,6 @@ int runEvaluate(int argc, char** argv) {
   for (int i = 0; i < a.episodes; ++i) {
     seeds.push_back(static_cast<std::uint64_t>(a.first_seed + i));
   }
-  host::parseFcAddress(a.target.fc);  // a bad --fc is refused before any flight
   const auto& interrupted = interruptFlag();
   nlohmann::json rows = nlohmann::json::array();
   std::string success_rule;

@@ -220,10 +220,11 @@ int runFly(int argc, char** argv) {
   auto config = setUpForPilot(a.common, a.profile, pilotFileOf(a.pilot_name));
   if (a.duration > 0)
     config.set("scenario.duration_s", host::shortestText(a.duration), "--duration");
+  const auto address = host::parseFcAddress(a.target.fc);
+  host::resolveFcModel(config, {address});
   auto choice = choosePilot(a.pilot_name, a.target.fc, config, a.accept_edited);
   auto conditions = host::episodeConditionsFrom(config);
   conditions.session.compare_estimates = true;
-  const auto address = host::parseFcAddress(a.target.fc);
   auto conn = host::openFc(address, config, a.target.provision, &interruptFlag());
   refuseFirmwarePilotOnVirtualFc(choice, *conn, config);
   host::EpisodeFlier flier(conditions, *conn);

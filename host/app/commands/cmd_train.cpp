@@ -120,6 +120,11 @@ host::Config prepareRun(TrainArgs& a, host::TrainOptions& o) {
     config = setUp(a.common);
     if (a.seed >= 0) config.set("train.seed", std::to_string(a.seed), "--seed");
     if (!a.fc.empty()) config.set("train.fc", a.fc, "--fc");
+    auto targets = host::parseFcList(config.getString("train.fc"));
+    if (const auto& reflight = config.getString("train.reflight_fc"); !reflight.empty()) {
+      for (auto& fc : host::parseFcList(reflight)) targets.push_back(std::move(fc));
+    }
+    host::resolveFcModel(config, targets);
     // recorded in the run's config.ini, so that a resumed run ends where this one would
     if (a.generations > 0) {
       config.set("train.generations", std::to_string(a.generations), "--generations");

@@ -66,6 +66,30 @@ TEST(FcAddress, RefusesABenchListItCannotFly) {
   EXPECT_THROW(host::parseFcAddress("serial:/dev/ttyACM0,serial:/dev/ttyACM1"), host::UsageError);
 }
 
+// fc.model = auto: INAV's angle mode when a target is INAV SITL, Betaflight's otherwise; a
+// definite model, from a file or a pilot's profile, is kept whatever the target
+TEST(FcAddress, AutoFcModelFollowsTheTargetFirmware) {
+  const auto modelFor = [](const std::string& model, const std::vector<std::string>& targets) {
+    host::Config c;
+    if (!model.empty()) c.set("fc.model", model, "test");
+    std::vector<host::FcAddress> addresses;
+    for (const auto& t : targets) addresses.push_back(host::parseFcAddress(t));
+    host::resolveFcModel(c, addresses);
+    return c.getString("fc.model");
+  };
+  EXPECT_EQ(host::Config().getString("fc.model"), "auto");
+  EXPECT_EQ(modelFor("", {"loopback"}), "betaflight");
+  EXPECT_EQ(modelFor("", {"inav-sitl"}), "inav");
+  EXPECT_EQ(modelFor("", {"loopback", "inav-sitl:10.0.0.2"}), "inav");
+  EXPECT_EQ(modelFor("", {"betaflight-sitl"}), "betaflight");
+  EXPECT_EQ(modelFor("", {"serial:/dev/ttyACM0"}), "betaflight");
+  EXPECT_EQ(modelFor("", {}), "betaflight");
+  EXPECT_EQ(modelFor("betaflight", {"inav-sitl"}), "betaflight");
+  EXPECT_EQ(modelFor("inav", {"loopback"}), "inav");
+  host::Config c;
+  EXPECT_THROW(c.set("fc.model", "ardupilot", "test"), host::ConfigError);
+}
+
 TEST(FcAddress, LoopbackHasNoMspPort) {
   EXPECT_THROW(host::openMspTransport(host::parseFcAddress("loopback"), host::FcSettings{}),
                host::UsageError);

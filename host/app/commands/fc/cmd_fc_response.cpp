@@ -92,6 +92,9 @@ int runFcResponse(int argc, char** argv) {
   const auto a = parseResponseArgs(argc, argv);
   if (a.common.help) return 0;
   auto config = setUp(a.common);
+  const auto address = host::parseFcAddress(a.target.fc);
+  // the programme's sticks go through the curve of the FC it measures
+  host::resolveFcModel(config, {address});
   host::StickProgrammeSpec spec;
   spec.axes = axesFrom(a.axes);
   const host::StickProgramme programme(spec);
@@ -112,8 +115,7 @@ int runFcResponse(int argc, char** argv) {
   }
   const auto conditions = host::episodeConditionsFrom(config);
   const auto fc = host::fcConfigFrom(config);
-  auto conn =
-      host::openFc(host::parseFcAddress(a.target.fc), config, a.target.provision, &interruptFlag());
+  auto conn = host::openFc(address, config, a.target.provision, &interruptFlag());
   host::EpisodeFlier flier(conditions, *conn);
   host::ProgrammePilot pilot(programme, fc, conditions.model);
   host::ResponseRecorder recorder(

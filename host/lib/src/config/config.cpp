@@ -67,7 +67,7 @@ std::string stringProblem(std::string_view key, std::string_view value) {
     return oneOf(value, {"steepened_sigmoid", "sigmoid", "gaussian", "tanh", "relu", "identity"});
   }
   if (key == "fc.mode") return oneOf(value, {"angle", "acro"});
-  if (key == "fc.model") return oneOf(value, {"betaflight", "inav"});
+  if (key == "fc.model") return oneOf(value, {"auto", "betaflight", "inav"});
   if (key == "train.crown") return oneOf(value, {"loopback", "reflight"});
   if (key == "neat.propagation") return oneOf(value, {"in_order", "synchronous"});
   if (key == "pilot.yaw") return oneOf(value, {"network", "centred"});

@@ -43,9 +43,11 @@ constexpr std::array kReadSettings{
     ReadSetting{"bench.physics_seconds", T::Double, "600", 1, 1e6, "s",
                 "simulated seconds per thread in the physics benchmark"},
     ReadSetting{"fc.mode", T::String, "angle", 0, 0, "", "angle (self-level) or acro"},
-    ReadSetting{"fc.model", T::String, "betaflight", 0, 0, "",
-                "whose angle mode the virtual FC flies: betaflight (4.5 on) or inav (its level "
-                "loop and stick curve; the rate loop stays Betaflight's)"},
+    ReadSetting{"fc.model", T::String, "auto", 0, 0, "",
+                "whose angle mode the virtual FC flies: betaflight (4.5 on), inav (its level "
+                "loop and stick curve; the rate loop stays Betaflight's), or auto: inav when "
+                "the command's FC (--fc, train.fc, train.reflight_fc) is INAV SITL, else "
+                "betaflight"},
     ReadSetting{"fc.pitch_d", T::Double, "46", 0, 500, "", "pitch D (Betaflight units)"},
     ReadSetting{"fc.pitch_f", T::Double, "125", 0, 2000, "", "pitch feedforward"},
     ReadSetting{"fc.pitch_i", T::Double, "84", 0, 500, "", "pitch I"},

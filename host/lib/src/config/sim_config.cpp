@@ -240,6 +240,7 @@ hil::VirtualFcConfig fcConfigFrom(const Config& c) {
   } else {
     throw ConfigError("fc.mode: '" + mode + "' is neither angle nor acro");
   }
+  // auto where no command made it definite (resolveFcModel): the virtual FC's own personality
   f.model = c.getString("fc.model") == "inav" ? hil::FcModel::Inav : hil::FcModel::Betaflight;
   // each key written out, so that a test finds every key this reads
   f.pid[0] = {c.getDouble("fc.roll_p"), c.getDouble("fc.roll_i"), c.getDouble("fc.roll_d"),

@@ -1,5 +1,6 @@
 #include "neatpilot/host/fc/fc_address.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 #include "neatpilot/msp/transport/serial_transport.hpp"
@@ -117,6 +118,16 @@ std::unique_ptr<msp::Transport> openMspTransport(const FcAddress& address,
   throw UsageError(
       "--fc loopback is the in-process virtual FC and has no MSP port to open; "
       "give serial:PATH, tcp:HOST:PORT, betaflight-sitl or inav-sitl");
+}
+
+bool resolveFcModel(Config& config, const std::vector<FcAddress>& targets) {
+  if (config.getString("fc.model") != "auto") return false;
+  const bool inav = std::any_of(targets.begin(), targets.end(), [](const FcAddress& a) {
+    return a.kind == FcAddress::Kind::InavSitl;
+  });
+  config.set("fc.model", inav ? "inav" : "betaflight",
+             inav ? "fc.model = auto, the target being INAV SITL" : "fc.model = auto");
+  return true;
 }
 
 }  // namespace host

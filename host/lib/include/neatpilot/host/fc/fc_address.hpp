@@ -43,6 +43,13 @@ FcAddress parseFcAddress(std::string_view text);
 /// `serial:/dev/ttyACM0,serial:/dev/ttyACM1`. `loopback` stands alone; no FC twice.
 std::vector<FcAddress> parseFcList(std::string_view text);
 
+/// fc.model = auto (the default) made definite for the FCs a command flies on or re-flies on:
+/// inav when one of `targets` is INAV SITL, betaflight otherwise (a serial or TCP FC may be an
+/// INAV board or neatpilot vfc: set fc.model for it). What the run records and a pilot file's
+/// profile then name the personality that was flown; a definite fc.model is left as it is.
+/// Returns true when it chose.
+bool resolveFcModel(Config& config, const std::vector<FcAddress>& targets);
+
 /// Betaflight SITL serves MSP on UART1 = TCP 5761.
 inline constexpr std::uint16_t kBetaflightSitlMspPort = 5761;
 /// INAV SITL serves MSP on UART1 = TCP 5760 (and UART2 = 5761).
