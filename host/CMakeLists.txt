@@ -49,6 +49,7 @@ add_library(np_host_lib
   lib/src/training/training_run.cpp
   lib/src/training/training_setup.cpp)
 target_include_directories(np_host_lib PUBLIC lib/include)
+np_batch_sources(np_host_lib)
 target_link_libraries(np_host_lib
   PUBLIC np_neat np_fwexport np_sim np_hil np_msp np_msp_serial nlohmann_json::nlohmann_json spdlog::spdlog
          Threads::Threads
