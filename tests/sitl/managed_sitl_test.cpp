@@ -98,6 +98,25 @@ TEST(ManagedSitl, InavProvisionsAndEvaluatesFromNothingAndLeavesNothing) {
   EXPECT_EQ(j["rows"][0]["completed"], 5);
 }
 
+// a pilot of INAV's angle mode (fc.model = inav) with its own level loop: the fresh SITL is
+// given that loop, keeps it through the reboot (checked after it) and flies
+TEST(ManagedSitl, InavIsGivenTheLevelLoopOfAnInavModelPilot) {
+  const auto bin = nptest::takeSitlBinary("NEATPILOT_INAV_SITL");
+  if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_INAV_SITL=/path/to/SITL.elf";
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--sitl-binary", bin, "--props-off", "--duration",
+       "6", "--set", "fc.model=inav", "--set", "fc.inav_level_p=25", "--set", "fc.inav_rc_expo=60",
+       "--set", "fc.inav_max_rate_dps=300"},
+      240);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* item : {"mc_p_level = 25", "rc_expo = 60", "roll_rate = 30", "pitch_rate = 30",
+                           "the SITL rebooted with them"}) {
+    EXPECT_NE(r.err.find(item), std::string::npos) << item << " in " << r.err;
+  }
+  EXPECT_EQ(r.err.find("mc_i_level"), std::string::npos) << "INAV's default 15 is kept";
+  EXPECT_EQ(processesLeft(bin), 0);
+}
+
 class ManagedSitlRefusals : public ::testing::Test {
  protected:
   void SetUp() override { (void)nptest::takeSitlBinary("NEATPILOT_INAV_SITL"); }

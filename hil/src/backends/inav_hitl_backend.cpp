@@ -38,7 +38,7 @@ std::string InavHitlBackend::describe() const {
 }
 
 void InavHitlBackend::checkSetup() {
-  auto have = readInavSetup(client_);
+  auto have = readInavSetup(client_, options_.tune.level.has_value());
   // the virtual FC flies the mode its fc.mode setting names, with or without an ANGLE range
   if (firmware_ == kVirtualFcVariant) have.angle_range = true;
   const auto missing = have.missing();
@@ -58,9 +58,10 @@ void InavHitlBackend::checkSetup() {
   for (const auto& c : changed) done += (done.empty() ? "" : ", ") + c;
   client_.request(msp::id::kReboot);
   awaitReboot(done);
-  const auto after = readInavSetup(client_);
+  const auto after = readInavSetup(client_, options_.tune.level.has_value());
   auto still = after.missing();
-  if (!after.matches(options_.tune)) still.push_back("the airframe's idle and angle limit");
+  if (!after.matches(options_.tune))
+    still.push_back("the airframe's idle and angle limit (or the level loop's tune)");
   if (!still.empty()) {
     std::string lacking;
     for (const auto& m : still) lacking += (lacking.empty() ? "" : ", ") + m;

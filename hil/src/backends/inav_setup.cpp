@@ -67,12 +67,23 @@ int inavAngleLimitDecideg(const FcTune& t) {
   return static_cast<int>(std::lround(t.angle_limit_deg * 10));
 }
 
+std::array<int, 5> levelValues(const InavLevelTune& t) {
+  return {t.level_p, t.level_lpf_hz, t.rc_expo, t.rate_decadps, t.rate_decadps};
+}
+
 bool InavSetup::matches(const InavTune& t) const {
   const int limit = inavAngleLimitDecideg(t.shared);
   const double idle = inavThrottleIdlePct(t.shared);
   auto same_limit = [&](int have) { return have < 0 || have == limit; };
+  bool same_level = true;
+  if (t.level) {
+    const auto want = levelValues(*t.level);
+    for (std::size_t i = 0; i < level.size(); ++i) {
+      same_level = same_level && (level[i].value < 0 || level[i].value == want[i]);
+    }
+  }
   return (throttle_idle_pct < 0 || std::abs(throttle_idle_pct - idle) < 0.05) &&
-         same_limit(roll_limit_decideg) && same_limit(pitch_limit_decideg) &&
+         same_limit(roll_limit_decideg) && same_limit(pitch_limit_decideg) && same_level &&
          (!t.gps || gpsReady(t));
 }
 
@@ -90,7 +101,7 @@ std::vector<std::uint8_t> readSetting(msp::Client& client, const char* name) {
 
 }  // namespace
 
-InavSetup readInavSetup(msp::Client& client) {
+InavSetup readInavSetup(msp::Client& client, bool with_level) {
   InavSetup s;
   if (const auto idle = readSetting(client, "throttle_idle"); idle.size() == 4) {
     float v = 0;
@@ -104,6 +115,15 @@ InavSetup readInavSetup(msp::Client& client) {
   if (const auto p = readSetting(client, "gps_provider"); p.size() == 1) s.gps_provider = p[0];
   s.roll_limit_decideg = u16("max_angle_inclination_rll");
   s.pitch_limit_decideg = u16("max_angle_inclination_pit");
+  // unsigned of one or two bytes, as each INAV release declares them
+  for (auto& setting : s.level) {
+    if (!with_level) break;
+    const auto b = readSetting(client, setting.name);
+    if (b.size() == 1 || b.size() == 2) {
+      setting.value = b.size() == 1 ? b[0] : b[0] | b[1] << 8;
+      setting.width = b.size();
+    }
+  }
   std::array<std::uint8_t, 32> buf{};
   msp::Writer w(buf);
   msp::CommonSetting{"receiver_type"}.encode(w);
@@ -158,6 +178,18 @@ std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& hav
     client.set(msp::SetCommonSetting{
         name, {static_cast<std::uint8_t>(v & 0xFF), static_cast<std::uint8_t>(v >> 8)}});
     changed.push_back(std::string(name) + " = " + std::to_string(limit_decideg));
+  }
+  if (tune.level) {
+    const auto want = levelValues(*tune.level);
+    for (std::size_t i = 0; i < have.level.size(); ++i) {
+      const auto& setting = have.level[i];
+      if (setting.value < 0 || setting.value == want[i]) continue;
+      const auto v = static_cast<unsigned>(std::clamp(want[i], 0, 65535));
+      std::vector<std::uint8_t> bytes{static_cast<std::uint8_t>(v & 0xFF)};
+      if (setting.width == 2) bytes.push_back(static_cast<std::uint8_t>(v >> 8));
+      client.set(msp::SetCommonSetting{setting.name, bytes});
+      changed.push_back(std::string(setting.name) + " = " + std::to_string(want[i]));
+    }
   }
   if (!have.receiver_msp) {
     client.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "../../sim/sim_fixtures.hpp"
@@ -50,6 +51,8 @@ class FreshInav final : public msp::Transport {
   std::vector<msp::MotorMixRule> rules = std::vector<msp::MotorMixRule>(12);
   int saves = 0;
   std::map<std::uint16_t, int> seen;
+  // further settings by name, each its bytes as INAV sends them (a set keeps the width)
+  std::map<std::string, std::vector<std::uint8_t>> settings;
 
  private:
   void answer(const msp::FrameView& f) {
@@ -60,11 +63,24 @@ class FreshInav final : public msp::Transport {
     switch (f.cmd) {
       case msp::id::kCommonSetting: {
         const std::string name(f.payload.begin(), std::find(f.payload.begin(), f.payload.end(), 0));
-        w.u8(name == "gps_provider" ? gps_provider : receiver);
+        const auto other = settings.find(name);
+        if (other != settings.end()) {
+          w.bytes(other->second);
+        } else if (name == "gps_provider" || name == "receiver_type") {
+          w.u8(name == "gps_provider" ? gps_provider : receiver);
+        } else {
+          ok = false;  // a setting this INAV does not have
+        }
         break;
       }
       case msp::id::kCommonSetSetting: {
         const auto s = msp::SetCommonSetting::decode(f.payload);
+        const auto other = s ? settings.find(s->name) : settings.end();
+        if (other != settings.end()) {
+          ok = s->value.size() == other->second.size();
+          if (ok) other->second = s->value;
+          break;
+        }
         ok = s && (s->name == "receiver_type" || s->name == "gps_provider") && s->value.size() == 1;
         if (ok) (s->name == "receiver_type" ? receiver : gps_provider) = s->value[0];
         break;
@@ -165,6 +181,45 @@ TEST(InavSetup, HitlGpsTurnsTheFeatureOnAndOnSitlTheMspProvider) {
   EXPECT_TRUE(hil::readInavSetup(client).matches(sitl));
 }
 
+// fc.model = inav: the level loop and stick curve the pilot was trained on are set, each in
+// the width the FC reports (INAV 9: the PIDs two bytes, rc_expo and the rates one); a pilot of
+// Betaflight's angle mode leaves them, and an FC without the settings is not refused
+TEST(InavSetup, AnInavModelPilotGetsTheLevelLoopItWasTrainedOn) {
+  FreshInav fc;
+  fc.settings = {{"mc_p_level", {20, 0}},
+                 {"mc_i_level", {15, 0}},
+                 {"rc_expo", {70}},
+                 {"roll_rate", {20}},
+                 {"pitch_rate", {20}}};
+  msp::Client client(fc);
+  hil::provisionInav(client, hil::readInavSetup(client, true), hil::InavTune{});
+  EXPECT_EQ(fc.settings["mc_p_level"], (std::vector<std::uint8_t>{20, 0}));
+  EXPECT_EQ(hil::readInavSetup(client).level[0].value, -1) << "read only when asked";
+  hil::InavTune inav;
+  inav.level = hil::InavLevelTune{};  // INAV 9's defaults: nothing to set
+  EXPECT_TRUE(hil::readInavSetup(client, true).matches(inav));
+  inav.level = hil::InavLevelTune{300, 10, 50, 30};
+  const auto have = hil::readInavSetup(client, true);
+  EXPECT_EQ(have.level[0].value, 20);
+  EXPECT_EQ(have.level[0].width, 2u);
+  EXPECT_FALSE(have.matches(inav));
+  const auto changed = hil::provisionInav(client, have, inav);
+  EXPECT_EQ(changed.size(), 5u);
+  EXPECT_EQ(changed.front(), "mc_p_level = 300");
+  EXPECT_EQ(fc.settings["mc_p_level"], (std::vector<std::uint8_t>{300 & 0xFF, 300 >> 8}));
+  EXPECT_EQ(fc.settings["mc_i_level"], (std::vector<std::uint8_t>{10, 0}));
+  EXPECT_EQ(fc.settings["rc_expo"], (std::vector<std::uint8_t>{50}));
+  EXPECT_EQ(fc.settings["roll_rate"], (std::vector<std::uint8_t>{30}));
+  EXPECT_EQ(fc.settings["pitch_rate"], (std::vector<std::uint8_t>{30}));
+  EXPECT_TRUE(hil::readInavSetup(client, true).matches(inav));
+  EXPECT_TRUE(hil::provisionInav(client, hil::readInavSetup(client, true), inav).empty());
+  // an INAV without these settings: nothing to set, nothing refused
+  FreshInav older;
+  msp::Client old_client(older);
+  hil::provisionInav(old_client, hil::readInavSetup(old_client, true), hil::InavTune{});
+  EXPECT_TRUE(hil::readInavSetup(old_client, true).matches(inav));
+}
+
 TEST(InavSetup, TheQuadXMixerTurnsTheQuadTheWayTheVirtualFcDoes) {
   // the rules in Betaflight's motor order must push each axis as the virtual FC's mixer does:
   // roll right lowers the right motors, pitch (nose down, +y in FLU) raises the rear ones, and
@@ -189,7 +244,9 @@ TEST(InavSetup, TheQuadXMixerTurnsTheQuadTheWayTheVirtualFcDoes) {
   EXPECT_TRUE(s.missing().empty());
   EXPECT_NEAR(s.throttle_idle_pct, 5.5, 1e-5);  // its fc.motor_idle, which provisioning copies
   EXPECT_TRUE(s.matches(hil::InavTune{}));
-  EXPECT_FALSE(s.matches(hil::InavTune{{60, 0.08}}));  // INAV's default idle would be set
+  hil::InavTune inav_idle;
+  inav_idle.shared = {60, 0.08};
+  EXPECT_FALSE(s.matches(inav_idle));  // INAV's default idle would be set
 }
 
 TEST(InavSetup, MixerRulesRoundTripInInavsWireFormat) {

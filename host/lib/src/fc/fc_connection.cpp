@@ -41,6 +41,11 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const FcSettings&
     }
     case FcAddress::Kind::InavSitl:
       c->provisioned = prepareInavSitl(address, settings, stop);
+      if (!c->provisioned.empty()) {
+        std::string list;
+        for (const auto& item : c->provisioned) list += (list.empty() ? "" : ", ") + item;
+        spdlog::info("{}: set {} and saved; the SITL rebooted with them", address.text, list);
+      }
       c->transport = openMspTransport(address, settings);
       o.lockstep = false;
       o.period_s = settings.sitl_inav_period_ms / 1000.0;

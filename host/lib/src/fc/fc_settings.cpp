@@ -1,6 +1,7 @@
 #include "neatpilot/host/fc/fc_settings.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 #include "neatpilot/hil/fc/fc_tune.hpp"
@@ -68,6 +69,14 @@ hil::InavTune inavTuneFrom(const FcSettings& s) {
   hil::InavTune t;
   t.shared = hil::tuneOf(s.virtual_fc);
   t.gps = s.hitl_gps;
+  // a pilot of INAV's angle mode meets the level loop it was trained on
+  if (s.virtual_fc.model == hil::FcModel::Inav) {
+    const auto& c = s.virtual_fc;
+    t.level = hil::InavLevelTune{static_cast<int>(std::lround(c.inav_level_p)),
+                                 static_cast<int>(std::lround(c.inav_level_lpf_hz)),
+                                 static_cast<int>(std::lround(c.inav_rc_expo)),
+                                 static_cast<int>(std::lround(c.inav_max_rate_dps / 10))};
+  }
   return t;
 }
 

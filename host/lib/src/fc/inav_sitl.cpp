@@ -59,7 +59,7 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const FcSetti
       throw hil::FcNotReady(address.text + ": expected INAV SITL, found " + variant + " " +
                             board.board_id + "; for a board use --fc serial:PATH or tcp:HOST:PORT");
     }
-    const auto have = hil::readInavSetup(client);
+    const auto have = hil::readInavSetup(client, tune.level.has_value());
     if (have.missing().empty() && have.matches(tune)) return changed;
     changed = hil::provisionInav(client, have, tune);
     client.request(msp::id::kReboot);
@@ -68,7 +68,10 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const FcSetti
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   auto again = reconnect(address, settings, 20.0, stop, "after the reboot");
   msp::Client client(*again, clientOptionsFrom(settings, stop));
-  const auto after = hil::readInavSetup(client).missing();
+  const auto setup = hil::readInavSetup(client, tune.level.has_value());
+  auto after = setup.missing();
+  if (!setup.matches(tune))
+    after.push_back("the tune it was given (idle, angle limit, level loop)");
   if (!after.empty()) {
     std::string list;
     for (const auto& m : after) list += (list.empty() ? "" : ", ") + m;

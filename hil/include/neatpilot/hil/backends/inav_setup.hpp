@@ -4,6 +4,8 @@
 // INAV eeprom has no mixer, so its motors never spin).
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,24 @@ namespace hil {
 /// 4 front-left; props in, so 1 and 4 spin clockwise seen from above.
 const std::vector<msp::MotorMixRule>& quadXMixer();
 
+/// INAV's angle mode as the virtual FC's INAV model flies it (fc.model = inav), in INAV's
+/// settings: provisioning sets them so that the firmware's level loop and stick curve are the
+/// ones the pilot was trained on.
+struct InavLevelTune {
+  int level_p = 20;       // mc_p_level
+  int level_lpf_hz = 15;  // mc_i_level: the level loop's PT1
+  int rc_expo = 70;       // rc_expo
+  int rate_decadps = 20;  // roll_rate and pitch_rate, tens of deg/s: the level rate's bound / 10
+};
+
+/// One integer setting as the FC reported it: its value and width in bytes (value -1: the FC
+/// did not say).
+struct InavIntSetting {
+  const char* name = "";
+  int value = -1;
+  std::size_t width = 0;
+};
+
 /// Tuning that provisioning matches to the airframe (not required to fly, so never refused).
 struct InavTune {
   // as INAV's throttle_idle (percent) and max_angle_inclination_rll and _pit (decidegrees;
@@ -28,7 +48,12 @@ struct InavTune {
   // gps_provider = MSP: with a serial protocol and no GPS port (SITL) INAV drops the feature at
   // boot; a board keeps the provider its own GPS needs
   bool gps_provider_msp = false;
+  // the level loop, when the pilot flies INAV's angle mode (fc.model = inav)
+  std::optional<InavLevelTune> level;
 };
+
+/// The level tune's values in the order of InavSetup::level.
+std::array<int, 5> levelValues(const InavLevelTune& t);
 
 /// The shared tune in INAV's units.
 double inavThrottleIdlePct(const FcTune& t);
@@ -48,6 +73,9 @@ struct InavSetup {
   int roll_limit_decideg = -1, pitch_limit_decideg = -1;  // likewise
   std::int64_t features = -1;                             // MSP_FEATURE_CONFIG; -1 unknown
   int gps_provider = -1;                                  // INAV's gps_provider; -1 unknown
+  // mc_p_level, mc_i_level, rc_expo, roll_rate, pitch_rate (levelValues's order)
+  std::array<InavIntSetting, 5> level{
+      {{"mc_p_level"}, {"mc_i_level"}, {"rc_expo"}, {"roll_rate"}, {"pitch_rate"}}};
   /// The GPS feature on (or unknown), and the MSP provider where the tune asks for it.
   bool gpsReady(const InavTune& t) const;
   bool matches(const InavTune& t) const;
@@ -55,8 +83,9 @@ struct InavSetup {
   std::vector<std::string> missing() const;
 };
 
-/// Reads the items over MSP. Throws msp::ClientError when the FC refuses to tell.
-InavSetup readInavSetup(msp::Client& client);
+/// Reads the items over MSP, the level loop's settings too where `with_level` (what a tune with
+/// a level asks). Throws msp::ClientError when the FC refuses to tell.
+InavSetup readInavSetup(msp::Client& client, bool with_level = false);
 
 /// Sets each missing item and the tune where it differs, and saves to eeprom; returns what it
 /// changed. The FC needs a reboot afterwards for the receiver, the mixer and the idle to apply.
