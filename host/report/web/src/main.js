@@ -3,7 +3,7 @@
 // page updating while a run trains.
 import { parseCsv } from './csv.js';
 import { drawNetwork } from './network.js';
-import { colour, lineChart, stackedSpec } from './plots.js';
+import { colour, lineChart, stackedSpec, textTable } from './plots.js';
 import { Replay } from './replay.js';
 import { renderResponses } from './responses.js';
 import { groupRuns, loadRun, speciesSeries, spread } from './runs.js';
@@ -65,31 +65,19 @@ function renderSeries(root) {
   const s = section(root, 'Series across seeds',
     'Each series is the runs whose settings differ only in the seed; the line is their mean per ' +
     'generation, the band their lowest to highest.');
-  const table = document.createElement('table');
   // cells as text nodes: labels and run names come from settings and directory names
-  const row = (tag, cells) => {
-    const tr = document.createElement('tr');
-    for (const text of cells) {
-      const cell = document.createElement(tag);
-      cell.textContent = text;
-      tr.appendChild(cell);
-    }
-    table.appendChild(tr);
-  };
-  row('th', ['series', 'runs', 'best fitness reached (mean, range)', 'final best fitness (mean, range)',
-    'final agents that succeeded (mean)', 'training wall per run']);
-  report.series.forEach((g) => {
+  textTable(s, ['series', 'runs', 'best fitness reached (mean, range)', 'final best fitness (mean, range)',
+    'final agents that succeeded (mean)', 'training wall per run'], report.series.map((g) => {
     const reached = g.runs.map((r) => column(r, 'best_so_far').at(-1));
     const finals = g.runs.map((r) => column(r, 'best_fitness').at(-1));
     const succeeded = g.runs.map((r) => column(r, 'succeeded').at(-1));
     const walls = g.runs.map(trainingWall);
-    row('td', [g.label, g.runs.map((r) => r.name).join(', '),
+    return [g.label, g.runs.map((r) => r.name).join(', '),
       `${fmt(sum(reached) / reached.length)} (${fmt(Math.min(...reached))}-${fmt(Math.max(...reached))})`,
       `${fmt(sum(finals) / finals.length)} (${fmt(Math.min(...finals))}-${fmt(Math.max(...finals))})`,
       fmt(sum(succeeded) / succeeded.length),
-      `${minutes(Math.min(...walls))}-${minutes(Math.max(...walls))}`]);
-  });
-  s.appendChild(table);
+      `${minutes(Math.min(...walls))}-${minutes(Math.max(...walls))}`];
+  }));
   for (const [name, columnName, yLabel] of [
     ['series_best_so_far', 'best_so_far', 'best fitness so far'],
     ['series_best_fitness', 'best_fitness', 'best fitness'],

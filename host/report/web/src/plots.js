@@ -15,6 +15,23 @@ function widthOf(el) {
   return Math.max(320, Math.min(el.clientWidth || 640, 900) - 10);
 }
 
+// a table of text cells (never markup: names come from files and settings), a header row first
+export function textTable(parent, header, rows, className) {
+  const t = document.createElement('table');
+  if (className) t.className = className;
+  for (const [tag, cells] of [['th', header], ...rows.map((r) => ['td', r])]) {
+    const tr = document.createElement('tr');
+    for (const text of cells) {
+      const cell = document.createElement(tag);
+      cell.textContent = text;
+      tr.appendChild(cell);
+    }
+    t.appendChild(tr);
+  }
+  parent.appendChild(t);
+  return t;
+}
+
 // one chart: x (logarithmic where xLog) and any number of series, an optional second y axis for
 // counts
 export function lineChart(el, { title, xLabel, yLabel, y2Label, x, xLog, series, bands, height, legend }) {

@@ -1,29 +1,13 @@
 // `fc-response --json` files overlaid: per axis the steps' mean response (each step as a share
 // of its setpoint) and the Bode plot of the chirp, one line per file, and a table of the step
 // figures, so that the virtual FC and firmware can be read side by side.
-import { colour, lineChart } from './plots.js';
+import { colour, lineChart, textTable } from './plots.js';
 
 const kAxes = ['roll', 'pitch', 'yaw'];
 const kStepShownMs = 1000;
 
 function fmt(v, digits = 1) {
   return typeof v === 'number' && Number.isFinite(v) ? v.toFixed(digits) : '-';
-}
-
-// cells as text nodes: names and FC descriptions come from files
-function table(parent, header, rows) {
-  const t = document.createElement('table');
-  t.className = 'response-figures';
-  for (const [tag, cells] of [['th', header], ...rows.map((r) => ['td', r])]) {
-    const tr = document.createElement('tr');
-    for (const text of cells) {
-      const cell = document.createElement(tag);
-      cell.textContent = text;
-      tr.appendChild(cell);
-    }
-    t.appendChild(tr);
-  }
-  parent.appendChild(t);
 }
 
 // the files' series on one x axis: the union of their x values, null where a file has none
@@ -63,11 +47,11 @@ function chart(plots, parent, name, files, curves, spec) {
 
 export function renderResponses(section, responses, plots) {
   const axes = kAxes.filter((a) => responses.some((r) => r.axes[a]));
-  table(section, ['file', 'FC', 'mode', 'axis', 'delay ms', 'rise ms', 'overshoot %', 'settle ms'],
+  textTable(section, ['file', 'FC', 'mode', 'axis', 'delay ms', 'rise ms', 'overshoot %', 'settle ms'],
     responses.flatMap((r) => axes.filter((a) => r.axes[a]).map((a) => {
       const s = r.axes[a].step;
       return [r.name, r.fc, r.mode, a, fmt(s.delay_ms), fmt(s.rise_ms), fmt(s.overshoot_pct), fmt(s.settle_ms)];
-    })));
+    })), 'response-figures');
   for (const a of axes) {
     const of = responses.map((r) => r.axes[a] || null);
     chart(plots, section, `response_${a}_step`, responses, of.map((x) => (x ? stepCurve(x) : null)), {
