@@ -3,6 +3,8 @@
 // at low frequency, more lag higher up), and the same seed gives the same figures.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "run_process.hpp"
@@ -89,6 +91,35 @@ TEST(FcResponse, TheInavModelAnswersWithInavsLevelLoop) {
   EXPECT_NE(bad.err.find("fc.model"), std::string::npos) << bad.err;
 }
 
+// the throttle: the stick's share to the motors' mean, the FC's own path; steps from the hover's
+// throttle where they begin. Betaflight's map (above min_check to full, then over the motors'
+// range above the idle) has a slope of 0.945 / 0.95, about 0 dB
+TEST(FcResponse, TheThrottlePathReachesTheMotorsAtItsMapsGain) {
+  const auto r = fcResponse({"--json", "--axes", "throttle"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto t = nlohmann::json::parse(r.out)["axes"]["throttle"];
+  EXPECT_EQ(t["unit"], "share");
+  ASSERT_EQ(t["steps"].size(), 4u);
+  for (const auto& step : t["steps"]) {
+    SCOPED_TRACE(step.dump());
+    EXPECT_LT(step["delay_ms"].get<double>(), 40.0);
+    EXPECT_LT(step["rise_ms"].get<double>(), 100.0);
+  }
+  const double map_db = 20 * std::log10((1 - 0.055) / 0.95);
+  const auto& bands = t["frequency_response"];
+  ASSERT_EQ(bands.size(), 14u);
+  for (const auto& band : bands) {
+    SCOPED_TRACE(band.dump());
+    EXPECT_NEAR(band["gain_db"].get<double>(), map_db, 0.5);
+    EXPECT_NEAR(band["phase_deg"].get<double>(), 0.0, 15.0);
+    EXPECT_GT(band["coherence"].get<double>(), 0.95);
+  }
+  // the steps' trace: the motors move by the map's share of the stick's step and stay there
+  const auto trace = t["step_response"]["normalised"].get<std::vector<double>>();
+  ASSERT_GT(trace.size(), 250u);
+  EXPECT_NEAR(trace.back(), (1 - 0.055) / 0.95, 0.05);
+}
+
 TEST(FcResponse, TheSameSeedGivesTheSameFiguresAndOneAxisCanBeAsked) {
   const auto a = fcResponse({"--json", "--axes", "pitch", "--seed", "4"});
   const auto b = fcResponse({"--json", "--axes", "pitch", "--seed", "4"});
@@ -100,9 +131,10 @@ TEST(FcResponse, TheSameSeedGivesTheSameFiguresAndOneAxisCanBeAsked) {
 }
 
 TEST(FcResponse, RefusesWhatItCannotMeasureWithTheReason) {
-  auto r = fcResponse({"--axes", "roll,throttle"});
+  auto r = fcResponse({"--axes", "roll,collective"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("'throttle' is not one of roll, pitch, yaw"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'collective' is not one of roll, pitch, yaw, throttle"), std::string::npos)
+      << r.err;
   r = fcResponse({"--mode", "acro"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("not measured yet"), std::string::npos) << r.err;

@@ -31,15 +31,15 @@ std::vector<host::ResponseAxis> axesFrom(const std::string& text) {
   while (std::getline(in, name, ',')) {
     const auto axis = host::responseAxisFromName(name);
     if (!axis) {
-      throw host::UsageError("--axes: '" + name +
-                             "' is not one of roll, pitch, yaw (throttle is not measured yet)");
+      throw host::UsageError("--axes: '" + name + "' is not one of roll, pitch, yaw, throttle");
     }
     if (std::find(out.begin(), out.end(), *axis) != out.end()) {
       throw host::UsageError("--axes: " + name + " is given twice");
     }
     out.push_back(*axis);
   }
-  if (out.empty()) throw host::UsageError("--axes: name at least one of roll, pitch, yaw");
+  if (out.empty())
+    throw host::UsageError("--axes: name at least one of roll, pitch, yaw, throttle");
   return out;
 }
 
@@ -50,13 +50,13 @@ ResponseArgs parseResponseArgs(int argc, char** argv) {
   desc.add_options()("mode", po::value(&a.mode)->default_value("angle"),
                      "the FC's flight mode: angle (acro is not measured yet)")(
       "axes", po::value(&a.axes)->default_value("roll,pitch,yaw"),
-      "comma-separated: roll, pitch, yaw");
+      "comma-separated: roll, pitch, yaw, throttle (the stick's share to the motors' mean)");
   parse(argc, argv, desc);
-  if (helpShown(
-          a.common,
-          "usage: neatpilot fc-response [--fc BACKEND] [--mode angle] [--axes roll,pitch,yaw] "
-          "[--seed N] [--json]",
-          desc))
+  if (helpShown(a.common,
+                "usage: neatpilot fc-response [--fc BACKEND] [--mode angle] [--axes "
+                "roll,pitch,yaw,throttle] "
+                "[--seed N] [--json]",
+                desc))
     return a;
   if (a.mode == "acro") {
     throw host::UsageError(

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -37,10 +38,13 @@ struct StepWindow {
 StepWindow stepWindow(const ProgrammePart& p, std::span<const ResponseSample> s) {
   const auto a = indexOf(p.axis);
   const double tolerance = 1e-3 * std::abs(p.amplitude) + 1e-9;
-  // the step begins where the sticks first ask for it (the pilot's next tick)
+  // the step begins where the sticks first ask for it (the pilot's next tick); the throttle's
+  // setpoint is the hover's plus the step, so its step is found by what the pilot held
+  const bool relative = p.axis == ResponseAxis::Throttle;
+  const auto asked = [&](const ResponseSample& r) { return relative ? r.held[a] : r.setpoint[a]; };
   std::size_t k0 = firstAt(s, p.start_s - 0.5);
   const std::size_t end = firstAt(s, p.end_s);
-  while (k0 < end && std::abs(s[k0].setpoint[a] - p.amplitude) > tolerance) ++k0;
+  while (k0 < end && !(std::abs(asked(s[k0]) - p.amplitude) <= tolerance)) ++k0;
   const std::size_t lead = std::min<std::size_t>(k0, 20);
   if (end <= k0 + 10 || lead == 0) {
     throw std::runtime_error(std::string("the ") + responseAxisName(p.axis) + " step at " +
@@ -86,18 +90,25 @@ nlohmann::json stepJson(const StepMetrics& m) {
 }  // namespace
 
 double setpointOfStick(const hil::VirtualFcConfig& fc, ResponseAxis axis, double stick_us) {
-  const auto& r = ratesOf(fc, axis);
-  if (axis != ResponseAxis::Yaw) {
-    return hil::angleTargetDeg(fc, static_cast<std::size_t>(axis), hil::stickDeflection(stick_us));
+  switch (axis) {
+    case ResponseAxis::Throttle:
+      return (stick_us - 1000.0) / 1000.0;
+    case ResponseAxis::Yaw:
+      return hil::actualRate(ratesOf(fc, axis), hil::stickDeflection(stick_us));
+    default:
+      return hil::angleTargetDeg(fc, indexOf(axis), hil::stickDeflection(stick_us));
   }
-  return hil::actualRate(r, hil::stickDeflection(stick_us));
 }
 
 double stickForSetpoint(const hil::VirtualFcConfig& fc, ResponseAxis axis, double setpoint) {
-  if (axis != ResponseAxis::Yaw) {
-    return 1500.0 + 500.0 * hil::deflectionForAngle(fc, static_cast<std::size_t>(axis), setpoint);
+  switch (axis) {
+    case ResponseAxis::Throttle:
+      return std::clamp(1000.0 + 1000.0 * setpoint, 1000.0, 2000.0);
+    case ResponseAxis::Yaw:
+      return 1500.0 + 500.0 * hil::deflectionForRate(ratesOf(fc, axis), setpoint);
+    default:
+      return 1500.0 + 500.0 * hil::deflectionForAngle(fc, indexOf(axis), setpoint);
   }
-  return 1500.0 + 500.0 * hil::deflectionForRate(ratesOf(fc, axis), setpoint);
 }
 
 ProgrammePilot::ProgrammePilot(const StickProgramme& programme, const hil::VirtualFcConfig& fc,
@@ -106,17 +117,31 @@ ProgrammePilot::ProgrammePilot(const StickProgramme& programme, const hil::Virtu
 
 hil::Sticks ProgrammePilot::act(const hil::PilotInput& in) {
   hil::Sticks s = baseline_.act(in);
+  held_.fill(std::numeric_limits<double>::quiet_NaN());
   for (const auto axis : programme_.spec().axes) {
+    const auto a = indexOf(axis);
     double& stick = axis == ResponseAxis::Roll    ? s.roll_us
                     : axis == ResponseAxis::Pitch ? s.pitch_us
-                                                  : s.yaw_us;
+                    : axis == ResponseAxis::Yaw   ? s.yaw_us
+                                                  : s.throttle_us;
     const double added = programme_.addedSetpoint(axis, in.time_s);
-    added_[indexOf(axis)] = added;
-    if (const auto held = programme_.heldSetpoint(axis, in.time_s)) {
+    added_[a] = added;
+    const auto held = programme_.heldSetpoint(axis, in.time_s);
+    if (axis == ResponseAxis::Throttle) {
+      // a step holds the hover's throttle where it began, plus the step
+      if (held) {
+        stick = stickForSetpoint(fc_, axis, setpointOfStick(fc_, axis, throttle_base_us_) + *held);
+      } else {
+        throttle_base_us_ = stick;
+        if (added != 0)
+          stick = stickForSetpoint(fc_, axis, setpointOfStick(fc_, axis, stick) + added);
+      }
+    } else if (held) {
       stick = stickForSetpoint(fc_, axis, *held);
     } else if (added != 0) {
       stick = stickForSetpoint(fc_, axis, setpointOfStick(fc_, axis, stick) + added);
     }
+    if (held) held_[a] = *held;
   }
   return s;
 }
@@ -132,10 +157,15 @@ void ResponseRecorder::record(const hil::TelemetryRow& row) {
   s.time_s = row.time_s;
   s.setpoint = {setpointOfStick(fc_, ResponseAxis::Roll, row.sticks.roll_us),
                 setpointOfStick(fc_, ResponseAxis::Pitch, row.sticks.pitch_us),
-                setpointOfStick(fc_, ResponseAxis::Yaw, row.sticks.yaw_us)};
+                setpointOfStick(fc_, ResponseAxis::Yaw, row.sticks.yaw_us),
+                setpointOfStick(fc_, ResponseAxis::Throttle, row.sticks.throttle_us)};
   s.added = pilot_.added();
+  s.held = pilot_.held();
+  double motors = 0;
+  for (const double m : row.motors) motors += m;
   // a right yaw stick turns the nose clockwise seen from above: about -z in FLU
-  s.measured = {row.roll_deg, row.pitch_deg, -row.rates_radps.z() * kRadToDeg};
+  s.measured = {row.roll_deg, row.pitch_deg, -row.rates_radps.z() * kRadToDeg,
+                motors / static_cast<double>(row.motors.size())};
   samples_.push_back(s);
 }
 
@@ -202,7 +232,9 @@ nlohmann::json responseJson(const std::string& fc, const std::string& mode,
                        {"coherence", p.coherence}});
     }
     j["axes"][responseAxisName(a.axis)] = {
-        {"unit", a.axis == ResponseAxis::Yaw ? "deg/s" : "deg"},
+        {"unit", a.axis == ResponseAxis::Yaw        ? "deg/s"
+                 : a.axis == ResponseAxis::Throttle ? "share"
+                                                    : "deg"},
         {"step", stepJson(a.step)},
         {"steps", steps},
         {"step_response", {{"dt_ms", a.dt_s * 1000}, {"normalised", a.step_trace}}},

@@ -7,7 +7,8 @@
 namespace host {
 
 namespace {
-constexpr std::array<const char*, 3> kAxisNames{"roll", "pitch", "yaw"};  // ResponseAxis' order
+// ResponseAxis' order
+constexpr std::array<const char*, kResponseAxes> kAxisNames{"roll", "pitch", "yaw", "throttle"};
 }  // namespace
 
 const char* responseAxisName(ResponseAxis a) {
@@ -15,7 +16,8 @@ const char* responseAxisName(ResponseAxis a) {
 }
 
 std::optional<ResponseAxis> responseAxisFromName(const std::string& name) {
-  for (const auto a : {ResponseAxis::Roll, ResponseAxis::Pitch, ResponseAxis::Yaw}) {
+  for (const auto a :
+       {ResponseAxis::Roll, ResponseAxis::Pitch, ResponseAxis::Yaw, ResponseAxis::Throttle}) {
     if (name == responseAxisName(a)) return a;
   }
   return std::nullopt;
@@ -24,15 +26,21 @@ std::optional<ResponseAxis> responseAxisFromName(const std::string& name) {
 StickProgramme::StickProgramme(const StickProgrammeSpec& spec) : spec_(spec) {
   double t = spec.settle_s;
   for (const auto axis : spec.axes) {
-    const bool yaw = axis == ResponseAxis::Yaw;
-    for (const double size : yaw ? spec.yaw_steps_dps : spec.angle_steps_deg) {
+    const bool yaw = axis == ResponseAxis::Yaw, throttle = axis == ResponseAxis::Throttle;
+    const auto& sizes = yaw        ? spec.yaw_steps_dps
+                        : throttle ? spec.throttle_steps
+                                   : spec.angle_steps_deg;
+    const double hold = throttle ? spec.throttle_hold_s : spec.step_hold_s;
+    for (const double size : sizes) {
       for (const double sign : {1.0, -1.0}) {
-        parts_.push_back({axis, ProgrammePart::Kind::Step, t, t + spec.step_hold_s, sign * size});
-        t += 2 * spec.step_hold_s + spec.step_centre_s + spec.recover_s;
+        parts_.push_back({axis, ProgrammePart::Kind::Step, t, t + hold, sign * size});
+        t += 2 * hold + spec.step_centre_s + spec.recover_s;
       }
     }
     parts_.push_back({axis, ProgrammePart::Kind::Chirp, t, t + spec.chirp_s,
-                      yaw ? spec.chirp_yaw_dps : spec.chirp_angle_deg});
+                      yaw        ? spec.chirp_yaw_dps
+                      : throttle ? spec.chirp_throttle
+                                 : spec.chirp_angle_deg});
     t += spec.chirp_s + spec.recover_s;
   }
   duration_s_ = t;
@@ -41,10 +49,10 @@ StickProgramme::StickProgramme(const StickProgrammeSpec& spec) : spec_(spec) {
 std::optional<double> StickProgramme::heldSetpoint(ResponseAxis axis, double time_s) const {
   for (const auto& p : parts_) {
     if (p.axis != axis || p.kind != ProgrammePart::Kind::Step || time_s < p.start_s) continue;
-    const double into = time_s - p.start_s;
-    if (into < spec_.step_hold_s) return p.amplitude;
-    if (into < 2 * spec_.step_hold_s) return -p.amplitude;
-    if (into < 2 * spec_.step_hold_s + spec_.step_centre_s) return 0.0;
+    const double into = time_s - p.start_s, hold = p.end_s - p.start_s;
+    if (into < hold) return p.amplitude;
+    if (into < 2 * hold) return -p.amplitude;
+    if (into < 2 * hold + spec_.step_centre_s) return 0.0;
   }
   return std::nullopt;
 }

@@ -3,7 +3,7 @@
 // figures, so that the virtual FC and firmware can be read side by side.
 import { colour, lineChart, textTable } from './plots.js';
 
-const kAxes = ['roll', 'pitch', 'yaw'];
+const kAxes = ['roll', 'pitch', 'yaw', 'throttle'];
 const kStepShownMs = 1000;
 
 function fmt(v, digits = 1) {

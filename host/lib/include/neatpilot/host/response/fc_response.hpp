@@ -21,7 +21,7 @@
 namespace host {
 
 /// The setpoint a stick asks for under `fc`'s tune: angle mode's tilt in degrees for roll and
-/// pitch, the yaw rate in deg/s.
+/// pitch, the yaw rate in deg/s, the throttle as a share of the stick's range (0 .. 1).
 double setpointOfStick(const hil::VirtualFcConfig& fc, ResponseAxis axis, double stick_us);
 /// The stick that asks for `setpoint` (clamped to full stick).
 double stickForSetpoint(const hil::VirtualFcConfig& fc, ResponseAxis axis, double setpoint);
@@ -33,24 +33,32 @@ class ProgrammePilot final : public hil::Pilot {
                  const sim::AirframeModel& model);
   void reset() override { baseline_.reset(); }
   hil::Sticks act(const hil::PilotInput& in) override;
-  /// What a chirp added to each axis's setpoint (roll, pitch, yaw) in the sticks last sent.
-  const std::array<double, 3>& added() const { return added_; }
+  /// What a chirp added to each axis's setpoint (roll, pitch, yaw, throttle) in the sticks last
+  /// sent.
+  const std::array<double, kResponseAxes>& added() const { return added_; }
+  /// The step each axis held in the sticks last sent (NaN where none): the throttle's is
+  /// relative to the hover's throttle where the step began.
+  const std::array<double, kResponseAxes>& held() const { return held_; }
 
  private:
   const StickProgramme& programme_;
   hil::VirtualFcConfig fc_;
   hil::BaselinePilot baseline_;
-  std::array<double, 3> added_{};
+  std::array<double, kResponseAxes> added_{};
+  std::array<double, kResponseAxes> held_{};
+  double throttle_base_us_ = 0;  // the hover's throttle where the current throttle step began
 };
 
-/// One recorded instant: per axis (roll, pitch, yaw) the setpoint of the stick sent, the part
-/// of it a chirp added, and what the quad did (tilt in degrees; yaw rate in deg/s, clockwise
-/// seen from above positive, as the stick's).
+/// One recorded instant: per axis (roll, pitch, yaw, throttle) the setpoint of the stick sent,
+/// the part of it a chirp added, the step held (NaN where none), and what the quad and FC did
+/// (tilt in degrees; yaw rate in deg/s, clockwise seen from above positive, as the stick's; the
+/// motors' mean command, 0 .. 1, for the throttle).
 struct ResponseSample {
   double time_s = 0;
-  std::array<double, 3> setpoint{};
-  std::array<double, 3> added{};
-  std::array<double, 3> measured{};
+  std::array<double, kResponseAxes> setpoint{};
+  std::array<double, kResponseAxes> added{};
+  std::array<double, kResponseAxes> held{};
+  std::array<double, kResponseAxes> measured{};
 };
 
 /// Keeps every telemetry row as a ResponseSample (reserved up front: no allocation in flight).

@@ -1,20 +1,23 @@
 // The standard stick programme of `fc-response`: for each axis in turn, steps of two sizes in
 // both directions and a logarithmic chirp, each asked of the FC as a setpoint (degrees of tilt in
-// angle mode, deg/s of yaw rate). A step is the first half of a doublet (the setpoint held, then
-// as long the other way, so that the quad ends nearly at rest), after which the baseline pilot
-// brings it back over its start; the chirp is added to the baseline's own setpoint, which keeps
-// the hover while it plays.
+// angle mode, deg/s of yaw rate; the throttle as a share of the stick's range, its steps relative
+// to the hover's throttle where they begin). A step is the first half of a doublet (the setpoint
+// held, then as long the other way, so that the quad ends nearly at rest), after which the baseline
+// pilot brings it back over its start; the chirp is added to the baseline's own setpoint, which
+// keeps the hover while it plays.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace host {
 
-enum class ResponseAxis { Roll, Pitch, Yaw };
+enum class ResponseAxis { Roll, Pitch, Yaw, Throttle };
+inline constexpr std::size_t kResponseAxes = 4;
 const char* responseAxisName(ResponseAxis a);
-/// "roll", "pitch" or "yaw"; nullopt for anything else.
+/// "roll", "pitch", "yaw" or "throttle"; nullopt for anything else.
 std::optional<ResponseAxis> responseAxisFromName(const std::string& name);
 
 struct StickProgrammeSpec {
@@ -26,12 +29,17 @@ struct StickProgrammeSpec {
   std::vector<double> angle_steps_deg{4, 8};
   // a large quad's yaw authority is small: larger yaw steps saturate its motors
   std::vector<double> yaw_steps_dps{15, 30};
+  // throttle: the FC's path from stick to motors is fast, and a long hold would climb or sink
+  // the quad far; shares of the stick's range above or below the hover's throttle
+  std::vector<double> throttle_steps{0.02, 0.04};
+  double throttle_hold_s = 0.3;
   // beyond the reported bands (0.3 to 20 Hz) on both sides, so that none sits at an end
   double chirp_s = 40;
   double chirp_from_hz = 0.2;
   double chirp_to_hz = 25;
   double chirp_angle_deg = 6;
   double chirp_yaw_dps = 10;
+  double chirp_throttle = 0.03;
 };
 
 struct ProgrammePart {
@@ -39,7 +47,8 @@ struct ProgrammePart {
   ResponseAxis axis = ResponseAxis::Roll;
   Kind kind = Kind::Step;
   double start_s = 0;    // the setpoint applies from here
-  double end_s = 0;      // to here (a step: its first hold; the reverse and the centring follow)
+  double end_s = 0;      // to here (a step: its first hold; the reverse, as long, and the
+                         // centring follow)
   double amplitude = 0;  // a step's setpoint; a chirp's peak
 };
 
