@@ -2,7 +2,7 @@
 // each started by neatpilot, and every axis reports its steps and bands. Only that: how
 // coherent a real-time firmware's answer is depends on how busy the machine is (the figures
 // of an idle machine are in docs/results). Runs when NEATPILOT_BETAFLIGHT_SITL /
-// NEATPILOT_INAV_SITL name the binaries; about three and a half minutes each at 1x.
+// NEATPILOT_INAV_SITL name the binaries; about four and a half minutes each at 1x.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,12 +16,13 @@ namespace {
 void measuresEveryAxis(const char* variable, const char* fc) {
   const auto binary = nptest::takeSitlBinary(variable);
   if (binary.empty()) GTEST_SKIP() << variable << " names no SITL binary";
-  const auto r = nptest::runProcess({NEATPILOT_EXE, "fc-response", "--fc", fc, "--sitl-binary",
-                                     binary, "--json", "--log-level", "warn"},
-                                    600);
+  const auto r =
+      nptest::runProcess({NEATPILOT_EXE, "fc-response", "--fc", fc, "--sitl-binary", binary,
+                          "--axes", "roll,pitch,yaw,throttle", "--json", "--log-level", "warn"},
+                         600);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* axis : {"roll", "pitch", "yaw"}) {
+  for (const char* axis : {"roll", "pitch", "yaw", "throttle"}) {
     SCOPED_TRACE(axis);
     const auto& a = j["axes"][axis];
     // a step whose response never moved would have ended the command with an error
