@@ -48,6 +48,7 @@ if(NEATPILOT_TESTS)
   np_add_test(test_neat ALONE
     SOURCES neat/activation_test.cpp neat/operators_test.cpp neat/network_test.cpp
             neat/population_test.cpp neat/genome_json_test.cpp neat/xor_test.cpp
+            neat/pole_balancing_test.cpp
             neat/evolve_test.cpp
     LIBS np_neat)
   # the installed library, found by another project's find_package (a sanitizer build's

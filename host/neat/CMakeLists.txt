@@ -10,6 +10,7 @@ add_library(np_neat
   src/operators.cpp
   src/params.cpp
   src/population.cpp
+  src/pole_balancing.cpp
   src/xor_experiment.cpp)
 target_include_directories(np_neat PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

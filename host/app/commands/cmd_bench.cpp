@@ -50,8 +50,8 @@ std::vector<int> mpiRanks(const std::string& text, int cores) {
   return ranks;
 }
 
-constexpr const char* kParts[] = {"msp", "physics", "closed_loop", "network",
-                                  "xor", "export",  "train",       "mpi"};
+constexpr const char* kParts[] = {"msp",   "physics", "closed_loop", "network", "xor",
+                                  "poles", "export",  "train",       "mpi"};
 
 void checkParts(const std::string& only) {
   for (std::size_t pos = 0; pos < only.size();) {
@@ -146,7 +146,8 @@ int runBench(int argc, char** argv) {
   desc.add_options()("quick", po::bool_switch(&quick),
                      "a short pass (a tenth of the work) for smoke tests")(
       "only", po::value(&only),
-      "comma list of parts to run: msp, physics, closed_loop, network, xor, export, train, mpi")(
+      "comma list of parts to run: msp, physics, closed_loop, network, xor, poles, export, "
+      "train, mpi")(
       "mpi-ranks", po::value(&mpi_ranks),
       "mpi: the process counts to compare, from 1 (default 1, 2, 4, ... and the cores)");
   parse(argc, argv, desc);
@@ -189,6 +190,12 @@ int runBench(int argc, char** argv) {
   if (wanted("xor")) {
     spdlog::info("bench: XOR, population 150, {} seeds", xor_seeds);
     out.update(host::benchXor(xor_seeds));
+  }
+  if (wanted("poles")) {
+    const int dpv_runs = quick ? 3 : 20, dpnv_runs = quick ? 1 : 20;
+    spdlog::info("bench: double-pole balancing, {} runs with velocities, {} without", dpv_runs,
+                 dpnv_runs);
+    out.update(host::benchPoles(dpv_runs, dpnv_runs));
   }
   if (wanted("export")) {
     spdlog::info("bench: export of a 30-hidden-node, 200-connection network");

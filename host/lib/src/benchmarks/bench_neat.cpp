@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "neatpilot/fwexport/codegen.hpp"
 #include "neatpilot/fwexport/target_files.hpp"
@@ -17,6 +18,7 @@
 #include "neatpilot/host/training/trainer.hpp"
 #include "neatpilot/neat/network.hpp"
 #include "neatpilot/neat/operators.hpp"
+#include "neatpilot/neat/pole_balancing.hpp"
 #include "neatpilot/neat/xor_experiment.hpp"
 
 namespace host {
@@ -103,6 +105,36 @@ nlohmann::json benchXor(int seeds) {
           {"xor_mean_generations", sum.mean_generations},
           {"xor_mean_hidden_nodes", sum.mean_hidden},
           {"xor_wall_s", wall}};
+}
+
+nlohmann::json benchPoles(int dpv_runs, int dpnv_runs) {
+  nlohmann::json out;
+  for (const auto& [task, prefix, runs, generations] :
+       {std::tuple{neat::PoleTask::WithVelocities, "dpv", dpv_runs, 200},
+        std::tuple{neat::PoleTask::WithoutVelocities, "dpnv", dpnv_runs, 150}}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    int solved = 0;
+    double evaluations = 0, hidden = 0;
+    std::int64_t worst = 0;
+    for (int s = 1; s <= runs; ++s) {
+      const auto r = neat::runDoublePole(task, neat::poleParams(task),
+                                         static_cast<std::uint64_t>(s), generations);
+      if (!r.solved) continue;
+      ++solved;
+      evaluations += static_cast<double>(r.evaluations);
+      hidden += r.hidden_nodes;
+      worst = std::max(worst, r.evaluations);
+    }
+    const std::string p = prefix;
+    out[p + "_runs"] = runs;
+    out[p + "_solved"] = solved;
+    out[p + "_mean_evaluations"] = solved > 0 ? evaluations / solved : 0.0;
+    out[p + "_worst_evaluations"] = worst;
+    out[p + "_mean_hidden_nodes"] = solved > 0 ? hidden / solved : 0.0;
+    out[p + "_wall_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return out;
 }
 
 nlohmann::json benchTraining(const Config& config, int generations, int threads) {

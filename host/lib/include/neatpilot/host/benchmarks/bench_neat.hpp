@@ -18,6 +18,10 @@ nlohmann::json benchNetwork(int hidden, std::uint64_t activations,
                             const neat::NetworkOptions& options);
 /// XOR over seeds 1..seeds with population 150.
 nlohmann::json benchXor(int seeds);
+/// Double-pole balancing on the library's defaults: with velocities over seeds 1..dpv_runs (at
+/// most 200 generations), without over seeds 1..dpnv_runs (at most 150): runs solved, mean
+/// evaluations of the solved, wall time.
+nlohmann::json benchPoles(int dpv_runs, int dpnv_runs);
 /// A training run with `config` in a temporary directory: wall time, episodes per second.
 nlohmann::json benchTraining(const Config& config, int generations, int threads);
 /// The exporter on a 30-hidden-node, 200-connection network: Cortex-M4 flash, RAM and
