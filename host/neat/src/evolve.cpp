@@ -36,4 +36,11 @@ EvolveResult evolve(Population& population, Evaluator& evaluator, int until_gene
   return r;
 }
 
+EvolveResult evolveUntilSolved(Population& population, Evaluator& evaluator, int until_generation,
+                               const std::function<bool()>& solved) {
+  EvolveCallbacks until;
+  until.on_generation = [&](const Population&, const GenerationStats&) { return !solved(); };
+  return evolve(population, evaluator, until_generation, until);
+}
+
 }  // namespace neat

@@ -209,11 +209,7 @@ PoleRun runDoublePole(PoleTask task, const NeatParams& params, std::uint64_t see
                       int max_generations, NetworkOptions network) {
   Population pop(params, seed);
   PoleEvaluator poles(task, params.population_size, network);
-  EvolveCallbacks stop_when_solved;
-  stop_when_solved.on_generation = [&](const Population&, const GenerationStats&) {
-    return !poles.run.solved;
-  };
-  evolve(pop, poles, max_generations, stop_when_solved);
+  evolveUntilSolved(pop, poles, max_generations, [&] { return poles.run.solved; });
   if (poles.run.solved) return poles.run;
   PoleRun run;
   run.generations = max_generations;

@@ -84,11 +84,7 @@ XorRun runXor(const NeatParams& params, std::uint64_t seed, int max_generations,
               NetworkOptions network) {
   Population pop(params, seed);
   XorEvaluator xor_task(params.population_size, network);
-  EvolveCallbacks stop_when_solved;
-  stop_when_solved.on_generation = [&](const Population&, const GenerationStats&) {
-    return !xor_task.run.solved;
-  };
-  evolve(pop, xor_task, max_generations, stop_when_solved);
+  evolveUntilSolved(pop, xor_task, max_generations, [&] { return xor_task.run.solved; });
   if (xor_task.run.solved) return xor_task.run;
   XorRun run;
   run.generations = max_generations;

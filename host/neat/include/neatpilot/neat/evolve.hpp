@@ -37,4 +37,9 @@ struct EvolveResult {
 EvolveResult evolve(Population& population, Evaluator& evaluator, int until_generation,
                     const EvolveCallbacks& callbacks = {});
 
+/// evolve() until `solved` says so after a generation was scored (a benchmark task's run), or
+/// until `until_generation`.
+EvolveResult evolveUntilSolved(Population& population, Evaluator& evaluator, int until_generation,
+                               const std::function<bool()>& solved);
+
 }  // namespace neat

@@ -34,12 +34,9 @@ struct StickProgrammeSpec {
   std::vector<double> throttle_steps{0.02, 0.04};
   double throttle_hold_s = 0.3;
   // beyond the reported bands (0.3 to 20 Hz) on both sides, so that none sits at an end
-  double chirp_s = 40;
-  double chirp_from_hz = 0.2;
-  double chirp_to_hz = 25;
-  double chirp_angle_deg = 6;
-  double chirp_yaw_dps = 10;
-  double chirp_throttle = 0.03;
+  double chirp_s = 40, chirp_from_hz = 0.2, chirp_to_hz = 25;
+  // the chirp's peak: degrees of tilt, deg/s of yaw, a share of the throttle stick's range
+  double chirp_angle_deg = 6, chirp_yaw_dps = 10, chirp_throttle = 0.03;
 };
 
 struct ProgrammePart {
