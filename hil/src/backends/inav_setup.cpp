@@ -156,9 +156,11 @@ InavSetup readInavSetup(msp::Client& client, bool with_level) {
   return s;
 }
 
-std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have,
-                                       const InavTune& tune) {
-  std::vector<std::string> changed;
+namespace {
+
+// the tune the pilot shares with its virtual FC: idle, angle limits, and INAV's level loop
+void provisionTune(msp::Client& client, const InavSetup& have, const InavTune& tune,
+                   std::vector<std::string>& changed) {
   const double idle = inavThrottleIdlePct(tune.shared);
   const int limit_decideg = inavAngleLimitDecideg(tune.shared);
   if (have.throttle_idle_pct >= 0 && std::abs(have.throttle_idle_pct - idle) >= 0.05) {
@@ -191,6 +193,14 @@ std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& hav
       changed.push_back(std::string(setting.name) + " = " + std::to_string(want[i]));
     }
   }
+}
+
+}  // namespace
+
+std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& have,
+                                       const InavTune& tune) {
+  std::vector<std::string> changed;
+  provisionTune(client, have, tune, changed);
   if (!have.receiver_msp) {
     client.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});
     changed.push_back("receiver_type = MSP");
