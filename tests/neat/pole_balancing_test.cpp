@@ -81,7 +81,8 @@ TEST(DoublePole, EvolutionBalancesThePolesWithVelocities) {
     ASSERT_TRUE(run.solved);
     EXPECT_GT(run.evaluations, 0);
     EXPECT_LT(run.evaluations, 150 * 200);
-    EXPECT_EQ(run.evaluations > 150 * (run.generations - 1), true);
+    // solved within its last generation: more than the generations before it scored
+    EXPECT_GT(run.evaluations, 150 * (run.generations - 1));
     if (seed == 1) first = run.evaluations;
   }
   EXPECT_EQ(neat::runDoublePole(neat::PoleTask::WithVelocities, p, 1, 200).evaluations, first);

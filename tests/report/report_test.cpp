@@ -140,6 +140,10 @@ TEST(ReportData, AnFcResponseFileIsCheckedPartByPart) {
                                   R"("normalised":[0,"x"]}})")
                 .find("non-number"),
             std::string::npos);
+  // an FC named by a number: drawn, its name unknown
+  write(d / "h.json",
+        R"({"fc":7,"axes":{"roll":{"step":)" + step + R"(,"frequency_response":[]}}})");
+  EXPECT_EQ(report::responseFileJson((d / "h.json").string())["fc"], "?");
   write(d / "f.json", R"({"fc":"x"})");
   EXPECT_THROW(report::responseFileJson((d / "f.json").string()), std::runtime_error);
   write(d / "g.json", "{not json");

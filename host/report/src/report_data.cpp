@@ -74,9 +74,13 @@ nlohmann::json responseFileJson(const std::string& file) {
       }
     }
   }
+  // shown as text on the page; a file without them still draws
+  const auto text = [&](const char* key) {
+    return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string("?");
+  };
   return {{"name", fs::path(file).filename().string()},
-          {"fc", j.value("fc", std::string("?"))},
-          {"mode", j.value("mode", std::string("?"))},
+          {"fc", text("fc")},
+          {"mode", text("mode")},
           {"axes", j["axes"]}};
 }
 
