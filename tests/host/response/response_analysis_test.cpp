@@ -120,6 +120,73 @@ TEST(FrequencyResponse, NoiseTheInputDoesNotExplainLowersTheCoherence) {
   EXPECT_LT(bands.back().coherence, 0.9);  // 20 Hz: the lag has left little of the input
 }
 
+// the programme's pitch chirp through a 30 ms lag, with noise the input does not explain
+std::vector<double> noisyLag(const std::vector<double>& x, std::uint64_t seed) {
+  auto y = firstOrder(x, 0.03);
+  std::uint64_t state = seed;
+  for (auto& v : y) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    v += 8.0 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
+  }
+  return y;
+}
+
+TEST(FrequencyResponse, RepeatedRecordsAverageTheNoiseOut) {
+  host::StickProgrammeSpec spec;
+  spec.axes = {host::ResponseAxis::Pitch};
+  const host::StickProgramme programme(spec);
+  const auto& chirp = programme.parts().back();
+  std::vector<double> x;
+  for (double t = chirp.start_s; t < chirp.end_s; t += kDt) {
+    x.push_back(programme.addedSetpoint(host::ResponseAxis::Pitch, t));
+  }
+  // one record alone is what the single-record form gives
+  const auto clean = firstOrder(x, 0.03);
+  const host::SpectralRecord one{x, clean, {}};
+  const auto single = host::frequencyResponse(x, clean, kDt);
+  const auto as_records = host::frequencyResponse(std::span(&one, 1), kDt);
+  ASSERT_EQ(single.size(), as_records.size());
+  for (std::size_t i = 0; i < single.size(); ++i) {
+    EXPECT_DOUBLE_EQ(single[i].gain_db, as_records[i].gain_db);
+    EXPECT_DOUBLE_EQ(single[i].phase_deg, as_records[i].phase_deg);
+  }
+  // four plays with their own noise: coherence and gain nearer the truth than one play's
+  std::vector<std::vector<double>> outputs;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) outputs.push_back(noisyLag(x, seed));
+  std::vector<host::SpectralRecord> plays;
+  for (const auto& y : outputs) plays.push_back({x, y, {}});
+  const auto averaged = host::frequencyResponse(plays, kDt);
+  const auto alone = host::frequencyResponse(x, outputs.front(), kDt);
+  ASSERT_EQ(averaged.size(), alone.size());
+  double error_alone = 0, error_averaged = 0;
+  for (std::size_t i = 0; i < averaged.size(); ++i) {
+    EXPECT_DOUBLE_EQ(averaged[i].hz, single[i].hz);
+    error_alone += std::abs(alone[i].gain_db - single[i].gain_db);
+    error_averaged += std::abs(averaged[i].gain_db - single[i].gain_db);
+  }
+  EXPECT_LT(error_averaged, 0.7 * error_alone);
+  EXPECT_GT(averaged.back().coherence, alone.back().coherence);  // 20 Hz, where noise dominates
+}
+
+TEST(StickProgramme, RepeatsPlayEachAxissPartsAgainInOrder) {
+  host::StickProgrammeSpec spec;
+  spec.axes = {host::ResponseAxis::Roll, host::ResponseAxis::Yaw};
+  spec.repeats = 3;
+  const host::StickProgramme p(spec);
+  ASSERT_EQ(p.parts().size(), 30u);  // 2 axes x 3 plays x (4 steps + a chirp)
+  auto single_spec = spec;
+  single_spec.repeats = 1;
+  const host::StickProgramme once(single_spec);
+  EXPECT_NEAR(p.duration_s() - spec.settle_s, 3 * (once.duration_s() - spec.settle_s), 1e-9);
+  for (std::size_t i = 0; i < p.parts().size(); ++i) {
+    EXPECT_EQ(p.parts()[i].axis, i < 15 ? host::ResponseAxis::Roll : host::ResponseAxis::Yaw);
+    EXPECT_EQ(p.parts()[i].kind == host::ProgrammePart::Kind::Chirp, i % 5 == 4);
+    if (i > 0) {
+      EXPECT_GE(p.parts()[i].start_s, p.parts()[i - 1].end_s);
+    }
+  }
+}
+
 TEST(StickProgramme, EachAxisHasItsStepsAndChirpInTurnAndStartsAndEndsOnTheBaseline) {
   const host::StickProgramme p({});
   ASSERT_EQ(p.parts().size(), 15u);  // 3 axes x (2 sizes x 2 signs + a chirp)

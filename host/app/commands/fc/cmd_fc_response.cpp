@@ -22,6 +22,7 @@ struct ResponseArgs {
   FcTargetOptions target;
   std::string mode = "angle";
   std::string axes = "roll,pitch,yaw";
+  int repeat = 1;
 };
 
 std::vector<host::ResponseAxis> axesFrom(const std::string& text) {
@@ -50,12 +51,15 @@ ResponseArgs parseResponseArgs(int argc, char** argv) {
   desc.add_options()("mode", po::value(&a.mode)->default_value("angle"),
                      "the FC's flight mode: angle (acro is not measured yet)")(
       "axes", po::value(&a.axes)->default_value("roll,pitch,yaw"),
-      "comma-separated: roll, pitch, yaw, throttle (the stick's share to the motors' mean)");
+      "comma-separated: roll, pitch, yaw, throttle (the stick's share to the motors' mean)")(
+      "repeat", po::value(&a.repeat)->default_value(1),
+      "play each axis's steps and chirp this many times (1 .. 20) and measure over all of "
+      "them: firmware in real time answers a little differently each time");
   parse(argc, argv, desc);
   if (helpShown(a.common,
                 "usage: neatpilot fc-response [--fc BACKEND] [--mode angle] [--axes "
                 "roll,pitch,yaw,throttle] "
-                "[--seed N] [--json]",
+                "[--repeat N] [--seed N] [--json]",
                 desc))
     return a;
   if (a.mode == "acro") {
@@ -63,6 +67,9 @@ ResponseArgs parseResponseArgs(int argc, char** argv) {
         "--mode acro: not measured yet (the hover between the parts is flown in angle mode)");
   }
   if (a.mode != "angle") throw host::UsageError("--mode: '" + a.mode + "' is not angle");
+  if (a.repeat < 1 || a.repeat > 20) {
+    throw host::UsageError("--repeat: " + std::to_string(a.repeat) + " is not within 1 .. 20");
+  }
   return a;
 }
 
@@ -97,6 +104,7 @@ int runFcResponse(int argc, char** argv) {
   host::resolveFcModel(config, {address});
   host::StickProgrammeSpec spec;
   spec.axes = axesFrom(a.axes);
+  spec.repeats = a.repeat;
   const host::StickProgramme programme(spec);
   // a hover held at the start pose until armed, no airframe spread: the FC alone is measured;
   // a row every physics step, or every few where that is above telemetry's 1 kHz

@@ -169,6 +169,34 @@ void ResponseRecorder::record(const hil::TelemetryRow& row) {
   samples_.push_back(s);
 }
 
+namespace {
+
+// one play of a chirp: what the sticks asked, what the quad did, what the chirp added
+struct ChirpSignals {
+  std::vector<double> setpoint, measured, added;
+};
+
+ChirpSignals chirpSignals(const ProgrammePart& p, std::span<const ResponseSample> samples,
+                          double dt_s, std::size_t a) {
+  const std::size_t begin = firstAt(samples, p.start_s), end = firstAt(samples, p.end_s);
+  if (end <= begin || end - begin < static_cast<std::size_t>(0.9 * (p.end_s - p.start_s) / dt_s)) {
+    throw std::runtime_error(std::string("the ") + responseAxisName(p.axis) +
+                             " chirp is not in the record");
+  }
+  ChirpSignals c;
+  c.setpoint.reserve(end - begin);
+  c.measured.reserve(end - begin);
+  c.added.reserve(end - begin);
+  for (std::size_t k = begin; k < end; ++k) {
+    c.setpoint.push_back(samples[k].setpoint[a]);
+    c.measured.push_back(samples[k].measured[a]);
+    c.added.push_back(samples[k].added[a]);
+  }
+  return c;
+}
+
+}  // namespace
+
 std::vector<AxisResponse> analyseResponse(const StickProgramme& programme,
                                           std::span<const ResponseSample> samples,
                                           const SpectralOptions& options) {
@@ -181,6 +209,7 @@ std::vector<AxisResponse> analyseResponse(const StickProgramme& programme,
     r.dt_s = dt_s;
     const auto a = indexOf(axis);
     std::vector<StepWindow> windows;
+    std::vector<ChirpSignals> chirps;  // one per play of the axis's chirp
     for (const auto& p : programme.parts()) {
       if (p.axis != axis) continue;
       if (p.kind == ProgrammePart::Kind::Step) {
@@ -189,24 +218,12 @@ std::vector<AxisResponse> analyseResponse(const StickProgramme& programme,
         r.steps.push_back(measureStep(windows.back(), a, samples, dt_s));
         continue;
       }
-      const std::size_t begin = firstAt(samples, p.start_s), end = firstAt(samples, p.end_s);
-      if (end <= begin ||
-          end - begin < static_cast<std::size_t>(0.9 * (p.end_s - p.start_s) / dt_s)) {
-        throw std::runtime_error(std::string("the ") + responseAxisName(axis) +
-                                 " chirp is not in the record");
-      }
-      std::vector<double> x, y, c;
-      x.reserve(end - begin);
-      y.reserve(end - begin);
-      c.reserve(end - begin);
-      for (std::size_t k = begin; k < end; ++k) {
-        x.push_back(samples[k].setpoint[a]);
-        y.push_back(samples[k].measured[a]);
-        c.push_back(samples[k].added[a]);
-      }
-      // the baseline flies on under the chirp: the chirp is the excitation
-      r.frequency_response = frequencyResponse(x, y, dt_s, options, c);
+      chirps.push_back(chirpSignals(p, samples, dt_s, a));
     }
+    // the baseline flies on under the chirp: the chirp is the excitation
+    std::vector<SpectralRecord> records;
+    for (const auto& c : chirps) records.push_back({c.setpoint, c.measured, c.added});
+    if (!records.empty()) r.frequency_response = frequencyResponse(records, dt_s, options);
     r.step = meanStepMetrics(r.steps);
     r.step_trace = meanStepTrace(windows, r.step_sizes, a, samples);
     out.push_back(std::move(r));

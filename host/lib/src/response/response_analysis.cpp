@@ -78,6 +78,44 @@ struct BandSums {
   double output = 0;
 };
 
+// one record with its linear trends removed, the reference being the input when none is given
+struct DetrendedRecord {
+  std::vector<double> input, output, reference;
+  double resolution_hz = 0;
+};
+
+DetrendedRecord detrendedRecord(const SpectralRecord& rec, double dt_s) {
+  if (rec.input.size() != rec.output.size() ||
+      (!rec.reference.empty() && rec.reference.size() != rec.input.size())) {
+    throw std::invalid_argument("input, output and reference differ in length");
+  }
+  if (rec.input.size() < 16) throw std::invalid_argument("too few samples for a spectrum");
+  DetrendedRecord d;
+  d.input = detrended(rec.input);
+  d.output = detrended(rec.output);
+  d.reference = rec.reference.empty() ? d.input : detrended(rec.reference);
+  d.resolution_hz = 1.0 / (static_cast<double>(rec.input.size()) * dt_s);
+  return d;
+}
+
+// a band's bins of one record added to its sums: its centre +- halfwidth, at least +-1 bin
+void addBand(BandSums& sums, const DetrendedRecord& rec, double centre, double halfwidth) {
+  const double nearest = std::round(centre / rec.resolution_hz);
+  const auto first = static_cast<long>(
+      std::min(nearest - 1, std::ceil(centre * (1 - halfwidth) / rec.resolution_hz)));
+  const auto last = static_cast<long>(
+      std::max(nearest + 1, std::floor(centre * (1 + halfwidth) / rec.resolution_hz)));
+  for (long bin = std::max(1L, first); bin <= last; ++bin) {
+    const auto fx = dftBin(rec.input, static_cast<double>(bin));
+    const auto fy = dftBin(rec.output, static_cast<double>(bin));
+    const auto fr = dftBin(rec.reference, static_cast<double>(bin));
+    sums.reference_input += std::conj(fr) * fx;
+    sums.cross += std::conj(fr) * fy;
+    sums.input += std::norm(fr);
+    sums.output += std::norm(fy);
+  }
+}
+
 }  // namespace
 
 StepMetrics stepMetrics(std::span<const double> output, double before, double dt_s) {
@@ -121,37 +159,25 @@ std::vector<FrequencyPoint> frequencyResponse(std::span<const double> input,
                                               std::span<const double> output, double dt_s,
                                               const SpectralOptions& options,
                                               std::span<const double> reference) {
-  if (input.size() != output.size() || (!reference.empty() && reference.size() != input.size())) {
-    throw std::invalid_argument("input, output and reference differ in length");
-  }
+  const SpectralRecord record{input, output, reference};
+  return frequencyResponse(std::span<const SpectralRecord>(&record, 1), dt_s, options);
+}
+
+std::vector<FrequencyPoint> frequencyResponse(std::span<const SpectralRecord> records, double dt_s,
+                                              const SpectralOptions& options) {
+  if (records.empty()) throw std::invalid_argument("no record for a spectrum");
   const auto& centres = options.bands_hz;
   if (!std::is_sorted(centres.begin(), centres.end())) {
     throw std::invalid_argument("band centres must be given in ascending order");
   }
-  const auto n = input.size();
-  if (n < 16) throw std::invalid_argument("too few samples for a spectrum");
-  const auto x = detrended(input);
-  const auto y = detrended(output);
-  const auto r = reference.empty() ? x : detrended(reference);
-  const double resolution_hz = 1.0 / (static_cast<double>(n) * dt_s);
+  std::vector<DetrendedRecord> detrended_records;
+  detrended_records.reserve(records.size());
+  for (const auto& rec : records) detrended_records.push_back(detrendedRecord(rec, dt_s));
   std::vector<FrequencyPoint> out;
   double unwrap = 0, last_phase = 0;
   for (const double centre : centres) {
-    const double nearest = std::round(centre / resolution_hz);
-    const auto first = static_cast<long>(
-        std::min(nearest - 1, std::ceil(centre * (1 - options.band_halfwidth) / resolution_hz)));
-    const auto last = static_cast<long>(
-        std::max(nearest + 1, std::floor(centre * (1 + options.band_halfwidth) / resolution_hz)));
     BandSums sums;
-    for (long bin = std::max(1L, first); bin <= last; ++bin) {
-      const auto fx = dftBin(x, static_cast<double>(bin));
-      const auto fy = dftBin(y, static_cast<double>(bin));
-      const auto fr = reference.empty() ? fx : dftBin(r, static_cast<double>(bin));
-      sums.reference_input += std::conj(fr) * fx;
-      sums.cross += std::conj(fr) * fy;
-      sums.input += std::norm(fr);
-      sums.output += std::norm(fy);
-    }
+    for (const auto& rec : detrended_records) addBand(sums, rec, centre, options.band_halfwidth);
     if (!(sums.input > 0) || !(sums.output > 0) || std::abs(sums.reference_input) == 0) continue;
     FrequencyPoint p;
     p.hz = centre;

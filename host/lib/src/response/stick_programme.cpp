@@ -31,17 +31,19 @@ StickProgramme::StickProgramme(const StickProgrammeSpec& spec) : spec_(spec) {
                         : throttle ? spec.throttle_steps
                                    : spec.angle_steps_deg;
     const double hold = throttle ? spec.throttle_hold_s : spec.step_hold_s;
-    for (const double size : sizes) {
-      for (const double sign : {1.0, -1.0}) {
-        parts_.push_back({axis, ProgrammePart::Kind::Step, t, t + hold, sign * size});
-        t += 2 * hold + spec.step_centre_s + spec.recover_s;
+    for (int play = 0; play < spec.repeats; ++play) {
+      for (const double size : sizes) {
+        for (const double sign : {1.0, -1.0}) {
+          parts_.push_back({axis, ProgrammePart::Kind::Step, t, t + hold, sign * size});
+          t += 2 * hold + spec.step_centre_s + spec.recover_s;
+        }
       }
+      parts_.push_back({axis, ProgrammePart::Kind::Chirp, t, t + spec.chirp_s,
+                        yaw        ? spec.chirp_yaw_dps
+                        : throttle ? spec.chirp_throttle
+                                   : spec.chirp_angle_deg});
+      t += spec.chirp_s + spec.recover_s;
     }
-    parts_.push_back({axis, ProgrammePart::Kind::Chirp, t, t + spec.chirp_s,
-                      yaw        ? spec.chirp_yaw_dps
-                      : throttle ? spec.chirp_throttle
-                                 : spec.chirp_angle_deg});
-    t += spec.chirp_s + spec.recover_s;
   }
   duration_s_ = t;
 }

@@ -53,4 +53,15 @@ std::vector<FrequencyPoint> frequencyResponse(std::span<const double> input,
                                               const SpectralOptions& options = {},
                                               std::span<const double> reference = {});
 
+/// One record of a repeated excitation: input, output and (optional) reference, as above.
+struct SpectralRecord {
+  std::span<const double> input, output, reference;
+};
+
+/// The same estimate over several records (a chirp played again and again): each band's spectra
+/// are summed over all of them, so that what the excitation does not explain (a real-time
+/// path's jitter, the pilot's answers to noise) averages out of gain, phase and coherence.
+std::vector<FrequencyPoint> frequencyResponse(std::span<const SpectralRecord> records, double dt_s,
+                                              const SpectralOptions& options = {});
+
 }  // namespace host

@@ -37,6 +37,9 @@ struct StickProgrammeSpec {
   double chirp_s = 40, chirp_from_hz = 0.2, chirp_to_hz = 25;
   // the chirp's peak: degrees of tilt, deg/s of yaw, a share of the throttle stick's range
   double chirp_angle_deg = 6, chirp_yaw_dps = 10, chirp_throttle = 0.03;
+  // each axis's steps and chirp played this many times, one after the other: a real-time FC's
+  // run-to-run spread averages out of the figures
+  int repeats = 1;
 };
 
 struct ProgrammePart {
