@@ -8,6 +8,48 @@
 #include "neatpilot/sim/frames.hpp"
 
 namespace hil {
+namespace {
+
+// Betaflight's D-max constants (pid_init.c): the PT2 cutoffs on the D's input and on the boost,
+// and the gains per unit of gyro or setpoint acceleration
+constexpr double kDMaxRangeHz = 85;
+constexpr double kDMaxLowpassHz = 35;
+constexpr double kDMaxGainFactor = 0.00008;
+constexpr double kAntiGravityKp = 0.0034;
+
+// the rate loop's parts beyond the PID; fc.model = inav leaves them at their neutral values
+void compileRateLoopExtras(const VirtualFcConfig& c, VirtualFcRuntime& rt) {
+  if (c.tpa_breakpoint_us < 1000 || c.tpa_breakpoint_us > 2000 || c.tpa_low_breakpoint_us < 1000 ||
+      c.tpa_low_breakpoint_us > c.tpa_breakpoint_us) {
+    throw std::invalid_argument(
+        "fc.tpa_low_breakpoint_us .. fc.tpa_breakpoint_us must lie within 1000 .. 2000 in order");
+  }
+  rt.dterm_alpha = pt1Alpha(c.dterm_lpf_hz, rt.dt_s);
+  if (c.model == FcModel::Inav) return;
+  rt.dterm_lpf2_alpha = pt1Alpha(c.dterm_lpf2_hz, rt.dt_s);
+  rt.gyro_alpha = pt1Alpha(c.gyro_lpf_hz, rt.dt_s);
+  rt.gyro_lpf2_alpha = pt1Alpha(c.gyro_lpf2_hz, rt.dt_s);
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double d = c.pid[a].d;
+    rt.d_max_ratio[a] = d > 0 && c.d_max[a] > d ? c.d_max[a] / d : 1.0;
+  }
+  rt.d_max_gyro_gain = kDMaxGainFactor * c.d_max_gain / kDMaxLowpassHz;
+  rt.d_max_setpoint_gain = kDMaxGainFactor * c.d_max_advance / kDMaxLowpassHz;
+  rt.d_max_range_alpha = pt2Alpha(kDMaxRangeHz, rt.dt_s);
+  rt.d_max_lowpass_alpha = pt2Alpha(kDMaxLowpassHz, rt.dt_s);
+  rt.tpa_breakpoint = std::min((c.tpa_breakpoint_us - 1000) / 1000.0, 0.99);
+  rt.tpa_multiplier = c.tpa_rate / 100.0 / (1.0 - rt.tpa_breakpoint);
+  rt.tpa_low_breakpoint =
+      std::clamp((c.tpa_low_breakpoint_us - 1000) / 1000.0, 0.01, rt.tpa_breakpoint);
+  rt.tpa_low_multiplier = c.tpa_low_rate / (100.0 * rt.tpa_low_breakpoint);
+  rt.relax_alpha = c.iterm_relax_cutoff_hz > 0 ? pt1Alpha(c.iterm_relax_cutoff_hz, rt.dt_s) : 0;
+  rt.anti_gravity_alpha = pt2Alpha(c.anti_gravity_cutoff_hz, rt.dt_s);
+  rt.anti_gravity_p_gain = c.anti_gravity_p_gain / 100.0 * kAntiGravityKp;
+  rt.throttle_boost = c.throttle_boost / 10.0;
+  rt.throttle_boost_alpha = pt1Alpha(c.throttle_boost_cutoff_hz, rt.dt_s);
+}
+
+}  // namespace
 
 VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   if (!(c.loop_hz >= 10 && c.loop_hz <= 32000))
@@ -25,7 +67,6 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
     rt.pid[a] = {0.032029 * c.pid[a].p, 0.244381 * c.pid[a].i, 0.000529 * c.pid[a].d,
                  0.013754 * c.pid[a].f / 100.0};
   }
-  rt.dterm_alpha = pt1Alpha(c.dterm_lpf_hz, rt.dt_s);
   rt.rc_smooth_alpha = pt1Alpha(c.rc_smoothing_hz, rt.dt_s);
   rt.level_gain = c.level_p / 10.0;
   rt.attitude_every = std::max(1, static_cast<int>(std::lround(c.loop_hz / c.attitude_hz)));
@@ -40,6 +81,7 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   const double smooth = std::clamp(c.feedforward_smooth_factor / 100.0, 0.0, 0.99);
   rt.feedforward_smoothing_tau_s = (smooth / 250.0) / (1.0 - smooth);
   rt.feedforward_rc_cutoff_factor = 1.5 / (1.0 + c.rc_smoothing_auto_factor / 10.0);
+  compileRateLoopExtras(c, rt);
   rt.inav_level_gain = c.inav_level_p / 6.56;
   rt.inav_level_alpha = pt1Alpha(c.inav_level_lpf_hz, rt.dt_s);
   return rt;

@@ -10,6 +10,9 @@ namespace {
 
 using sim::kRadToDeg;
 
+// I-term relax's setpoint high-pass that stops the I term (a fifth of it in angle mode)
+constexpr double kItermRelaxThresholdDps = 40;
+
 }  // namespace
 
 FlightCore::FlightCore(const VirtualFcRuntime& runtime) : rt_(runtime) {
@@ -24,6 +27,7 @@ void FlightCore::setArmRange(int min_us, int max_us) {
 void FlightCore::reset() {
   estimator_.reset();
   st_ = FlightCoreState{};
+  st_.throttle_effects = initialThrottleEffects(rt_);
   setArmRange(rt_.config.arm_min_us, rt_.config.arm_max_us);
 }
 
@@ -127,11 +131,29 @@ double FlightCore::inavLevelRate(std::size_t a, double deflection) {
   return st_.inav_level_pt1[a] += rt_.inav_level_alpha * (rate - st_.inav_level_pt1[a]);
 }
 
+// Betaflight's RC smoothing of the throttle: a PT3 at the RC rate's share, 15 Hz at the least
+double FlightCore::smoothThrottle(double throttle) {
+  const auto& c = rt_.config;
+  if (!c.throttle_smoothing || c.model != FcModel::Betaflight) return throttle;
+  if (st_.rc_frame_new) {
+    const double rc_hz = 1.0 / std::max(st_.rc_interval_s, 1e-3);
+    st_.throttle_alpha =
+        pt3Alpha(std::max(15.0, rc_hz * rt_.feedforward_rc_cutoff_factor), rt_.dt_s);
+  }
+  for (double& stage : st_.throttle_pt3)
+    throttle = stage += st_.throttle_alpha * (throttle - stage);
+  return throttle;
+}
+
 void FlightCore::update(double now_s) {
   const auto& c = rt_.config;
   st_.last_update_s = now_s;
   if (updateRx(c, st_.rx, st_.arming.armed, now_s)) disarm();
-  st_.gyro_sum += gyro_radps_;
+  // the gyro's low-passes: the PID and the attitude estimate read the filtered rate
+  auto& lpf = st_.gyro_lpf;
+  lpf[0] += st_.throttle_effects.gyro_alpha * (gyro_radps_ - lpf[0]);
+  lpf[1] += rt_.gyro_lpf2_alpha * (lpf[0] - lpf[1]);
+  st_.gyro_sum += lpf[1];
   st_.acc_sum += acc_mps2_;
   if (++st_.sensor_samples >= rt_.attitude_every) updateAttitude();
 
@@ -143,20 +165,32 @@ void FlightCore::update(double now_s) {
     for (auto& axis : st_.pid) axis.iterm = 0;
   }
 
-  const auto sp = setpointsDps();
   const double throttle = throttleFromRc(st_.rx.channels[kThrottle], c.mincheck_us);
+  const double smoothed_throttle = smoothThrottle(throttle);
+  const auto sp = setpointsDps();
   // the I term winds only while armed, and not at zero throttle without airmode
   const bool integrate = st_.arming.armed && (c.airmode || throttle > 0.0);
+  const auto& effects = st_.throttle_effects;  // from the previous loop's mixer, as Betaflight's
+  const bool angle = c.mode == FlightMode::Angle;
   double sums[3];
   for (std::size_t a = 0; a < 3; ++a) {
-    const double gyro_dps = gyro_radps_[static_cast<Eigen::Index>(a)] * kRadToDeg;
-    const double limit = a == 2 ? c.pidsum_limit_yaw : c.pidsum_limit;
+    const double gyro_dps = st_.gyro_lpf[1][static_cast<Eigen::Index>(a)] * kRadToDeg;
+    RatePidContext ctx;
+    ctx.sum_limit = a == 2 ? c.pidsum_limit_yaw : c.pidsum_limit;
+    ctx.integrate = integrate;
     // Betaflight 4.5 on: angle mode's axes get their feedforward from the stick, not the rate PID
-    const bool rate_ff = a == 2 || c.mode != FlightMode::Angle || c.angle_rate_feedforward ||
-                         c.model == FcModel::Inav;
-    sums[a] = ratePidStep(rt_.pid[a], st_.pid[a], sp[a], gyro_dps, integrate, rt_, limit, rate_ff);
+    ctx.feedforward = a == 2 || !angle || c.angle_rate_feedforward || c.model == FcModel::Inav;
+    ctx.dterm_alpha = effects.dterm_alpha;
+    ctx.d_scale = effects.tpa_factor;
+    ctx.d_max_ratio = rt_.d_max_ratio[a];
+    if (a < 2) {
+      ctx.relax_threshold_dps = angle ? kItermRelaxThresholdDps * 0.2 : kItermRelaxThresholdDps;
+      ctx.anti_gravity = effects.anti_gravity;
+    }
+    sums[a] = ratePidStep(rt_.pid[a], st_.pid[a], sp[a], gyro_dps, ctx, rt_);
   }
-  st_.mixer_in = {sums[0] / 1000.0, sums[1] / 1000.0, sums[2] / 1000.0, throttle};
+  const double boosted = applyThrottleEffects(rt_, st_.throttle_effects, smoothed_throttle, now_s);
+  st_.mixer_in = {sums[0] / 1000.0, sums[1] / 1000.0, sums[2] / 1000.0, boosted};
   if (st_.arming.armed) {
     st_.motors = mixQuadX(st_.mixer_in, c.motor_idle, c.airmode);
   } else {

@@ -79,6 +79,15 @@ double throttleFromRc(double channel_us, int mincheck_us) {
   return (rc - mincheck_us) / (2000.0 - mincheck_us);
 }
 
+double pt2Alpha(double cutoff_hz, double dt_s) {
+  return pt1Alpha(cutoff_hz * 1.553773974, dt_s);
+}
+
+double dynamicLowpassHz(double throttle, double min_hz, double max_hz, double expo) {
+  const double curve = throttle * (1 - throttle) * expo / 10.0 + throttle;
+  return (max_hz - min_hz) * curve + min_hz;
+}
+
 double pt3Alpha(double cutoff_hz, double dt_s) {
   return pt1Alpha(cutoff_hz / std::sqrt(std::cbrt(2.0) - 1.0), dt_s);
 }

@@ -11,6 +11,9 @@ namespace {
 
 using sim::kRadToDeg;
 
+// below this height the quad may still be on the ground (it rests at 0.1 m)
+constexpr double kAirborneZ = 0.3;
+
 }  // namespace
 
 BaselinePilot::BaselinePilot(const VirtualFcConfig& fc, const sim::AirframeModel& model,
@@ -39,7 +42,8 @@ Sticks BaselinePilot::act(const PilotInput& in) {
                     g_.altitude_i * altitude_integral_;
   // horizontal: a PD on position, in the heading frame
   // the integral only runs once airborne, or it winds up on the ground
-  if (s.position_m.z() > 0.3) {
+  const bool airborne = s.position_m.z() > kAirborneZ;
+  if (airborne) {
     for (int i = 0; i < 2; ++i)
       position_integral_[i] = std::clamp(position_integral_[i] + error[i] * dt, -4.0, 4.0);
   }
@@ -52,10 +56,17 @@ Sticks BaselinePilot::act(const PilotInput& in) {
   const double forward = std::cos(yaw) * a_world.x() + std::sin(yaw) * a_world.y();
   const double left = -std::sin(yaw) * a_world.x() + std::cos(yaw) * a_world.y();
   // nose down (+pitch) accelerates forward, right side down (+roll) accelerates right (-left)
-  const double pitch_deg = std::clamp(std::atan2(forward, sim::kStandardGravity) * kRadToDeg,
-                                      -g_.max_tilt_deg, g_.max_tilt_deg);
-  const double roll_deg = std::clamp(std::atan2(-left, sim::kStandardGravity) * kRadToDeg,
-                                     -g_.max_tilt_deg, g_.max_tilt_deg);
+  // level until clear of the ground, as a pilot climbs before tilting: a tilt the ground keeps
+  // the quad from winds the FC's I term up, which its I-term relax then holds while the quad
+  // lifts off tilting (Betaflight SITL flips so)
+  const double pitch_deg = airborne
+                               ? std::clamp(std::atan2(forward, sim::kStandardGravity) * kRadToDeg,
+                                            -g_.max_tilt_deg, g_.max_tilt_deg)
+                               : 0.0;
+  const double roll_deg = airborne
+                              ? std::clamp(std::atan2(-left, sim::kStandardGravity) * kRadToDeg,
+                                           -g_.max_tilt_deg, g_.max_tilt_deg)
+                              : 0.0;
 
   // thrust ratio over hover, corrected for tilt; thrust goes with the motor command squared
   const double tilt = std::acos(std::clamp((s.attitude * sim::Vec3::UnitZ()).z(), 0.3, 1.0));

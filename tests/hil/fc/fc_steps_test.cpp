@@ -14,42 +14,104 @@ const VirtualFcRuntime& runtime() {
   return rt;
 }
 
+RatePidContext context(bool integrate, double sum_limit, bool feedforward = true) {
+  RatePidContext ctx;
+  ctx.integrate = integrate;
+  ctx.sum_limit = sum_limit;
+  ctx.feedforward = feedforward;
+  ctx.dterm_alpha = runtime().dterm_alpha;
+  return ctx;
+}
+
 TEST(RatePid, ProportionalIntegralAndLimits) {
   const auto& rt = runtime();
   const AxisCoefficients k{2.0, 100.0, 0.0, 0.0};
   RatePidAxis s;
   // P: gain times the error; I: ki * error * dt per loop while integrating
-  EXPECT_DOUBLE_EQ(ratePidStep(k, s, 10, 0, false, rt, 500), 20);
+  EXPECT_DOUBLE_EQ(ratePidStep(k, s, 10, 0, context(false, 500), rt), 20);
   EXPECT_DOUBLE_EQ(s.iterm, 0);
-  const double out = ratePidStep(k, s, 10, 0, true, rt, 500);
+  const double out = ratePidStep(k, s, 10, 0, context(true, 500), rt);
   EXPECT_DOUBLE_EQ(s.iterm, 100.0 * 10 * rt.dt_s);
   EXPECT_DOUBLE_EQ(out, 20 + s.iterm);
   // the I term stops at iterm_limit; not integrating resets it
-  for (int i = 0; i < 100000; ++i) ratePidStep(k, s, 10, 0, true, rt, 1e9);
+  for (int i = 0; i < 100000; ++i) ratePidStep(k, s, 10, 0, context(true, 1e9), rt);
   EXPECT_DOUBLE_EQ(s.iterm, rt.config.iterm_limit);
-  ratePidStep(k, s, 10, 0, false, rt, 500);
+  ratePidStep(k, s, 10, 0, context(false, 500), rt);
   EXPECT_DOUBLE_EQ(s.iterm, 0);
   // the sum is clamped
-  EXPECT_DOUBLE_EQ(ratePidStep(k, s, 1e6, 0, false, rt, 500), 500);
-  EXPECT_DOUBLE_EQ(ratePidStep(k, s, -1e6, 0, false, rt, 400), -400);
+  EXPECT_DOUBLE_EQ(ratePidStep(k, s, 1e6, 0, context(false, 500), rt), 500);
+  EXPECT_DOUBLE_EQ(ratePidStep(k, s, -1e6, 0, context(false, 400), rt), -400);
 }
 
 TEST(RatePid, DerivativeOnMeasurementAndFeedForwardOnTheSetpoint) {
   const auto& rt = runtime();
   RatePidAxis s;
   const AxisCoefficients d_only{0, 0, 0.5, 0};
-  // a gyro step: D opposes the measurement's rise, through the D-term low-pass
-  const double d = ratePidStep(d_only, s, 0, 100, false, rt, 1e9);
-  EXPECT_DOUBLE_EQ(d, -0.5 * rt.dterm_alpha * 100 * rt.config.loop_hz);
+  // a gyro step: D opposes the measurement's rise, through both D-term low-passes
+  const double d = ratePidStep(d_only, s, 0, 100, context(false, 1e9), rt);
+  EXPECT_DOUBLE_EQ(d, -0.5 * rt.dterm_alpha * rt.dterm_lpf2_alpha * 100 * rt.config.loop_hz);
   EXPECT_LT(d, 0);
+  EXPECT_LT(rt.dterm_lpf2_alpha, 1);  // the second low-pass is on by default
+  // TPA scales D
+  RatePidAxis scaled;
+  auto half = context(false, 1e9);
+  half.d_scale = 0.5;
+  EXPECT_DOUBLE_EQ(ratePidStep(d_only, scaled, 0, 100, half, rt), 0.5 * d);
   // a setpoint step alone moves no D term
   RatePidAxis t;
-  EXPECT_DOUBLE_EQ(ratePidStep(d_only, t, 100, 0, false, rt, 1e9), 0);
-  // F: gain times the setpoint's change per second, once
+  EXPECT_DOUBLE_EQ(ratePidStep(d_only, t, 100, 0, context(false, 1e9), rt), 0);
+  // F: gain times the setpoint's change per second, once; none where the axis takes it elsewhere
   const AxisCoefficients f_only{0, 0, 0, 0.01};
   RatePidAxis u;
-  EXPECT_DOUBLE_EQ(ratePidStep(f_only, u, 50, 0, false, rt, 1e9), 0.01 * 50 * rt.config.loop_hz);
-  EXPECT_DOUBLE_EQ(ratePidStep(f_only, u, 50, 0, false, rt, 1e9), 0);
+  EXPECT_DOUBLE_EQ(ratePidStep(f_only, u, 50, 0, context(false, 1e9), rt),
+                   0.01 * 50 * rt.config.loop_hz);
+  EXPECT_DOUBLE_EQ(ratePidStep(f_only, u, 50, 0, context(false, 1e9), rt), 0);
+  RatePidAxis v;
+  EXPECT_DOUBLE_EQ(ratePidStep(f_only, v, 50, 0, context(false, 1e9, false), rt), 0);
+}
+
+TEST(RatePid, ItermRelaxHoldsTheITermWhileTheSetpointMovesFast) {
+  const auto& rt = runtime();
+  ASSERT_GT(rt.relax_alpha, 0);
+  const AxisCoefficients i_only{0, 1.0, 0, 0};  // below the I limit throughout
+  auto relaxed = context(true, 1e9);
+  relaxed.relax_threshold_dps = 8;  // angle mode's
+  RatePidAxis with_relax, without;
+  // a 100 deg/s setpoint step: its high-pass is far above the threshold, so I rests at first
+  for (int i = 0; i < 5; ++i) {
+    ratePidStep(i_only, with_relax, 100, 0, relaxed, rt);
+    ratePidStep(i_only, without, 100, 0, context(true, 1e9), rt);
+  }
+  EXPECT_DOUBLE_EQ(with_relax.iterm, 0);
+  EXPECT_NEAR(without.iterm, 5 * 1.0 * 100 * rt.dt_s, 1e-9);
+  // once the setpoint has settled (15 Hz PT1: a second is many time constants) I winds fully
+  for (int i = 0; i < 1000; ++i) ratePidStep(i_only, with_relax, 100, 0, relaxed, rt);
+  const double before = with_relax.iterm;
+  ratePidStep(i_only, with_relax, 100, 0, relaxed, rt);
+  EXPECT_NEAR(with_relax.iterm - before, 1.0 * 100 * rt.dt_s, 1e-6);
+}
+
+TEST(RatePid, DMaxRaisesDTowardItsMaximumOnFastGyroChanges) {
+  const auto& rt = runtime();
+  const AxisCoefficients d_only{0, 0, 0.5, 0};
+  auto boosted = context(false, 1e9);
+  boosted.d_max_ratio = 40.0 / 30.0;
+  RatePidAxis s, plain;
+  // a steep gyro ramp (20,000 deg/s^2): D's input is steady, the boost saturates at the ratio
+  double d = 0, d_plain = 0;
+  for (int i = 1; i <= 400; ++i) {
+    d = ratePidStep(d_only, s, 0, 0.02 * i * i, boosted, rt);
+    d_plain = ratePidStep(d_only, plain, 0, 0.02 * i * i, context(false, 1e9), rt);
+  }
+  EXPECT_NEAR(d / d_plain, 40.0 / 30.0, 1e-6);
+  // a slow one (20 deg/s^2) leaves D near its base
+  RatePidAxis slow, slow_plain;
+  for (int i = 1; i <= 400; ++i) {
+    d = ratePidStep(d_only, slow, 0, 0.00002 * i * i, boosted, rt);
+    d_plain = ratePidStep(d_only, slow_plain, 0, 0.00002 * i * i, context(false, 1e9), rt);
+  }
+  EXPECT_NEAR(d / d_plain, 1.0, 0.001);
+  EXPECT_GT(d / d_plain, 1.0);
 }
 
 std::array<std::uint16_t, 8> frame(std::uint16_t throttle, std::uint16_t aux1,

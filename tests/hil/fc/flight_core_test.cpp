@@ -197,17 +197,32 @@ TEST_F(Core, AngleModeRateOutputGoesThroughThePt3) {
   EXPECT_LT(roll[0], 0.1 * roll[1]);
 }
 
-TEST_F(Core, AttitudeUpdatesAtItsOwnRateFromTheMeanGyro) {
-  ASSERT_EQ(rt.attitude_every, 2);  // 500 Hz at a 1 kHz loop
+TEST(CoreAttitude, UpdatesAtItsOwnRateFromTheMeanGyroAfterTheGyrosLowPasses) {
   // the gyro alternates 2 and 0 rad/s about z: the estimate must integrate the mean, 1 rad/s,
   // not whichever sample falls on the update
-  for (int i = 0; i < 1000; ++i) {
-    t += rt.dt_s;
-    core.setSensors(sim::Vec3(0, 0, i % 2 == 0 ? 2.0 : 0.0), sim::Vec3(0, 0, 9.80665));
-    core.update(t);
-  }
-  EXPECT_EQ(core.attitudeUpdates(), 500u);
-  EXPECT_NEAR(sim::eulerFromQuat(core.attitude()).yaw_rad, 1.0, 1e-6);
+  auto yawAfterOneSecond = [](const hil::VirtualFcConfig& c, std::uint64_t* updates) {
+    const auto rt = hil::compileFcConfig(c);
+    FlightCore core(rt);
+    double t = 0;
+    for (int i = 0; i < 1000; ++i) {
+      t += rt.dt_s;
+      core.setSensors(sim::Vec3(0, 0, i % 2 == 0 ? 2.0 : 0.0), sim::Vec3(0, 0, 9.80665));
+      core.update(t);
+    }
+    *updates = core.attitudeUpdates();
+    return sim::eulerFromQuat(core.attitude()).yaw_rad;
+  };
+  hil::VirtualFcConfig unfiltered;
+  unfiltered.gyro_lpf_hz = 0;
+  unfiltered.gyro_lpf2_hz = 0;
+  std::uint64_t updates = 0;
+  EXPECT_NEAR(yawAfterOneSecond(unfiltered, &updates), 1.0, 1e-6);
+  EXPECT_EQ(updates, 500u);  // 500 Hz at a 1 kHz loop
+  // Betaflight's gyro low-passes (250 and 500 Hz PT1s) delay the rate by under a millisecond:
+  // the estimate then lags that much of the turn, and no more
+  const double filtered = yawAfterOneSecond({}, &updates);
+  EXPECT_LT(filtered, 1.0 - 1e-4);
+  EXPECT_GT(filtered, 1.0 - 1.5e-3);
 }
 
 TEST(Estimator, ConvergesToTheMeasuredTiltAndIntegratesTheGyro) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 
 #include <nlohmann/json.hpp>
 
@@ -93,7 +94,10 @@ TEST(FcResponse, TheInavModelAnswersWithInavsLevelLoop) {
 
 // the throttle: the stick's share to the motors' mean, the FC's own path; steps from the hover's
 // throttle where they begin. Betaflight's map (above min_check to full, then over the motors'
-// range above the idle) has a slope of 0.945 / 0.95, about 0 dB
+// range above the idle) has a slope of 0.945 / 0.95, about 0 dB; its throttle boost adds half
+// the throttle's high-pass at 15 Hz, 1 + 0.5 s / (s + 2 pi 15), which lifts the gain above 5 Hz,
+// after RC smoothing: a PT3 at 0.375 of the RC rate (100 Hz here), each stage's cutoff raised
+// 1.96 times so that the cascade is 3 dB down there
 TEST(FcResponse, TheThrottlePathReachesTheMotorsAtItsMapsGain) {
   const auto r = fcResponse({"--json", "--axes", "throttle"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -110,10 +114,14 @@ TEST(FcResponse, TheThrottlePathReachesTheMotorsAtItsMapsGain) {
   ASSERT_EQ(bands.size(), 14u);
   for (const auto& band : bands) {
     SCOPED_TRACE(band.dump());
-    EXPECT_NEAR(band["gain_db"].get<double>(), map_db, 0.5);
-    EXPECT_NEAR(band["phase_deg"].get<double>(), 0.0, 15.0);
+    const double hz = band["hz"].get<double>();
+    const std::complex<double> s_over_wc(0, hz / 15.0), s_over_stage(0, hz / (37.5 * 1.9615));
+    const auto h = (1.0 + 0.5 * s_over_wc / (1.0 + s_over_wc)) / std::pow(1.0 + s_over_stage, 3);
+    EXPECT_NEAR(band["gain_db"].get<double>(), map_db + 20 * std::log10(std::abs(h)), 0.5);
+    EXPECT_NEAR(band["phase_deg"].get<double>(), std::arg(h) * 180 / 3.141592653589793, 5.0);
     EXPECT_GT(band["coherence"].get<double>(), 0.95);
   }
+  EXPECT_GT(bands[11]["gain_db"].get<double>(), map_db + 0.8);  // 10 Hz: the boost shows
   // the steps' trace: the motors move by the map's share of the stick's step and stay there
   const auto trace = t["step_response"]["normalised"].get<std::vector<double>>();
   ASSERT_GT(trace.size(), 250u);
@@ -128,6 +136,30 @@ TEST(FcResponse, TheSameSeedGivesTheSameFiguresAndOneAxisCanBeAsked) {
   const auto j = nlohmann::json::parse(a.out);
   EXPECT_EQ(j["axes"].size(), 1u);
   EXPECT_TRUE(j["axes"].contains("pitch"));
+}
+
+TEST(FcResponse, RepeatPlaysEachAxisAgainAndMeasuresOverEveryPlay) {
+  const auto once = fcResponse({"--json", "--axes", "pitch"});
+  const auto twice = fcResponse({"--json", "--axes", "pitch", "--repeat", "2"});
+  ASSERT_EQ(twice.exit_code, 0) << twice.err;
+  const auto a = nlohmann::json::parse(once.out)["axes"]["pitch"];
+  const auto b = nlohmann::json::parse(twice.out)["axes"]["pitch"];
+  EXPECT_EQ(b["steps"].size(), 8u);
+  ASSERT_EQ(b["frequency_response"].size(), a["frequency_response"].size());
+  // the same loop, played twice with its own noise: the figures agree, the second play counts
+  bool any_differs = false;
+  for (std::size_t i = 0; i < a["frequency_response"].size(); ++i) {
+    const auto& x = a["frequency_response"][i];
+    const auto& y = b["frequency_response"][i];
+    if (x["hz"].get<double>() > 5.0) continue;
+    EXPECT_NEAR(x["gain_db"].get<double>(), y["gain_db"].get<double>(), 0.5) << x.dump();
+    EXPECT_NEAR(x["phase_deg"].get<double>(), y["phase_deg"].get<double>(), 5.0) << x.dump();
+    any_differs = any_differs || x["gain_db"] != y["gain_db"];
+  }
+  EXPECT_TRUE(any_differs);
+  const auto bad = fcResponse({"--repeat", "0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--repeat"), std::string::npos) << bad.err;
 }
 
 TEST(FcResponse, RefusesWhatItCannotMeasureWithTheReason) {

@@ -8,12 +8,27 @@ namespace host {
 namespace {
 
 // key, value of every recorded flight before the key existed
-constexpr std::array<std::pair<std::string_view, std::string_view>, 3> kBeforeTheSetting{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 16> kBeforeTheSetting{{
     // angle mode's stick feedforward and the rate PID's F leaving angle mode (Betaflight 4.5)
     {"fc.level_f", "0"},
     {"fc.angle_rate_feedforward", "true"},
     // the virtual FC had Betaflight's angle mode only
     {"fc.model", "betaflight"},
+    // Betaflight 2025.12's rate loop: D-max, TPA, I-term relax, anti-gravity, throttle boost and
+    // the gyro's and D term's low-passes (the virtual FC had D 40 / 46 and one D-term PT1)
+    {"fc.roll_d_max", "0"},
+    {"fc.pitch_d_max", "0"},
+    {"fc.tpa_rate", "0"},
+    {"fc.tpa_low_rate", "0"},
+    {"fc.iterm_relax_cutoff_hz", "0"},
+    {"fc.anti_gravity_gain", "0"},
+    {"fc.throttle_boost", "0"},
+    {"fc.throttle_smoothing", "false"},
+    {"fc.dterm_lpf_dyn_max_hz", "0"},
+    {"fc.dterm_lpf2_hz", "0"},
+    {"fc.gyro_lpf_hz", "0"},
+    {"fc.gyro_lpf2_hz", "0"},
+    {"fc.gyro_lpf_dyn_max_hz", "0"},
 }};
 
 }  // namespace

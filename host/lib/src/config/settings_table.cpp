@@ -44,21 +44,28 @@ constexpr std::array kReadSettings{
                 "simulated seconds per thread in the physics benchmark"},
     ReadSetting{"fc.mode", T::String, "angle", 0, 0, "", "angle (self-level) or acro"},
     ReadSetting{"fc.model", T::String, "auto", 0, 0, "",
-                "whose angle mode the virtual FC flies: betaflight (4.5 on), inav (its level "
-                "loop and stick curve; the rate loop stays Betaflight's), or auto: inav when "
+                "whose angle mode the virtual FC flies: betaflight (2025.12), inav (its level "
+                "loop and stick curve; the rate PID stays Betaflight's, without the loop "
+                "around it), or auto: inav when "
                 "the command's FC (--fc, train.fc, train.reflight_fc) is INAV SITL, else "
                 "betaflight"},
-    ReadSetting{"fc.pitch_d", T::Double, "46", 0, 500, "", "pitch D (Betaflight units)"},
+    ReadSetting{"fc.pitch_d", T::Double, "34", 0, 500, "",
+                "pitch D (Betaflight units; D-max's base)"},
+    ReadSetting{"fc.pitch_d_max", T::Double, "46", 0, 500, "",
+                "pitch D-max: D rises toward it on fast changes (0 or at most pitch_d: off)"},
     ReadSetting{"fc.pitch_f", T::Double, "125", 0, 2000, "", "pitch feedforward"},
     ReadSetting{"fc.pitch_i", T::Double, "84", 0, 500, "", "pitch I"},
     ReadSetting{"fc.pitch_p", T::Double, "47", 0, 500, "", "pitch P"},
     ReadSetting{"fc.rc_rate", T::Double, "7", 1, 25, "",
                 "actual rates: centre sensitivity 10 * rc_rate deg/s"},
-    ReadSetting{"fc.roll_d", T::Double, "40", 0, 500, "", "roll D (Betaflight units)"},
+    ReadSetting{"fc.roll_d", T::Double, "30", 0, 500, "",
+                "roll D (Betaflight units; D-max's base)"},
+    ReadSetting{"fc.roll_d_max", T::Double, "40", 0, 500, "",
+                "roll D-max: D rises toward it on fast changes (0 or at most roll_d: off)"},
     ReadSetting{"fc.roll_f", T::Double, "120", 0, 2000, "", "roll feedforward"},
     ReadSetting{"fc.roll_i", T::Double, "80", 0, 500, "", "roll I"},
     ReadSetting{"fc.roll_p", T::Double, "45", 0, 500, "",
-                "roll P (Betaflight units; 45 is the 4.5 default)"},
+                "roll P (Betaflight units; 45 is the 2025.12 default)"},
     ReadSetting{"fc.super_rate", T::Double, "67", 1, 200, "",
                 "actual rates: maximum rate 10 * super_rate deg/s"},
     ReadSetting{"fc.yaw_d", T::Double, "0", 0, 500, "", "yaw D"},

@@ -162,7 +162,47 @@ constexpr FieldSetting<hil::VirtualFcConfig> kFcFields[] = {
     {"fc.inav_max_rate_dps", &hil::VirtualFcConfig::inav_max_rate_dps, 10, 1800, "deg/s",
      "fc.model = inav: the level rate's bound (INAV: 10 times roll_rate / pitch_rate)"},
     {"fc.dterm_lpf_hz", &hil::VirtualFcConfig::dterm_lpf_hz, 0, 1000, "Hz",
-     "D-term low-pass cutoff (0 = off)"},
+     "D-term low-pass 1 (PT1) cutoff, its minimum when dynamic (0 = off; Betaflight: 75)"},
+    {"fc.dterm_lpf_dyn_max_hz", &hil::VirtualFcConfig::dterm_lpf_dyn_max_hz, 0, 1000, "Hz",
+     "D-term low-pass 1 at full throttle (at most dterm_lpf_hz: static; Betaflight: 150)"},
+    {"fc.dterm_lpf2_hz", &hil::VirtualFcConfig::dterm_lpf2_hz, 0, 1000, "Hz",
+     "D-term low-pass 2 (PT1) cutoff (0 = off; Betaflight: 150)"},
+    {"fc.gyro_lpf_hz", &hil::VirtualFcConfig::gyro_lpf_hz, 0, 4000, "Hz",
+     "gyro low-pass 1 (PT1) cutoff, its minimum when dynamic (0 = off; Betaflight: 250)"},
+    {"fc.gyro_lpf_dyn_max_hz", &hil::VirtualFcConfig::gyro_lpf_dyn_max_hz, 0, 4000, "Hz",
+     "gyro low-pass 1 at full throttle (at most gyro_lpf_hz: static; Betaflight: 500)"},
+    {"fc.gyro_lpf2_hz", &hil::VirtualFcConfig::gyro_lpf2_hz, 0, 4000, "Hz",
+     "gyro low-pass 2 (PT1) cutoff (0 = off; Betaflight: 500)"},
+    {"fc.dyn_lpf_expo", &hil::VirtualFcConfig::dyn_lpf_expo, 0, 10, "",
+     "how fast the dynamic low-passes rise with the throttle (Betaflight: 5)"},
+    {"fc.d_max_gain", &hil::VirtualFcConfig::d_max_gain, 0, 100, "",
+     "D-max: the gyro's acceleration's share of the boost (Betaflight 2025.12: 37, master: 0)"},
+    {"fc.d_max_advance", &hil::VirtualFcConfig::d_max_advance, 0, 200, "",
+     "D-max: the setpoint's speed's share, acro axes (Betaflight 2025.12: 20, master: 35)"},
+    {"fc.tpa_rate", &hil::VirtualFcConfig::tpa_rate, 0, 100, "%",
+     "TPA: D taken off from the breakpoint to full throttle (0 = off; Betaflight: 65)"},
+    {"fc.tpa_breakpoint_us", &hil::VirtualFcConfig::tpa_breakpoint_us, 1000, 2000, "us",
+     "TPA's breakpoint (Betaflight: 1350)"},
+    {"fc.tpa_low_rate", &hil::VirtualFcConfig::tpa_low_rate, 0, 100, "%",
+     "D taken off at zero throttle until the throttle first passes tpa_low_breakpoint_us "
+     "(Betaflight: 20)"},
+    {"fc.tpa_low_breakpoint_us", &hil::VirtualFcConfig::tpa_low_breakpoint_us, 1000, 2000, "us",
+     "the low TPA's breakpoint (Betaflight: 1050)"},
+    {"fc.iterm_relax_cutoff_hz", &hil::VirtualFcConfig::iterm_relax_cutoff_hz, 0, 100, "Hz",
+     "I-term relax on roll and pitch: the I term rests while the setpoint's high-pass at this "
+     "cutoff nears 40 deg/s, 8 in angle mode (0 = off; Betaflight: 15)"},
+    {"fc.anti_gravity_gain", &hil::VirtualFcConfig::anti_gravity_gain, 0, 250, "",
+     "anti-gravity: I (and P) boosted on fast throttle changes (0 = off; Betaflight: 80)"},
+    {"fc.anti_gravity_cutoff_hz", &hil::VirtualFcConfig::anti_gravity_cutoff_hz, 1, 50, "Hz",
+     "PT2 on the throttle's speed that anti-gravity reads (Betaflight: 5)"},
+    {"fc.anti_gravity_p_gain", &hil::VirtualFcConfig::anti_gravity_p_gain, 0, 250, "",
+     "anti-gravity's boost of P (Betaflight: 100)"},
+    {"fc.throttle_boost", &hil::VirtualFcConfig::throttle_boost, 0, 100, "",
+     "tenths of the throttle's high-pass added to it (0 = off; Betaflight: 5)"},
+    {"fc.throttle_smoothing", &hil::VirtualFcConfig::throttle_smoothing,
+     "RC smoothing of the throttle: a PT3 whose cutoff follows the RC rate (Betaflight: on)"},
+    {"fc.throttle_boost_cutoff_hz", &hil::VirtualFcConfig::throttle_boost_cutoff_hz, 1, 100, "Hz",
+     "the throttle boost's high-pass cutoff (Betaflight: 15)"},
     {"fc.attitude_hz", &hil::VirtualFcConfig::attitude_hz, 1, 32000, "Hz",
      "attitude estimate updates (Betaflight in angle mode: acc rate / imu_process_denom 2); at "
      "most once per loop"},
@@ -249,6 +289,7 @@ hil::VirtualFcConfig fcConfigFrom(const Config& c) {
               c.getDouble("fc.pitch_f")};
   f.pid[2] = {c.getDouble("fc.yaw_p"), c.getDouble("fc.yaw_i"), c.getDouble("fc.yaw_d"),
               c.getDouble("fc.yaw_f")};
+  f.d_max = {c.getDouble("fc.roll_d_max"), c.getDouble("fc.pitch_d_max"), 0.0};
   for (auto& r : f.rates) r = {c.getDouble("fc.rc_rate"), c.getDouble("fc.super_rate"), 0.0};
   try {
     (void)hil::compileFcConfig(f);

@@ -9,7 +9,8 @@ namespace hil {
 enum class FlightMode { Angle, Acro };
 
 /// Whose angle mode the virtual FC flies: Betaflight's (4.5 on), or INAV's level loop and stick
-/// curve (fc.model = inav; the rate loop, estimator and mixer stay Betaflight's so far).
+/// curve (fc.model = inav; the rate PID, estimator and mixer stay Betaflight's so far, the PID
+/// without the loop around it).
 enum class FcModel { Betaflight, Inav };
 
 struct AxisPid {
@@ -27,8 +28,41 @@ struct VirtualFcConfig {
   double loop_hz = 1000;  // PID loop; in lockstep each loop is one MSP_SIMULATOR exchange
   FlightMode mode = FlightMode::Angle;
   FcModel model = FcModel::Betaflight;
-  // roll, pitch, yaw (Betaflight 4.5 defaults)
-  std::array<AxisPid, 3> pid{{{45, 80, 40, 120}, {47, 84, 46, 125}, {45, 80, 0, 120}}};
+  // roll, pitch, yaw (Betaflight 2025.12 defaults; D is D-max's base)
+  std::array<AxisPid, 3> pid{{{45, 80, 30, 120}, {47, 84, 34, 125}, {45, 80, 0, 120}}};
+  // Betaflight 2025.12's rate loop around the PID. Each part is off at 0, as the virtual FC flew
+  // before it modelled them; fc.model = inav leaves them off (INAV's own are not modelled yet).
+  // D-max: D rises from pid.d toward d_max on fast gyro changes (gyro share d_max_gain) and, on
+  // acro axes, fast setpoint changes (d_max_advance)
+  std::array<double, 3> d_max{40, 46, 0};
+  double d_max_gain = 37;  // Betaflight master: 0
+  double d_max_advance = 20;
+  // TPA on D: tpa_rate percent of D taken off from tpa_breakpoint_us to full throttle, and
+  // tpa_low_rate percent at zero throttle until the throttle first passes tpa_low_breakpoint_us
+  double tpa_rate = 65;
+  int tpa_breakpoint_us = 1350;
+  double tpa_low_rate = 20;
+  int tpa_low_breakpoint_us = 1050;
+  // I-term relax (roll, pitch): the I term rests while the setpoint's high-pass at this cutoff
+  // nears 40 deg/s (8 in angle mode)
+  double iterm_relax_cutoff_hz = 15;
+  // anti-gravity: the I term (and P) boosted on fast throttle changes
+  double anti_gravity_gain = 80;
+  double anti_gravity_cutoff_hz = 5;
+  double anti_gravity_p_gain = 100;
+  // throttle boost: throttle_boost / 10 of the throttle's high-pass added to it
+  double throttle_boost = 5;
+  double throttle_boost_cutoff_hz = 15;
+  // RC smoothing of the throttle: a PT3 whose cutoff follows the RC rate, as the feedforward's
+  bool throttle_smoothing = true;
+  // the gyro's and the D term's low-passes (PT1 each); the first of each moves with the
+  // throttle from its minimum to dyn_max (0: static), on dyn_lpf_expo's curve
+  double gyro_lpf_hz = 250;
+  double gyro_lpf_dyn_max_hz = 500;
+  double gyro_lpf2_hz = 500;
+  double dterm_lpf_dyn_max_hz = 150;
+  double dterm_lpf2_hz = 150;
+  double dyn_lpf_expo = 5;
   std::array<AxisRates, 3> rates{};
   double angle_limit_deg = 60;
   double level_p = 50;  // angle mode: 5 deg/s of rate per degree of error
@@ -54,7 +88,7 @@ struct VirtualFcConfig {
   double pidsum_limit = 500;
   double pidsum_limit_yaw = 400;
   double iterm_limit = 400;
-  double dterm_lpf_hz = 100;
+  double dterm_lpf_hz = 75;     // D-term low-pass 1 (its minimum when dynamic)
   double rc_smoothing_hz = 30;  // setpoint smoothing against RC steps
   double motor_idle = 0.055;    // dshot_idle_value 550 = 5.5 %
   bool airmode = false;
@@ -86,7 +120,24 @@ struct VirtualFcRuntime {
   VirtualFcConfig config;
   double dt_s = 0.001;
   std::array<AxisCoefficients, 3> pid{};
-  double dterm_alpha = 1;  // PT1 coefficient at the loop rate
+  double dterm_alpha = 1;  // D-term low-pass 1 at its static (or minimum) cutoff
+  double dterm_lpf2_alpha = 1;
+  double gyro_alpha = 1;  // gyro low-pass 1 at its static (or minimum) cutoff
+  double gyro_lpf2_alpha = 1;
+  std::array<double, 3> d_max_ratio{1, 1, 1};  // D-max over D; 1: no boost
+  double d_max_gyro_gain = 0;
+  double d_max_setpoint_gain = 0;
+  double d_max_range_alpha = 1;    // each PT2 stage on the D's input to the boost
+  double d_max_lowpass_alpha = 1;  // each PT2 stage on the boost
+  double tpa_breakpoint = 1;       // throttle 0..1
+  double tpa_multiplier = 0;
+  double tpa_low_breakpoint = 0;
+  double tpa_low_multiplier = 0;
+  double relax_alpha = 0;         // the I-term relax's PT1; 0: relax off
+  double anti_gravity_alpha = 1;  // each PT2 stage on the throttle's speed
+  double anti_gravity_p_gain = 0;
+  double throttle_boost = 0;
+  double throttle_boost_alpha = 1;
   double rc_smooth_alpha = 1;
   std::array<double, 3> full_rate_dps{};        // each axis's rate at full stick
   double level_gain = 5;                        // deg/s per degree

@@ -68,17 +68,33 @@ bool updateArmSwitch(ArmingState& a, std::uint32_t blockers, bool switch_high);
 
 struct RatePidAxis {
   double iterm = 0;
-  double dterm_gyro_dps = 0;  // the low-passed gyro the D term differentiates
+  double dterm_lpf1 = 0;      // the D term's first low-pass of the gyro
+  double dterm_gyro_dps = 0;  // after its second: what the D term differentiates
   double previous_setpoint_dps = 0;
+  double relax_lpf = 0;  // I-term relax: the setpoint's low-pass
+  std::array<double, 2> d_max_range{};
+  std::array<double, 2> d_max_lowpass{};
 };
 
-/// One axis of the rate PID at the loop rate: P on the error, I only while `integrate` (else
-/// reset), D on the low-passed measurement, F on the setpoint's change (unless `feedforward` is
-/// false); the sum clamped to +-sum_limit. Betaflight's scaled gains; the result is in its
-/// PID-sum units.
+/// What the loop gives one axis's PID beside its own state (Betaflight works the throttle's
+/// parts out once per loop, in the mixer of the loop before).
+struct RatePidContext {
+  double sum_limit = 500;
+  bool integrate = false;          // else the I term is reset
+  bool feedforward = true;         // the PID's F on the setpoint's change
+  double dterm_alpha = 1;          // D-term low-pass 1 at its cutoff now
+  double d_scale = 1;              // TPA's factor on D
+  double d_max_ratio = 1;          // D-max over D: 1, no boost
+  double relax_threshold_dps = 0;  // I-term relax: the setpoint's high-pass that stops I; 0 off
+  double anti_gravity = 0;         // the throttle's smoothed speed times the gain (0 on yaw)
+};
+
+/// One axis of the rate PID at the loop rate: P on the error (anti-gravity boosts it), I on the
+/// relaxed error while integrating, D on the twice low-passed measurement (D-max boosts it, TPA
+/// scales it), F on the setpoint's change when asked; the sum clamped to +-sum_limit.
+/// Betaflight's scaled gains; the result is in its PID-sum units.
 double ratePidStep(const AxisCoefficients& k, RatePidAxis& s, double setpoint_dps, double gyro_dps,
-                   bool integrate, const VirtualFcRuntime& rt, double sum_limit,
-                   bool feedforward = true);
+                   const RatePidContext& ctx, const VirtualFcRuntime& rt);
 
 // defined here so that the loop inlines them: they run every FC loop
 namespace fc_steps_detail {
@@ -88,6 +104,21 @@ inline double failsafeValue(std::size_t channel, double last_valid, int rx_min_u
   if (channel == kThrottle) return rx_min_us;
   if (channel < kAux1) return 1500.0;
   return last_valid;
+}
+
+// anti-gravity's share of the throttle's speed added to Ki (Betaflight's ANTIGRAVITY_KI)
+inline constexpr double kAntiGravityKi = 0.34;
+
+// D-max: the larger of the gyro's and the setpoint's acceleration raises D toward its maximum
+inline double dMaxMultiplier(RatePidAxis& s, double delta, double setpoint_speed,
+                             const RatePidContext& ctx, const VirtualFcRuntime& rt) {
+  double range = delta;
+  for (double& stage : s.d_max_range) range = stage += rt.d_max_range_alpha * (range - stage);
+  const double boost = std::max(std::abs(range) * rt.d_max_gyro_gain,
+                                std::abs(setpoint_speed) * rt.d_max_setpoint_gain);
+  double m = 1.0 + (ctx.d_max_ratio - 1.0) * boost;
+  for (double& stage : s.d_max_lowpass) m = stage += rt.d_max_lowpass_alpha * (m - stage);
+  return std::min(m, ctx.d_max_ratio);
 }
 
 }  // namespace fc_steps_detail
@@ -176,21 +207,39 @@ inline bool updateArmSwitch(ArmingState& a, std::uint32_t blockers, bool switch_
 }
 
 inline double ratePidStep(const AxisCoefficients& k, RatePidAxis& s, double setpoint_dps,
-                          double gyro_dps, bool integrate, const VirtualFcRuntime& rt,
-                          double sum_limit, bool feedforward) {
+                          double gyro_dps, const RatePidContext& ctx, const VirtualFcRuntime& rt) {
   const auto& c = rt.config;
   const double error = setpoint_dps - gyro_dps;
-  if (integrate) {
-    s.iterm = std::clamp(s.iterm + k.ki * error * rt.dt_s, -c.iterm_limit, c.iterm_limit);
+  double iterm_error = error;
+  if (ctx.relax_threshold_dps > 0 && rt.relax_alpha > 0) {
+    s.relax_lpf += rt.relax_alpha * (setpoint_dps - s.relax_lpf);
+    const double high_pass = std::abs(setpoint_dps - s.relax_lpf);
+    iterm_error *= std::max(0.0, 1.0 - high_pass / ctx.relax_threshold_dps);
+  }
+  if (ctx.integrate) {
+    s.iterm = std::clamp(s.iterm + (k.ki + ctx.anti_gravity * fc_steps_detail::kAntiGravityKi) *
+                                       iterm_error * rt.dt_s,
+                         -c.iterm_limit, c.iterm_limit);
   } else {
     s.iterm = 0;
   }
   const double previous = s.dterm_gyro_dps;
-  s.dterm_gyro_dps += rt.dterm_alpha * (gyro_dps - s.dterm_gyro_dps);
-  const double d = -k.kd * (s.dterm_gyro_dps - previous) * c.loop_hz;  // on measurement
-  const double f = feedforward ? k.kf * (setpoint_dps - s.previous_setpoint_dps) * c.loop_hz : 0.0;
+  s.dterm_lpf1 += ctx.dterm_alpha * (gyro_dps - s.dterm_lpf1);
+  s.dterm_gyro_dps += rt.dterm_lpf2_alpha * (s.dterm_lpf1 - s.dterm_gyro_dps);
+  const double delta = -(s.dterm_gyro_dps - previous) * c.loop_hz;  // on measurement
+  const double setpoint_speed =
+      ctx.feedforward ? (setpoint_dps - s.previous_setpoint_dps) * c.loop_hz : 0.0;
   s.previous_setpoint_dps = setpoint_dps;
-  return std::clamp(k.kp * error + s.iterm + d + f, -sum_limit, sum_limit);
+  double d = k.kd * delta * ctx.d_scale;
+  if (ctx.d_max_ratio > 1) d *= fc_steps_detail::dMaxMultiplier(s, delta, setpoint_speed, ctx, rt);
+  double p = k.kp * error;
+  if (ctx.anti_gravity > 0) {
+    // weaker while the axis turns fast: half at 100 deg/s
+    p *= 1.0 +
+         ctx.anti_gravity / std::max(std::abs(setpoint_dps) / 50.0, 1.0) * rt.anti_gravity_p_gain;
+  }
+  const double f = k.kf * setpoint_speed;
+  return std::clamp(p + s.iterm + d + f, -ctx.sum_limit, ctx.sum_limit);
 }
 
 }  // namespace hil

@@ -13,6 +13,7 @@
 #include "neatpilot/hil/fc/fc_steps.hpp"
 #include "neatpilot/hil/fc/flight_math.hpp"
 #include "neatpilot/hil/fc/stick_feedforward.hpp"
+#include "neatpilot/hil/fc/throttle_effects.hpp"
 #include "neatpilot/sim/frames.hpp"
 
 namespace hil {
@@ -43,10 +44,14 @@ struct FlightCoreState {
   double rc_frame_s = -1;       // when the last RC frame came
   double rc_interval_s = 0.01;  // the time between the last two
   double rc_ff_alpha = 1;       // the feedforward's RC PT3, from that interval
+  double throttle_alpha = 1;    // the throttle's RC PT3 (fc.throttle_smoothing), from it too
+  std::array<double, 3> throttle_pt3{};
   // fc.model = inav: the smoothed tilt target and the level rate's PT1
   std::array<double, 2> inav_target_deg{};
   std::array<double, 2> inav_level_pt1{};
+  std::array<sim::Vec3, 2> gyro_lpf{sim::Vec3{0, 0, 0}, sim::Vec3{0, 0, 0}};  // rad/s
   std::array<RatePidAxis, 3> pid{};
+  ThrottleEffects throttle_effects;
   MixerInput mixer_in{};
   std::array<double, 4> motors{};
   double last_update_s = 0;
@@ -99,6 +104,7 @@ class FlightCore {
   std::array<double, 3> setpointsDps();
   void betaflightLevelRates(const double (&deflection)[3], std::array<double, 3>& sp);
   double inavLevelRate(std::size_t axis, double deflection);
+  double smoothThrottle(double throttle);
 
   const VirtualFcRuntime& rt_;
   AttitudeEstimator estimator_;

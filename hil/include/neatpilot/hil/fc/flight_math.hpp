@@ -32,6 +32,12 @@ double throttleFromRc(double channel_us, int mincheck_us);
 
 /// PT1 low-pass coefficient for a cutoff at a loop period.
 double pt1Alpha(double cutoff_hz, double dt_s);
+/// Coefficient of each of a PT2's two PT1 stages, their cutoff raised (by 1.5538) so that the
+/// cascade is 3 dB down at `cutoff_hz`, as Betaflight's pt2FilterGain does.
+double pt2Alpha(double cutoff_hz, double dt_s);
+/// Betaflight's dynamic low-pass cutoff: from min_hz at zero throttle to max_hz at full, on a
+/// curve that rises faster at low throttle as expo (0..10) grows.
+double dynamicLowpassHz(double throttle, double min_hz, double max_hz, double expo);
 /// Coefficient of each of a PT3's three PT1 stages, their cutoff raised (by 1 / sqrt(2^(1/3) - 1))
 /// so that the cascade is 3 dB down at `cutoff_hz` (for loop rates far above it), as
 /// Betaflight's pt3FilterGain does.
