@@ -100,6 +100,17 @@ TEST(FrequencyResponse, RecoversAFirstOrderLagFromTheProgrammesChirp) {
   }
 }
 
+// a signal through a 30 ms lag, with noise it does not explain
+std::vector<double> noisyLag(const std::vector<double>& x, std::uint64_t seed) {
+  auto y = firstOrder(x, 0.03);
+  std::uint64_t state = seed;
+  for (auto& v : y) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    v += 8.0 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
+  }
+  return y;
+}
+
 TEST(FrequencyResponse, NoiseTheInputDoesNotExplainLowersTheCoherence) {
   host::StickProgrammeSpec spec;
   spec.axes = {host::ResponseAxis::Pitch};
@@ -109,26 +120,10 @@ TEST(FrequencyResponse, NoiseTheInputDoesNotExplainLowersTheCoherence) {
   for (double t = chirp.start_s; t < chirp.end_s; t += kDt) {
     x.push_back(programme.addedSetpoint(host::ResponseAxis::Pitch, t));
   }
-  auto y = firstOrder(x, 0.03);
-  std::uint64_t state = 7;
-  for (auto& v : y) {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    v += 8.0 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
-  }
+  const auto y = noisyLag(x, 7);
   const auto bands = host::frequencyResponse(x, y, kDt);
   ASSERT_FALSE(bands.empty());
   EXPECT_LT(bands.back().coherence, 0.9);  // 20 Hz: the lag has left little of the input
-}
-
-// the programme's pitch chirp through a 30 ms lag, with noise the input does not explain
-std::vector<double> noisyLag(const std::vector<double>& x, std::uint64_t seed) {
-  auto y = firstOrder(x, 0.03);
-  std::uint64_t state = seed;
-  for (auto& v : y) {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    v += 8.0 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
-  }
-  return y;
 }
 
 TEST(FrequencyResponse, RepeatedRecordsAverageTheNoiseOut) {
