@@ -162,6 +162,28 @@ TEST(FcResponse, RepeatPlaysEachAxisAgainAndMeasuresOverEveryPlay) {
   EXPECT_NE(bad.err.find("--repeat"), std::string::npos) << bad.err;
 }
 
+// Angle mode's stick feedforward reads the stick's speed from one RC frame to the next, over two
+// frames when the last one repeated the one before: a step straight out of the baseline's moving
+// stick got twice the kick of one from a resting stick, and half the steps overshot by 50 %
+// instead of 10. The stick rests before each step, so steps of one size answer alike.
+TEST(FcResponse, StepsOfOneSizeAnswerAlikeOnEveryPlay) {
+  const auto r = fcResponse({"--json", "--axes", "roll,pitch", "--repeat", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* axis : {"roll", "pitch"}) {
+    const auto& steps = j["axes"][axis]["steps"];
+    ASSERT_EQ(steps.size(), 8u) << axis;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const auto& a = steps[i];
+      const auto& b = steps[i + 4];
+      SCOPED_TRACE(std::string(axis) + " " + a.dump() + " " + b.dump());
+      ASSERT_EQ(a["setpoint"], b["setpoint"]);
+      EXPECT_NEAR(a["rise_ms"].get<double>(), b["rise_ms"].get<double>(), 20.0);
+      EXPECT_NEAR(a["overshoot_pct"].get<double>(), b["overshoot_pct"].get<double>(), 12.0);
+    }
+  }
+}
+
 TEST(FcResponse, RefusesWhatItCannotMeasureWithTheReason) {
   auto r = fcResponse({"--axes", "roll,collective"});
   EXPECT_EQ(r.exit_code, 2);

@@ -73,6 +73,19 @@ TEST(StepMetrics, RefusesARecordThatCannotBeAStep) {
   EXPECT_THROW(host::stepMetrics(std::vector<double>(100, 1.0), 1.0, kDt), std::invalid_argument);
 }
 
+// the programme's chirp on one axis, as the sticks add it, a sample every kDt
+std::vector<double> programmeChirp(host::ResponseAxis axis) {
+  host::StickProgrammeSpec spec;
+  spec.axes = {axis};
+  const host::StickProgramme programme(spec);
+  const auto& chirp = programme.parts().back();
+  std::vector<double> x;
+  for (double t = chirp.start_s; t < chirp.end_s; t += kDt) {
+    x.push_back(programme.addedSetpoint(axis, t));
+  }
+  return x;
+}
+
 TEST(FrequencyResponse, RecoversAFirstOrderLagFromTheProgrammesChirp) {
   host::StickProgrammeSpec spec;
   spec.axes = {host::ResponseAxis::Roll};
@@ -112,14 +125,7 @@ std::vector<double> noisyLag(const std::vector<double>& x, std::uint64_t seed) {
 }
 
 TEST(FrequencyResponse, NoiseTheInputDoesNotExplainLowersTheCoherence) {
-  host::StickProgrammeSpec spec;
-  spec.axes = {host::ResponseAxis::Pitch};
-  const host::StickProgramme programme(spec);
-  const auto& chirp = programme.parts().back();
-  std::vector<double> x;
-  for (double t = chirp.start_s; t < chirp.end_s; t += kDt) {
-    x.push_back(programme.addedSetpoint(host::ResponseAxis::Pitch, t));
-  }
+  const auto x = programmeChirp(host::ResponseAxis::Pitch);
   const auto y = noisyLag(x, 7);
   const auto bands = host::frequencyResponse(x, y, kDt);
   ASSERT_FALSE(bands.empty());
@@ -127,14 +133,7 @@ TEST(FrequencyResponse, NoiseTheInputDoesNotExplainLowersTheCoherence) {
 }
 
 TEST(FrequencyResponse, RepeatedRecordsAverageTheNoiseOut) {
-  host::StickProgrammeSpec spec;
-  spec.axes = {host::ResponseAxis::Pitch};
-  const host::StickProgramme programme(spec);
-  const auto& chirp = programme.parts().back();
-  std::vector<double> x;
-  for (double t = chirp.start_s; t < chirp.end_s; t += kDt) {
-    x.push_back(programme.addedSetpoint(host::ResponseAxis::Pitch, t));
-  }
+  const auto x = programmeChirp(host::ResponseAxis::Pitch);
   // one record alone is what the single-record form gives
   const auto clean = firstOrder(x, 0.03);
   const host::SpectralRecord one{x, clean, {}};
@@ -203,6 +202,21 @@ TEST(StickProgramme, EachAxisHasItsStepsAndChirpInTurnAndStartsAndEndsOnTheBasel
   for (std::size_t i = 1; i < p.parts().size(); ++i) {
     EXPECT_GE(p.parts()[i].start_s, p.parts()[i - 1].end_s);
   }
+}
+
+// the stick rests on its axis for a lead before each step, and only there
+TEST(StickProgramme, EachStepHasALeadOnItsOwnAxis) {
+  const host::StickProgramme p({});
+  const double lead = p.spec().step_lead_s;
+  ASSERT_GT(lead, 0.0);
+  for (const auto& part : p.parts()) {
+    const bool step = part.kind == host::ProgrammePart::Kind::Step;
+    EXPECT_EQ(p.inStepLead(part.axis, part.start_s - 0.5 * lead), step);
+    EXPECT_FALSE(p.inStepLead(part.axis, part.start_s));
+    EXPECT_FALSE(p.inStepLead(part.axis, part.start_s - 1.5 * lead));
+  }
+  const auto& first = p.parts().front();
+  EXPECT_FALSE(p.inStepLead(host::ResponseAxis::Pitch, first.start_s - 0.5 * lead));
 }
 
 }  // namespace

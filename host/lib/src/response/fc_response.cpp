@@ -136,11 +136,15 @@ hil::Sticks ProgrammePilot::act(const hil::PilotInput& in) {
         if (added != 0)
           stick = stickForSetpoint(fc_, axis, setpointOfStick(fc_, axis, stick) + added);
       }
+    } else if (programme_.inStepLead(axis, in.time_s)) {
+      if (!resting_[a]) resting_us_[a] = stick;
+      stick = resting_us_[a];
     } else if (held) {
       stick = stickForSetpoint(fc_, axis, *held);
     } else if (added != 0) {
       stick = stickForSetpoint(fc_, axis, setpointOfStick(fc_, axis, stick) + added);
     }
+    resting_[a] = programme_.inStepLead(axis, in.time_s);
     if (held) held_[a] = *held;
   }
   return s;

@@ -59,6 +59,14 @@ std::optional<double> StickProgramme::heldSetpoint(ResponseAxis axis, double tim
   return std::nullopt;
 }
 
+bool StickProgramme::inStepLead(ResponseAxis axis, double time_s) const {
+  for (const auto& p : parts_) {
+    if (p.axis != axis || p.kind != ProgrammePart::Kind::Step) continue;
+    if (time_s >= p.start_s - spec_.step_lead_s && time_s < p.start_s) return true;
+  }
+  return false;
+}
+
 double StickProgramme::addedSetpoint(ResponseAxis axis, double time_s) const {
   for (const auto& p : parts_) {
     if (p.axis != axis || p.kind != ProgrammePart::Kind::Chirp) continue;

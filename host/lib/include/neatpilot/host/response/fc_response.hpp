@@ -47,6 +47,8 @@ class ProgrammePilot final : public hil::Pilot {
   std::array<double, kResponseAxes> added_{};
   std::array<double, kResponseAxes> held_{};
   double throttle_base_us_ = 0;  // the hover's throttle where the current throttle step began
+  std::array<double, kResponseAxes> resting_us_{};  // each axis's stick through a step's lead
+  std::array<bool, kResponseAxes> resting_{};
 };
 
 /// One recorded instant: per axis (roll, pitch, yaw, throttle) the setpoint of the stick sent,

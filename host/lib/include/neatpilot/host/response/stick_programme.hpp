@@ -26,6 +26,7 @@ struct StickProgrammeSpec {
   double step_hold_s = 1.0;    // a step's setpoint held this long, then as long the other way
   double step_centre_s = 0.5;  // then the axis centred (setpoint 0) this long
   double recover_s = 3;        // then the baseline's again
+  double step_lead_s = 0.1;    // before a step, the axis's stick held still this long
   std::vector<double> angle_steps_deg{4, 8};
   // a large quad's yaw authority is small: larger yaw steps saturate its motors
   std::vector<double> yaw_steps_dps{15, 30};
@@ -62,6 +63,8 @@ class StickProgramme {
   std::optional<double> heldSetpoint(ResponseAxis axis, double time_s) const;
   /// What a chirp adds to the baseline's setpoint on `axis` at `time_s` (0 outside one).
   double addedSetpoint(ResponseAxis axis, double time_s) const;
+  /// Whether `time_s` is in the lead before one of `axis`'s steps, where its stick rests.
+  bool inStepLead(ResponseAxis axis, double time_s) const;
 
  private:
   StickProgrammeSpec spec_;
