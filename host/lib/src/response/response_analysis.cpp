@@ -81,6 +81,7 @@ struct BandSums {
 // one record with its linear trends removed, the reference being the input when none is given
 struct DetrendedRecord {
   std::vector<double> input, output, reference;
+  bool reference_is_input = false;  // then `reference` stays empty
   double resolution_hz = 0;
 };
 
@@ -93,7 +94,8 @@ DetrendedRecord detrendedRecord(const SpectralRecord& rec, double dt_s) {
   DetrendedRecord d;
   d.input = detrended(rec.input);
   d.output = detrended(rec.output);
-  d.reference = rec.reference.empty() ? d.input : detrended(rec.reference);
+  d.reference_is_input = rec.reference.empty();
+  if (!d.reference_is_input) d.reference = detrended(rec.reference);
   d.resolution_hz = 1.0 / (static_cast<double>(rec.input.size()) * dt_s);
   return d;
 }
@@ -108,7 +110,7 @@ void addBand(BandSums& sums, const DetrendedRecord& rec, double centre, double h
   for (long bin = std::max(1L, first); bin <= last; ++bin) {
     const auto fx = dftBin(rec.input, static_cast<double>(bin));
     const auto fy = dftBin(rec.output, static_cast<double>(bin));
-    const auto fr = dftBin(rec.reference, static_cast<double>(bin));
+    const auto fr = rec.reference_is_input ? fx : dftBin(rec.reference, static_cast<double>(bin));
     sums.reference_input += std::conj(fr) * fx;
     sums.cross += std::conj(fr) * fy;
     sums.input += std::norm(fr);
