@@ -12,6 +12,7 @@ add_library(np_hil
   src/fc/fc_config.cpp
   src/fc/flight_core.cpp
   src/fc/stick_feedforward.cpp
+  src/fc/inav_rate_loop.cpp
   src/fc/throttle_effects.cpp
   src/fc/flight_math.cpp
   src/fc/virtual_fc.cpp

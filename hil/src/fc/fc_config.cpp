@@ -49,6 +49,55 @@ void compileRateLoopExtras(const VirtualFcConfig& c, VirtualFcRuntime& rt) {
   rt.throttle_boost_alpha = pt1Alpha(c.throttle_boost_cutoff_hz, rt.dt_s);
 }
 
+// INAV's scale from its integer gains (flight/pid.h) and its fixed constants (flight/pid.c)
+constexpr double kInavP = 31, kInavI = 4, kInavD = 1905, kInavCd = 7270;
+constexpr double kInavControlDerivativeHz = 30;  // PT3 on the rate target's change
+constexpr double kInavRelaxHz = 15;              // mc_iterm_relax_cutoff
+constexpr double kInavDBoostLowpassHz = 7;
+constexpr double kInavDBoostGyroHz = 80;  // d_boost_gyro_delta_lpf_hz
+
+void compileInavRateLoop(const VirtualFcConfig& c, VirtualFcRuntime& rt) {
+  rt.inav_rate_loop = c.model == FcModel::Inav && c.inav_rate_loop;
+  if (!rt.inav_rate_loop) return;
+  if (!(c.inav_d_boost_min <= 1 && c.inav_d_boost_max >= 1)) {
+    throw std::invalid_argument(
+        "fc.inav_d_boost_min must be at most 1, fc.inav_d_boost_max at least 1");
+  }
+  for (std::size_t a = 0; a < 3; ++a) {
+    auto& k = rt.inav_pid[a];
+    const auto& g = c.inav_pid[a];
+    k.kp = g.p / kInavP;
+    k.ki = g.i / kInavI;
+    k.kd = g.d / kInavD;
+    k.kcd = g.f / kInavCd;
+    // INAV's back-calculation gain, where P and I make it finite
+    k.kt = k.kp > 0 && k.ki > 0 ? 2.0 / (k.kp / k.ki + k.kd / k.kp) : 0.0;
+  }
+  if (!(c.inav_looptime_us >= 125 && c.inav_looptime_us <= 10000)) {
+    throw std::invalid_argument("fc.inav_looptime_us must be within 125 .. 10000");
+  }
+  const bool hitl = c.inav_hitl_period_ms > 0;
+  rt.inav_gyro_anti_alias_alpha = hitl ? 1.0 : pt1Alpha(c.inav_gyro_anti_alias_hz, rt.dt_s);
+  double gyro_hz = c.inav_gyro_lpf_hz;
+  if (hitl && gyro_hz > 0) {
+    // one pass per sample at the loop's coefficient: the cutoff of a PT1 with that coefficient
+    // at the sample period
+    const double loop_s = c.inav_looptime_us * 1e-6;
+    const double period_s = std::max(c.inav_hitl_period_ms * 1e-3, loop_s);
+    const double a = pt1Alpha(gyro_hz, loop_s);
+    gyro_hz = 1.0 / (2.0 * sim::kPi * period_s * (1.0 - a) / a);
+  }
+  rt.inav_gyro_alpha = pt1Alpha(gyro_hz, rt.dt_s);
+  rt.inav_kalman_q = c.inav_kalman_q * 0.03;
+  rt.inav_dterm_alpha = pt2Alpha(c.inav_dterm_lpf_hz, rt.dt_s);
+  rt.inav_cd_alpha = pt3Alpha(kInavControlDerivativeHz, rt.dt_s);
+  rt.inav_relax_alpha = pt1Alpha(kInavRelaxHz, rt.dt_s);
+  rt.inav_d_boost_alpha = pt1Alpha(kInavDBoostLowpassHz, rt.dt_s);
+  rt.inav_d_boost_gyro = biquadLowpass(kInavDBoostGyroHz, c.loop_hz);
+  // INAV: the stabilised rate (tens of deg/s) times 100
+  rt.inav_d_boost_target_acceleration = c.inav_max_rate_dps * 10.0;
+}
+
 }  // namespace
 
 VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
@@ -82,6 +131,7 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   rt.feedforward_smoothing_tau_s = (smooth / 250.0) / (1.0 - smooth);
   rt.feedforward_rc_cutoff_factor = 1.5 / (1.0 + c.rc_smoothing_auto_factor / 10.0);
   compileRateLoopExtras(c, rt);
+  compileInavRateLoop(c, rt);
   rt.inav_level_gain = c.inav_level_p / 6.56;
   rt.inav_level_alpha = pt1Alpha(c.inav_level_lpf_hz, rt.dt_s);
   return rt;

@@ -47,6 +47,7 @@ void FlightCore::disarm() {
   st_.arming.armed = false;
   st_.arming.switch_latched = true;  // the switch must go low before the next arm
   for (auto& axis : st_.pid) axis.iterm = 0;
+  for (auto& axis : st_.inav_pid) axis.iterm = 0;
 }
 
 void FlightCore::updateAttitude() {
@@ -91,6 +92,16 @@ std::array<double, 3> FlightCore::setpointsDps() {
   }
   // yaw stick right turns the nose right: clockwise, negative about FLU z
   sp[2] = -st_.smoothed_setpoint_dps[2];
+  if (rt_.inav_rate_loop) {
+    // INAV's Kalman reads the sticks' rate target, angle mode's level loop or not
+    for (std::size_t a = 0; a < 2; ++a) {
+      st_.inav_stick_rate_dps[a] =
+          c.mode == FlightMode::Angle
+              ? angleTargetDeg(c, a, deflection[a]) / c.angle_limit_deg * c.inav_max_rate_dps
+              : sp[a];
+    }
+    st_.inav_stick_rate_dps[2] = sp[2];
+  }
   st_.rc_frame_new = false;
   return sp;
 }
@@ -151,8 +162,17 @@ void FlightCore::update(double now_s) {
   if (updateRx(c, st_.rx, st_.arming.armed, now_s)) disarm();
   // the gyro's low-passes: the PID and the attitude estimate read the filtered rate
   auto& lpf = st_.gyro_lpf;
-  lpf[0] += st_.throttle_effects.gyro_alpha * (gyro_radps_ - lpf[0]);
-  lpf[1] += rt_.gyro_lpf2_alpha * (lpf[0] - lpf[1]);
+  if (rt_.inav_rate_loop) {
+    for (Eigen::Index a = 0; a < 3; ++a) {
+      const auto i = static_cast<std::size_t>(a);
+      lpf[1][a] = inavGyroFilter(rt_, st_.inav_gyro[i], gyro_radps_[a] * kRadToDeg,
+                                 st_.inav_stick_rate_dps[i]) /
+                  kRadToDeg;
+    }
+  } else {
+    lpf[0] += st_.throttle_effects.gyro_alpha * (gyro_radps_ - lpf[0]);
+    lpf[1] += rt_.gyro_lpf2_alpha * (lpf[0] - lpf[1]);
+  }
   st_.gyro_sum += lpf[1];
   st_.acc_sum += acc_mps2_;
   if (++st_.sensor_samples >= rt_.attitude_every) updateAttitude();
@@ -163,6 +183,7 @@ void FlightCore::update(double now_s) {
   const bool switch_high = aux1 >= st_.arm_min_us && aux1 <= st_.arm_max_us;
   if (updateArmSwitch(st_.arming, blockers, switch_high)) {
     for (auto& axis : st_.pid) axis.iterm = 0;
+    for (auto& axis : st_.inav_pid) axis.iterm = 0;
   }
 
   const double throttle = throttleFromRc(st_.rx.channels[kThrottle], c.mincheck_us);
@@ -175,8 +196,13 @@ void FlightCore::update(double now_s) {
   double sums[3];
   for (std::size_t a = 0; a < 3; ++a) {
     const double gyro_dps = st_.gyro_lpf[1][static_cast<Eigen::Index>(a)] * kRadToDeg;
+    const double sum_limit = a == 2 ? c.pidsum_limit_yaw : c.pidsum_limit;
+    if (rt_.inav_rate_loop) {
+      sums[a] = inavRatePidStep(rt_, a, st_.inav_pid[a], sp[a], gyro_dps, sum_limit, integrate);
+      continue;
+    }
     RatePidContext ctx;
-    ctx.sum_limit = a == 2 ? c.pidsum_limit_yaw : c.pidsum_limit;
+    ctx.sum_limit = sum_limit;
     ctx.integrate = integrate;
     // Betaflight 4.5 on: angle mode's axes get their feedforward from the stick, not the rate PID
     ctx.feedforward = a == 2 || !angle || c.angle_rate_feedforward || c.model == FcModel::Inav;

@@ -68,7 +68,7 @@ ThrottleEffects initialThrottleEffects(const VirtualFcRuntime& rt) {
 
 double applyThrottleEffects(const VirtualFcRuntime& rt, ThrottleEffects& e, double throttle,
                             double now_s) {
-  if (rt.config.model == FcModel::Inav) return throttle;  // INAV's are not modelled yet
+  if (rt.config.model == FcModel::Inav) return throttle;  // INAV 9 defaults: none of them
   updateAntiGravity(rt, e, throttle);
   updateTpa(rt, e, throttle);
   updateDynamicLowpasses(rt, e, throttle, now_s);

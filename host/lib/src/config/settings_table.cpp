@@ -42,11 +42,37 @@ constexpr std::array kReadSettings{
                 "frames encoded and decoded per MSP benchmark pass"},
     ReadSetting{"bench.physics_seconds", T::Double, "600", 1, 1e6, "s",
                 "simulated seconds per thread in the physics benchmark"},
+    ReadSetting{"fc.inav_pitch_cd", T::Double, "60", 0, 2000, "",
+                "fc.model = inav: pitch CD, its feedforward on the rate target's change (INAV's "
+                "mc_cd_pitch, INAV units)"},
+    ReadSetting{"fc.inav_pitch_d", T::Double, "23", 0, 2000, "",
+                "fc.model = inav: pitch D (INAV's mc_d_pitch, INAV units)"},
+    ReadSetting{"fc.inav_pitch_i", T::Double, "30", 0, 2000, "",
+                "fc.model = inav: pitch I (INAV's mc_i_pitch, INAV units)"},
+    ReadSetting{"fc.inav_pitch_p", T::Double, "40", 0, 2000, "",
+                "fc.model = inav: pitch P (INAV's mc_p_pitch, INAV units)"},
+    ReadSetting{"fc.inav_roll_cd", T::Double, "60", 0, 2000, "",
+                "fc.model = inav: roll CD, its feedforward on the rate target's change (INAV's "
+                "mc_cd_roll, INAV units)"},
+    ReadSetting{"fc.inav_roll_d", T::Double, "23", 0, 2000, "",
+                "fc.model = inav: roll D (INAV's mc_d_roll, INAV units)"},
+    ReadSetting{"fc.inav_roll_i", T::Double, "30", 0, 2000, "",
+                "fc.model = inav: roll I (INAV's mc_i_roll, INAV units)"},
+    ReadSetting{"fc.inav_roll_p", T::Double, "40", 0, 2000, "",
+                "fc.model = inav: roll P (INAV's mc_p_roll, INAV units)"},
+    ReadSetting{"fc.inav_yaw_cd", T::Double, "60", 0, 2000, "",
+                "fc.model = inav: yaw CD, its feedforward on the rate target's change (INAV's "
+                "mc_cd_yaw, INAV units)"},
+    ReadSetting{"fc.inav_yaw_d", T::Double, "0", 0, 2000, "",
+                "fc.model = inav: yaw D (INAV's mc_d_yaw, INAV units)"},
+    ReadSetting{"fc.inav_yaw_i", T::Double, "45", 0, 2000, "",
+                "fc.model = inav: yaw I (INAV's mc_i_yaw, INAV units)"},
+    ReadSetting{"fc.inav_yaw_p", T::Double, "85", 0, 2000, "",
+                "fc.model = inav: yaw P (INAV's mc_p_yaw, INAV units)"},
     ReadSetting{"fc.mode", T::String, "angle", 0, 0, "", "angle (self-level) or acro"},
     ReadSetting{"fc.model", T::String, "auto", 0, 0, "",
-                "whose angle mode the virtual FC flies: betaflight (2025.12), inav (its level "
-                "loop and stick curve; the rate PID stays Betaflight's, without the loop "
-                "around it), or auto: inav when "
+                "whose FC the virtual FC flies: betaflight (2025.12), inav (INAV 9's level "
+                "loop, stick curve and, with fc.inav_rate_loop, its rate loop), or auto: inav when "
                 "the command's FC (--fc, train.fc, train.reflight_fc) is INAV SITL, else "
                 "betaflight"},
     ReadSetting{"fc.pitch_d", T::Double, "34", 0, 500, "",

@@ -161,6 +161,28 @@ constexpr FieldSetting<hil::VirtualFcConfig> kFcFields[] = {
      "fc.model = inav: INAV's rc_expo, the stick's curve to its tilt"},
     {"fc.inav_max_rate_dps", &hil::VirtualFcConfig::inav_max_rate_dps, 10, 1800, "deg/s",
      "fc.model = inav: the level rate's bound (INAV: 10 times roll_rate / pitch_rate)"},
+    {"fc.inav_rate_loop", &hil::VirtualFcConfig::inav_rate_loop,
+     "fc.model = inav: INAV's rate loop (its gyro filters, Kalman, PID with D-boost and control "
+     "derivative); off: Betaflight's PID alone, as the virtual FC flew before it"},
+    {"fc.inav_looptime_us", &hil::VirtualFcConfig::inav_looptime_us, 125, 10000, "us",
+     "fc.model = inav: INAV's PID loop period (looptime; INAV: 500)"},
+    {"fc.inav_hitl_period_ms", &hil::VirtualFcConfig::inav_hitl_period_ms, 0, 100, "ms",
+     "fc.model = inav: how often INAV gets a gyro sample in HITL (sitl.inav_period_ms: 2, a USB "
+     "board: hitl.period_ms, 10); INAV filters its gyro in place each loop, so a sample passes "
+     "its main PT1 once, at the loop's coefficient, and skips the anti-aliasing PT1 (0: INAV's "
+     "own gyro, every loop)"},
+    {"fc.inav_gyro_anti_alias_hz", &hil::VirtualFcConfig::inav_gyro_anti_alias_hz, 0, 4000, "Hz",
+     "fc.model = inav: the gyro's first PT1 (gyro_anti_aliasing_lpf_hz; 0 = off; INAV: 250)"},
+    {"fc.inav_gyro_lpf_hz", &hil::VirtualFcConfig::inav_gyro_lpf_hz, 0, 4000, "Hz",
+     "fc.model = inav: the gyro's main PT1 (gyro_main_lpf_hz; 0 = off; INAV: 60)"},
+    {"fc.inav_kalman_q", &hil::VirtualFcConfig::inav_kalman_q, 0, 1000, "",
+     "fc.model = inav: the gyro Kalman's process noise (setpoint_kalman_q; 0 = off; INAV: 100)"},
+    {"fc.inav_dterm_lpf_hz", &hil::VirtualFcConfig::inav_dterm_lpf_hz, 0, 1000, "Hz",
+     "fc.model = inav: PT2 on the D term (dterm_lpf_hz; 0 = off; INAV: 110)"},
+    {"fc.inav_d_boost_min", &hil::VirtualFcConfig::inav_d_boost_min, 0, 1, "",
+     "fc.model = inav: D's scale while the sticks move fast (d_boost_min; INAV: 0.5)"},
+    {"fc.inav_d_boost_max", &hil::VirtualFcConfig::inav_d_boost_max, 1, 3, "",
+     "fc.model = inav: D's scale while the gyro moves fast (d_boost_max; INAV: 1.25)"},
     {"fc.dterm_lpf_hz", &hil::VirtualFcConfig::dterm_lpf_hz, 0, 1000, "Hz",
      "D-term low-pass 1 (PT1) cutoff, its minimum when dynamic (0 = off; Betaflight: 75)"},
     {"fc.dterm_lpf_dyn_max_hz", &hil::VirtualFcConfig::dterm_lpf_dyn_max_hz, 0, 1000, "Hz",
@@ -289,6 +311,12 @@ hil::VirtualFcConfig fcConfigFrom(const Config& c) {
               c.getDouble("fc.pitch_f")};
   f.pid[2] = {c.getDouble("fc.yaw_p"), c.getDouble("fc.yaw_i"), c.getDouble("fc.yaw_d"),
               c.getDouble("fc.yaw_f")};
+  f.inav_pid[0] = {c.getDouble("fc.inav_roll_p"), c.getDouble("fc.inav_roll_i"),
+                   c.getDouble("fc.inav_roll_d"), c.getDouble("fc.inav_roll_cd")};
+  f.inav_pid[1] = {c.getDouble("fc.inav_pitch_p"), c.getDouble("fc.inav_pitch_i"),
+                   c.getDouble("fc.inav_pitch_d"), c.getDouble("fc.inav_pitch_cd")};
+  f.inav_pid[2] = {c.getDouble("fc.inav_yaw_p"), c.getDouble("fc.inav_yaw_i"),
+                   c.getDouble("fc.inav_yaw_d"), c.getDouble("fc.inav_yaw_cd")};
   f.d_max = {c.getDouble("fc.roll_d_max"), c.getDouble("fc.pitch_d_max"), 0.0};
   for (auto& r : f.rates) r = {c.getDouble("fc.rc_rate"), c.getDouble("fc.super_rate"), 0.0};
   try {

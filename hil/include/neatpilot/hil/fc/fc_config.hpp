@@ -4,13 +4,14 @@
 
 #include <array>
 
+#include "neatpilot/hil/fc/biquad_lowpass.hpp"
+
 namespace hil {
 
 enum class FlightMode { Angle, Acro };
 
-/// Whose angle mode the virtual FC flies: Betaflight's (4.5 on), or INAV's level loop and stick
-/// curve (fc.model = inav; the rate PID, estimator and mixer stay Betaflight's so far, the PID
-/// without the loop around it).
+/// Whose FC the virtual FC flies: Betaflight's (2025.12), or INAV's level loop, stick curve, gyro
+/// filters and rate PID (fc.model = inav; the estimator and mixer stay Betaflight's so far).
 enum class FcModel { Betaflight, Inav };
 
 struct AxisPid {
@@ -31,7 +32,7 @@ struct VirtualFcConfig {
   // roll, pitch, yaw (Betaflight 2025.12 defaults; D is D-max's base)
   std::array<AxisPid, 3> pid{{{45, 80, 30, 120}, {47, 84, 34, 125}, {45, 80, 0, 120}}};
   // Betaflight 2025.12's rate loop around the PID. Each part is off at 0, as the virtual FC flew
-  // before it modelled them; fc.model = inav leaves them off (INAV's own are not modelled yet).
+  // before it modelled them; fc.model = inav leaves them off (it flies INAV's rate loop below).
   // D-max: D rises from pid.d toward d_max on fast gyro changes (gyro share d_max_gain) and, on
   // acro axes, fast setpoint changes (d_max_advance)
   std::array<double, 3> d_max{40, 46, 0};
@@ -85,6 +86,24 @@ struct VirtualFcConfig {
   double inav_level_lpf_hz = 15;
   double inav_rc_expo = 70;
   double inav_max_rate_dps = 200;  // feedforward PT3 cutoff = RC rate * 1.5 / (1 + f/10)
+  // INAV's multirotor rate loop (off: Betaflight's PID without the loop around it, as before):
+  // P, I, D and CD (INAV's feedforward, mc_cd_*) in INAV's units; the gyro through a PT1 at
+  // inav_gyro_anti_alias_hz, one at inav_gyro_lpf_hz and INAV's Kalman (setpoint_kalman_q;
+  // 0 = off); D through a PT2 and scaled by D-boost between its min and max.
+  // In HITL (inav_hitl_period_ms > 0: a gyro sample every so often) INAV skips the first PT1 and
+  // filters the gyro in place every loop (inav_looptime_us), so each sample passes its main PT1
+  // once, at the loop's coefficient: a lower cutoff in effect (60 Hz at 2 kHz, a sample every
+  // 2 ms: 15 Hz)
+  bool inav_rate_loop = true;
+  std::array<AxisPid, 3> inav_pid{{{40, 30, 23, 60}, {40, 30, 23, 60}, {85, 45, 0, 60}}};
+  double inav_looptime_us = 500;
+  double inav_hitl_period_ms = 2;
+  double inav_gyro_anti_alias_hz = 250;
+  double inav_gyro_lpf_hz = 60;
+  double inav_kalman_q = 100;
+  double inav_dterm_lpf_hz = 110;
+  double inav_d_boost_min = 0.5;
+  double inav_d_boost_max = 1.25;
   double pidsum_limit = 500;
   double pidsum_limit_yaw = 400;
   double iterm_limit = 400;
@@ -114,6 +133,12 @@ struct VirtualFcConfig {
 
 struct AxisCoefficients {
   double kp, ki, kd, kf;
+};
+
+/// INAV's per-axis coefficients: P, I, D and CD per deg/s (CD per deg/s of the rate target's
+/// change per second), and the back-calculation gain that unwinds I when the sum is clamped.
+struct InavAxisCoefficients {
+  double kp = 0, ki = 0, kd = 0, kcd = 0, kt = 0;
 };
 
 struct VirtualFcRuntime {
@@ -149,6 +174,18 @@ struct VirtualFcRuntime {
   double inav_level_gain = 20 / 6.56;           // deg/s per degree (FP_PID_LEVEL_P_MULTIPLIER)
   double inav_level_alpha = 1;                  // the PT1 on INAV's level rate
   double small_angle_cos = 0;                   // cos(small_angle_deg): the arming tilt test
+  // fc.model = inav with inav_rate_loop: INAV's gyro filters and rate PID
+  bool inav_rate_loop = false;
+  std::array<InavAxisCoefficients, 3> inav_pid{};
+  double inav_gyro_anti_alias_alpha = 1;
+  double inav_gyro_alpha = 1;
+  double inav_kalman_q = 0;              // INAV's q times its 0.03; 0: no Kalman
+  double inav_dterm_alpha = 1;           // each PT2 stage on D's gyro difference
+  double inav_cd_alpha = 1;              // each PT3 stage on the rate target's change
+  double inav_relax_alpha = 1;           // I-term relax's PT1 (roll, pitch)
+  double inav_d_boost_alpha = 1;         // the PT1 on the boost
+  BiquadCoefficients inav_d_boost_gyro;  // the biquad on the gyro's acceleration D-boost reads
+  double inav_d_boost_target_acceleration = 2000;  // deg/s^2 of rate target at full boost down
 };
 
 /// Throws std::invalid_argument on a config Betaflight would not accept.

@@ -12,6 +12,7 @@
 #include "neatpilot/hil/fc/fc_config.hpp"
 #include "neatpilot/hil/fc/fc_steps.hpp"
 #include "neatpilot/hil/fc/flight_math.hpp"
+#include "neatpilot/hil/fc/inav_rate_loop.hpp"
 #include "neatpilot/hil/fc/stick_feedforward.hpp"
 #include "neatpilot/hil/fc/throttle_effects.hpp"
 #include "neatpilot/sim/frames.hpp"
@@ -51,6 +52,10 @@ struct FlightCoreState {
   std::array<double, 2> inav_level_pt1{};
   std::array<sim::Vec3, 2> gyro_lpf{sim::Vec3{0, 0, 0}, sim::Vec3{0, 0, 0}};  // rad/s
   std::array<RatePidAxis, 3> pid{};
+  // fc.model = inav's rate loop: its gyro filters, PID and the rate its Kalman is handed
+  std::array<InavGyroAxis, 3> inav_gyro{};
+  std::array<InavRateAxis, 3> inav_pid{};
+  std::array<double, 3> inav_stick_rate_dps{};
   ThrottleEffects throttle_effects;
   MixerInput mixer_in{};
   std::array<double, 4> motors{};
