@@ -87,8 +87,8 @@ TEST(InavRateLoop, TheITermIsBoundedToAThirdOfTheSumAndUnwindsWhenClamped) {
 TEST(InavRateLoop, TheControlDerivativeFollowsTheTargetsSpeed) {
   const auto rt = inavRuntime();
   InavRateAxis s;
-  // a target ramping at 500 deg/s^2 with the gyro on it: CD (60 / 7270 per deg/s^2) and the
-  // I term's error-free hold leave CD alone once its PT3 settles; D is zero on a level gyro
+  // a target ramping at 500 deg/s^2 with the gyro on it, I off: no error, so P is zero, D
+  // (yaw's is 0) too, and the sum is CD alone once its PT3 settles, 60 / 7270 per deg/s^2
   double out = 0, target = 0;
   for (int i = 0; i < 500; ++i) {
     target += 0.5;
@@ -155,8 +155,8 @@ TEST(InavRateLoop, TheKalmanSettlesOnASteadyRateAndLagsMoreTheWiderTheRateSwings
   EXPECT_GT(departure(100), 5 * departure(1));
 }
 
-// the whole core: fc.model = inav hovers on INAV's loop and answers a gyro disturbance with
-// INAV's P, not Betaflight's
+// the whole core: fc.model = inav answers a roll rate with INAV's P, and with Betaflight's when
+// fc.inav_rate_loop is off
 TEST(InavRateLoop, TheCoreUsesItsGainsForTheInavModel) {
   auto sum_for = [](bool inav_loop) {
     VirtualFcConfig c;
