@@ -8,6 +8,7 @@ add_library(np_sim
   src/ode_world.cpp
   src/rng.cpp
   src/sensors/imu_model.cpp
+  src/sensors/vibration.cpp
   src/simulator.cpp
   src/wind.cpp)
 target_include_directories(np_sim PUBLIC include PRIVATE src)

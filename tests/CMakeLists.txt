@@ -32,7 +32,7 @@ if(NEATPILOT_TESTS)
     LIBS np_msp np_msp_serial util)
   np_add_test(test_sim
     SOURCES sim/frames_test.cpp sim/airframe_test.cpp sim/rotors_test.cpp sim/simulator_test.cpp
-            sim/noise_test.cpp sim/imu_average_test.cpp
+            sim/noise_test.cpp sim/imu_average_test.cpp sim/vibration_test.cpp
     LIBS np_sim)
   np_add_test(test_hil
     SOURCES hil/fc/fc_steps_test.cpp hil/fc/flight_core_test.cpp hil/fc/flight_math_test.cpp

@@ -70,6 +70,7 @@ void Simulator::reset(const InitialPose& pose, std::uint64_t seed) {
   dBodySetTorque(b, 0, 0, 0);
   initWind(env_.wind, deriveSeed(seed, {kStreamWind}), state_.wind);
   initImu(env_.imu, deriveSeed(seed, {kStreamImu}), state_.imu);
+  initVibration(state_.vibration);
   state_.wind_mps = env_.wind.mean_mps + state_.wind.gust_mps;
   state_.battery.voltage_v = model_.spec.battery.enabled
                                  ? packVoltage(model_.spec.battery, state_.battery)
@@ -94,6 +95,8 @@ void Simulator::step(const MotorCommand& command) {
   const double voltage_scale =
       model_.spec.battery.enabled ? s.battery.voltage_v / model_.nominal_voltage_v : 1.0;
   advanceRotors(model_, command, voltage_scale, s.rotor_speed_radps);
+  const bool vibrating = model_.spec.vibration.enabled();
+  if (vibrating) advanceVibration(s.rotor_speed_radps, dt, s.vibration);
 
   // forces in the body frame, from the body's motion relative to the air
   const Vec3 air_velocity_body = worldToBody(s.attitude, s.velocity_mps - s.wind_mps);
@@ -161,8 +164,14 @@ void Simulator::step(const MotorCommand& command) {
 
   // IMU at its own rate: specific force and body rates of this step
   if (s.imu_clock.tick()) {
-    const Vec3 specific_force = specificForceBody(attitude, s.acceleration_mps2);
-    sampleImu(env_.imu, s.time_s, specific_force, s.angular_velocity_radps, s.imu);
+    Vec3 specific_force = specificForceBody(attitude, s.acceleration_mps2);
+    Vec3 rates = s.angular_velocity_radps;
+    if (vibrating) {
+      const VibrationSample shake = vibrationAt(model_, s.rotor_speed_radps, s.vibration);
+      specific_force += shake.specific_force_mps2;
+      rates += shake.rates_radps;
+    }
+    sampleImu(env_.imu, s.time_s, specific_force, rates, s.imu);
   }
 }
 

@@ -41,6 +41,9 @@ AirframeModel compileAirframe(const AirframeSpec& s, double dt_s) {
   requireNonNegative(s.motor_tau_up_s, "airframe.motor_tau_up_s");
   requireNonNegative(s.motor_tau_down_s, "airframe.motor_tau_down_s");
   requireNonNegative(s.rotor_drag_coefficient, "airframe.rotor_drag_coefficient");
+  requireNonNegative(s.vibration.acc_mps2, "airframe.vibration_acc_mps2");
+  requireNonNegative(s.vibration.gyro_dps, "airframe.vibration_gyro_dps");
+  requireNonNegative(s.vibration.blade_pass_ratio, "airframe.vibration_blade_pass_ratio");
   for (int i = 0; i < 3; ++i) {
     requireNonNegative(s.body_drag_coefficient[i], "airframe.body_drag coefficient");
     requirePositive(s.collision_box_m[i], "airframe.collision box size");

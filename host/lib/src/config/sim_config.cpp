@@ -62,6 +62,16 @@ constexpr FieldSetting<sim::BatterySpec> kBatteryFields[] = {
     {"airframe.battery_efficiency", &sim::BatterySpec::efficiency, 0.05, 1, "",
      "shaft power over electrical power"},
 };
+constexpr FieldSetting<sim::VibrationSpec> kVibrationFields[] = {
+    {"airframe.vibration_acc_mps2", &sim::VibrationSpec::acc_mps2, 0, 100, "m/s^2",
+     "rotor vibration on the accelerometer: one rotor's amplitude at full speed, once per turn in "
+     "the rotor plane, growing with speed squared (0 = off until a measured spectrum backs one)"},
+    {"airframe.vibration_gyro_dps", &sim::VibrationSpec::gyro_dps, 0, 1000, "deg/s",
+     "rotor vibration on the gyro: one rotor's amplitude at full speed, once per turn, growing "
+     "with speed squared (0 = off)"},
+    {"airframe.vibration_blade_pass_ratio", &sim::VibrationSpec::blade_pass_ratio, 0, 10, "",
+     "the twice-per-turn harmonic (a two-blade prop's thrust ripple) over the once-per-turn one"},
+};
 constexpr FieldSetting<sim::ImuSpec> kImuFields[] = {
     {"imu.rate_hz", &sim::ImuSpec::rate_hz, 1, 100000, "Hz",
      "IMU sample rate; must divide 1 / sim.dt_s"},
@@ -257,6 +267,7 @@ sim::AirframeSpec airframeSpecFrom(const Config& c) {
   sim::AirframeSpec s;
   bindFields<sim::AirframeSpec>(c, kAirframeFields, s);
   bindFields<sim::BatterySpec>(c, kBatteryFields, s.battery);
+  bindFields<sim::VibrationSpec>(c, kVibrationFields, s.vibration);
   s.name = c.getString("airframe.name");
   return s;
 }
@@ -346,6 +357,7 @@ namespace host {
 void appendSimSettings(std::vector<SettingSpec>& out) {
   appendFieldSettings<sim::AirframeSpec>(kAirframeFields, out);
   appendFieldSettings<sim::BatterySpec>(kBatteryFields, out);
+  appendFieldSettings<sim::VibrationSpec>(kVibrationFields, out);
   appendFieldSettings<sim::ImuSpec>(kImuFields, out);
   appendFieldSettings<sim::WindSpec>(kWindFields, out);
   appendFieldSettings<sim::BoundsSpec>(kBoundsFields, out);

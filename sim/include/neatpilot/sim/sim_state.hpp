@@ -8,6 +8,7 @@
 #include "neatpilot/sim/airframe/airframe.hpp"
 #include "neatpilot/sim/decimator.hpp"
 #include "neatpilot/sim/sensors/imu_model.hpp"
+#include "neatpilot/sim/sensors/vibration.hpp"
 #include "neatpilot/sim/wind.hpp"
 
 namespace sim {
@@ -47,6 +48,7 @@ struct SimState {
   Vec3 wind_mps{0, 0, 0};
   WindState wind;
   ImuState imu;
+  VibrationState vibration;
   ContactEvents events;
   // divergence is data, not an exception: the state froze at the last finite step
   bool diverged = false;

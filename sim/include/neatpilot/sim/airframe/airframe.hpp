@@ -26,6 +26,14 @@ struct BatterySpec {
   double efficiency = 0.7;      // shaft power / electrical power
 };
 
+/// Rotor vibration on the IMU (sensors/vibration.hpp): off while both amplitudes are 0.
+struct VibrationSpec {
+  double acc_mps2 = 0;            // accelerometer amplitude of one rotor at full speed, 1x
+  double gyro_dps = 0;            // gyro amplitude of one rotor at full speed, 1x
+  double blade_pass_ratio = 0.5;  // the 2x harmonic's amplitude over the 1x's
+  bool enabled() const { return acc_mps2 > 0 || gyro_dps > 0; }
+};
+
 struct AirframeSpec {
   std::string name = "unnamed";
   // the defaults are the x500 of configs/airframes/x500.ini, as in neatpilot's settings table
@@ -44,6 +52,7 @@ struct AirframeSpec {
   Vec3 body_drag_coefficient{0.03, 0.03, 0.06};  // N / (m/s)^2 per body axis, quadratic
   Vec3 collision_box_m{0.5, 0.5, 0.2};           // full extents of the collision box
   BatterySpec battery;
+  VibrationSpec vibration;
 };
 
 struct AirframeModel {
