@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -202,6 +203,48 @@ TEST_F(InavSitl, ItsEstimatesMatchTheTruthInAHoverAndABank) {
   const auto& h = j["fc_estimates"]["altitude"];
   EXPECT_GT(h["samples"].get<int>(), 100);
   EXPECT_LT(h["error_max_m"].get<double>(), 0.5);
+}
+
+// INAV keeps its estimator's state from one HITL session to the next (seen: its altitude
+// estimate tens of metres off on the ground a few seconds after a flight, which holds the next
+// one on the ground), so evaluate reboots the SITL before each episode (it execs itself again
+// and logs a reset), as the loopback starts each episode from power-on;
+// sitl.fresh_each_episode = false flies them in one boot.
+TEST_F(InavSitl, EachEpisodeMeetsASitlFreshFromBoot) {
+  auto resets = [&] {
+    std::ifstream log(dir_ / "sitl.log");
+    int n = 0;
+    for (std::string line; std::getline(log, line);) n += line.find("[SYSTEM] Reset") != line.npos;
+    return n;
+  };
+  // provisioned first (that reboots once)
+  flown(nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--duration", "5", "--json"},
+                           120));
+  const std::vector<std::string> evaluate{NEATPILOT_EXE,
+                                          "evaluate",
+                                          "--pilot",
+                                          "baseline",
+                                          "--fc",
+                                          "inav-sitl",
+                                          "--episodes",
+                                          "2",
+                                          "--no-reference",
+                                          "--set",
+                                          "scenario.duration_s=6",
+                                          "--json"};
+  auto row = [](const nptest::ProcessResult& r) {
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out)["rows"][0];
+  };
+  auto one_boot = evaluate;
+  one_boot.insert(one_boot.end() - 1, {"--set", "sitl.fresh_each_episode=false"});
+  int before = resets();
+  EXPECT_EQ(row(nptest::runProcess(one_boot, 240))["flights"], 2);
+  EXPECT_EQ(resets() - before, 0);
+  // whatever those flights left in INAV's estimator, each episode now starts from a boot
+  before = resets();
+  EXPECT_EQ(row(nptest::runProcess(evaluate, 240))["completed"], 2);
+  EXPECT_EQ(resets() - before, 2);
 }
 
 TEST_F(InavSitl, AnEvolvedChampionFliesIt) {

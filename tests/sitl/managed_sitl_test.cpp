@@ -87,6 +87,32 @@ TEST(ManagedSitl, BetaflightFliesFromNothingAndLeavesNothing) {
   EXPECT_TRUE(j.value("armed", false));
 }
 
+// Betaflight, too, carries its estimator's and filters' state from one flight to the next, so a
+// SITL that neatpilot started is started again before each episode after the first (the
+// loopback's FC powers up for each); sitl.fresh_each_episode = false keeps one process.
+TEST(ManagedSitl, BetaflightIsStartedAgainForEachEpisode) {
+  const auto bin = nptest::takeSitlBinary("NEATPILOT_BETAFLIGHT_SITL");
+  if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_BETAFLIGHT_SITL=/path/to/betaflight_SITL";
+  auto launches = [&](const std::string& fresh) {
+    const auto r = nptest::runProcess(
+        {NEATPILOT_EXE, "evaluate", "--fc", "betaflight-sitl", "--sitl-binary", bin, "--pilot",
+         "baseline", "--episodes", "2", "--no-reference", "--set", "scenario.duration_s=5", "--set",
+         "sitl.fresh_each_episode=" + fresh, "--log-level", "debug", "--json"},
+        240);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["rows"][0]["completed"], 2) << r.out;
+    const auto logged = "started " + fs::absolute(bin).string();
+    int n = 0;
+    for (std::size_t at = 0; (at = r.err.find(logged, at)) != std::string::npos; ++at) {
+      ++n;
+    }
+    return n;
+  };
+  EXPECT_EQ(launches("true"), 2);
+  EXPECT_EQ(launches("false"), 1);
+  EXPECT_EQ(processesLeft(bin), 0);
+}
+
 TEST(ManagedSitl, InavProvisionsAndEvaluatesFromNothingAndLeavesNothing) {
   const auto bin = nptest::takeSitlBinary("NEATPILOT_INAV_SITL");
   if (bin.empty()) GTEST_SKIP() << "set NEATPILOT_INAV_SITL=/path/to/SITL.elf";

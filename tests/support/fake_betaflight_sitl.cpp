@@ -54,6 +54,9 @@ std::optional<std::vector<std::uint8_t>> answer(const msp::FrameView& request) {
     case msp::id::kFcVariant:
       msp::FcVariant{"BTFL"}.encode(w);
       break;
+    case msp::id::kFcVersion:
+      msp::FcVersion{26, 12, 0, "2026.12.0"}.encode(w);  // master's
+      break;
     case msp::id::kBoardInfo: {
       msp::BoardInfo b;
       b.board_id = "SITL";

@@ -100,16 +100,27 @@ void sendTo(int fd, const std::string& host, std::uint16_t port, const void* dat
 
 }  // namespace
 
-SitlImu toSitlFrames(const sim::ImuSample& imu, const sim::Quat& q_enu) {
+SitlImu toSitlFrames(const sim::ImuSample& imu, const sim::Quat& q_enu, SitlFrames frames) {
   SitlImu out;
   const auto& w = imu.gyro_radps;
   const auto& f = imu.specific_force_mps2;
-  out.gyro = {w.x(), -w.y(), w.z()};
   out.acc = {-f.x(), -f.y(), -f.z()};
+  out.gyro = {w.x(), -w.y(), frames == SitlFrames::Gazebo ? w.z() : -w.z()};
   // the Gazebo plugin's form: the FLU-body to ENU-world quaternion conjugated by Rx(180 deg);
-  // SITL undoes that and turns ENU into its NWU world itself
+  // master undoes that and turns ENU into its NWU world, 2025.12 mirrors pitch and yaw back in
+  // its rotation matrix
   out.quat = {q_enu.w(), q_enu.x(), -q_enu.y(), -q_enu.z()};
   return out;
+}
+
+int sitlMotorSlot(SitlFrames frames, int motor) {
+  // 2025.12 writes motor 1 last, in the order of Gazebo's older plugin
+  constexpr std::array<int, 4> kRelease2025{3, 0, 1, 2};
+  return frames == SitlFrames::Gazebo ? motor : kRelease2025[static_cast<std::size_t>(motor)];
+}
+
+SitlFrames sitlFramesOfVersion(int year_since_2000) {
+  return year_since_2000 < 26 ? SitlFrames::Release2025 : SitlFrames::Gazebo;
 }
 
 BetaflightSitlBackend::BetaflightSitlBackend(BetaflightSitlOptions options)
@@ -142,7 +153,7 @@ msp::ClientStats BetaflightSitlBackend::linkStats() const {
 }
 
 void BetaflightSitlBackend::sendFdm(const FcSensors& s) {
-  const SitlImu imu = toSitlFrames(s.imu, s.attitude);
+  const SitlImu imu = toSitlFrames(s.imu, s.attitude, frames_);
   FdmPacket p{};
   p.timestamp = stamps_.next(std::chrono::steady_clock::now());
   std::memcpy(p.gyro_rpy, imu.gyro.data(), sizeof p.gyro_rpy);
@@ -164,7 +175,7 @@ bool BetaflightSitlBackend::receiveMotors(FcOutput& out, int timeout_ms) {
   if (n != static_cast<ssize_t>(sizeof m)) return false;
   for (int i = 0; i < 4; ++i) {
     // SITL sends 0..1; anything else (NaN passes a clamp) is a broken peer, not a command
-    const double v = m.motor_speed[i];
+    const double v = m.motor_speed[sitlMotorSlot(frames_, i)];
     if (!std::isfinite(v) || v < -0.01 || v > 1.01) {
       throw msp::ClientError(msp::ClientError::Kind::BadPayload,
                              "Betaflight SITL's motor packet gives motor " + std::to_string(i + 1) +
@@ -180,6 +191,10 @@ bool BetaflightSitlBackend::receiveMotors(FcOutput& out, int timeout_ms) {
 }
 
 void BetaflightSitlBackend::start() {
+  if (starts_++ > 0 && options_.restart_each_start && options_.restart_sitl) {
+    closeLinks();
+    options_.restart_sitl();
+  }
   for (int restarts = 0;; ++restarts) {
     if (connectAndWaitUntilArmable() == Readiness::Armable) break;
     // the gyro loop never ran: only a new SITL process helps
@@ -260,6 +275,7 @@ void BetaflightSitlBackend::connect() {
     throw FcNotReady(msp_link_->describe() + ": expected Betaflight SITL, found " + variant.code +
                      " " + board.target_name);
   }
+  frames_ = sitlFramesOfVersion(client_->get<msp::FcVersion>().major);
 }
 
 BetaflightSitlBackend::Readiness BetaflightSitlBackend::connectAndWaitUntilArmable() {

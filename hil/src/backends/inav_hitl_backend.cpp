@@ -57,7 +57,7 @@ void InavHitlBackend::checkSetup() {
   std::string done;
   for (const auto& c : changed) done += (done.empty() ? "" : ", ") + c;
   client_.request(msp::id::kReboot);
-  awaitReboot(done);
+  awaitReboot("set " + done + " and saved");
   const auto after = readInavSetup(client_, options_.tune.level.has_value());
   auto still = after.missing();
   if (!after.matches(options_.tune))
@@ -74,7 +74,7 @@ void InavHitlBackend::checkSetup() {
   }
 }
 
-void InavHitlBackend::awaitReboot(const std::string& done) {
+void InavHitlBackend::awaitReboot(const std::string& why) {
   const auto& c = options_.client;
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.reboot_timeout_s);
@@ -86,8 +86,8 @@ void InavHitlBackend::awaitReboot(const std::string& done) {
     if (c.stop) msp::throwIfStopped(c.stop, transport_.describe());
     try {
       if (!transport_.reopen(closed_for)) {
-        throw FcNotReady(transport_.describe() + ": set " + done +
-                         " and saved; the FC reboots to apply it: run again once it is back");
+        throw FcNotReady(transport_.describe() + ": " + why +
+                         "; the FC reboots: run again once it is back");
       }
       // a client of its own, so that the flight's link counts no time-out of the wait
       auto probing = c;
@@ -104,10 +104,27 @@ void InavHitlBackend::awaitReboot(const std::string& done) {
     }
     closed_for = std::chrono::milliseconds(250);
   }
-  throw FcNotReady(transport_.describe() + ": set " + done + " and saved; the FC rebooted but " +
-                   "did not answer within " +
-                   std::to_string(std::lround(options_.reboot_timeout_s)) + " s (" + last +
-                   "): run again once it is back");
+  throw FcNotReady(transport_.describe() + ": " + why + "; the FC rebooted but did not answer " +
+                   "within " + std::to_string(std::lround(options_.reboot_timeout_s)) + " s (" +
+                   last + "): run again once it is back");
+}
+
+void InavHitlBackend::rebootForEpisode() {
+  if (options_.reboot_each_start) {
+    if (firmware_ != kVirtualFcVariant) {
+      throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
+                       "' runs on its own clock; hitl.lockstep is for neatpilot vfc --lockstep");
+    }
+    client_.request(msp::id::kReboot);  // the virtual FC powers up again in place
+    return;
+  }
+  if (firmware_ != "INAV" || client_.get<msp::BoardInfo>().board_id != "SITL") {
+    throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
+                     "' is not INAV SITL; only a SITL is rebooted before each episode");
+  }
+  client_.request(msp::id::kReboot);
+  awaitReboot("rebooted INAV SITL for a fresh episode (sitl.fresh_each_episode)");
+  firmware_ = client_.get<msp::FcVariant>().code;
 }
 
 // HITL enabled before INAV's boot gyro calibration ends keeps it calibrating for ever
@@ -145,13 +162,7 @@ void InavHitlBackend::start() {
   const auto& c = options_.client;
   client_.setWaits(c.timeout, c.retries, c.stop);  // as they were before a stop()
   firmware_ = client_.get<msp::FcVariant>().code;
-  if (options_.reboot_each_start) {
-    if (firmware_ != kVirtualFcVariant) {
-      throw FcNotReady(transport_.describe() + ": firmware '" + firmware_ +
-                       "' runs on its own clock; hitl.lockstep is for neatpilot vfc --lockstep");
-    }
-    client_.request(msp::id::kReboot);
-  }
+  if (options_.reboot_each_start || options_.reboot_sitl_each_start) rebootForEpisode();
   const auto version = client_.get<msp::FcVersion>();
   if (firmware_ == "INAV") {
     if (version.major < 6) {

@@ -48,6 +48,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const FcSettings&
       }
       c->transport = openMspTransport(address, settings);
       o.lockstep = false;
+      o.reboot_sitl_each_start = settings.sitl_fresh_each_episode;
       o.period_s = settings.sitl_inav_period_ms / 1000.0;
       break;
     case FcAddress::Kind::Serial:
@@ -77,6 +78,7 @@ std::unique_ptr<FcConnection> openFc(const FcAddress& address, const FcSettings&
       b.tune = o.tune.shared;
       b.notice = o.notice;
       if (c->sitl) b.restart_sitl = [sitl = c->sitl.get()] { sitl->restart(); };
+      b.restart_each_start = settings.sitl_fresh_each_episode;
       c->backend = std::make_unique<hil::BetaflightSitlBackend>(b);
       return c;
     }

@@ -34,6 +34,10 @@ constexpr FieldSetting<FcSettings> kFcSettingFields[] = {
     {"sitl.inav_period_ms", &FcSettings::sitl_inav_period_ms, 1, 100, "ms",
      "INAV SITL (--fc inav-sitl) exchange period: 2 ms = 500 Hz; INAV's rate loop runs on the HITL "
      "gyro as it arrives, and at 100 Hz an x500 wobbles by 10 degrees"},
+    {"sitl.fresh_each_episode", &FcSettings::sitl_fresh_each_episode,
+     "every episode meets a SITL fresh from power-on, as on the loopback: --fc inav-sitl reboots "
+     "INAV over MSP, and a Betaflight SITL that neatpilot started is started again (INAV carries "
+     "its estimator's state from one flight to the next)"},
     {"sitl.keep_eeprom", &FcSettings::sitl_keep_eeprom,
      "a started SITL keeps its eeprom between runs (under ~/.local/state/neatpilot) instead of a "
      "fresh one each time"},

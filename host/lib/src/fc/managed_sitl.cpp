@@ -18,6 +18,8 @@
 #include <sstream>
 #include <thread>
 
+#include <spdlog/spdlog.h>
+
 #include "neatpilot/msp/client.hpp"
 
 namespace host {
@@ -246,7 +248,10 @@ void ManagedSitl::launch() {
       throw std::runtime_error(binary + " ended (status " + std::to_string(*status) +
                                ") before it opened its ports; its log " + log_ + ":\n" + logTail());
     }
-    if (portHolder(msp_port, false).rfind(self, 0) == 0) break;
+    if (portHolder(msp_port, false).rfind(self, 0) == 0) {
+      spdlog::debug("started {} (pid {}) in {}", binary, pid_, dir_);
+      return;
+    }
     if (options_.stop && options_.stop->load()) {
       stop();
       msp::throwIfStopped(options_.stop, binary);

@@ -64,18 +64,36 @@ struct BetaflightSitlOptions {
   /// Stops the SITL and starts it again, waiting for its ports (set when neatpilot started it):
   /// called when its gyro loop never ran (gyroLoopNeverRan), at most 3 times.
   std::function<void()> restart_sitl;
+  /// With restart_sitl: a new SITL process before each episode after the first, so that no
+  /// estimator or filter state carries over from the last flight (the loopback's FC, too,
+  /// starts each episode from power-on).
+  bool restart_each_start = false;
   std::function<void(const std::string&)> notice;  // what set-up did that the user should know
 };
 
-/// The fdm packet's frames, as the master Gazebo bridge expects them (sitl.c, sitl_gyro.h):
-/// gyro (wx, -wy, wz) of FLU body rates; acceleration the negated FLU specific force; the
-/// attitude quaternion (FLU body to ENU world) conjugated by Rx(180 deg), as the plugin sends it.
+/// Which fdm packet a Betaflight SITL reads (sitl.c of its tree). Both take the attitude
+/// quaternion (FLU body to ENU world) conjugated by Rx(180 deg), as the Gazebo plugin sends it,
+/// and the acceleration as the negated FLU specific force.
+enum class SitlFrames {
+  /// master from mid-2026 on (Gazebo bridge, sitl_gyro.h): gyro (wx, -wy, wz) of FLU body rates;
+  /// it undoes the conjugation and turns ENU into its NWU world
+  Gazebo,
+  /// the release line up to 2025.12 (MSP_FC_VERSION year below 26): it negates the yaw rate it
+  /// reads, so the gyro goes out as (wx, -wy, -wz), it mirrors the quaternion's pitch and yaw
+  /// back in its rotation matrix, and its motor packet puts motor 1 last
+  Release2025,
+};
+/// Where Betaflight's motor `motor` (0..3, its own order) sits in the motor packet.
+int sitlMotorSlot(SitlFrames frames, int motor);
 struct SitlImu {
   std::array<double, 3> gyro;
   std::array<double, 3> acc;
   std::array<double, 4> quat;  // w, x, y, z
 };
-SitlImu toSitlFrames(const sim::ImuSample& imu, const sim::Quat& attitude_enu);
+SitlImu toSitlFrames(const sim::ImuSample& imu, const sim::Quat& attitude_enu,
+                     SitlFrames frames = SitlFrames::Gazebo);
+/// The frames a SITL of this MSP_FC_VERSION year (years since 2000) reads.
+SitlFrames sitlFramesOfVersion(int year_since_2000);
 
 class BetaflightSitlBackend final : public FcBackend {
  public:
@@ -113,6 +131,7 @@ class BetaflightSitlBackend final : public FcBackend {
   Readiness connectAndWaitUntilArmable();
   void closeLinks();
   void sendFdm(const FcSensors& sensors);
+  SitlFrames frames_ = SitlFrames::Gazebo;  // read from the SITL's version as it connects
   void reportDisarm();
   bool receiveMotors(FcOutput& out, int timeout_ms);
 
@@ -130,6 +149,7 @@ class BetaflightSitlBackend final : public FcBackend {
   std::uint64_t missed_motor_packets_ = 0;
   int unanswered_in_a_row_ = 0;  // fdm packets since the last motor packet
   bool started_ = false;
+  int starts_ = 0;  // episodes begun on this backend
   std::string disarm_reason_;
   std::array<std::uint16_t, 16> rc_{};
 };

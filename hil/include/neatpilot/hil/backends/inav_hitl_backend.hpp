@@ -21,6 +21,10 @@ struct InavHitlOptions {
   // meets an FC fresh from power-on as the in-process loopback does (a real board would drop
   // its USB port; start() refuses anything but the virtual FC)
   bool reboot_each_start = false;
+  // INAV SITL: MSP_REBOOT before each episode and a new connection once it is back (the SITL
+  // execs itself again), so that no estimator state carries over from the last flight; start()
+  // refuses it for any other FC
+  bool reboot_sitl_each_start = false;
   double period_s = 0.01;  // 100 Hz: about what an F4 board's serial task serves
   msp::ClientOptions client{};
   int motor_min_us = 1000;  // MSP_MOTOR value of a stopped motor and of full power
@@ -62,7 +66,10 @@ class InavHitlBackend final : public FcBackend {
  private:
   void checkSetup();
   /// After MSP_REBOOT: opens the port again until the FC answers, within reboot_timeout_s.
-  void awaitReboot(const std::string& done);
+  /// `why` says what the reboot was for ("set X and saved"), for the errors.
+  void awaitReboot(const std::string& why);
+  /// reboot_each_start and reboot_sitl_each_start: a fresh FC for the next episode.
+  void rebootForEpisode();
   void waitForCalibration();
   void waitForSitlCalibration();
   void pollArming();

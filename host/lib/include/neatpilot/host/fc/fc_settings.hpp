@@ -24,6 +24,7 @@ struct FcSettings {
   double hitl_period_ms = 10;
   double sitl_inav_period_ms = 2;
   bool sitl_keep_eeprom = false;
+  bool sitl_fresh_each_episode = true;
   double sitl_speed = 1;
   std::string sitl_binary;  // empty: the firmware's environment variable, if set
 };
