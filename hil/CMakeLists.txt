@@ -8,6 +8,7 @@ add_library(np_hil
   src/backends/loopback_link.cpp
   src/backends/sitl_stamps.cpp
   src/fc/attitude_estimator.cpp
+  src/fc/inav_attitude_estimator.cpp
   src/fc/biquad_lowpass.cpp
   src/fc/fc_config.cpp
   src/fc/flight_core.cpp

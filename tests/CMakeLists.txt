@@ -36,7 +36,7 @@ if(NEATPILOT_TESTS)
     LIBS np_sim)
   np_add_test(test_hil
     SOURCES hil/fc/fc_steps_test.cpp hil/fc/flight_core_test.cpp hil/fc/flight_math_test.cpp
-            hil/fc/inav_rate_loop_test.cpp
+            hil/fc/inav_attitude_estimator_test.cpp hil/fc/inav_rate_loop_test.cpp
             hil/fc/throttle_effects_test.cpp
             hil/fc/biquad_lowpass_test.cpp hil/fc/stick_feedforward_test.cpp
             hil/backends/inav_setup_test.cpp hil/backends/inav_arming_test.cpp

@@ -6,6 +6,7 @@
 #include "neatpilot/hil/fc/fc_config.hpp"
 #include "neatpilot/hil/fc/flight_math.hpp"
 #include "neatpilot/sim/frames.hpp"
+#include "neatpilot/sim/units.hpp"
 
 namespace hil {
 namespace {
@@ -133,6 +134,15 @@ VirtualFcRuntime compileFcConfig(const VirtualFcConfig& c) {
   compileRateLoopExtras(c, rt);
   compileInavRateLoop(c, rt);
   rt.inav_level_gain = c.inav_level_p / 6.56;
+  rt.inav_estimator = c.model == FcModel::Inav && c.inav_estimator;
+  auto& g = rt.inav_estimator_gains;
+  g.kp = c.inav_ahrs_dcm_kp / 10000.0;
+  g.ki = c.inav_ahrs_dcm_ki / 10000.0;
+  g.acc_ignore_rate_dps = c.inav_ahrs_acc_ignore_rate_dps;
+  g.acc_ignore_slope_dps = c.inav_ahrs_acc_ignore_slope_dps;
+  // INAV bounds the drift by 2 deg/s times the mean of the acc's and the compass's kp (its
+  // compass kp keeps its default, 0.2, without a compass)
+  g.drift_limit_radps = 2.0 * sim::kDegToRad * (g.kp + 0.2) / 2.0;
   rt.inav_level_alpha = pt1Alpha(c.inav_level_lpf_hz, rt.dt_s);
   return rt;
 }

@@ -12,6 +12,8 @@ using sim::kRadToDeg;
 
 // I-term relax's setpoint high-pass that stops the I term (a fifth of it in angle mode)
 constexpr double kItermRelaxThresholdDps = 40;
+// INAV's estimator gains are ten times as high while disarmed this long after boot
+constexpr double kInavFastGainsS = 20;
 
 }  // namespace
 
@@ -26,6 +28,7 @@ void FlightCore::setArmRange(int min_us, int max_us) {
 
 void FlightCore::reset() {
   estimator_.reset();
+  inav_estimator_.reset();
   st_ = FlightCoreState{};
   st_.throttle_effects = initialThrottleEffects(rt_);
   setArmRange(rt_.config.arm_min_us, rt_.config.arm_max_us);
@@ -53,18 +56,24 @@ void FlightCore::disarm() {
 void FlightCore::updateAttitude() {
   const auto& c = rt_.config;
   const double n = std::max(1, st_.sensor_samples);
-  estimator_.update(st_.gyro_sum / n, st_.acc_sum / n,
-                    st_.arming.armed ? c.estimator_kp : c.estimator_kp_disarmed,
-                    rt_.dt_s * rt_.attitude_every);
+  const double dt_s = rt_.dt_s * rt_.attitude_every;
+  if (rt_.inav_estimator) {
+    const bool fast = !st_.arming.armed && st_.last_update_s < kInavFastGainsS;
+    inav_estimator_.update(st_.gyro_sum / n, st_.acc_sum / n, rt_.inav_estimator_gains,
+                           st_.arming.armed, fast, dt_s);
+  } else {
+    estimator_.update(st_.gyro_sum / n, st_.acc_sum / n,
+                      st_.arming.armed ? c.estimator_kp : c.estimator_kp_disarmed, dt_s);
+  }
   st_.gyro_sum.setZero();
   st_.acc_sum.setZero();
   st_.sensor_samples = 0;
   ++st_.attitude_updates;
-  st_.attitude_euler = eulerFromQuatApprox(estimator_.attitude());
+  st_.attitude_euler = eulerFromQuatApprox(attitude());
   st_.attitude_deg = {st_.attitude_euler.roll_rad * kRadToDeg,
                       st_.attitude_euler.pitch_rad * kRadToDeg};
   // tilt compared as a cosine: no acos per update
-  st_.up_z = (estimator_.attitude() * sim::Vec3::UnitZ()).z();
+  st_.up_z = (attitude() * sim::Vec3::UnitZ()).z();
 }
 
 std::array<double, 3> FlightCore::setpointsDps() {

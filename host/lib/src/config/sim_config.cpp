@@ -174,6 +174,25 @@ constexpr FieldSetting<hil::VirtualFcConfig> kFcFields[] = {
     {"fc.inav_rate_loop", &hil::VirtualFcConfig::inav_rate_loop,
      "fc.model = inav: INAV's rate loop (its gyro filters, Kalman, PID with D-boost and control "
      "derivative); off: Betaflight's PID alone, as the virtual FC flew before it"},
+    {"fc.inav_estimator", &hil::VirtualFcConfig::inav_estimator,
+     "fc.model = inav: INAV's attitude estimate (accelerometer weighed by its nearness to 1 g and "
+     "the rotation rate, the gyro's drift learnt); off: Betaflight's, as the virtual FC flew "
+     "before it"},
+    {"fc.inav_ahrs_dcm_kp", &hil::VirtualFcConfig::inav_ahrs_dcm_kp, 0, 65535, "",
+     "fc.model = inav: the estimate's pull toward the accelerometer (ahrs_dcm_kp, INAV units: "
+     "2000 = 0.2)"},
+    {"fc.inav_ahrs_dcm_ki", &hil::VirtualFcConfig::inav_ahrs_dcm_ki, 0, 65535, "",
+     "fc.model = inav: how fast the estimate learns the gyro's drift (ahrs_dcm_ki, INAV "
+     "units: 50 = 0.005)"},
+    {"fc.inav_ahrs_acc_ignore_rate_dps", &hil::VirtualFcConfig::inav_ahrs_acc_ignore_rate_dps, 0,
+     30, "deg/s",
+     "fc.model = inav: armed, the accelerometer is muted around this rotation rate "
+     "(ahrs_acc_ignore_rate; 0 = never; INAV: 15)"},
+    {"fc.inav_ahrs_acc_ignore_slope_dps", &hil::VirtualFcConfig::inav_ahrs_acc_ignore_slope_dps, 0,
+     10, "deg/s",
+     "fc.model = inav: the muting fades in over the rate plus and minus this "
+     "(ahrs_acc_ignore_slope; "
+     "INAV: 5)"},
     {"fc.inav_looptime_us", &hil::VirtualFcConfig::inav_looptime_us, 125, 10000, "us",
      "fc.model = inav: INAV's PID loop period (looptime; INAV: 500)"},
     {"fc.inav_hitl_period_ms", &hil::VirtualFcConfig::inav_hitl_period_ms, 0, 100, "ms",

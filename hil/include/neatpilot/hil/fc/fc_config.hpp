@@ -5,13 +5,14 @@
 #include <array>
 
 #include "neatpilot/hil/fc/biquad_lowpass.hpp"
+#include "neatpilot/hil/fc/inav_attitude_estimator.hpp"
 
 namespace hil {
 
 enum class FlightMode { Angle, Acro };
 
 /// Whose FC the virtual FC flies: Betaflight's (2025.12), or INAV's level loop, stick curve, gyro
-/// filters and rate PID (fc.model = inav; the estimator and mixer stay Betaflight's so far).
+/// filters, rate PID and attitude estimate (fc.model = inav; the mixer stays Betaflight's).
 enum class FcModel { Betaflight, Inav };
 
 struct AxisPid {
@@ -129,6 +130,13 @@ struct VirtualFcConfig {
   double level_lpf_hz = 50;    // PT3 on angle mode's rate output (Betaflight's ATTITUDE_CUTOFF_HZ)
   double estimator_kp = 0.25;  // Mahony gain armed (Betaflight imu_dcm_kp 2500)
   double estimator_kp_disarmed = 2.5;
+  // fc.model = inav: INAV's attitude estimate in place of Betaflight's (off: Betaflight's, as
+  // before), with INAV's ahrs_* settings in its units
+  bool inav_estimator = true;
+  double inav_ahrs_dcm_kp = 2000;
+  double inav_ahrs_dcm_ki = 50;
+  double inav_ahrs_acc_ignore_rate_dps = 15;
+  double inav_ahrs_acc_ignore_slope_dps = 5;
 };
 
 struct AxisCoefficients {
@@ -164,9 +172,11 @@ struct VirtualFcRuntime {
   double throttle_boost = 0;
   double throttle_boost_alpha = 1;
   double rc_smooth_alpha = 1;
-  std::array<double, 3> full_rate_dps{};        // each axis's rate at full stick
-  double level_gain = 5;                        // deg/s per degree
-  int attitude_every = 2;                       // loops per attitude update
+  std::array<double, 3> full_rate_dps{};  // each axis's rate at full stick
+  double level_gain = 5;                  // deg/s per degree
+  int attitude_every = 2;                 // loops per attitude update
+  bool inav_estimator = false;            // fc.model = inav with fc.inav_estimator
+  InavEstimatorGains inav_estimator_gains;
   double level_alpha = 1;                       // each PT3 stage on angle mode's rate output
   double angle_feedforward_alpha = 1;           // each PT3 stage on angle mode's stick feedforward
   double feedforward_smoothing_tau_s = 0;       // the stick speed's PT1, as a delay

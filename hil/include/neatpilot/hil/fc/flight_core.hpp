@@ -12,6 +12,7 @@
 #include "neatpilot/hil/fc/fc_config.hpp"
 #include "neatpilot/hil/fc/fc_steps.hpp"
 #include "neatpilot/hil/fc/flight_math.hpp"
+#include "neatpilot/hil/fc/inav_attitude_estimator.hpp"
 #include "neatpilot/hil/fc/inav_rate_loop.hpp"
 #include "neatpilot/hil/fc/stick_feedforward.hpp"
 #include "neatpilot/hil/fc/throttle_effects.hpp"
@@ -90,7 +91,9 @@ class FlightCore {
   bool failsafeActive() const { return st_.rx.failsafe_stage2; }
   const std::array<double, 4>& motors() const { return st_.motors; }
   const MixerInput& mixerInput() const { return st_.mixer_in; }
-  const sim::Quat& attitude() const { return estimator_.attitude(); }
+  const sim::Quat& attitude() const {
+    return rt_.inav_estimator ? inav_estimator_.attitude() : estimator_.attitude();
+  }
   /// Counts attitude updates (at fc.attitude_hz): what derives from attitude() changes only
   /// when this does.
   std::uint64_t attitudeUpdates() const { return st_.attitude_updates; }
@@ -113,6 +116,7 @@ class FlightCore {
 
   const VirtualFcRuntime& rt_;
   AttitudeEstimator estimator_;
+  InavAttitudeEstimator inav_estimator_;  // in estimator_'s place where rt_.inav_estimator
   FlightCoreState st_;
   // the sensors as last set: held across a reset, as the next sample replaces them
   sim::Vec3 gyro_radps_{0, 0, 0};
