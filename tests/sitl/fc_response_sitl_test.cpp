@@ -38,6 +38,38 @@ void measuresEveryAxis(const char* variable, const char* fc) {
   }
 }
 
+// acro: the firmware holds rates. A step's rate is held to the hold's end (in angle mode the
+// same sticks would ask for a tilt, and the rate would fall back to zero), and the FC says acro.
+void holdsRatesInAcro(const char* variable, const char* fc) {
+  const auto binary = nptest::takeSitlBinary(variable);
+  if (binary.empty()) GTEST_SKIP() << variable << " names no SITL binary";
+  const auto r = nptest::runProcess(
+      {NEATPILOT_EXE, "fc-response", "--fc", fc, "--sitl-binary", binary, "--mode", "acro",
+       "--axes", "roll,pitch", "--json", "--log-level", "warn"},
+      600);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mode"], "acro");
+  for (const char* axis : {"roll", "pitch"}) {
+    SCOPED_TRACE(axis);
+    const auto& a = j["axes"][axis];
+    EXPECT_EQ(a["unit"], "deg/s");
+    ASSERT_EQ(a["steps"].size(), 4u);
+    const auto trace = a["step_response"]["normalised"].get<std::vector<double>>();
+    ASSERT_GT(trace.size(), 100u);
+    EXPECT_GT(trace.back(), 0.5);
+    EXPECT_LT(trace.back(), 1.5);
+  }
+}
+
+TEST(FcResponseSitl, BetaflightHoldsRatesInAcro) {
+  holdsRatesInAcro("NEATPILOT_BETAFLIGHT_SITL", "betaflight-sitl");
+}
+
+TEST(FcResponseSitl, InavHoldsRatesInAcro) {
+  holdsRatesInAcro("NEATPILOT_INAV_SITL", "inav-sitl");
+}
+
 TEST(FcResponseSitl, BetaflightAnswersOnEveryAxis) {
   measuresEveryAxis("NEATPILOT_BETAFLIGHT_SITL", "betaflight-sitl");
 }

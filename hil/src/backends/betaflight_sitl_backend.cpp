@@ -280,13 +280,16 @@ void BetaflightSitlBackend::connect() {
 
 BetaflightSitlBackend::Readiness BetaflightSitlBackend::connectAndWaitUntilArmable() {
   connect();
-  // a fresh eeprom has no modes: ARM and ANGLE both on AUX1 1700..2100 us
+  // a fresh eeprom has no modes: ARM and ANGLE both on AUX1 1700..2100 us, or for a pilot of
+  // acro no ANGLE (slot 1 written as a range of no width, which is off)
+  const bool acro = options_.tune && options_.tune->acro;
   for (const std::uint8_t slot :
        {std::uint8_t{0}, std::uint8_t{1}}) {  // slot 0 ARM (id 0), slot 1 ANGLE (id 1)
+    const bool off = acro && slot == 1;
     msp::SetModeRange m;
     m.slot = slot;
-    m.range = {slot, 0, msp::modeRangeStepFromUs(kArmRangeMinUs),
-               msp::modeRangeStepFromUs(kArmRangeMaxUs)};
+    m.range = {slot, 0, off ? std::uint8_t{0} : msp::modeRangeStepFromUs(kArmRangeMinUs),
+               off ? std::uint8_t{0} : msp::modeRangeStepFromUs(kArmRangeMaxUs)};
     m.has_link = true;
     client_->set(m);
   }
@@ -353,7 +356,9 @@ FcOutput BetaflightSitlBackend::exchange(const FcSensors& s) {
     const double mean = (out.motors[0] + out.motors[1] + out.motors[2] + out.motors[3]) / 4;
     out.armed = mean > 0.01;  // armed SITL idles its motors; disarmed it sends zeros
     // start() put ANGLE on the AUX1 range that arms, so an armed SITL is in angle mode
-    out.mode = out.armed ? FcMode::Angle : FcMode::Disarmed;
+    out.mode = !out.armed                             ? FcMode::Disarmed
+               : options_.tune && options_.tune->acro ? FcMode::Acro
+                                                      : FcMode::Angle;
     if (last_output_.armed && !out.armed) reportDisarm();
     last_output_ = out;
     last_motor_packet_ = std::chrono::steady_clock::now();

@@ -40,8 +40,9 @@ std::string InavHitlBackend::describe() const {
 void InavHitlBackend::checkSetup() {
   auto have = readInavSetup(client_, options_.tune.level.has_value());
   // the virtual FC flies the mode its fc.mode setting names, with or without an ANGLE range
-  if (firmware_ == kVirtualFcVariant) have.angle_range = true;
-  const auto missing = have.missing();
+  const bool acro = options_.tune.shared.acro;
+  if (firmware_ == kVirtualFcVariant) have.angle_range = !acro;
+  const auto missing = have.missing(acro);
   if (missing.empty() && (!options_.provision || have.matches(options_.tune))) return;
   std::string list;
   for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
@@ -59,7 +60,7 @@ void InavHitlBackend::checkSetup() {
   client_.request(msp::id::kReboot);
   awaitReboot("set " + done + " and saved");
   const auto after = readInavSetup(client_, options_.tune.level.has_value());
-  auto still = after.missing();
+  auto still = after.missing(acro);
   if (!after.matches(options_.tune))
     still.push_back("the airframe's idle and angle limit (or the level loop's tune)");
   if (!still.empty()) {

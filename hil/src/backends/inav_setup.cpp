@@ -42,11 +42,12 @@ const std::vector<msp::MotorMixRule>& quadXMixer() {
   return rules;
 }
 
-std::vector<std::string> InavSetup::missing() const {
+std::vector<std::string> InavSetup::missing(bool acro) const {
   std::vector<std::string> m;
   if (!receiver_msp) m.push_back("receiver_type = MSP");
   if (!arm_range) m.push_back("ARM on AUX1 (1700..2100 us)");
-  if (!angle_range) m.push_back("ANGLE on AUX1 (1700..2100 us)");
+  if (!acro && !angle_range) m.push_back("ANGLE on AUX1 (1700..2100 us)");
+  if (acro && angle_range) m.push_back("ANGLE taken off AUX1 (acro mode)");
   if (!multirotor) m.push_back("platform MULTIROTOR");
   if (!quad_x_mixer)
     m.push_back("a Quad X motor mixer (" + std::to_string(motors) + " motors now)");
@@ -205,12 +206,25 @@ std::vector<std::string> provisionInav(msp::Client& client, const InavSetup& hav
     client.set(msp::SetCommonSetting{"receiver_type", {msp::kInavReceiverMsp}});
     changed.push_back("receiver_type = MSP");
   }
-  if (!have.arm_range || !have.angle_range) {
+  const bool acro = tune.shared.acro;
+  if (acro && have.angle_range) {
+    // acro: every ANGLE range the arm switch reaches cleared (a range of no width is off)
+    const auto ranges = client.get<msp::ModeRanges>().ranges;
+    for (std::size_t i = 0; i < ranges.size(); ++i) {
+      if (!coversArm(ranges[i], kBoxAngle)) continue;
+      msp::SetModeRange m;
+      m.slot = static_cast<std::uint8_t>(i);
+      m.range = {kBoxAngle, 0, 0, 0};
+      client.set(m);
+    }
+    changed.push_back("ANGLE off AUX1");
+  }
+  if (!have.arm_range || (!acro && !have.angle_range)) {
     const auto ranges = client.get<msp::ModeRanges>().ranges;
     std::vector<int> taken;
     for (const auto& [present, box, name] :
          {std::tuple{have.arm_range, kBoxArm, "ARM on AUX1"},
-          std::tuple{have.angle_range, kBoxAngle, "ANGLE on AUX1"}}) {
+          std::tuple{have.angle_range || acro, kBoxAngle, "ANGLE on AUX1"}}) {
       if (present) continue;
       const int slot = freeSlot(ranges, taken);
       if (slot < 0) {

@@ -86,7 +86,7 @@ std::array<double, 3> FlightCore::setpointsDps() {
   for (std::size_t a = 0; a < 3; ++a) {
     if (deflection[a] != st_.curve_input[a]) {
       st_.curve_input[a] = deflection[a];
-      st_.curve_dps[a] = actualRate(c.rates[a], deflection[a]);
+      st_.curve_dps[a] = acroRateDps(c, a, deflection[a]);
     }
     st_.smoothed_setpoint_dps[a] +=
         rt_.rc_smooth_alpha * (st_.curve_dps[a] - st_.smoothed_setpoint_dps[a]);

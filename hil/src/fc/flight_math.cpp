@@ -60,18 +60,40 @@ double angleTargetDeg(const VirtualFcConfig& c, std::size_t axis, double deflect
   return c.angle_limit_deg * actualRate(r, deflection) / actualRate(r, 1.0);
 }
 
+namespace {
+
+// the deflection whose INAV expo is `share` of full stick: monotonic for expo up to 100
+double inavDeflectionFor(double share, double expo) {
+  const double want = std::clamp(share, -1.0, 1.0);
+  double lo = -1, hi = 1;
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (inavExpo(mid, expo) < want ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
 double deflectionForAngle(const VirtualFcConfig& c, std::size_t axis, double angle_deg) {
   const double want = std::clamp(angle_deg / c.angle_limit_deg, -1.0, 1.0);
-  if (c.model == FcModel::Inav) {
-    double lo = -1, hi = 1;  // monotonic for expo up to 100
-    for (int i = 0; i < 40; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (inavExpo(mid, c.inav_rc_expo) < want ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-  }
+  if (c.model == FcModel::Inav) return inavDeflectionFor(want, c.inav_rc_expo);
   const auto& r = c.rates[axis];
   return deflectionForRate(r, want * actualRate(r, 1.0));
+}
+
+double acroRateDps(const VirtualFcConfig& c, std::size_t axis, double deflection) {
+  if (c.model == FcModel::Inav && axis < 2) {
+    return c.inav_max_rate_dps * inavExpo(deflection, c.inav_rc_expo);
+  }
+  return actualRate(c.rates[axis], deflection);
+}
+
+double deflectionForAcroRate(const VirtualFcConfig& c, std::size_t axis, double rate_dps) {
+  if (c.model == FcModel::Inav && axis < 2) {
+    return inavDeflectionFor(rate_dps / c.inav_max_rate_dps, c.inav_rc_expo);
+  }
+  return deflectionForRate(c.rates[axis], rate_dps);
 }
 
 double throttleFromRc(double channel_us, int mincheck_us) {

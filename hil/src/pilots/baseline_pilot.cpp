@@ -26,8 +26,13 @@ void BaselinePilot::reset() {
   last_time_s_ = 0;
 }
 
-double BaselinePilot::stickForAngle(int axis, double angle_deg) const {
-  return 1500.0 + 500.0 * deflectionForAngle(fc_, static_cast<std::size_t>(axis), angle_deg);
+double BaselinePilot::stickForTilt(int axis, double angle_deg, double tilt_now_deg) const {
+  const auto a = static_cast<std::size_t>(axis);
+  if (fc_.mode == FlightMode::Acro) {
+    const double rate_dps = fc_.level_p / 10.0 * (angle_deg - tilt_now_deg);
+    return 1500.0 + 500.0 * deflectionForAcroRate(fc_, a, rate_dps);
+  }
+  return 1500.0 + 500.0 * deflectionForAngle(fc_, a, angle_deg);
 }
 
 Sticks BaselinePilot::act(const PilotInput& in) {
@@ -52,7 +57,8 @@ Sticks BaselinePilot::act(const PilotInput& in) {
                           g_.position_p * error.y() - g_.velocity_d * s.velocity_mps.y() +
                               g_.position_i * position_integral_.y(),
                           0.0);
-  const double yaw = sim::eulerFromQuat(s.attitude).yaw_rad;
+  const auto attitude = sim::eulerFromQuat(s.attitude);
+  const double yaw = attitude.yaw_rad;
   const double forward = std::cos(yaw) * a_world.x() + std::sin(yaw) * a_world.y();
   const double left = -std::sin(yaw) * a_world.x() + std::cos(yaw) * a_world.y();
   // nose down (+pitch) accelerates forward, right side down (+roll) accelerates right (-left)
@@ -76,8 +82,8 @@ Sticks BaselinePilot::act(const PilotInput& in) {
 
   Sticks out;
   out.throttle_us = fc_.mincheck_us + throttle * (2000.0 - fc_.mincheck_us);
-  out.roll_us = stickForAngle(0, roll_deg);
-  out.pitch_us = stickForAngle(1, pitch_deg);
+  out.roll_us = stickForTilt(0, roll_deg, attitude.roll_rad * kRadToDeg);
+  out.pitch_us = stickForTilt(1, pitch_deg, attitude.pitch_rad * kRadToDeg);
   // hold heading 0: a counter-clockwise error wants a left (negative) yaw stick
   double heading_error = -yaw;
   out.yaw_us = 1500.0 + 500.0 * std::clamp(-g_.heading_p * heading_error, -1.0, 1.0);

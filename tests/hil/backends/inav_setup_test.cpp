@@ -158,6 +158,29 @@ TEST(InavSetup, AFreshEepromIsProvisionedAndThenComplete) {
   EXPECT_EQ(fc.saves, 1);
 }
 
+// A pilot of acro meets no ANGLE on the arm switch: provisioning clears it, and then nothing is
+// missing for acro (while angle mode misses it again)
+TEST(InavSetup, AcroProvisioningTakesAngleOffTheArmSwitch) {
+  FreshInav fc;
+  msp::Client client(fc);
+  hil::provisionInav(client, hil::readInavSetup(client), hil::InavTune{});
+  const auto angle = hil::readInavSetup(client);
+  ASSERT_TRUE(angle.angle_range);
+  hil::InavTune acro;
+  acro.shared.acro = true;
+  const auto wanted = angle.missing(true);
+  ASSERT_EQ(wanted.size(), 1u);
+  EXPECT_EQ(wanted.front(), "ANGLE taken off AUX1 (acro mode)");
+  const auto changed = hil::provisionInav(client, angle, acro);
+  EXPECT_EQ(changed, std::vector<std::string>{"ANGLE off AUX1"});
+  const auto after = hil::readInavSetup(client);
+  EXPECT_FALSE(after.angle_range);
+  EXPECT_TRUE(after.arm_range);
+  EXPECT_TRUE(after.missing(true).empty());
+  EXPECT_EQ(after.missing(false).size(), 1u);
+  EXPECT_TRUE(hil::provisionInav(client, after, acro).empty());
+}
+
 TEST(InavSetup, HitlGpsTurnsTheFeatureOnAndOnSitlTheMspProvider) {
   FreshInav fc;
   msp::Client client(fc);

@@ -19,10 +19,11 @@ namespace {
 
 // INAV HITL against a virtual FC in lockstep: one exchange, one FC loop
 struct Loopback {
-  explicit Loopback(const sim::AirframeModel& m, const sim::EnvironmentSpec& e)
+  explicit Loopback(const sim::AirframeModel& m, const sim::EnvironmentSpec& e,
+                    const hil::VirtualFcConfig& fc_config = {})
       : model(m),
         env(e),
-        backend({}, {}),
+        backend(fc_config, {}),
         fc(backend.fc()),
         sim(model, env),
         pilot(backend.runtime().config, model) {}
@@ -63,6 +64,23 @@ TEST(LoopbackFlight, BaselineHoversTheX500) {
               r.events.max_tilt_deg, static_cast<unsigned long long>(r.fc_exchanges));
   EXPECT_FALSE(lb.fc.hitlActive());  // stop() left HITL
   EXPECT_FALSE(lb.fc.core().armed());
+}
+
+// In acro the FC holds rates, not angles: the baseline levels the quad itself, with angle mode's
+// gain, and hovers as it does in angle mode
+TEST(LoopbackFlight, BaselineHoversInAcroByLevellingItself) {
+  const auto model = sim::compileAirframe(simtest::x500Spec(), 0.001);
+  const auto env = simtest::quietEnvironment();
+  hil::VirtualFcConfig acro;
+  acro.mode = hil::FlightMode::Acro;
+  Loopback lb(model, env, acro);
+  const auto [r, d] = lb.fly(30, {0.5, 0, 1.5});
+  EXPECT_EQ(r.end, hil::SessionEnd::Completed) << r.reason;
+  EXPECT_LT(d.finalM(), 0.1);
+  EXPECT_LT(r.events.max_tilt_deg, 15.0);
+  // and the FC did fly acro: the same pilot's angle-mode flight differs
+  Loopback angle(model, env);
+  EXPECT_NE(angle.fly(30, {0.5, 0, 1.5}).result.events.max_tilt_deg, r.events.max_tilt_deg);
 }
 
 // start() powers the virtual FC up afresh: a second flight of the same seed repeats the first to

@@ -44,6 +44,25 @@ TEST(Rates, InavExpoCurve) {
   EXPECT_DOUBLE_EQ(hil::inavExpo(0.4, 0), 0.4);
 }
 
+// Acro's rate curve and its inverse: Betaflight's actual rates on every axis, INAV's expo times
+// its rate on roll and pitch (full stick 200 deg/s, a tenth of the stick 0.1 (0.3 + 0.7 0.01))
+TEST(Rates, AcroRateAndDeflectionInvertEachOtherForBothModels) {
+  hil::VirtualFcConfig bf, inav;
+  inav.model = hil::FcModel::Inav;
+  for (const auto& c : {bf, inav}) {
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      for (const double rate : {-150.0, -20.0, 0.0, 3.0, 40.0, 190.0}) {
+        const double x = hil::deflectionForAcroRate(c, axis, rate);
+        EXPECT_NEAR(hil::acroRateDps(c, axis, x), rate, 1e-6) << axis << " " << rate;
+      }
+    }
+  }
+  EXPECT_DOUBLE_EQ(hil::acroRateDps(bf, 0, 0.5), hil::actualRate(bf.rates[0], 0.5));
+  EXPECT_NEAR(hil::acroRateDps(inav, 0, 1.0), 200.0, 1e-12);
+  EXPECT_NEAR(hil::acroRateDps(inav, 1, 0.1), 200.0 * 0.1 * (0.3 + 0.7 * 0.01), 1e-12);
+  EXPECT_DOUBLE_EQ(hil::acroRateDps(inav, 2, 0.5), hil::actualRate(inav.rates[2], 0.5));
+}
+
 // The tilt a stick asks for and the stick for a tilt invert each other, for Betaflight's curve
 // and INAV's, and the two models map the same stick to different tilts
 TEST(Rates, AngleTargetAndDeflectionInvertEachOtherForBothModels) {

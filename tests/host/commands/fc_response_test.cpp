@@ -128,6 +128,50 @@ TEST(FcResponse, TheThrottlePathReachesTheMotorsAtItsMapsGain) {
   EXPECT_NEAR(trace.back(), (1 - 0.055) / 0.95, 0.05);
 }
 
+// Acro: roll and pitch steps are rates (20 and 40 deg/s, a quarter second each way) and the
+// output is the body rate; the pilot levels the quad between the parts. Betaflight's rate loop
+// (P, I, D, F on the stick's speed) follows a rate step within tens of milliseconds, far faster
+// than angle mode's tilt, and at low frequency reaches its setpoint with hardly any lag (angle
+// mode lags 20 degrees at 0.3 Hz); higher up it lags more and more.
+TEST(FcResponse, AcroMeasuresTheRateLoop) {
+  const auto acro = fcResponse({"--json", "--mode", "acro", "--axes", "roll,pitch"});
+  const auto angle = fcResponse({"--json", "--axes", "roll"});
+  ASSERT_EQ(acro.exit_code, 0) << acro.err;
+  ASSERT_EQ(angle.exit_code, 0) << angle.err;
+  const auto j = nlohmann::json::parse(acro.out);
+  EXPECT_EQ(j["mode"], "acro");
+  for (const char* axis : {"roll", "pitch"}) {
+    SCOPED_TRACE(axis);
+    const auto& a = j["axes"][axis];
+    EXPECT_EQ(a["unit"], "deg/s");
+    ASSERT_EQ(a["steps"].size(), 4u);
+    EXPECT_EQ(a["steps"][0]["setpoint"], 20.0);
+    EXPECT_EQ(a["steps"][3]["setpoint"], -40.0);
+    const auto& step = a["step"];
+    EXPECT_LT(step["rise_ms"].get<double>(), 80.0);
+    EXPECT_LT(step["settle_ms"].get<double>(), 250.0);
+    // the steps' mean trace ends at the setpoint: the rate loop's I term leaves no error
+    const auto trace = a["step_response"]["normalised"].get<std::vector<double>>();
+    ASSERT_GT(trace.size(), 200u);
+    EXPECT_NEAR(trace.back(), 1.0, 0.1);
+    const auto& bands = a["frequency_response"];
+    ASSERT_EQ(bands.size(), 14u);
+    for (const auto& b : bands) {
+      const double hz = b["hz"].get<double>();
+      if (hz > 5.0) continue;
+      SCOPED_TRACE(b.dump());
+      if (hz <= 1.0) {
+        EXPECT_NEAR(b["gain_db"].get<double>(), 0.0, 1.0);
+        EXPECT_GT(b["phase_deg"].get<double>(), -10.0);
+      }
+      EXPECT_GT(b["coherence"].get<double>(), 0.9);
+    }
+    EXPECT_LT(bands[11]["phase_deg"].get<double>(), bands[0]["phase_deg"].get<double>() - 20.0);
+  }
+  const double angle_rise = nlohmann::json::parse(angle.out)["axes"]["roll"]["step"]["rise_ms"];
+  EXPECT_LT(j["axes"]["roll"]["step"]["rise_ms"].get<double>(), 0.5 * angle_rise);
+}
+
 TEST(FcResponse, TheSameSeedGivesTheSameFiguresAndOneAxisCanBeAsked) {
   const auto a = fcResponse({"--json", "--axes", "pitch", "--seed", "4"});
   const auto b = fcResponse({"--json", "--axes", "pitch", "--seed", "4"});
@@ -189,9 +233,9 @@ TEST(FcResponse, RefusesWhatItCannotMeasureWithTheReason) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("'collective' is not one of roll, pitch, yaw, throttle"), std::string::npos)
       << r.err;
-  r = fcResponse({"--mode", "acro"});
+  r = fcResponse({"--mode", "horizon"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("not measured yet"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'horizon' is neither angle nor acro"), std::string::npos) << r.err;
   r = fcResponse({"--axes", "roll,roll"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("given twice"), std::string::npos) << r.err;

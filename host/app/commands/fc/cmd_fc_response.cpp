@@ -49,7 +49,8 @@ ResponseArgs parseResponseArgs(int argc, char** argv) {
   po::options_description desc("fc-response options");
   addFlightOptions(desc, a.common, a.target, "seed of the flight's sensor noise, 0 .. 2^64 - 1");
   desc.add_options()("mode", po::value(&a.mode)->default_value("angle"),
-                     "the FC's flight mode: angle (acro is not measured yet)")(
+                     "the FC's flight mode: angle, or acro (roll and pitch as rates; the pilot "
+                     "levels the quad between the parts)")(
       "axes", po::value(&a.axes)->default_value("roll,pitch,yaw"),
       "comma-separated: roll, pitch, yaw, throttle (the stick's share to the motors' mean)")(
       "repeat", po::value(&a.repeat)->default_value(1),
@@ -57,16 +58,14 @@ ResponseArgs parseResponseArgs(int argc, char** argv) {
       "them: firmware in real time answers a little differently each time");
   parse(argc, argv, desc);
   if (helpShown(a.common,
-                "usage: neatpilot fc-response [--fc BACKEND] [--mode angle] [--axes "
+                "usage: neatpilot fc-response [--fc BACKEND] [--mode angle|acro] [--axes "
                 "roll,pitch,yaw,throttle] "
                 "[--repeat N] [--seed N] [--json]",
                 desc))
     return a;
-  if (a.mode == "acro") {
-    throw host::UsageError(
-        "--mode acro: not measured yet (the hover between the parts is flown in angle mode)");
+  if (a.mode != "angle" && a.mode != "acro") {
+    throw host::UsageError("--mode: '" + a.mode + "' is neither angle nor acro");
   }
-  if (a.mode != "angle") throw host::UsageError("--mode: '" + a.mode + "' is not angle");
   if (a.repeat < 1 || a.repeat > 20) {
     throw host::UsageError("--repeat: " + std::to_string(a.repeat) + " is not within 1 .. 20");
   }
@@ -99,12 +98,14 @@ int runFcResponse(int argc, char** argv) {
   const auto a = parseResponseArgs(argc, argv);
   if (a.common.help) return 0;
   auto config = setUp(a.common);
+  config.set("fc.mode", a.mode, "--mode");
   const auto address = host::parseFcAddress(a.target.fc);
   // the programme's sticks go through the curve of the FC it measures
   host::resolveFcModel(config, {address});
   host::StickProgrammeSpec spec;
   spec.axes = axesFrom(a.axes);
   spec.repeats = a.repeat;
+  spec.acro = a.mode == "acro";
   const host::StickProgramme programme(spec);
   // a hover held at the start pose until armed, no airframe spread: the FC alone is measured;
   // a row every physics step, or every few where that is above telemetry's 1 kHz
@@ -138,6 +139,13 @@ int runFcResponse(int argc, char** argv) {
     std::cerr << "neatpilot fc-response: the flight ended after " << session.flown_s << " s ("
               << hil::sessionEndName(session.end)
               << (session.reason.empty() ? "" : ": " + session.reason) << ")\n";
+    return 1;
+  }
+  if (recorder.otherMode() != hil::FcMode::Unknown) {
+    std::cerr << "neatpilot fc-response: the FC flew in " << hil::fcModeName(recorder.otherMode())
+              << " mode, not " << a.mode
+              << " (a mode range on a switch neatpilot does not move? ANGLE belongs on AUX1 "
+                 "1700..2100 us for angle mode, nowhere for acro)\n";
     return 1;
   }
   const auto axes = host::analyseResponse(programme, recorder.samples());

@@ -60,7 +60,7 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const FcSetti
                             board.board_id + "; for a board use --fc serial:PATH or tcp:HOST:PORT");
     }
     const auto have = hil::readInavSetup(client, tune.level.has_value());
-    if (have.missing().empty() && have.matches(tune)) return changed;
+    if (have.missing(tune.shared.acro).empty() && have.matches(tune)) return changed;
     changed = hil::provisionInav(client, have, tune);
     client.request(msp::id::kReboot);
   }
@@ -69,7 +69,7 @@ std::vector<std::string> prepareInavSitl(const FcAddress& address, const FcSetti
   auto again = reconnect(address, settings, 20.0, stop, "after the reboot");
   msp::Client client(*again, clientOptionsFrom(settings, stop));
   const auto setup = hil::readInavSetup(client, tune.level.has_value());
-  auto after = setup.missing();
+  auto after = setup.missing(tune.shared.acro);
   if (!setup.matches(tune))
     after.push_back("the tune it was given (idle, angle limit, level loop)");
   if (!after.empty()) {

@@ -17,8 +17,8 @@ std::size_t indexOf(ResponseAxis a) {
   return static_cast<std::size_t>(a);
 }
 
-const hil::AxisRates& ratesOf(const hil::VirtualFcConfig& fc, ResponseAxis a) {
-  return fc.rates[indexOf(a)];
+bool acro(const hil::VirtualFcConfig& fc) {
+  return fc.mode == hil::FlightMode::Acro;
 }
 
 // the first sample at or after `time_s`
@@ -94,9 +94,10 @@ double setpointOfStick(const hil::VirtualFcConfig& fc, ResponseAxis axis, double
     case ResponseAxis::Throttle:
       return (stick_us - 1000.0) / 1000.0;
     case ResponseAxis::Yaw:
-      return hil::actualRate(ratesOf(fc, axis), hil::stickDeflection(stick_us));
+      return hil::acroRateDps(fc, indexOf(axis), hil::stickDeflection(stick_us));
     default:
-      return hil::angleTargetDeg(fc, indexOf(axis), hil::stickDeflection(stick_us));
+      return acro(fc) ? hil::acroRateDps(fc, indexOf(axis), hil::stickDeflection(stick_us))
+                      : hil::angleTargetDeg(fc, indexOf(axis), hil::stickDeflection(stick_us));
   }
 }
 
@@ -105,9 +106,10 @@ double stickForSetpoint(const hil::VirtualFcConfig& fc, ResponseAxis axis, doubl
     case ResponseAxis::Throttle:
       return std::clamp(1000.0 + 1000.0 * setpoint, 1000.0, 2000.0);
     case ResponseAxis::Yaw:
-      return 1500.0 + 500.0 * hil::deflectionForRate(ratesOf(fc, axis), setpoint);
+      return 1500.0 + 500.0 * hil::deflectionForAcroRate(fc, indexOf(axis), setpoint);
     default:
-      return 1500.0 + 500.0 * hil::deflectionForAngle(fc, indexOf(axis), setpoint);
+      return 1500.0 + 500.0 * (acro(fc) ? hil::deflectionForAcroRate(fc, indexOf(axis), setpoint)
+                                        : hil::deflectionForAngle(fc, indexOf(axis), setpoint));
   }
 }
 
@@ -165,11 +167,19 @@ void ResponseRecorder::record(const hil::TelemetryRow& row) {
                 setpointOfStick(fc_, ResponseAxis::Throttle, row.sticks.throttle_us)};
   s.added = pilot_.added();
   s.held = pilot_.held();
+  const auto wanted = acro(fc_) ? hil::FcMode::Acro : hil::FcMode::Angle;
+  if (row.armed && other_mode_ == hil::FcMode::Unknown &&
+      (row.mode == hil::FcMode::Acro || row.mode == hil::FcMode::Angle) && row.mode != wanted) {
+    other_mode_ = row.mode;
+  }
   double motors = 0;
   for (const double m : row.motors) motors += m;
-  // a right yaw stick turns the nose clockwise seen from above: about -z in FLU
-  s.measured = {row.roll_deg, row.pitch_deg, -row.rates_radps.z() * kRadToDeg,
-                motors / static_cast<double>(row.motors.size())};
+  // a right yaw stick turns the nose clockwise seen from above: about -z in FLU; in acro the
+  // roll and pitch rates, right side down and nose down positive as the tilts: about +x, +y
+  const bool rates = acro(fc_);
+  s.measured = {rates ? row.rates_radps.x() * kRadToDeg : row.roll_deg,
+                rates ? row.rates_radps.y() * kRadToDeg : row.pitch_deg,
+                -row.rates_radps.z() * kRadToDeg, motors / static_cast<double>(row.motors.size())};
   samples_.push_back(s);
 }
 
@@ -253,9 +263,9 @@ nlohmann::json responseJson(const std::string& fc, const std::string& mode,
                        {"coherence", p.coherence}});
     }
     j["axes"][responseAxisName(a.axis)] = {
-        {"unit", a.axis == ResponseAxis::Yaw        ? "deg/s"
-                 : a.axis == ResponseAxis::Throttle ? "share"
-                                                    : "deg"},
+        {"unit", a.axis == ResponseAxis::Throttle                ? "share"
+                 : a.axis == ResponseAxis::Yaw || mode == "acro" ? "deg/s"
+                                                                 : "deg"},
         {"step", stepJson(a.step)},
         {"steps", steps},
         {"step_response", {{"dt_ms", a.dt_s * 1000}, {"normalised", a.step_trace}}},

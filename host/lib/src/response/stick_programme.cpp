@@ -27,10 +27,14 @@ StickProgramme::StickProgramme(const StickProgrammeSpec& spec) : spec_(spec) {
   double t = spec.settle_s;
   for (const auto axis : spec.axes) {
     const bool yaw = axis == ResponseAxis::Yaw, throttle = axis == ResponseAxis::Throttle;
+    const bool rate = spec.acro && !yaw && !throttle;
     const auto& sizes = yaw        ? spec.yaw_steps_dps
                         : throttle ? spec.throttle_steps
+                        : rate     ? spec.acro_steps_dps
                                    : spec.angle_steps_deg;
-    const double hold = throttle ? spec.throttle_hold_s : spec.step_hold_s;
+    const double hold = throttle ? spec.throttle_hold_s
+                        : rate   ? spec.acro_hold_s
+                                 : spec.step_hold_s;
     for (int play = 0; play < spec.repeats; ++play) {
       for (const double size : sizes) {
         for (const double sign : {1.0, -1.0}) {
@@ -41,6 +45,7 @@ StickProgramme::StickProgramme(const StickProgrammeSpec& spec) : spec_(spec) {
       parts_.push_back({axis, ProgrammePart::Kind::Chirp, t, t + spec.chirp_s,
                         yaw        ? spec.chirp_yaw_dps
                         : throttle ? spec.chirp_throttle
+                        : rate     ? spec.chirp_acro_dps
                                    : spec.chirp_angle_deg});
       t += spec.chirp_s + spec.recover_s;
     }

@@ -79,8 +79,9 @@ struct InavSetup {
   /// The GPS feature on (or unknown), and the MSP provider where the tune asks for it.
   bool gpsReady(const InavTune& t) const;
   bool matches(const InavTune& t) const;
-  /// What is missing, by the name a user finds in the configurator.
-  std::vector<std::string> missing() const;
+  /// What is missing, by the name a user finds in the configurator; for a pilot of acro mode
+  /// an ANGLE range on the arm switch is in the way.
+  std::vector<std::string> missing(bool acro = false) const;
 };
 
 /// Reads the items over MSP, the level loop's settings too where `with_level` (what a tune with

@@ -11,10 +11,11 @@ namespace hil {
 struct FcTune {
   double angle_limit_deg = 60;  // angle mode's full-stick tilt
   double motor_idle = 0.055;    // armed idle, a fraction of the motor range
+  bool acro = false;            // flown in acro: no ANGLE range on the arm switch
 };
 
 inline FcTune tuneOf(const VirtualFcConfig& c) {
-  return {c.angle_limit_deg, c.motor_idle};
+  return {c.angle_limit_deg, c.motor_idle, c.mode == FlightMode::Acro};
 }
 
 }  // namespace hil

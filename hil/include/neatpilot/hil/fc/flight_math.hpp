@@ -27,6 +27,13 @@ double angleTargetDeg(const VirtualFcConfig& c, std::size_t axis, double deflect
 /// The deflection whose tilt target is `angle_deg` (clamped to the limit).
 double deflectionForAngle(const VirtualFcConfig& c, std::size_t axis, double angle_deg);
 
+/// Acro mode's rate in deg/s for a deflection on `axis` (0 roll, 1 pitch, 2 yaw): Betaflight's
+/// rate curve, or for roll and pitch under fc.model = inav INAV's expo curve times its rate
+/// (inav_max_rate_dps).
+double acroRateDps(const VirtualFcConfig& c, std::size_t axis, double deflection);
+/// The deflection whose acro rate is `rate_dps` (clamped to full stick).
+double deflectionForAcroRate(const VirtualFcConfig& c, std::size_t axis, double rate_dps);
+
 /// Throttle in [0, 1] from the throttle channel: (rc - mincheck) / (2000 - mincheck).
 double throttleFromRc(double channel_us, int mincheck_us);
 

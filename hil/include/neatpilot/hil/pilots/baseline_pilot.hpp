@@ -1,6 +1,8 @@
 // The reference every evolved pilot is compared with: a classical cascade on ground truth.
 // Position error -> desired acceleration -> tilt angles (the FC's angle mode holds them) and a
-// thrust ratio -> sticks, inverting the FC's rate curve and throttle map. Heading is held.
+// thrust ratio -> sticks, inverting the FC's rate curve and throttle map. Heading is held. In
+// acro mode the pilot levels the quad itself, as angle mode would: a rate of fc.level_p / 10
+// deg/s per degree of tilt error.
 #pragma once
 
 #include "neatpilot/hil/fc/fc_config.hpp"
@@ -31,7 +33,9 @@ class BaselinePilot final : public Pilot {
   Sticks act(const PilotInput& in) override;
 
  private:
-  double stickForAngle(int axis, double angle_deg) const;
+  // the roll (0) or pitch (1) stick for a tilt, through angle mode or, in acro, the pilot's own
+  // level loop on the tilt it has
+  double stickForTilt(int axis, double angle_deg, double tilt_now_deg) const;
   VirtualFcConfig fc_;
   double hover_command_;
   BaselineGains g_;

@@ -21,7 +21,8 @@
 namespace host {
 
 /// The setpoint a stick asks for under `fc`'s tune: angle mode's tilt in degrees for roll and
-/// pitch, the yaw rate in deg/s, the throttle as a share of the stick's range (0 .. 1).
+/// pitch (in acro, fc.mode, their rates in deg/s), the yaw rate in deg/s, the throttle as a
+/// share of the stick's range (0 .. 1).
 double setpointOfStick(const hil::VirtualFcConfig& fc, ResponseAxis axis, double stick_us);
 /// The stick that asks for `setpoint` (clamped to full stick).
 double stickForSetpoint(const hil::VirtualFcConfig& fc, ResponseAxis axis, double setpoint);
@@ -70,9 +71,13 @@ class ResponseRecorder final : public hil::TelemetrySink {
                    std::size_t expected_rows);
   void record(const hil::TelemetryRow& row) override;
   std::span<const ResponseSample> samples() const { return samples_; }
+  /// A mode the FC reported while armed other than the programme's (angle or acro), the first
+  /// one seen; Unknown when none.
+  hil::FcMode otherMode() const { return other_mode_; }
 
  private:
   hil::VirtualFcConfig fc_;
+  hil::FcMode other_mode_ = hil::FcMode::Unknown;
   const ProgrammePilot& pilot_;
   std::vector<ResponseSample> samples_;
 };

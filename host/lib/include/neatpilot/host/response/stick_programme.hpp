@@ -1,10 +1,10 @@
 // The standard stick programme of `fc-response`: for each axis in turn, steps of two sizes in
 // both directions and a logarithmic chirp, each asked of the FC as a setpoint (degrees of tilt in
-// angle mode, deg/s of yaw rate; the throttle as a share of the stick's range, its steps relative
-// to the hover's throttle where they begin). A step is the first half of a doublet (the setpoint
-// held, then as long the other way, so that the quad ends nearly at rest), after which the baseline
-// pilot brings it back over its start; the chirp is added to the baseline's own setpoint, which
-// keeps the hover while it plays.
+// angle mode, deg/s of roll and pitch rate in acro, deg/s of yaw rate; the throttle as a share of
+// the stick's range, its steps relative to the hover's throttle where they begin). A step is the
+// first half of a doublet (the setpoint held, then as long the other way, so that the quad ends
+// nearly at rest), after which the baseline pilot brings it back over its start; the chirp is added
+// to the baseline's own setpoint, which keeps the hover while it plays.
 #pragma once
 
 #include <cstddef>
@@ -28,6 +28,12 @@ struct StickProgrammeSpec {
   double recover_s = 3;        // then the baseline's again
   double step_lead_s = 0.1;    // before a step, the axis's stick held still this long
   std::vector<double> angle_steps_deg{4, 8};
+  // acro: roll and pitch steps are rates, held briefly (a rate held tilts the quad on and on:
+  // 40 deg/s for 0.25 s is 10 degrees), and the chirp is a rate
+  bool acro = false;
+  std::vector<double> acro_steps_dps{20, 40};
+  double acro_hold_s = 0.25;
+  double chirp_acro_dps = 20;
   // a large quad's yaw authority is small: larger yaw steps saturate its motors
   std::vector<double> yaw_steps_dps{15, 30};
   // throttle: the FC's path from stick to motors is fast, and a long hold would climb or sink
