@@ -2,6 +2,14 @@
 
 namespace hil {
 
+void integrateBodyRate(sim::Quat& q, const sim::Vec3& w, double dt) {
+  const sim::Vec3 h = 0.5 * dt * w;
+  const sim::Vec3 dv = q.w() * h + q.vec().cross(h);
+  q.w() -= q.vec().dot(h);
+  q.vec() += dv;
+  q.normalize();
+}
+
 void AttitudeEstimator::update(const sim::Vec3& gyro, const sim::Vec3& acc, double kp, double dt) {
   sim::Vec3 w = gyro;
   const double g = acc.norm();
@@ -14,13 +22,7 @@ void AttitudeEstimator::update(const sim::Vec3& gyro, const sim::Vec3& acc, doub
                                  1.0 - 2.0 * (qx * qx + qy * qy));
     w += kp * measured_up.cross(predicted_up);
   }
-  // first-order integration of q' = q (0, w) / 2 and a normalisation, as Betaflight's imu.c: at
-  // the attitude rate the rotation per update is milliradians, far inside its accuracy
-  const sim::Vec3 h = 0.5 * dt * w;
-  const sim::Vec3 dv = q_.w() * h + q_.vec().cross(h);
-  q_.w() -= q_.vec().dot(h);
-  q_.vec() += dv;
-  q_.normalize();
+  integrateBodyRate(q_, w, dt);
 }
 
 }  // namespace hil

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "neatpilot/hil/fc/attitude_estimator.hpp"
 #include "neatpilot/sim/units.hpp"
 
 namespace hil {
@@ -62,11 +63,9 @@ void InavAttitudeEstimator::update(const sim::Vec3& gyro, const sim::Vec3& acc,
     drift_[a] = std::clamp(drift_[a], -g.drift_limit_radps, g.drift_limit_radps);
   }
   w += drift_;
-  const sim::Vec3 h = 0.5 * dt * w;
-  const sim::Vec3 dv = q_.w() * h + q_.vec().cross(h);
-  q_.w() -= q_.vec().dot(h);
-  q_.vec() += dv;
-  q_.normalize();
+  // INAV integrates the exact rotation; at 500 Hz the first order differs by far less than the
+  // float INAV computes in
+  integrateBodyRate(q_, w, dt);
 }
 
 }  // namespace hil

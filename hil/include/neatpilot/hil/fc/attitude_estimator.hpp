@@ -6,6 +6,11 @@
 
 namespace hil {
 
+/// One step of q' = q (0, w) / 2 for a body rate w over dt, first order, then normalised, as
+/// Betaflight's imu.c: at the attitude rate the rotation per update is milliradians, far inside
+/// its accuracy.
+void integrateBodyRate(sim::Quat& q, const sim::Vec3& w_radps, double dt_s);
+
 class AttitudeEstimator {
  public:
   void reset(const sim::Quat& q = sim::Quat::Identity()) { q_ = q; }
