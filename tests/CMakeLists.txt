@@ -73,6 +73,7 @@ if(NEATPILOT_TESTS)
             host/training/bench_train_test.cpp host/evaluation/evaluate_test.cpp
             host/commands/cli_test.cpp host/commands/fly_test.cpp host/commands/export_test.cpp
             host/commands/fc_response_test.cpp host/response/response_analysis_test.cpp
+            host/response/response_recorder_test.cpp
             docs/readme_quick_start_test.cpp docs/docs_test.cpp
     LIBS np_host_lib np_msp_serial util)
   target_compile_definitions(test_host PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"

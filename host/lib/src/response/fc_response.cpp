@@ -168,9 +168,11 @@ void ResponseRecorder::record(const hil::TelemetryRow& row) {
   s.added = pilot_.added();
   s.held = pilot_.held();
   const auto wanted = acro(fc_) ? hil::FcMode::Acro : hil::FcMode::Angle;
-  if (row.armed && other_mode_ == hil::FcMode::Unknown &&
-      (row.mode == hil::FcMode::Acro || row.mode == hil::FcMode::Angle) && row.mode != wanted) {
+  if (row.armed && row.mode == wanted) ++wanted_rows_;
+  if (row.armed && (row.mode == hil::FcMode::Acro || row.mode == hil::FcMode::Angle) &&
+      row.mode != wanted) {
     other_mode_ = row.mode;
+    ++other_rows_;
   }
   double motors = 0;
   for (const double m : row.motors) motors += m;

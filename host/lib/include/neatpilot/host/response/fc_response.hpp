@@ -71,13 +71,17 @@ class ResponseRecorder final : public hil::TelemetrySink {
                    std::size_t expected_rows);
   void record(const hil::TelemetryRow& row) override;
   std::span<const ResponseSample> samples() const { return samples_; }
-  /// A mode the FC reported while armed other than the programme's (angle or acro), the first
-  /// one seen; Unknown when none.
-  hil::FcMode otherMode() const { return other_mode_; }
+  /// The mode (angle or acro) the FC reported in most of its armed rows when that is not the
+  /// programme's; Unknown otherwise. A backend that polls the mode may report the one before
+  /// for a row or two, so a few rows do not count.
+  hil::FcMode otherMode() const {
+    return other_rows_ > wanted_rows_ ? other_mode_ : hil::FcMode::Unknown;
+  }
 
  private:
   hil::VirtualFcConfig fc_;
   hil::FcMode other_mode_ = hil::FcMode::Unknown;
+  std::size_t wanted_rows_ = 0, other_rows_ = 0;
   const ProgrammePilot& pilot_;
   std::vector<ResponseSample> samples_;
 };
