@@ -86,12 +86,18 @@ double acroRateDps(const VirtualFcConfig& c, std::size_t axis, double deflection
   if (c.model == FcModel::Inav && axis < 2) {
     return c.inav_max_rate_dps * inavExpo(deflection, c.inav_rc_expo);
   }
+  if (c.model == FcModel::Inav && c.inav_yaw_rate_dps > 0) {
+    return c.inav_yaw_rate_dps * inavExpo(deflection, c.inav_rc_yaw_expo);
+  }
   return actualRate(c.rates[axis], deflection);
 }
 
 double deflectionForAcroRate(const VirtualFcConfig& c, std::size_t axis, double rate_dps) {
   if (c.model == FcModel::Inav && axis < 2) {
     return inavDeflectionFor(rate_dps / c.inav_max_rate_dps, c.inav_rc_expo);
+  }
+  if (c.model == FcModel::Inav && c.inav_yaw_rate_dps > 0) {
+    return inavDeflectionFor(rate_dps / c.inav_yaw_rate_dps, c.inav_rc_yaw_expo);
   }
   return deflectionForRate(c.rates[axis], rate_dps);
 }

@@ -45,7 +45,8 @@ TEST(Rates, InavExpoCurve) {
 }
 
 // Acro's rate curve and its inverse: Betaflight's actual rates on every axis, INAV's expo times
-// its rate on roll and pitch (full stick 200 deg/s, a tenth of the stick 0.1 (0.3 + 0.7 0.01))
+// its rate on every axis (roll and pitch: full stick 200 deg/s, a tenth of the stick
+// 0.1 (0.3 + 0.7 0.01))
 TEST(Rates, AcroRateAndDeflectionInvertEachOtherForBothModels) {
   hil::VirtualFcConfig bf, inav;
   inav.model = hil::FcModel::Inav;
@@ -60,7 +61,13 @@ TEST(Rates, AcroRateAndDeflectionInvertEachOtherForBothModels) {
   EXPECT_DOUBLE_EQ(hil::acroRateDps(bf, 0, 0.5), hil::actualRate(bf.rates[0], 0.5));
   EXPECT_NEAR(hil::acroRateDps(inav, 0, 1.0), 200.0, 1e-12);
   EXPECT_NEAR(hil::acroRateDps(inav, 1, 0.1), 200.0 * 0.1 * (0.3 + 0.7 * 0.01), 1e-12);
-  EXPECT_DOUBLE_EQ(hil::acroRateDps(inav, 2, 0.5), hil::actualRate(inav.rates[2], 0.5));
+  // INAV's yaw: rc_yaw_expo 20 times yaw_rate 200; 0 keeps Betaflight's curve
+  EXPECT_NEAR(hil::acroRateDps(inav, 2, 0.5), 200.0 * 0.5 * (0.8 + 0.2 * 0.25), 1e-12);
+  auto before = inav;
+  before.inav_yaw_rate_dps = 0;
+  EXPECT_DOUBLE_EQ(hil::acroRateDps(before, 2, 0.5), hil::actualRate(inav.rates[2], 0.5));
+  EXPECT_NEAR(hil::deflectionForAcroRate(before, 2, 100.0),
+              hil::deflectionForRate(inav.rates[2], 100.0), 1e-9);
 }
 
 // The tilt a stick asks for and the stick for a tilt invert each other, for Betaflight's curve

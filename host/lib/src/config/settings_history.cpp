@@ -8,7 +8,7 @@ namespace host {
 namespace {
 
 // key, value of every recorded flight before the key existed
-constexpr std::array<std::pair<std::string_view, std::string_view>, 18> kBeforeTheSetting{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 19> kBeforeTheSetting{{
     // angle mode's stick feedforward and the rate PID's F leaving angle mode (Betaflight 4.5)
     {"fc.level_f", "0"},
     {"fc.angle_rate_feedforward", "true"},
@@ -33,6 +33,8 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 18> kBeforeT
     {"fc.inav_rate_loop", "false"},
     // INAV's attitude estimate (fc.model = inav kept Betaflight's)
     {"fc.inav_estimator", "false"},
+    // INAV's yaw stick curve (fc.model = inav flew Betaflight's on yaw)
+    {"fc.inav_yaw_rate_dps", "0"},
 }};
 
 }  // namespace

@@ -171,6 +171,11 @@ constexpr FieldSetting<hil::VirtualFcConfig> kFcFields[] = {
      "fc.model = inav: INAV's rc_expo, the stick's curve to its tilt"},
     {"fc.inav_max_rate_dps", &hil::VirtualFcConfig::inav_max_rate_dps, 10, 1800, "deg/s",
      "fc.model = inav: the level rate's bound (INAV: 10 times roll_rate / pitch_rate)"},
+    {"fc.inav_yaw_rate_dps", &hil::VirtualFcConfig::inav_yaw_rate_dps, 0, 1800, "deg/s",
+     "fc.model = inav: the yaw rate at full stick (10 times INAV's yaw_rate; INAV: 200; 0 = "
+     "Betaflight's yaw curve, as the virtual FC flew before it)"},
+    {"fc.inav_rc_yaw_expo", &hil::VirtualFcConfig::inav_rc_yaw_expo, 0, 100, "%",
+     "fc.model = inav: INAV's rc_yaw_expo, the yaw stick's curve (INAV: 20)"},
     {"fc.inav_rate_loop", &hil::VirtualFcConfig::inav_rate_loop,
      "fc.model = inav: INAV's rate loop (its gyro filters, Kalman, PID with D-boost and control "
      "derivative); off: Betaflight's PID alone, as the virtual FC flew before it"},

@@ -87,6 +87,9 @@ struct VirtualFcConfig {
   double inav_level_lpf_hz = 15;
   double inav_rc_expo = 70;
   double inav_max_rate_dps = 200;  // feedforward PT3 cutoff = RC rate * 1.5 / (1 + f/10)
+  // INAV's yaw stick: rc_yaw_expo's curve times yaw_rate (0: Betaflight's curve, as before)
+  double inav_yaw_rate_dps = 200;
+  double inav_rc_yaw_expo = 20;
   // INAV's multirotor rate loop (off: Betaflight's PID without the loop around it, as before):
   // P, I, D and CD (INAV's feedforward, mc_cd_*) in INAV's units; the gyro through a PT1 at
   // inav_gyro_anti_alias_hz, one at inav_gyro_lpf_hz and INAV's Kalman (setpoint_kalman_q;

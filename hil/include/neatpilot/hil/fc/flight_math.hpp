@@ -28,8 +28,8 @@ double angleTargetDeg(const VirtualFcConfig& c, std::size_t axis, double deflect
 double deflectionForAngle(const VirtualFcConfig& c, std::size_t axis, double angle_deg);
 
 /// Acro mode's rate in deg/s for a deflection on `axis` (0 roll, 1 pitch, 2 yaw): Betaflight's
-/// rate curve, or for roll and pitch under fc.model = inav INAV's expo curve times its rate
-/// (inav_max_rate_dps).
+/// rate curve, or under fc.model = inav INAV's expo curve times its rate (roll and pitch:
+/// inav_rc_expo, inav_max_rate_dps; yaw: inav_rc_yaw_expo, inav_yaw_rate_dps, where set).
 double acroRateDps(const VirtualFcConfig& c, std::size_t axis, double deflection);
 /// The deflection whose acro rate is `rate_dps` (clamped to full stick).
 double deflectionForAcroRate(const VirtualFcConfig& c, std::size_t axis, double rate_dps);
