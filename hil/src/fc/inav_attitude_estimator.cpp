@@ -43,16 +43,13 @@ void InavAttitudeEstimator::update(const sim::Vec3& gyro, const sim::Vec3& acc,
                                    double dt) {
   const double rc = 1.0 / (2.0 * sim::kPi * kRateLowpassHz);
   rate_lowpass_ += dt / (rc + dt) * (gyro - rate_lowpass_);
-  double weight = (fast_gains ? kFastGainScale : 1.0) * accNearnessWeight(acc.norm());
+  const double acc_norm = acc.norm();
+  double weight = (fast_gains ? kFastGainScale : 1.0) * accNearnessWeight(acc_norm);
   if (armed) weight *= rateIgnoreWeight(g, rate_lowpass_.norm());
 
   sim::Vec3 w = gyro;
-  const double acc_norm = acc.norm();
   if (weight > 0.001 && acc_norm > 0) {
-    const double qw = q_.w(), qx = q_.x(), qy = q_.y(), qz = q_.z();
-    const sim::Vec3 predicted_up(2.0 * (qx * qz - qw * qy), 2.0 * (qy * qz + qw * qx),
-                                 1.0 - 2.0 * (qx * qx + qy * qy));
-    const sim::Vec3 error = (acc / acc_norm).cross(predicted_up);
+    const sim::Vec3 error = (acc / acc_norm).cross(worldUpInBody(q_));
     if (g.ki > 0 && gyro.squaredNorm() < kSpinLimitRadps * kSpinLimitRadps) {
       drift_ += g.ki * weight * dt * error;
     }

@@ -10,6 +10,8 @@ namespace hil {
 /// Betaflight's imu.c: at the attitude rate the rotation per update is milliradians, far inside
 /// its accuracy.
 void integrateBodyRate(sim::Quat& q, const sim::Vec3& w_radps, double dt_s);
+/// World up in body axes for attitude q: the rotation matrix's third row.
+sim::Vec3 worldUpInBody(const sim::Quat& q);
 
 class AttitudeEstimator {
  public:
