@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "neatpilot/fwexport/run_program.hpp"
 #include "neatpilot/fwexport/text_file.hpp"
@@ -18,12 +19,16 @@ namespace fs = std::filesystem;
 
 constexpr const char* kIntegrationDir = "src/main/neatpilot";
 
-// One edit: `text` goes right before or after the first occurrence of `anchor` in `file`.
+enum class Place { Before, After, Instead };
+
+// One edit: `text` goes right before or after the first occurrence of `anchor` in `file`, or
+// takes its place. An edit with `present` is skipped when the file already holds that text.
 struct Edit {
   const char* file;
   const char* anchor;
   const char* text;
-  bool after;
+  Place place;
+  const char* present = nullptr;
 };
 
 // Betaflight master (2025.12 on): the sources in COMMON_SRC, the glue's header in rx/rx.c and
@@ -31,29 +36,74 @@ struct Edit {
 constexpr Edit kBetaflightEdits[] = {
     {"mk/source.mk", "            rx/rx.c \\\n",
      "            neatpilot/np_net.c \\\n            neatpilot/betaflight_rx_neatpilot.c \\\n",
-     true},
+     Place::After},
     {"src/main/rx/rx.c", "#include \"rx/rx.h\"\n",
-     "#include \"neatpilot/betaflight_rx_neatpilot.h\"\n", true},
+     "#include \"neatpilot/betaflight_rx_neatpilot.h\"\n", Place::After},
     {"src/main/rx/rx.c", "#if defined(USE_ADC)\n    if (featureIsEnabled(FEATURE_RSSI_ADC)) {",
      "    neatpilotRxInit(&rxRuntimeState); /* neatpilot: the network over the receiver */\n\n",
-     false},
+     Place::Before},
 };
 
 // INAV 9: the sources in COMMON_SRC, the header, and the init before the channel count
 constexpr Edit kInavEdits[] = {
     {"src/main/CMakeLists.txt", "    rx/rx.c\n",
-     "    neatpilot/np_net.c\n    neatpilot/inav_rx_neatpilot.c\n", true},
+     "    neatpilot/np_net.c\n    neatpilot/inav_rx_neatpilot.c\n", Place::After},
     {"src/main/rx/rx.c", "#include \"rx/rx.h\"\n", "#include \"neatpilot/inav_rx_neatpilot.h\"\n",
-     true},
+     Place::After},
     {"src/main/rx/rx.c",
      "    rxChannelCount = MIN(MAX_SUPPORTED_RC_CHANNEL_COUNT, rxRuntimeConfig.channelCount);\n}",
      "    neatpilotRxInit(&rxRuntimeConfig); /* neatpilot: the network over the receiver */\n\n",
-     false},
+     Place::Before},
 };
 
-std::vector<Edit> editsFor(Firmware f) {
-  if (f == Firmware::Betaflight) return {std::begin(kBetaflightEdits), std::end(kBetaflightEdits)};
-  return {std::begin(kInavEdits), std::end(kInavEdits)};
+// Betaflight's SITL before master's scheduling fixes (2025.12): it samples the virtual gyro at
+// 8 kHz and holds each task's longest measured time as its estimate, so on a host that preempts
+// its threads the scheduler starves MSP and the system task to a few hertz (MSP replies late by
+// 100 ms to 1 s, gyro calibration does not end). A SITL build gets master's two fixes: the
+// virtual gyro at 1 kHz and a task's measured time capped at 100 us for its estimate.
+constexpr Edit kBetaflightSitlEdits[] = {
+    {"src/main/scheduler/scheduler.c",
+     "            if (taskExecutionTimeUs > (selectedTask->anticipatedExecutionTime >> "
+     "TASK_EXEC_TIME_SHIFT)) {\n"
+     "                selectedTask->anticipatedExecutionTime = taskExecutionTimeUs << "
+     "TASK_EXEC_TIME_SHIFT;\n",
+     "            /* neatpilot (SITL): a preempted task's time caps at 100 us for its estimate */\n"
+     "            const timeUs_t taskExecutionEstimateUs = MIN(taskExecutionTimeUs, "
+     "(timeUs_t)100);\n"
+     "            if (taskExecutionEstimateUs > (selectedTask->anticipatedExecutionTime >> "
+     "TASK_EXEC_TIME_SHIFT)) {\n"
+     "                selectedTask->anticipatedExecutionTime = taskExecutionEstimateUs << "
+     "TASK_EXEC_TIME_SHIFT;\n",
+     Place::Instead, "TASK_EXEC_TIME_CLAMP_US"},
+    {"src/main/sensors/gyro_init.c",
+     "    gyroSensor->gyroDev.gyroSampleRateHz = gyroSetSampleRate(&gyroSensor->gyroDev);\n",
+     "#ifdef USE_VIRTUAL_GYRO\n"
+     "    /* neatpilot (SITL): the simulator's gyro sampled at 1 kHz, not a real sensor's 8 */\n"
+     "    if (gyroSensor->gyroDev.gyroHardware == GYRO_VIRTUAL) {\n"
+     "        gyroSensor->gyroDev.gyroSampleRateHz = 1000;\n"
+     "        gyroSensor->gyroDev.accSampleRateHz = 1000;\n"
+     "        gyroSensor->gyroDev.gyroRateKHz = GYRO_RATE_1_kHz;\n"
+     "    } else\n"
+     "#endif\n"
+     "    {\n"
+     "        gyroSensor->gyroDev.gyroSampleRateHz = gyroSetSampleRate(&gyroSensor->gyroDev);\n"
+     "    }\n",
+     Place::Instead, "VIRTUAL_GYRO_SAMPLE_RATE_HZ"},
+};
+
+std::vector<Edit> editsFor(Firmware f, bool sitl) {
+  if (f == Firmware::Inav) return {std::begin(kInavEdits), std::end(kInavEdits)};
+  std::vector<Edit> edits(std::begin(kBetaflightEdits), std::end(kBetaflightEdits));
+  if (sitl)
+    edits.insert(edits.end(), std::begin(kBetaflightSitlEdits), std::end(kBetaflightSitlEdits));
+  return edits;
+}
+
+// every file an integration of either kind may have edited: what revert restores
+std::set<std::string> editableFiles(Firmware f) {
+  std::set<std::string> files;
+  for (const auto& e : editsFor(f, true)) files.insert(e.file);
+  return files;
 }
 
 std::string glueName(Firmware f) {
@@ -240,8 +290,7 @@ TreeInfo inspectTree(const std::string& tree, Firmware firmware, bool require_cl
   info.commit = head.empty() ? "" : head.front();
   if (!require_clean) return info;
   const auto changed = changedPaths(tree);
-  std::set<std::string> ours;
-  for (const auto& e : editsFor(firmware)) ours.insert(e.file);
+  const auto ours = editableFiles(firmware);
   bool only_ours = !changed.empty();
   for (const auto& p : changed) {
     if (!ours.count(p) && p.rfind(std::string(kIntegrationDir) + "/", 0) != 0) only_ours = false;
@@ -268,7 +317,7 @@ std::vector<std::string> integrationSources(Firmware firmware, const std::string
 }
 
 Integration integrate(const std::string& tree, Firmware firmware, const std::string& export_dir,
-                      const std::string& prefix) {
+                      const std::string& prefix, bool sitl) {
   const fs::path root(tree);
   const auto sources = integrationSources(firmware, prefix);
   for (const auto& s : sources) {
@@ -279,7 +328,12 @@ Integration integrate(const std::string& tree, Firmware firmware, const std::str
   Integration result;
   // edits first, in memory: a missing anchor leaves the tree untouched
   std::vector<std::pair<std::string, std::string>> edited;
-  for (const auto& e : editsFor(firmware)) {
+  for (const auto& e : editsFor(firmware, sitl)) {
+    if (!fs::exists(root / e.file)) {
+      throw TreeError(std::string("this ") + firmwareName(firmware) + " tree has no " + e.file +
+                      ": a version its integration does not know");
+    }
+    if (e.present && readFile(root / e.file).find(e.present) != std::string::npos) continue;
     auto it = std::find_if(edited.begin(), edited.end(),
                            [&](const auto& f) { return f.first == e.file; });
     if (it == edited.end()) {
@@ -294,7 +348,12 @@ Integration integrate(const std::string& tree, Firmware firmware, const std::str
                       std::string(e.anchor).substr(0, std::string(e.anchor).find('\n')) +
                       "\"): a version its integration does not know");
     }
-    text.insert(e.after ? at + std::string(e.anchor).size() : at, e.text);
+    const std::size_t anchor_size = std::string_view(e.anchor).size();
+    if (e.place == Place::Instead) {
+      text.replace(at, anchor_size, e.text);
+    } else {
+      text.insert(e.place == Place::After ? at + anchor_size : at, e.text);
+    }
   }
   refuseLinks(root, kIntegrationDir);
   for (const auto& [file, text] : edited) refuseLinks(root, file);
@@ -324,8 +383,8 @@ std::vector<std::string> revertIntegration(const std::string& tree, Firmware fir
   std::vector<std::string> done;
   const auto changed = changedPaths(tree);
   std::set<std::string> restore;
-  for (const auto& e : editsFor(firmware)) {
-    if (std::find(changed.begin(), changed.end(), e.file) != changed.end()) restore.insert(e.file);
+  for (const auto& file : editableFiles(firmware)) {
+    if (std::find(changed.begin(), changed.end(), file) != changed.end()) restore.insert(file);
   }
   if (!restore.empty()) {
     std::vector<std::string> args{"checkout", "HEAD", "--"};
@@ -358,20 +417,25 @@ TargetBuild buildTarget(const std::string& tree, Firmware firmware, const std::s
   if (firmware == Firmware::Betaflight) {
     std::vector<std::string> argv{"make", "-C", root.string(), target, j};
     const bool own_toolchain = !newest(root / "tools", "arm-gnu-toolchain-", "").empty();
-    if (!sitl && !own_toolchain) {
+    if (!own_toolchain && (!sitl || onPath("arm-none-eabi-gcc"))) {
       // Betaflight pins the toolchain it downloads (make arm_sdk_install); without it the
       // arm-none-eabi-gcc on PATH builds, with the pin set to its version, if it is new
-      // enough for the C23 the sources use (enums with a fixed type: GCC 13)
+      // enough for the line's C: 2025.12 builds with GCC 12, master (2026 on) uses C23 enums
+      // with a fixed type, which need GCC 13. 2025.12's make checks the pin even for SITL.
       std::string version;
       runProgram({"arm-none-eabi-gcc", "-dumpversion"}, version, 30);
       version.erase(version.find_last_not_of(" \n\r\t") + 1);
-      if (std::atoi(version.c_str()) < 13) {
+      const std::string line = versionOf(root, firmware);
+      const int needed = std::atoi(line.c_str()) >= 2026 ? 13 : 12;
+      if (!sitl && std::atoi(version.c_str()) < needed) {
         throw TreeError(
-            "Betaflight's board targets need GCC 13 or later (its sources use C23 "
-            "enums with a fixed type); the arm-none-eabi-gcc on PATH is " +
-            version +
+            "Betaflight " + line + "'s board targets need GCC " + std::to_string(needed) +
+            " or later" +
+            (needed == 13 ? " (its sources use C23 enums with a fixed type)" : std::string()) +
+            "; the arm-none-eabi-gcc on PATH is " + version +
             ". Run `make arm_sdk_install` in the tree for the toolchain Betaflight "
-            "pins, then build again");
+            "pins, then build again (Betaflight 2025.12, the maintenance line, builds with "
+            "GCC 12)");
       }
       argv.push_back("GCC_REQUIRED_VERSION=" + version);
     }

@@ -73,7 +73,7 @@ TEST_F(FirmwareTree, PatchesACleanTreeAndRevertsItToHead) {
   EXPECT_EQ(info.version, "2026.1.0");
   EXPECT_FALSE(info.integrated);
   const auto done =
-      fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np");
+      fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", false);
   EXPECT_EQ(done.edited.size(), 2u);
   EXPECT_EQ(done.added.size(), 4u);
   const std::string rx = read(tree_ / "src/main/rx/rx.c");
@@ -135,7 +135,7 @@ TEST_F(FirmwareTree, AnEditWithoutItsAnchorLeavesTheTreeUntouched) {
   write(tree_ / "src/main/rx/rx.c", "#include \"rx/rx.h\"\nvoid rxInit(void) {}\n");
   git(tree_, {"commit", "-q", "-am", "another rx.c"});
   try {
-    fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np");
+    fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", false);
     FAIL() << "an unknown rx.c was patched";
   } catch (const fwexport::TreeError& e) {
     EXPECT_NE(std::string(e.what()).find("src/main/rx/rx.c"), std::string::npos) << e.what();
@@ -156,7 +156,7 @@ TEST_F(FirmwareTree, RefusesALinkOnThePathItWrites) {
   git(tree_, {"add", "."});
   git(tree_, {"commit", "-q", "-m", "link"});
   try {
-    fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np");
+    fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", false);
     FAIL() << "integrated through a link";
   } catch (const fwexport::TreeError& e) {
     EXPECT_NE(std::string(e.what()).find("is a symbolic link"), std::string::npos) << e.what();
@@ -175,9 +175,77 @@ TEST_F(FirmwareTree, GitRunsNoProgramTheTreeNames) {
   fs::permissions(script, fs::perms::owner_all);
   git(tree_, {"config", "core.fsmonitor", script.string()});
   fwexport::inspectTree(tree_.string(), Firmware::Betaflight);
-  fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np");
+  fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", false);
   fwexport::revertIntegration(tree_.string(), Firmware::Betaflight);
   EXPECT_FALSE(fs::exists(marker)) << "the tree's core.fsmonitor ran";
+}
+
+}  // namespace
+
+namespace {
+
+// the lines of Betaflight 2025.12's scheduler and gyro set-up that master's SITL fixes changed
+constexpr const char* kSchedulerC =
+    "        } else if (!ignoreCurrentTaskExecTime) {\n"
+    "            if (taskExecutionTimeUs > (selectedTask->anticipatedExecutionTime >> "
+    "TASK_EXEC_TIME_SHIFT)) {\n"
+    "                selectedTask->anticipatedExecutionTime = taskExecutionTimeUs << "
+    "TASK_EXEC_TIME_SHIFT;\n"
+    "            }\n";
+constexpr const char* kGyroInitC =
+    "void gyroInitSensor(void)\n{\n"
+    "    gyroSensor->gyroDev.gyroSampleRateHz = gyroSetSampleRate(&gyroSensor->gyroDev);\n"
+    "    gyroSensor->gyroDev.initFn(&gyroSensor->gyroDev);\n}\n";
+
+class OlderBetaflightTree : public FirmwareTree {
+ protected:
+  void SetUp() override {
+    FirmwareTree::SetUp();
+    write(tree_ / "src/main/scheduler/scheduler.c", kSchedulerC);
+    write(tree_ / "src/main/sensors/gyro_init.c", kGyroInitC);
+    git(tree_, {"add", "."});
+    git(tree_, {"commit", "-q", "-m", "2025.12's scheduler"});
+  }
+};
+
+TEST_F(OlderBetaflightTree, ASitlBuildGetsMastersSchedulingFixesAndRevertRemovesThem) {
+  const auto integration =
+      fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", true);
+  const std::string scheduler = read(tree_ / "src/main/scheduler/scheduler.c");
+  EXPECT_NE(scheduler.find("MIN(taskExecutionTimeUs, (timeUs_t)100)"), std::string::npos);
+  EXPECT_NE(scheduler.find("anticipatedExecutionTime = taskExecutionEstimateUs <<"),
+            std::string::npos);
+  EXPECT_EQ(scheduler.find("anticipatedExecutionTime = taskExecutionTimeUs <<"), std::string::npos);
+  const std::string gyro = read(tree_ / "src/main/sensors/gyro_init.c");
+  EXPECT_NE(gyro.find("gyroSampleRateHz = 1000;"), std::string::npos);
+  EXPECT_NE(gyro.find("gyroRateKHz = GYRO_RATE_1_kHz;"), std::string::npos);
+  EXPECT_NE(gyro.find("initFn"), std::string::npos);  // the rest of the function stays
+  EXPECT_EQ(integration.edited.size(), 4u);           // source.mk, rx.c and the two fixes
+  EXPECT_NE(integration.edits_patch.find("scheduler.c"), std::string::npos);
+  EXPECT_TRUE(fwexport::inspectTree(tree_.string(), Firmware::Betaflight).integrated);
+  fwexport::revertIntegration(tree_.string(), Firmware::Betaflight);
+  EXPECT_EQ(read(tree_ / "src/main/scheduler/scheduler.c"), kSchedulerC);
+  EXPECT_EQ(read(tree_ / "src/main/sensors/gyro_init.c"), kGyroInitC);
+  EXPECT_FALSE(fwexport::inspectTree(tree_.string(), Firmware::Betaflight).integrated);
+}
+
+TEST_F(OlderBetaflightTree, ABoardBuildAndATreeWithTheFixesKeepTheirScheduler) {
+  fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", false);
+  EXPECT_EQ(read(tree_ / "src/main/scheduler/scheduler.c"), kSchedulerC);
+  EXPECT_EQ(read(tree_ / "src/main/sensors/gyro_init.c"), kGyroInitC);
+  fwexport::revertIntegration(tree_.string(), Firmware::Betaflight);
+  // master: its own cap and virtual gyro rate, so a SITL build edits neither file
+  const std::string master_scheduler =
+      std::string("#define TASK_EXEC_TIME_CLAMP_US 0\n") + kSchedulerC;
+  const std::string master_gyro = std::string("// VIRTUAL_GYRO_SAMPLE_RATE_HZ\n") + kGyroInitC;
+  write(tree_ / "src/main/scheduler/scheduler.c", master_scheduler);
+  write(tree_ / "src/main/sensors/gyro_init.c", master_gyro);
+  git(tree_, {"commit", "-q", "-am", "master's scheduler"});
+  const auto integration =
+      fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", true);
+  EXPECT_EQ(integration.edited.size(), 2u);
+  EXPECT_EQ(read(tree_ / "src/main/scheduler/scheduler.c"), master_scheduler);
+  EXPECT_EQ(read(tree_ / "src/main/sensors/gyro_init.c"), master_gyro);
 }
 
 }  // namespace

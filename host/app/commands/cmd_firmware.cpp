@@ -73,8 +73,10 @@ FirmwareArgs parseFirmwareArgs(int argc, char** argv) {
           "build: checks that the tree is clean and of a known version, builds it unmodified,\n"
           "copies the exported network and its glue into src/main/neatpilot/, applies the\n"
           "integration (three edits: the build's source list, rx/rx.c's include and its call\n"
-          "at the end of rxInit), prints that patch, builds the target again and reports what\n"
-          "the pilot adds to flash and RAM. The tree stays patched; revert restores it.\n"
+          "at the end of rxInit; for the SITL of a Betaflight without master's scheduling\n"
+          "fixes, such as 2025.12, those two as well), prints that patch, builds the target\n"
+          "again and reports what the pilot adds to flash and RAM. The tree stays patched;\n"
+          "revert restores it.\n"
           "patch: the integration and its patch alone. In flight the network takes the sticks\n"
           "while AUX2 is high (fly --pilot firmware raises it once the FC has armed).",
           desc))
@@ -189,7 +191,8 @@ int buildOrPatch(FirmwareArgs& a) {
     fs::copy_file(unmodified->elf, fs::path(a.out) / ("unmodified_" + a.target + ".elf"),
                   fs::copy_options::overwrite_existing);
   }
-  const auto integration = fwexport::integrate(a.tree, a.firmware, checked.path().string(), "np");
+  const auto integration =
+      fwexport::integrate(a.tree, a.firmware, checked.path().string(), "np", a.target == "SITL");
   host::writeFileAtomically((fs::path(a.out) / "integration.patch").string(), integration.patch);
   const std::string undo =
       "neatpilot firmware revert --tree " + a.tree + " --firmware " + a.firmware_name;

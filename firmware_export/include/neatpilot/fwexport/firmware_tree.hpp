@@ -1,7 +1,8 @@
 // An exported network built into a Betaflight or INAV checkout the user supplies: the checks
 // that the tree is one neatpilot knows and is clean, the integration (the network and its glue
 // copied into src/main/neatpilot/, three small edits that hook the glue into the receiver and
-// the build), its revert, and the target's build with the tree's own make or CMake.
+// the build, and for an older Betaflight's SITL two scheduling fixes), its revert, and the
+// target's build with the tree's own make or CMake.
 #pragma once
 
 #include <optional>
@@ -45,10 +46,13 @@ struct Integration {
 std::vector<std::string> integrationSources(Firmware firmware, const std::string& prefix);
 
 /// Copies `export_dir`'s network (`prefix`_net.c/.h) and glue into src/main/neatpilot/ and
-/// applies the edits. The tree must be clean (inspectTree). Throws TreeError, after restoring
-/// the tree, when an edit's anchor is missing (a version the edits do not know).
+/// applies the edits. For a `sitl` build of a Betaflight tree without master's SITL scheduling
+/// fixes (2025.12), also those two (the virtual gyro at 1 kHz, a task's measured time capped at
+/// 100 us for the scheduler's estimate), without which its SITL starves MSP on a host that
+/// preempts it. The tree must be clean (inspectTree). Throws TreeError, with the tree untouched,
+/// when a file or an edit's anchor is missing (a version the edits do not know).
 Integration integrate(const std::string& tree, Firmware firmware, const std::string& export_dir,
-                      const std::string& prefix);
+                      const std::string& prefix, bool sitl);
 
 /// Restores the edited files from HEAD and removes src/main/neatpilot/. Returns the paths it
 /// restored or removed (empty when the tree held no integration).
