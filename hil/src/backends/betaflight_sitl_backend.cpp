@@ -24,6 +24,13 @@ namespace {
 
 constexpr int kMaxGyroLoopRestarts = 3;
 
+// what a 2025.12 SITL built as released does on a VM: late MSP replies, endless calibration
+constexpr const char* kStarvedSchedulerHint =
+    " (if this is a Betaflight 2025.12 SITL built as released: it starves its own scheduler on a "
+    "host that "
+    "preempts it, such as a VM: build it with `neatpilot firmware build --target SITL`, which "
+    "adds master's two SITL scheduling fixes)";
+
 // packed as SITL reads them: native endian, no padding between doubles
 struct FdmPacket {
   double timestamp;
@@ -196,7 +203,14 @@ void BetaflightSitlBackend::start() {
     options_.restart_sitl();
   }
   for (int restarts = 0;; ++restarts) {
-    if (connectAndWaitUntilArmable() == Readiness::Armable) break;
+    Readiness readiness{};
+    try {
+      readiness = connectAndWaitUntilArmable();
+    } catch (const msp::ClientError& e) {
+      if (e.kind() != msp::ClientError::Kind::Timeout) throw;
+      throw msp::ClientError(e.kind(), e.what() + std::string(kStarvedSchedulerHint));
+    }
+    if (readiness == Readiness::Armable) break;
     // the gyro loop never ran: only a new SITL process helps
     if (!options_.restart_sitl || restarts == kMaxGyroLoopRestarts) {
       closeLinks();
@@ -327,9 +341,12 @@ BetaflightSitlBackend::Readiness BetaflightSitlBackend::connectAndWaitUntilArmab
     names += (names.empty() ? "" : " ") + n;
   char hex[16];
   std::snprintf(hex, sizeof hex, "0x%x", flags);
+  const bool starved =
+      frames_ == SitlFrames::Release2025 && names.find("CALIBRATING") != std::string::npos;
   throw FcNotReady("Betaflight SITL still blocks arming after " +
                    std::to_string(std::lround(options_.ready_timeout_s)) + " s: " + names + " (" +
-                   hex + "); see fc-info --fc betaflight-sitl");
+                   hex + "); see fc-info --fc betaflight-sitl" +
+                   (starved ? kStarvedSchedulerHint : ""));
 }
 
 void BetaflightSitlBackend::setAngleLimit(int degrees) {
