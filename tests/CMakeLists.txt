@@ -80,7 +80,8 @@ if(NEATPILOT_TESTS)
                                                NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_host neatpilot)
   np_add_test(test_report SOURCES report/report_test.cpp LIBS np_report PkgConfig::HTTPLIB)
-  np_add_test(test_mpi SOURCES host/training/mpi_train_test.cpp LIBS nlohmann_json::nlohmann_json)
+  np_add_test(test_mpi SOURCES host/training/mpi_train_test.cpp host/training/one_node_slurm.cpp
+    LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_mpi PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"
                                               NEATPILOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                               $<$<BOOL:${NEATPILOT_MPI}>:NEATPILOT_HAVE_MPI=1>)

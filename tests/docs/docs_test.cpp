@@ -117,4 +117,20 @@ TEST(DocsResults, EveryPageNamesItsCommitAndMachine) {
   EXPECT_GE(pages, 2u);
 }
 
+// the Slurm script the docs show is the one in configs/, which the Slurm test submits
+TEST(DocsSlurm, ShowTheJobScriptTheTestSubmits) {
+  const std::string root(NEATPILOT_SOURCE_DIR);
+  const auto page = host::readFileText(root + "/docs/mpi-and-benches.md");
+  const auto script = host::readFileText(root + "/configs/slurm/train.sbatch");
+  int shown = 0;
+  std::stringstream in(script);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("#SBATCH", 0) != 0 && line.rfind("srun ", 0) != 0) continue;
+    ++shown;
+    EXPECT_NE(page.find("\n" + line + "\n"), std::string::npos)
+        << "docs/mpi-and-benches.md does not show the script's line: " << line;
+  }
+  EXPECT_EQ(shown, 6);
+}
+
 }  // namespace

@@ -1,6 +1,7 @@
 // `train --mpi` under mpirun on this machine: any number of ranks and threads gives the
 // single-process run byte for byte, and a worker rank killed mid-run is survived with the same
-// result. Skipped where neatpilot was built without MPI or mpirun is missing.
+// result; and the Slurm job script on a one-node cluster gives it too. Skipped where neatpilot
+// was built without MPI or mpirun (or Slurm, for its test) is missing.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -17,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "one_node_slurm.hpp"
 #include "run_process.hpp"
 
 namespace {
@@ -40,9 +42,8 @@ fs::path freshDir(const std::string& name) {
 }
 
 // a run small enough for a test, with trials and validation so that both batch kinds cross
-std::vector<std::string> trainArgs(const fs::path& out, int generations, int threads) {
+std::vector<std::string> trainOptions(const fs::path& out, int generations) {
   return {
-      NEATPILOT_EXE,   "train",
       "--config",      std::string(NEATPILOT_SOURCE_DIR) + "/configs/experiments/quick_hover.ini",
       "--set",         "neat.population_size=16",
       "--set",         "scenario.duration_s=8",
@@ -50,8 +51,15 @@ std::vector<std::string> trainArgs(const fs::path& out, int generations, int thr
       "--set",         "train.validation_episodes=3",
       "--generations", std::to_string(generations),
       "--seed",        "4",
-      "--threads",     std::to_string(threads),
       "--out",         out.string()};
+}
+
+std::vector<std::string> trainArgs(const fs::path& out, int generations, int threads) {
+  std::vector<std::string> v{NEATPILOT_EXE, "train"};
+  const auto options = trainOptions(out, generations);
+  v.insert(v.end(), options.begin(), options.end());
+  v.insert(v.end(), {"--threads", std::to_string(threads)});
+  return v;
 }
 
 std::vector<std::string> underMpirun(int ranks, std::vector<std::string> args,
@@ -232,6 +240,55 @@ TEST_F(MpiTrain, AFailingMpirunKeepsTheOtherFiguresAndFailsTheRun) {
   EXPECT_FALSE(j.contains("mpi_runs"));
   EXPECT_NE(r.err.find("mpirun -n 1 failed"), std::string::npos) << r.err;
   fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// configs/slurm/train.sbatch, the script docs/mpi-and-benches.md gives, submitted as it is to a
+// one-node Slurm with two tasks of one core: its srun line starts two neatpilot processes that
+// join through PMIx, and the run directory is the single-process run's
+class SlurmTrain : public MpiTrain {
+ protected:
+  void runTheJobScript(const fs::path& base) {
+    const nptest::OneNodeSlurm cluster(base / "cluster");
+    const auto single = base / "single", under_slurm = base / "under_slurm";
+    auto r = nptest::runProcess(trainArgs(single, 5, 1), 300);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // the script calls neatpilot by name, as on a cluster where it is installed
+    const char* path = std::getenv("PATH");
+    const std::string old_path = path ? path : "";
+    ::setenv("PATH", (fs::path(NEATPILOT_EXE).parent_path().string() + ":" + old_path).c_str(), 1);
+    const auto log = base / "job.log";
+    std::vector<std::string> sbatch{
+        "/usr/bin/sbatch",
+        "--wait",
+        "--nodes=1",
+        "--ntasks=2",
+        "--ntasks-per-node=2",
+        "--cpus-per-task=1",
+        "--overcommit",
+        "--time=00:10:00",
+        "--chdir=" + base.string(),
+        "--output=" + log.string(),
+        std::string(NEATPILOT_SOURCE_DIR) + "/configs/slurm/train.sbatch"};
+    const auto options = trainOptions(under_slurm, 5);
+    sbatch.insert(sbatch.end(), options.begin(), options.end());
+    r = nptest::runProcess(sbatch, 300);
+    ::setenv("PATH", old_path.c_str(), 1);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err << fileText(log);
+    EXPECT_NE(fileText(log).find("mpi: 2 processes"), std::string::npos) << fileText(log);
+    expectSameRun(single, under_slurm);
+  }
+};
+
+TEST_F(SlurmTrain, TheJobScriptGivesTheSingleProcessRun) {
+  const auto why = nptest::OneNodeSlurm::whyNot();
+  if (!why.empty()) GTEST_SKIP() << why;
+  const auto base = freshDir("slurm");
+  runTheJobScript(base);
+  fs::remove_all(base);
 }
 
 }  // namespace
