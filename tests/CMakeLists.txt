@@ -66,7 +66,7 @@ if(NEATPILOT_TESTS)
             fwexport/firmware_tree_test.cpp LIBS np_fwexport)
   np_add_test(test_host
     SOURCES host/config/config_test.cpp host/config/settings_binding_test.cpp
-            host/config/airframes_test.cpp host/fc/fc_address_test.cpp
+            host/config/airframes_test.cpp host/fc/fc_address_test.cpp host/fc/fc_settings_test.cpp
             host/episode/loopback_hover_test.cpp host/episode/hover_fitness_test.cpp
             host/episode/genome_pilot_test.cpp host/tasks/tasks_test.cpp
             host/training/train_test.cpp host/training/robust_training_test.cpp

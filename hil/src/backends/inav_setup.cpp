@@ -68,8 +68,9 @@ int inavAngleLimitDecideg(const FcTune& t) {
   return static_cast<int>(std::lround(t.angle_limit_deg * 10));
 }
 
-std::array<int, 5> levelValues(const InavLevelTune& t) {
-  return {t.level_p, t.level_lpf_hz, t.rc_expo, t.rate_decadps, t.rate_decadps};
+std::array<int, 7> levelValues(const InavLevelTune& t) {
+  return {t.level_p,      t.level_lpf_hz,     t.rc_expo,    t.rate_decadps,
+          t.rate_decadps, t.yaw_rate_decadps, t.rc_yaw_expo};
 }
 
 bool InavSetup::matches(const InavTune& t) const {
@@ -80,7 +81,7 @@ bool InavSetup::matches(const InavTune& t) const {
   if (t.level) {
     const auto want = levelValues(*t.level);
     for (std::size_t i = 0; i < level.size(); ++i) {
-      same_level = same_level && (level[i].value < 0 || level[i].value == want[i]);
+      same_level = same_level && (level[i].value < 0 || want[i] < 0 || level[i].value == want[i]);
     }
   }
   return (throttle_idle_pct < 0 || std::abs(throttle_idle_pct - idle) < 0.05) &&
@@ -186,7 +187,7 @@ void provisionTune(msp::Client& client, const InavSetup& have, const InavTune& t
     const auto want = levelValues(*tune.level);
     for (std::size_t i = 0; i < have.level.size(); ++i) {
       const auto& setting = have.level[i];
-      if (setting.value < 0 || setting.value == want[i]) continue;
+      if (setting.value < 0 || want[i] < 0 || setting.value == want[i]) continue;
       const auto v = static_cast<unsigned>(std::clamp(want[i], 0, 65535));
       std::vector<std::uint8_t> bytes{static_cast<std::uint8_t>(v & 0xFF)};
       if (setting.width == 2) bytes.push_back(static_cast<std::uint8_t>(v >> 8));

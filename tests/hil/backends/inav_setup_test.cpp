@@ -209,11 +209,9 @@ TEST(InavSetup, HitlGpsTurnsTheFeatureOnAndOnSitlTheMspProvider) {
 // Betaflight's angle mode leaves them, and an FC without the settings is not refused
 TEST(InavSetup, AnInavModelPilotGetsTheLevelLoopItWasTrainedOn) {
   FreshInav fc;
-  fc.settings = {{"mc_p_level", {20, 0}},
-                 {"mc_i_level", {15, 0}},
-                 {"rc_expo", {70}},
-                 {"roll_rate", {20}},
-                 {"pitch_rate", {20}}};
+  fc.settings = {{"mc_p_level", {20, 0}}, {"mc_i_level", {15, 0}}, {"rc_expo", {70}},
+                 {"roll_rate", {20}},     {"pitch_rate", {20}},    {"yaw_rate", {20}},
+                 {"rc_yaw_expo", {20}}};
   msp::Client client(fc);
   hil::provisionInav(client, hil::readInavSetup(client, true), hil::InavTune{});
   EXPECT_EQ(fc.settings["mc_p_level"], (std::vector<std::uint8_t>{20, 0}));
@@ -234,6 +232,17 @@ TEST(InavSetup, AnInavModelPilotGetsTheLevelLoopItWasTrainedOn) {
   EXPECT_EQ(fc.settings["rc_expo"], (std::vector<std::uint8_t>{50}));
   EXPECT_EQ(fc.settings["roll_rate"], (std::vector<std::uint8_t>{30}));
   EXPECT_EQ(fc.settings["pitch_rate"], (std::vector<std::uint8_t>{30}));
+  EXPECT_TRUE(hil::readInavSetup(client, true).matches(inav));
+  EXPECT_TRUE(hil::provisionInav(client, hil::readInavSetup(client, true), inav).empty());
+  // INAV's yaw curve, for a pilot trained on it
+  inav.level = hil::InavLevelTune{300, 10, 50, 30, 35, 40};
+  EXPECT_FALSE(hil::readInavSetup(client, true).matches(inav));
+  EXPECT_EQ(hil::provisionInav(client, hil::readInavSetup(client, true), inav),
+            (std::vector<std::string>{"yaw_rate = 35", "rc_yaw_expo = 40"}));
+  EXPECT_EQ(fc.settings["yaw_rate"], (std::vector<std::uint8_t>{35}));
+  EXPECT_EQ(fc.settings["rc_yaw_expo"], (std::vector<std::uint8_t>{40}));
+  // a pilot of Betaflight's yaw curve leaves the FC's yaw as it is
+  inav.level = hil::InavLevelTune{300, 10, 50, 30, -1, -1};
   EXPECT_TRUE(hil::readInavSetup(client, true).matches(inav));
   EXPECT_TRUE(hil::provisionInav(client, hil::readInavSetup(client, true), inav).empty());
   // an INAV without these settings: nothing to set, nothing refused

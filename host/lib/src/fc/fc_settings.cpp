@@ -76,10 +76,15 @@ hil::InavTune inavTuneFrom(const FcSettings& s) {
   // a pilot of INAV's angle mode meets the level loop it was trained on
   if (s.virtual_fc.model == hil::FcModel::Inav) {
     const auto& c = s.virtual_fc;
-    t.level = hil::InavLevelTune{static_cast<int>(std::lround(c.inav_level_p)),
-                                 static_cast<int>(std::lround(c.inav_level_lpf_hz)),
-                                 static_cast<int>(std::lround(c.inav_rc_expo)),
-                                 static_cast<int>(std::lround(c.inav_max_rate_dps / 10))};
+    // INAV's yaw curve only for a pilot trained on it (fc.inav_yaw_rate_dps above 0)
+    const bool inav_yaw = c.inav_yaw_rate_dps > 0;
+    t.level =
+        hil::InavLevelTune{static_cast<int>(std::lround(c.inav_level_p)),
+                           static_cast<int>(std::lround(c.inav_level_lpf_hz)),
+                           static_cast<int>(std::lround(c.inav_rc_expo)),
+                           static_cast<int>(std::lround(c.inav_max_rate_dps / 10)),
+                           inav_yaw ? static_cast<int>(std::lround(c.inav_yaw_rate_dps / 10)) : -1,
+                           inav_yaw ? static_cast<int>(std::lround(c.inav_rc_yaw_expo)) : -1};
   }
   return t;
 }

@@ -28,6 +28,10 @@ struct InavLevelTune {
   int level_lpf_hz = 15;  // mc_i_level: the level loop's PT1
   int rc_expo = 70;       // rc_expo
   int rate_decadps = 20;  // roll_rate and pitch_rate, tens of deg/s: the level rate's bound / 10
+  // yaw_rate (tens of deg/s) and rc_yaw_expo: INAV's yaw stick curve; below 0 leaves the FC's
+  // (a pilot trained on Betaflight's yaw curve, fc.inav_yaw_rate_dps = 0)
+  int yaw_rate_decadps = 20;
+  int rc_yaw_expo = 20;
 };
 
 /// One integer setting as the FC reported it: its value and width in bytes (value -1: the FC
@@ -52,8 +56,8 @@ struct InavTune {
   std::optional<InavLevelTune> level;
 };
 
-/// The level tune's values in the order of InavSetup::level.
-std::array<int, 5> levelValues(const InavLevelTune& t);
+/// The level tune's values in the order of InavSetup::level (below 0: any value will do).
+std::array<int, 7> levelValues(const InavLevelTune& t);
 
 /// The shared tune in INAV's units.
 double inavThrottleIdlePct(const FcTune& t);
@@ -73,9 +77,15 @@ struct InavSetup {
   int roll_limit_decideg = -1, pitch_limit_decideg = -1;  // likewise
   std::int64_t features = -1;                             // MSP_FEATURE_CONFIG; -1 unknown
   int gps_provider = -1;                                  // INAV's gps_provider; -1 unknown
-  // mc_p_level, mc_i_level, rc_expo, roll_rate, pitch_rate (levelValues's order)
-  std::array<InavIntSetting, 5> level{
-      {{"mc_p_level"}, {"mc_i_level"}, {"rc_expo"}, {"roll_rate"}, {"pitch_rate"}}};
+  // mc_p_level, mc_i_level, rc_expo, roll_rate, pitch_rate, yaw_rate, rc_yaw_expo
+  // (levelValues's order)
+  std::array<InavIntSetting, 7> level{{{"mc_p_level"},
+                                       {"mc_i_level"},
+                                       {"rc_expo"},
+                                       {"roll_rate"},
+                                       {"pitch_rate"},
+                                       {"yaw_rate"},
+                                       {"rc_yaw_expo"}}};
   /// The GPS feature on (or unknown), and the MSP provider where the tune asks for it.
   bool gpsReady(const InavTune& t) const;
   bool matches(const InavTune& t) const;
