@@ -177,12 +177,27 @@ TEST_F(ManagedSitlRefusals, ABusyPortIsRefusedWithItsHolder) {
   EXPECT_NE(r.err.find("pid " + std::to_string(::getpid())), std::string::npos) << r.err;
 }
 
+// the log named on error outlives the next run, which removes the directories of killed runs
 TEST_F(ManagedSitlRefusals, ABinaryThatEndsAtOnceIsNamedWithItsLog) {
-  const auto r = nptest::runProcess(
-      {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--sitl-binary", "/bin/false", "--props-off"});
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("ended (status 1) before it opened its ports"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("sitl.log"), std::string::npos) << r.err;
+  const auto fly = [] {
+    const auto r = nptest::runProcess(
+        {NEATPILOT_EXE, "fly", "--fc", "inav-sitl", "--sitl-binary", "/bin/false", "--props-off"});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("ended (status 1) before it opened its ports"), std::string::npos)
+        << r.err;
+    const std::string named = "its log ", file = "sitl.log";
+    const auto at = r.err.find(named), end = r.err.find(file, at);
+    EXPECT_NE(end, std::string::npos) << r.err;
+    if (end == std::string::npos) return fs::path();
+    return fs::path(r.err.substr(at + named.size(), end + file.size() - at - named.size()));
+  };
+  const auto first = fly();
+  EXPECT_TRUE(fs::exists(first)) << first;
+  const auto second = fly();
+  EXPECT_TRUE(fs::exists(first)) << "the second run removed the first run's log " << first;
+  for (const auto& log : {first, second}) {
+    if (!log.empty()) fs::remove_all(log.parent_path());
+  }
 }
 
 TEST_F(ManagedSitlRefusals, ASitlThatIsNotRunningSaysHowToStartOne) {

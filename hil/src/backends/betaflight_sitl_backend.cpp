@@ -259,12 +259,19 @@ void BetaflightSitlBackend::connect() {
   // SITL serves one MSP client per port and may handle the last connection's close after it
   // accepted the next (its log: new connection, close, new connection), dropping the new one:
   // try again a moment later
+  // a SITL just started on a busy machine accepts before its MSP task answers, at times for
+  // more than 5 s (a fresh SITL per episode beside a compile): its first replies get 20 s
+  const auto answer_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   msp::FcVariant variant;
+  msp::BoardInfo board;
+  int version_year = 0;
   for (int attempt = 1;; ++attempt) {
     try {
       msp_link_ = std::make_unique<msp::TcpTransport>(options_.host, options_.msp_port);
       client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
       variant = client_->get<msp::FcVariant>();
+      board = client_->get<msp::BoardInfo>();
+      version_year = client_->get<msp::FcVersion>().major;
       break;
     } catch (const msp::TransportError& e) {
       client_.reset();
@@ -277,19 +284,20 @@ void BetaflightSitlBackend::connect() {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     } catch (const msp::ClientError& e) {
-      // a SITL just started on a loaded machine accepts before its MSP task answers
-      if (e.kind() != msp::ClientError::Kind::Timeout || attempt == 5) throw;
+      if (e.kind() != msp::ClientError::Kind::Timeout ||
+          std::chrono::steady_clock::now() >= answer_deadline) {
+        throw;
+      }
       client_.reset();
       msp_link_.reset();
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
   }
-  const auto board = client_->get<msp::BoardInfo>();
   if (variant.code != "BTFL" || board.target_name != "SITL") {
     throw FcNotReady(msp_link_->describe() + ": expected Betaflight SITL, found " + variant.code +
                      " " + board.target_name);
   }
-  frames_ = sitlFramesOfVersion(client_->get<msp::FcVersion>().major);
+  frames_ = sitlFramesOfVersion(version_year);
 }
 
 BetaflightSitlBackend::Readiness BetaflightSitlBackend::connectAndWaitUntilArmable() {

@@ -135,7 +135,11 @@ void killGroup(pid_t pid) {
   (void)waitFor(pid, 5);
 }
 
-// the working directories of earlier runs that were killed (their pid is in the name)
+// marks a working directory whose log a run named on error: no later run removes it
+constexpr const char* kKeptMarker = "kept-for-its-log";
+
+// the working directories of earlier runs that were killed (their pid is in the name), but
+// not those kept for their log
 void removeStaleDirectories() {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path(), ec)) {
@@ -143,6 +147,7 @@ void removeStaleDirectories() {
     if (name.rfind("neatpilot-sitl-", 0) != 0) continue;
     const long pid = std::strtol(name.c_str() + 15, nullptr, 10);
     if (pid <= 0 || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    if (fs::exists(e.path() / kKeptMarker, ec)) continue;
     std::error_code ignored;
     fs::remove_all(e.path(), ignored);
   }
@@ -244,7 +249,7 @@ void ManagedSitl::launch() {
   for (;;) {
     if (const auto status = waitFor(pid_, 0)) {
       pid_ = -1;
-      keep_ = true;
+      keepDirectory();
       throw std::runtime_error(binary + " ended (status " + std::to_string(*status) +
                                ") before it opened its ports; its log " + log_ + ":\n" + logTail());
     }
@@ -257,7 +262,7 @@ void ManagedSitl::launch() {
       msp::throwIfStopped(options_.stop, binary);
     }
     if (clock_type::now() >= deadline) {
-      keep_ = true;
+      keepDirectory();
       stop();
       throw std::runtime_error(binary + " did not open TCP port " + std::to_string(msp_port) +
                                " within " + std::to_string(std::lround(options_.start_timeout_s)) +
@@ -272,12 +277,18 @@ ManagedSitl::~ManagedSitl() {
   const bool interrupted = options_.stop && options_.stop->load();
   if (keep_ || (std::uncaught_exceptions() > 0 && !interrupted)) {
     std::cerr << "neatpilot: the SITL's log: " << log_ << "\n";
+    keepDirectory();
     return;
   }
   if (temporary_dir_) {
     std::error_code ignored;
     fs::remove_all(dir_, ignored);
   }
+}
+
+void ManagedSitl::keepDirectory() {
+  keep_ = true;
+  if (temporary_dir_) std::ofstream(fs::path(dir_) / kKeptMarker).close();
 }
 
 void ManagedSitl::stop() noexcept {

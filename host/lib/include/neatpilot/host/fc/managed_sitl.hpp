@@ -61,6 +61,7 @@ class ManagedSitl {
 
  private:
   void launch();
+  void keepDirectory();  // marked, so that no later run's clean-up removes it
   void stop() noexcept;
   std::string logTail() const;
 
