@@ -240,4 +240,27 @@ TEST_F(ManagedSitlRefusals, ABetaflightSitlWhoseGyroLoopNeverRunsIsStartedAgainT
   fs::remove_all(fs::path(log_path).parent_path());
 }
 
+// a SITL that takes no MSP connection is started again like one whose gyro loop never ran
+// (here the stand-in's first launch is deaf, the next three as above)
+TEST_F(ManagedSitlRefusals, ABetaflightSitlThatTakesNoConnectionIsStartedAgain) {
+  if (nptest::waitForTcpPort(5761, 0.05)) GTEST_SKIP() << "TCP 5761 is in use on this machine";
+  ::setenv("FAKE_SITL_DEAF_FIRST_LAUNCH", "1", 1);
+  const auto r = nptest::runProcess({NEATPILOT_EXE, "fly", "--fc", "betaflight-sitl",
+                                     "--sitl-binary", FAKE_BETAFLIGHT_SITL, "--json"},
+                                    240);
+  ::unsetenv("FAKE_SITL_DEAF_FIRST_LAUNCH");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("did not answer MSP in time; starting it again"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("gyro and PID loop has not run since it started (nor after 3 restarts)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(processesLeft(FAKE_BETAFLIGHT_SITL), 0);
+  const std::string named = "the SITL's log: ";
+  const auto at = r.err.find(named);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  fs::remove_all(fs::path(r.err.substr(at + named.size(), r.err.find('\n', at) - at - named.size()))
+                     .parent_path());
+}
+
 }  // namespace

@@ -2,7 +2,9 @@
 // 5761 as Betaflight does, but its MSP_STATUS reports a cycle time of 0 and BOOT_GRACE_TIME for
 // good, and it answers every fdm packet (UDP 9003) with a motor packet of idle motors (to UDP
 // 9002). Each launch prints one "fake SITL started" line, so a test counts in the SITL's log how
-// often neatpilot started it. Ends on SIGTERM (the default action).
+// often neatpilot started it. With FAKE_SITL_DEAF_FIRST_LAUNCH set, its first launch in a
+// directory listens on 5761 but never accepts, as a stuck SITL did once. Ends on SIGTERM (the
+// default action).
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -11,6 +13,9 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <span>
 #include <vector>
@@ -120,6 +125,12 @@ int main() {
   const int rc = boundSocket(SOCK_DGRAM, kRcPort);
   std::printf("fake SITL started\n");
   std::fflush(stdout);
+  const char* deaf = std::getenv("FAKE_SITL_DEAF_FIRST_LAUNCH");
+  if (deaf && *deaf && !std::filesystem::exists("launched")) {
+    std::ofstream("launched").close();
+    for (;;) ::pause();  // connections queue up, none is taken
+  }
+  std::ofstream("launched").close();
   int client = -1;
   msp::Decoder decoder;
   for (;;) {

@@ -22,7 +22,7 @@
 namespace hil {
 namespace {
 
-constexpr int kMaxGyroLoopRestarts = 3;
+constexpr int kMaxSitlRestarts = 3;
 
 // what a 2025.12 SITL built as released does on a VM: late MSP replies, endless calibration
 constexpr const char* kStarvedSchedulerHint =
@@ -203,16 +203,24 @@ void BetaflightSitlBackend::start() {
     options_.restart_sitl();
   }
   for (int restarts = 0;; ++restarts) {
+    const bool may_restart = options_.restart_sitl && restarts < kMaxSitlRestarts;
     Readiness readiness{};
     try {
       readiness = connectAndWaitUntilArmable();
     } catch (const msp::ClientError& e) {
       if (e.kind() != msp::ClientError::Kind::Timeout) throw;
-      throw msp::ClientError(e.kind(), e.what() + std::string(kStarvedSchedulerHint));
+      if (!may_restart)
+        throw msp::ClientError(e.kind(), e.what() + std::string(kStarvedSchedulerHint));
+      readiness = Readiness::Unanswered;
+    } catch (const msp::TransportError& e) {
+      // a SITL neatpilot started that stopped taking connections (seen once on master: its
+      // listen queue full, nothing accepted): a new process helps
+      if (!may_restart) throw;
+      readiness = Readiness::Unanswered;
     }
     if (readiness == Readiness::Armable) break;
-    // the gyro loop never ran: only a new SITL process helps
-    if (!options_.restart_sitl || restarts == kMaxGyroLoopRestarts) {
+    // the gyro loop never ran, or MSP went unanswered: only a new SITL process helps
+    if (!may_restart && readiness == Readiness::GyroLoopNeverRan) {
       closeLinks();
       throw FcNotReady(
           "Betaflight SITL's gyro and PID loop has not run since it started" +
@@ -226,9 +234,10 @@ void BetaflightSitlBackend::start() {
                              "again in this case) with --sitl-binary PATH")));
     }
     if (options_.notice) {
-      options_.notice(
-          "Betaflight SITL's gyro loop did not start (the machine was busy as it booted); "
-          "starting it again");
+      options_.notice(readiness == Readiness::GyroLoopNeverRan
+                          ? "Betaflight SITL's gyro loop did not start (the machine was busy as "
+                            "it booted); starting it again"
+                          : "Betaflight SITL did not answer MSP in time; starting it again");
     }
     closeLinks();
     options_.restart_sitl();
@@ -258,14 +267,15 @@ void BetaflightSitlBackend::connect() {
   unanswered_in_a_row_ = 0;
   // SITL serves one MSP client per port and may handle the last connection's close after it
   // accepted the next (its log: new connection, close, new connection), dropping the new one:
-  // try again a moment later
-  // a SITL just started on a busy machine accepts before its MSP task answers, at times for
-  // more than 5 s (a fresh SITL per episode beside a compile): its first replies get 20 s
+  // try again a moment later. A SITL just started on a busy machine accepts before its MSP
+  // task answers, at times for more than 5 s (a fresh SITL per episode beside a compile): its
+  // first replies get 20 s; five failed connections end the wait sooner.
   const auto answer_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   msp::FcVariant variant;
   msp::BoardInfo board;
   int version_year = 0;
-  for (int attempt = 1;; ++attempt) {
+  for (int failed_connects = 0;;) {
+    if (options_.client.stop) msp::throwIfStopped(options_.client.stop, "Betaflight SITL");
     try {
       msp_link_ = std::make_unique<msp::TcpTransport>(options_.host, options_.msp_port);
       client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
@@ -276,7 +286,7 @@ void BetaflightSitlBackend::connect() {
     } catch (const msp::TransportError& e) {
       client_.reset();
       msp_link_.reset();
-      if (attempt == 5) {
+      if (++failed_connects == 5 || std::chrono::steady_clock::now() >= answer_deadline) {
         throw msp::TransportError(
             e.kind(), std::string(e.what()) +
                           "; is Betaflight SITL running? neatpilot starts one itself with "

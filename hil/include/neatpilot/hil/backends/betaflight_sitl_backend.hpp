@@ -123,7 +123,7 @@ class BetaflightSitlBackend final : public FcBackend {
  private:
   /// angle_limit through MSP_PID_ADVANCED: read, changed in place, written back.
   void setAngleLimit(int degrees);
-  enum class Readiness { Armable, GyroLoopNeverRan };
+  enum class Readiness { Armable, GyroLoopNeverRan, Unanswered };
   /// Opens the sockets and MSP, checks that the peer is Betaflight SITL.
   void connect();
   /// connect(), the modes and angle limit, then a resting quad until nothing blocks arming.
