@@ -81,6 +81,9 @@ static uint8_t npFrameStatus(RX_STATE_T *state)
 
 void neatpilotRxInit(RX_STATE_T *state)
 {
+    if (state->rcReadRawFn == npRead) {
+        return;  /* wrapped already */
+    }
     receiverRead = state->rcReadRawFn;
     receiverStatus = state->rcFrameStatusFn;
     state->rcReadRawFn = npRead;
@@ -89,6 +92,9 @@ void neatpilotRxInit(RX_STATE_T *state)
     netActive = false;
 #ifdef NP_SIMULATOR
     const char *path = getenv("NEATPILOT_NET_LOG");
+    if (netLog) {
+        fclose(netLog);  /* a SITL that set its receiver up again */
+    }
     netLog = path ? fopen(path, "w") : NULL;
 #endif
 }

@@ -22,13 +22,15 @@ constexpr const char* kIntegrationDir = "src/main/neatpilot";
 enum class Place { Before, After, Instead };
 
 // One edit: `text` goes right before or after the first occurrence of `anchor` in `file`, or
-// takes its place. An edit with `present` is skipped when the file already holds that text.
+// takes its place. An edit with `present` is skipped when the file already holds that text; an
+// `optional` one when the file or its anchor is missing (a version that does not need it).
 struct Edit {
   const char* file;
   const char* anchor;
   const char* text;
   Place place;
   const char* present = nullptr;
+  bool optional = false;
 };
 
 // Betaflight master (2025.12 on): the sources in COMMON_SRC, the glue's header in rx/rx.c and
@@ -89,6 +91,15 @@ constexpr Edit kBetaflightSitlEdits[] = {
      "        gyroSensor->gyroDev.gyroSampleRateHz = gyroSetSampleRate(&gyroSensor->gyroDev);\n"
      "    }\n",
      Place::Instead, "VIRTUAL_GYRO_SAMPLE_RATE_HZ"},
+    // 2025.12's SITL installs its receiver's functions when the first RC packet comes, over
+    // the glue's: the glue wraps them again then (master sets its receiver up in rxInit)
+    {"src/platform/SIMULATOR/sitl.c",
+     "                rxRuntimeState.rcFrameStatusFn = rxRCFrameStatus;\n",
+     "                { /* neatpilot: the network over the receiver SITL has just set up */\n"
+     "                    extern void neatpilotRxInit(rxRuntimeState_t *state);\n"
+     "                    neatpilotRxInit(&rxRuntimeState);\n"
+     "                }\n",
+     Place::After, nullptr, true},
 };
 
 std::vector<Edit> editsFor(Firmware f, bool sitl) {
@@ -329,6 +340,10 @@ Integration integrate(const std::string& tree, Firmware firmware, const std::str
   // edits first, in memory: a missing anchor leaves the tree untouched
   std::vector<std::pair<std::string, std::string>> edited;
   for (const auto& e : editsFor(firmware, sitl)) {
+    if (e.optional && (!fs::exists(root / e.file) ||
+                       readFile(root / e.file).find(e.anchor) == std::string::npos)) {
+      continue;
+    }
     if (!fs::exists(root / e.file)) {
       throw TreeError(std::string("this ") + firmwareName(firmware) + " tree has no " + e.file +
                       ": a version its integration does not know");

@@ -197,12 +197,20 @@ constexpr const char* kGyroInitC =
     "    gyroSensor->gyroDev.gyroSampleRateHz = gyroSetSampleRate(&gyroSensor->gyroDev);\n"
     "    gyroSensor->gyroDev.initFn(&gyroSensor->gyroDev);\n}\n";
 
+// and 2025.12's SITL, which sets its receiver up on the first RC packet
+constexpr const char* kSitlC =
+    "        if (!rc_received) {\n"
+    "                rxRuntimeState.rcReadRawFn = readRCSITL;\n"
+    "                rxRuntimeState.rcFrameStatusFn = rxRCFrameStatus;\n"
+    "                rc_received = true;\n";
+
 class OlderBetaflightTree : public FirmwareTree {
  protected:
   void SetUp() override {
     FirmwareTree::SetUp();
     write(tree_ / "src/main/scheduler/scheduler.c", kSchedulerC);
     write(tree_ / "src/main/sensors/gyro_init.c", kGyroInitC);
+    write(tree_ / "src/platform/SIMULATOR/sitl.c", kSitlC);
     git(tree_, {"add", "."});
     git(tree_, {"commit", "-q", "-m", "2025.12's scheduler"});
   }
@@ -220,12 +228,19 @@ TEST_F(OlderBetaflightTree, ASitlBuildGetsMastersSchedulingFixesAndRevertRemoves
   EXPECT_NE(gyro.find("gyroSampleRateHz = 1000;"), std::string::npos);
   EXPECT_NE(gyro.find("gyroRateKHz = GYRO_RATE_1_kHz;"), std::string::npos);
   EXPECT_NE(gyro.find("initFn"), std::string::npos);  // the rest of the function stays
-  EXPECT_EQ(integration.edited.size(), 4u);           // source.mk, rx.c and the two fixes
+  // the glue wraps the receiver again once SITL has set it up
+  const std::string sitl = read(tree_ / "src/platform/SIMULATOR/sitl.c");
+  EXPECT_NE(sitl.find("rcFrameStatusFn = rxRCFrameStatus;\n                { /* neatpilot"),
+            std::string::npos)
+      << sitl;
+  EXPECT_NE(sitl.find("neatpilotRxInit(&rxRuntimeState);"), std::string::npos);
+  EXPECT_EQ(integration.edited.size(), 5u);  // source.mk, rx.c, the two fixes and sitl.c
   EXPECT_NE(integration.edits_patch.find("scheduler.c"), std::string::npos);
   EXPECT_TRUE(fwexport::inspectTree(tree_.string(), Firmware::Betaflight).integrated);
   fwexport::revertIntegration(tree_.string(), Firmware::Betaflight);
   EXPECT_EQ(read(tree_ / "src/main/scheduler/scheduler.c"), kSchedulerC);
   EXPECT_EQ(read(tree_ / "src/main/sensors/gyro_init.c"), kGyroInitC);
+  EXPECT_EQ(read(tree_ / "src/platform/SIMULATOR/sitl.c"), kSitlC);
   EXPECT_FALSE(fwexport::inspectTree(tree_.string(), Firmware::Betaflight).integrated);
 }
 
@@ -233,14 +248,17 @@ TEST_F(OlderBetaflightTree, ABoardBuildAndATreeWithTheFixesKeepTheirScheduler) {
   fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", false);
   EXPECT_EQ(read(tree_ / "src/main/scheduler/scheduler.c"), kSchedulerC);
   EXPECT_EQ(read(tree_ / "src/main/sensors/gyro_init.c"), kGyroInitC);
+  EXPECT_EQ(read(tree_ / "src/platform/SIMULATOR/sitl.c"), kSitlC);
   fwexport::revertIntegration(tree_.string(), Firmware::Betaflight);
+  fs::remove(tree_ / "src/platform/SIMULATOR/sitl.c");  // master's sets its receiver up in rxInit
   // master: its own cap and virtual gyro rate, so a SITL build edits neither file
   const std::string master_scheduler =
       std::string("#define TASK_EXEC_TIME_CLAMP_US 0\n") + kSchedulerC;
   const std::string master_gyro = std::string("// VIRTUAL_GYRO_SAMPLE_RATE_HZ\n") + kGyroInitC;
   write(tree_ / "src/main/scheduler/scheduler.c", master_scheduler);
   write(tree_ / "src/main/sensors/gyro_init.c", master_gyro);
-  git(tree_, {"commit", "-q", "-am", "master's scheduler"});
+  git(tree_, {"add", "-A"});
+  git(tree_, {"commit", "-q", "-m", "master's scheduler"});
   const auto integration =
       fwexport::integrate(tree_.string(), Firmware::Betaflight, exported_.string(), "np", true);
   EXPECT_EQ(integration.edited.size(), 2u);
