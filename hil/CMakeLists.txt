@@ -1,6 +1,9 @@
 # np_hil: the virtual FC, FC backends and the session loop; each backend owns its firmware units.
 add_library(np_hil
   src/backends/betaflight_sitl_backend.cpp
+  src/blackbox/blackbox_encoding.cpp
+  src/blackbox/blackbox_log.cpp
+  src/blackbox/blackbox_recorder.cpp
   src/backends/inav_hitl_backend.cpp
   src/backends/inav_setup.cpp
   src/backends/inav_units.cpp

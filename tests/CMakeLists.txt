@@ -5,7 +5,7 @@ if(NEATPILOT_TESTS)
 
   # shared test helpers: capture file reader, replaying MSP peers
   add_library(np_test_support STATIC support/capture.cpp support/replay_fc.cpp support/run_process.cpp
-    support/vfc_device.cpp support/pty_tcp_bridge.cpp)
+    support/vfc_device.cpp support/pty_tcp_bridge.cpp support/blackbox_reader.cpp)
   target_include_directories(np_test_support PUBLIC support)
   target_link_libraries(np_test_support PUBLIC np_msp GTest::gtest PRIVATE np_warnings)
   target_compile_definitions(np_test_support PUBLIC
@@ -43,7 +43,7 @@ if(NEATPILOT_TESTS)
             hil/backends/inav_units_test.cpp hil/backends/loopback_flight_test.cpp
             hil/backends/sitl_frames_test.cpp hil/backends/sitl_stamps_test.cpp
             hil/session/session_test.cpp hil/session/session_stages_test.cpp
-            hil/session/estimate_agreement_test.cpp
+            hil/session/estimate_agreement_test.cpp hil/blackbox/blackbox_log_test.cpp
     LIBS np_hil)
   # its own binary: it replaces the global operator new
   np_add_test(test_allocation SOURCES hil/session/allocation_test.cpp LIBS np_hil)

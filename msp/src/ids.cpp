@@ -6,7 +6,7 @@
 namespace msp::id {
 namespace {
 
-constexpr std::array<std::pair<std::uint16_t, std::string_view>, 34> kNames{{
+constexpr std::array<std::pair<std::uint16_t, std::string_view>, 35> kNames{{
     {kApiVersion, "MSP_API_VERSION"},
     {kFcVariant, "MSP_FC_VARIANT"},
     {kFcVersion, "MSP_FC_VERSION"},
@@ -25,6 +25,7 @@ constexpr std::array<std::pair<std::uint16_t, std::string_view>, 34> kNames{{
     {kRc, "MSP_RC"},
     {kAttitude, "MSP_ATTITUDE"},
     {kAltitude, "MSP_ALTITUDE"},
+    {kPid, "MSP_PID"},
     {kBoxNames, "MSP_BOXNAMES"},
     {kBoxIds, "MSP_BOXIDS"},
     {kStatusEx, "MSP_STATUS_EX"},

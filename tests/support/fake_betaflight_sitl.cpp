@@ -72,6 +72,14 @@ std::optional<std::vector<std::uint8_t>> answer(const msp::FrameView& request) {
     case msp::id::kPidAdvanced:
       for (int i = 0; i < 20; ++i) w.u8(0);
       break;
+    case msp::id::kBuildInfo:
+      msp::BuildInfo{"Dec 25 2026", "12:00:00", "fa4e51e"}.encode(w);
+      break;
+    case msp::id::kPid:  // roll, pitch, yaw, level, mag: master's defaults
+      for (int v : {45, 80, 30, 47, 84, 34, 45, 80, 0, 50, 75, 75, 40, 0, 0}) {
+        w.u8(static_cast<std::uint8_t>(v));
+      }
+      break;
     case msp::id::kSetModeRange:
     case msp::id::kSetPidAdvanced:
       break;

@@ -273,7 +273,7 @@ void BetaflightSitlBackend::connect() {
   const auto answer_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   msp::FcVariant variant;
   msp::BoardInfo board;
-  int version_year = 0;
+  msp::FcVersion version;
   for (int failed_connects = 0;;) {
     if (options_.client.stop) msp::throwIfStopped(options_.client.stop, "Betaflight SITL");
     try {
@@ -281,7 +281,7 @@ void BetaflightSitlBackend::connect() {
       client_ = std::make_unique<msp::Client>(*msp_link_, options_.client);
       variant = client_->get<msp::FcVariant>();
       board = client_->get<msp::BoardInfo>();
-      version_year = client_->get<msp::FcVersion>().major;
+      version = client_->get<msp::FcVersion>();
       break;
     } catch (const msp::TransportError& e) {
       client_.reset();
@@ -307,7 +307,33 @@ void BetaflightSitlBackend::connect() {
     throw FcNotReady(msp_link_->describe() + ": expected Betaflight SITL, found " + variant.code +
                      " " + board.target_name);
   }
-  frames_ = sitlFramesOfVersion(version_year);
+  frames_ = sitlFramesOfVersion(version.major);
+  readFirmware(version, board);
+}
+
+void BetaflightSitlBackend::readFirmware(const msp::FcVersion& version,
+                                         const msp::BoardInfo& board) {
+  firmware_.revision = "Betaflight " + version.toString() + " " + board.target_name;
+  firmware_.board =
+      board.board_name.empty() ? board.target_name : board.manufacturer_id + " " + board.board_name;
+  firmware_.settings.clear();
+  msp::Reply reply;
+  try {
+    const auto build = client_->get<msp::BuildInfo>();
+    firmware_.revision =
+        "Betaflight " + version.toString() + " (" + build.git_revision + ") " + board.target_name;
+    // MSP_PID: P, I, D as bytes for roll, pitch, yaw, level, ... (the header's order)
+    reply = client_->request(msp::id::kPid);
+  } catch (const msp::ClientError&) {
+    return;  // a log without them: not a reason to refuse the flight
+  }
+  if (reply.direction != msp::Direction::Response) return;
+  constexpr const char* kNames[] = {"rollPID", "pitchPID", "yawPID", "levelPID"};
+  for (std::size_t k = 0; k < 4 && reply.payload.size() >= 3 * (k + 1); ++k) {
+    const auto* g = &reply.payload[3 * k];
+    firmware_.settings.emplace_back(
+        kNames[k], std::to_string(g[0]) + "," + std::to_string(g[1]) + "," + std::to_string(g[2]));
+  }
 }
 
 BetaflightSitlBackend::Readiness BetaflightSitlBackend::connectAndWaitUntilArmable() {

@@ -198,6 +198,7 @@ void FlightCore::update(double now_s) {
   const double throttle = throttleFromRc(st_.rx.channels[kThrottle], c.mincheck_us);
   const double smoothed_throttle = smoothThrottle(throttle);
   const auto sp = setpointsDps();
+  st_.setpoint_dps = sp;
   // the I term winds only while armed, and not at zero throttle without airmode
   const bool integrate = st_.arming.armed && (c.airmode || throttle > 0.0);
   const auto& effects = st_.throttle_effects;  // from the previous loop's mixer, as Betaflight's

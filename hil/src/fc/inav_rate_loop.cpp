@@ -77,6 +77,9 @@ double inavRatePidStep(const VirtualFcRuntime& rt, std::size_t axis, InavRateAxi
   for (double& stage : s.cd_pt3) change = stage += rt.inav_cd_alpha * (change - stage);
   const double cd = change * loop_hz * k.kcd;
   const double sum = p + d + s.iterm + cd;
+  s.p = p;
+  s.d = d;
+  s.cd = cd;
   const double limited = std::clamp(sum, -sum_limit, sum_limit);
   double iterm_error = error;
   if (axis < 2) {  // relax on roll and pitch (mc_iterm_relax = RP)

@@ -105,6 +105,7 @@ class SessionLoop {
         task_(task),
         spec_(spec),
         telemetry_(telemetry),
+        fc_loops_(telemetry != nullptr && telemetry->recordsFcLoops()),
         stop_(stop),
         dt_(sim.model().dt_s),
         fc_every_(decimation(1.0 / fc.periodS(), dt_, "the FC period")),
@@ -206,7 +207,8 @@ class SessionLoop {
     // arming needs the throttle low: the pilot gets it once the FC says it is armed
     const double throttle = out_.armed ? sticks_.throttle_us : 1000.0;
     // AUX2 hands the sticks to a network in the firmware, once armed (it sets the throttle)
-    fc_.sendRc(rcFrame(sticks_, throttle, aux1_, sticks_.firmware_network && out_.armed));
+    rc_sent_ = rcFrame(sticks_, throttle, aux1_, sticks_.firmware_network && out_.armed);
+    fc_.sendRc(rc_sent_);
   }
 
   bool exchange(double t) {
@@ -228,6 +230,7 @@ class SessionLoop {
       last_exchange_ = before;
     }
     ++result_.fc_exchanges;
+    if (fc_loops_) telemetry_->recordFcLoop({t, sensors, rc_sent_, out_, fc_.loopDetail(), s});
     if (spec_.compare_estimates) estimates_.add(s, out_);
     if (out_.has_attitude_estimate) {
       fc_roll_deg_ = out_.estimate_roll_deg;
@@ -312,6 +315,7 @@ class SessionLoop {
   Task& task_;
   const SessionSpec& spec_;
   TelemetrySink* const telemetry_;
+  const bool fc_loops_;
   const std::atomic<bool>* const stop_;
   const double dt_;
   const int fc_every_, pilot_every_, telemetry_every_;
@@ -321,6 +325,7 @@ class SessionLoop {
   FcOutput out_{};
   Sticks sticks_{};
   bool aux1_ = false;
+  std::array<std::uint16_t, 8> rc_sent_ = kSafeRcFrameUs;
   // never before arming
   double settle_s_ = std::numeric_limits<double>::infinity();
   FlightEventTracker events_;

@@ -26,6 +26,7 @@ inline constexpr std::uint16_t kMotor = 104;
 inline constexpr std::uint16_t kRc = 105;
 inline constexpr std::uint16_t kAttitude = 108;
 inline constexpr std::uint16_t kAltitude = 109;
+inline constexpr std::uint16_t kPid = 112;
 inline constexpr std::uint16_t kBoxNames = 116;
 inline constexpr std::uint16_t kBoxIds = 119;
 inline constexpr std::uint16_t kStatusEx = 150;

@@ -25,6 +25,7 @@
 #include "neatpilot/hil/backends/sitl_stamps.hpp"
 #include "neatpilot/hil/fc/fc_tune.hpp"
 #include "neatpilot/msp/client.hpp"
+#include "neatpilot/msp/messages.hpp"
 
 namespace hil {
 
@@ -119,6 +120,7 @@ class BetaflightSitlBackend final : public FcBackend {
   std::uint64_t missedReplies() const override { return missed_motor_packets_; }
   /// SITL's arming-disable flags read when it disarmed while flying.
   std::string disarmReason() const override { return disarm_reason_; }
+  FcFirmware firmwareIdentity() const override { return firmware_; }
 
  private:
   /// angle_limit through MSP_PID_ADVANCED: read, changed in place, written back.
@@ -132,6 +134,9 @@ class BetaflightSitlBackend final : public FcBackend {
   void closeLinks();
   void sendFdm(const FcSensors& sensors);
   SitlFrames frames_ = SitlFrames::Gazebo;  // read from the SITL's version as it connects
+  /// The firmware's name and PID gains, for flight logs (MSP_BUILD_INFO, MSP_PID).
+  void readFirmware(const msp::FcVersion& version, const msp::BoardInfo& board);
+  FcFirmware firmware_;
   void reportDisarm();
   bool receiveMotors(FcOutput& out, int timeout_ms);
 

@@ -7,6 +7,8 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "neatpilot/hil/fc/rc_channels.hpp"
 #include "neatpilot/msp/client.hpp"
@@ -62,6 +64,23 @@ struct FcOutput {
   double estimate_altitude_m = 0;
 };
 
+/// What the FC computed in its last loop, where a backend can see inside it (the virtual FC):
+/// what a flight log records beside the sensors and motors.
+struct FcLoopDetail {
+  std::array<double, 4> rc_aetr_us{};          // the channels the loop used, after failsafe
+  std::array<double, 3> setpoint_dps{};        // the rate PID's setpoints (body FLU)
+  double mixer_throttle = 0;                   // 0..1, after the throttle's effects
+  std::array<std::array<double, 4>, 3> pid{};  // per axis P, I, D, F, in PID-sum units
+  sim::Vec3 gyro_filtered_radps{0, 0, 0};      // after the FC's low-pass filters
+};
+
+/// The firmware as a flight log names it: read as the backend connected, or the virtual FC's.
+struct FcFirmware {
+  std::string revision;  // "Betaflight 2025.12.6 (85f0a2e) SITL": firmware, version, build, target
+  std::string board;
+  std::vector<std::pair<std::string, std::string>> settings;  // the tune, as a log's header lines
+};
+
 class FcBackend {
  public:
   virtual ~FcBackend() = default;
@@ -92,6 +111,10 @@ class FcBackend {
   virtual std::uint64_t missedReplies() const { return 0; }
   /// What the FC last said blocks arming, by name (empty when unknown or nothing).
   virtual std::string armingBlockers() const { return {}; }
+  /// After start(): the firmware and the tune it reported (empty where it reports none).
+  virtual FcFirmware firmwareIdentity() const { return {}; }
+  /// After an exchange: what the FC computed in that loop; null where it cannot be seen.
+  virtual const FcLoopDetail* loopDetail() { return nullptr; }
   /// After start(): true when arming may spin real motors (a board on the bench), so the user
   /// must confirm the propellers are off.
   virtual bool mayDriveRealMotors() const = 0;

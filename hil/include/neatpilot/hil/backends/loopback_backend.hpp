@@ -30,6 +30,9 @@ class LoopbackBackend final : public FcBackend {
   std::uint64_t missedReplies() const override { return inav_.missedReplies(); }
   std::string armingBlockers() const override { return inav_.armingBlockers(); }
   bool mayDriveRealMotors() const override { return false; }
+  const FcLoopDetail* loopDetail() override;
+  /// The virtual FC's model and tune, as Betaflight's log header lines.
+  FcFirmware firmwareIdentity() const override;
 
   VirtualFc& fc() { return fc_; }
   const VirtualFc& fc() const { return fc_; }
@@ -42,6 +45,7 @@ class LoopbackBackend final : public FcBackend {
   VirtualFc fc_;
   LoopbackLink link_;
   InavHitlBackend inav_;
+  FcLoopDetail detail_;
 };
 
 }  // namespace hil

@@ -74,6 +74,7 @@ struct RatePidAxis {
   double relax_lpf = 0;  // I-term relax: the setpoint's low-pass
   std::array<double, 2> d_max_range{};
   std::array<double, 2> d_max_lowpass{};
+  double p = 0, d = 0, f = 0;  // the last loop's terms (with iterm): what a flight log shows
 };
 
 /// What the loop gives one axis's PID beside its own state (Betaflight works the throttle's
@@ -239,6 +240,9 @@ inline double ratePidStep(const AxisCoefficients& k, RatePidAxis& s, double setp
          ctx.anti_gravity / std::max(std::abs(setpoint_dps) / 50.0, 1.0) * rt.anti_gravity_p_gain;
   }
   const double f = k.kf * setpoint_speed;
+  s.p = p;
+  s.d = d;
+  s.f = f;
   return std::clamp(p + s.iterm + d + f, -ctx.sum_limit, ctx.sum_limit);
 }
 

@@ -39,6 +39,7 @@ struct FlightCoreState {
   std::array<double, 3> curve_input{};
   std::array<double, 3> curve_dps{};
   std::array<double, 3> smoothed_setpoint_dps{};
+  std::array<double, 3> setpoint_dps{};              // what the rate PID was given in the last loop
   std::array<std::array<double, 3>, 2> level_pt3{};  // roll, pitch: the three stages
   // angle mode's stick feedforward: taken on each new RC frame, smoothed every loop
   std::array<StickFeedforwardAxis, 2> stick_ff{};

@@ -39,6 +39,7 @@ struct InavRateAxis {
   double relax_lpf = 0;
   BiquadState d_boost_gyro;
   double d_boost = 1;
+  double p = 0, d = 0, cd = 0;  // the last loop's terms (with iterm): what a flight log shows
 };
 
 /// One loop's gyro sample on one axis (deg/s) through INAV's filters; `stick_rate_dps` is the

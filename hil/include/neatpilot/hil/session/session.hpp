@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "neatpilot/hil/backends/fc_backend.hpp"
@@ -54,10 +55,25 @@ struct TelemetryRow {
   sim::Vec3 target_m;  // where the task steered the pilot at this step
 };
 
+/// One FC exchange as a flight log records it: what the FC was given and had, what it gave back,
+/// and the simulator's truth at that moment.
+struct FcLoopRow {
+  double time_s;
+  const FcSensors& sensors;
+  std::span<const std::uint16_t> rc_aetr_us;  // the last RC frame sent (AUX1 at index 4)
+  const FcOutput& output;
+  const FcLoopDetail* detail;  // null where the backend cannot see inside the FC
+  const sim::SimState& truth;
+};
+
 class TelemetrySink {
  public:
   virtual ~TelemetrySink() = default;
   virtual void record(const TelemetryRow& row) = 0;
+  /// Sinks that log every FC loop (a blackbox log) say so; the session then calls
+  /// recordFcLoop() after each exchange of the flight (not of a held start's wait).
+  virtual bool recordsFcLoops() const { return false; }
+  virtual void recordFcLoop(const FcLoopRow& /*row*/) {}
 };
 
 /// How the quad flew, whatever the task: what the tasks' scores share.
