@@ -14,6 +14,7 @@ add_library(np_host_lib
   lib/src/config/settings_history.cpp
   lib/src/config/sim_config.cpp
   lib/src/episode/episode.cpp
+  lib/src/episode/flight_log.cpp
   lib/src/episode/genome_pilot.cpp
   lib/src/episode/local_farm.cpp
   lib/src/episode/telemetry_csv.cpp

@@ -71,7 +71,7 @@ if(NEATPILOT_TESTS)
             host/episode/genome_pilot_test.cpp host/tasks/tasks_test.cpp
             host/training/train_test.cpp host/training/robust_training_test.cpp
             host/training/bench_train_test.cpp host/evaluation/evaluate_test.cpp
-            host/commands/cli_test.cpp host/commands/fly_test.cpp host/commands/export_test.cpp
+            host/commands/cli_test.cpp host/commands/fly_test.cpp host/commands/blackbox_test.cpp host/commands/export_test.cpp
             host/commands/fc_response_test.cpp host/response/response_analysis_test.cpp
             host/response/response_recorder_test.cpp
             docs/readme_quick_start_test.cpp docs/docs_test.cpp
@@ -103,7 +103,7 @@ if(NEATPILOT_TESTS)
   target_link_libraries(fake_betaflight_sitl PRIVATE np_msp np_warnings)
   add_executable(test_sitl sitl/betaflight_sitl_test.cpp sitl/inav_sitl_test.cpp
                            sitl/managed_sitl_test.cpp sitl/firmware_build_test.cpp
-                           sitl/fc_response_sitl_test.cpp)
+                           sitl/fc_response_sitl_test.cpp sitl/blackbox_sitl_test.cpp)
   target_link_libraries(test_sitl PRIVATE np_test_support np_fwexport np_hil GTest::gtest_main
                                           np_warnings)
   target_compile_definitions(test_sitl PRIVATE NEATPILOT_EXE="$<TARGET_FILE:neatpilot>"

@@ -9,6 +9,7 @@
 #include "interrupt.hpp"
 #include "neatpilot/host/config/sim_config.hpp"
 #include "neatpilot/host/episode/episode.hpp"
+#include "neatpilot/host/episode/flight_log.hpp"
 #include "neatpilot/host/episode/telemetry_csv.hpp"
 #include "neatpilot/host/fc/fc_address.hpp"
 #include "neatpilot/host/fc/fc_connection.hpp"
@@ -76,7 +77,7 @@ nlohmann::json estimatesJson(const hil::EstimateAgreement& a, double banked_deg)
 struct FlyArgs {
   CommonOptions common;
   FcTargetOptions target;
-  std::string pilot_name = "baseline", telemetry_path;
+  std::string pilot_name = "baseline", telemetry_path, blackbox_path, blackbox_csv_path;
   double duration = 0;
   bool accept_edited = false;
   ProfileOptions profile;
@@ -93,17 +94,26 @@ FlyArgs parseFlyArgs(int argc, char** argv) {
       "firmware (the network built into the FC by neatpilot firmware build)")(
       "duration", po::value(&a.duration), "seconds to fly (default scenario.duration_s)")(
       "telemetry", po::value(&a.telemetry_path), "write telemetry rows to this CSV file")(
+      "blackbox", po::value(&a.blackbox_path),
+      "write the flight as a Betaflight blackbox log (.bbl) that Blackbox Explorer and "
+      "blackbox_decode read: every FC loop (blackbox.rate_denom)")(
+      "blackbox-csv", po::value(&a.blackbox_csv_path),
+      "with --blackbox: also the CSV blackbox_decode would print for it, before rounding")(
       "accept-edited-export", po::bool_switch(&a.accept_edited),
       "fly an exported:DIR whose C differs from what export wrote (you changed it on purpose)");
   const auto vm = parse(argc, argv, desc);
   if (helpShown(a.common,
                 "usage: neatpilot fly [--fc BACKEND] [--pilot baseline|genome:FILE|exported:DIR] "
-                "[--duration S] [--seed N] [--telemetry FILE] [--json]",
+                "[--duration S] [--seed N] [--telemetry FILE] [--blackbox FILE.bbl "
+                "[--blackbox-csv FILE]] [--json]",
                 desc))
     return a;
   // the arm switch goes up 0.8 s after the start: a shorter flight could never arm
   requireGiven(vm, "duration", std::isfinite(a.duration) && a.duration >= 1,
                "a number of seconds, at least 1 (arming takes about a second)");
+  if (!a.blackbox_csv_path.empty() && a.blackbox_path.empty()) {
+    throw host::UsageError("--blackbox-csv goes with --blackbox FILE (the log it describes)");
+  }
   return a;
 }
 
@@ -233,12 +243,19 @@ int runFly(int argc, char** argv) {
   if (!a.telemetry_path.empty()) {
     telemetry = std::make_unique<host::TelemetryCsv>(a.telemetry_path);
   }
+  std::unique_ptr<host::BlackboxFiles> blackbox;
+  if (!a.blackbox_path.empty()) {
+    blackbox = std::make_unique<host::BlackboxFiles>(
+        a.blackbox_path, a.blackbox_csv_path, host::blackboxSpecFor(config, flier.backend()));
+  }
+  host::TelemetryTee sinks(telemetry.get(), blackbox ? &blackbox->sink() : nullptr);
   auto pilot = choice.make();
   spdlog::info("fly: {} with the {} pilot on {}, {} s", conditions.model.spec.name, a.pilot_name,
                flier.backend().describe(), conditions.session.duration_s);
   const auto outcome =
-      flier.fly(*pilot, a.target.seed, telemetry.get(), &interruptFlag(), a.target.armRefusal());
+      flier.fly(*pilot, a.target.seed, &sinks, &interruptFlag(), a.target.armRefusal());
   if (telemetry) telemetry->finish();
+  if (blackbox) blackbox->finish();
   const auto j = flightJson(outcome, flier, conditions, a);
   warnIfBehind(outcome.session, flier.backend());
   if (a.common.json) {
@@ -248,8 +265,12 @@ int runFly(int argc, char** argv) {
     if (telemetry) {
       std::cout << "telemetry  " << a.telemetry_path << " (" << telemetry->rows() << " rows)\n";
     }
+    if (blackbox) {
+      std::cout << "blackbox   " << a.blackbox_path << " (" << blackbox->frames() << " frames)"
+                << (a.blackbox_csv_path.empty() ? "" : ", " + a.blackbox_csv_path) << "\n";
+    }
   }
-  return exitCodeOf(outcome.session, *conn, telemetry != nullptr);
+  return exitCodeOf(outcome.session, *conn, telemetry != nullptr || blackbox != nullptr);
 }
 
 }  // namespace cli

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "blackbox_reader.hpp"
 #include "neatpilot/host/training/run_directory.hpp"
 #include "neatpilot/host/training/trainer.hpp"
 #include "run_process.hpp"
@@ -123,10 +124,16 @@ TEST_F(TrainTest, OneAndTwoThreadsGiveByteIdenticalRuns) {
       EXPECT_EQ(static_cast<int>(distinct_ids.size()), count) << line;
     }
   }
-  for (const char* f :
-       {"checkpoint.json", "timing.csv", "champion_telemetry.csv", "summary.json"}) {
+  for (const char* f : {"checkpoint.json", "timing.csv", "champion_telemetry.csv", "champion.bbl",
+                        "summary.json"}) {
     EXPECT_TRUE(fs::exists(fs::path(a) / f)) << f;
   }
+  // the champion's flight as a blackbox log: every FC loop of the flight the CSV shows
+  const auto bbl = nptest::readBlackboxFile((fs::path(a) / "champion.bbl").string());
+  EXPECT_TRUE(bbl.ended);
+  const double rows = lines(fs::path(a) / "champion_telemetry.csv") - 1;  // at 100 Hz
+  EXPECT_NEAR(static_cast<double>(bbl.frames.size()), rows * 10, 10);     // at the FC's 1 kHz
+  EXPECT_GE(bbl.column("axisP[0]"), 0);
   // the summary's replay of the champion's own episode scores what training scored
   const auto summary = nlohmann::json::parse(read(fs::path(a) / "summary.json"));
   EXPECT_EQ(summary["replay_fitness"].get<double>(), summary["champion_fitness"].get<double>());

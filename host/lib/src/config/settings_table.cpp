@@ -42,6 +42,9 @@ constexpr std::array kReadSettings{
                 "frames encoded and decoded per MSP benchmark pass"},
     ReadSetting{"bench.physics_seconds", T::Double, "600", 1, 1e6, "s",
                 "simulated seconds per thread in the physics benchmark"},
+    ReadSetting{"blackbox.rate_denom", T::Int, "1", 1, 32, "",
+                "blackbox logs: a frame every so many FC loops (Betaflight's blackbox rate "
+                "denominator; 1 logs every loop)"},
     ReadSetting{"fc.inav_pitch_cd", T::Double, "60", 0, 2000, "",
                 "fc.model = inav: pitch CD, its feedforward on the rate target's change (INAV's "
                 "mc_cd_pitch, INAV units)"},

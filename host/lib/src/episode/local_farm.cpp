@@ -13,6 +13,10 @@ struct LocalFarm::Worker {
   EpisodeFlier flier;
 };
 
+const hil::FcBackend& LocalFarm::backend(std::size_t worker) const {
+  return *workers_.at(worker)->fc->backend;
+}
+
 std::vector<std::unique_ptr<LocalFarm::Worker>> LocalFarm::openWorkers(const TrainingSetup& setup,
                                                                        int workers) {
   const auto n = static_cast<std::size_t>(std::max(1, workers));

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "neatpilot/host/episode/flight_log.hpp"
 #include "neatpilot/host/episode/telemetry_csv.hpp"
 #include "neatpilot/host/training/training_run.hpp"
 
@@ -43,9 +44,11 @@ void replayChampion(const TrainingRun& run, LocalFarm& farm, TrainResult& result
   const auto telemetry_path = run.dir.championTelemetry();
   const auto telemetry_tmp = fs::path(telemetry_path.string() + ".tmp");
   TelemetryCsv telemetry(telemetry_tmp.string());
+  BlackboxFiles blackbox(run.dir.championBlackbox().string(), "",
+                         blackboxSpecFor(run.config, farm.backend(0)));
+  TelemetryTee sinks(&telemetry, &blackbox.sink());
   const auto& pilot = run.champion.pilot;
-  const auto replay =
-      farm.flyGenome(0, pilot.genome, pilot.episode_seed, &telemetry, run.options.stop);
+  const auto replay = farm.flyGenome(0, pilot.genome, pilot.episode_seed, &sinks, run.options.stop);
   try {
     telemetry.finish();
   } catch (const std::runtime_error&) {
@@ -54,6 +57,7 @@ void replayChampion(const TrainingRun& run, LocalFarm& farm, TrainResult& result
     throw std::runtime_error("writing " + telemetry_path.string() + " failed (disk full?)");
   }
   fs::rename(telemetry_tmp, telemetry_path);
+  blackbox.finish();
   result.champion_breakdown = replay.fitness;
   writeSummary(run, replay, result);
 }

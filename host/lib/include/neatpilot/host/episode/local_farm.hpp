@@ -42,6 +42,9 @@ class LocalFarm final : public EpisodeFarm {
   EpisodeOutcome flyGenome(std::size_t worker, const neat::Genome& genome, std::uint64_t seed,
                            hil::TelemetrySink* telemetry, const std::atomic<bool>* stop);
 
+  /// `worker`'s FC backend (what a flight log names as the FC that flew).
+  const hil::FcBackend& backend(std::size_t worker) const;
+
   using Work = WorkerThreads::Work;
   /// Calls work(worker, job) once for every job in [0, jobs), spread over the workers, and
   /// returns when all are done. The first exception a job throws ends the batch (jobs not yet

@@ -54,6 +54,8 @@ class RunDirectory {
   std::filesystem::path checkpoint() const { return dir_ / "checkpoint.json"; }
   std::filesystem::path champion() const { return dir_ / "champion.json"; }
   std::filesystem::path championTelemetry() const { return dir_ / "champion_telemetry.csv"; }
+  /// The same flight as a Betaflight blackbox log.
+  std::filesystem::path championBlackbox() const { return dir_ / "champion.bbl"; }
   std::filesystem::path summary() const { return dir_ / "summary.json"; }
   std::filesystem::path validationSeeds() const { return dir_ / "validation_seeds.csv"; }
   std::filesystem::path generations() const { return dir_ / "generations.csv"; }
