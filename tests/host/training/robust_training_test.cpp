@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "neatpilot/host/episode/episode_farm.hpp"
 #include "neatpilot/host/episode/local_farm.hpp"
 #include "neatpilot/host/training/generation_scoring.hpp"
 #include "neatpilot/neat/population.hpp"
@@ -44,6 +45,96 @@ TEST(RobustTraining, TheSameNetworkScoresTheSameWithinAGeneration) {
   // and the number of workers changes nothing
   host::LocalFarm two(setup, 2);
   EXPECT_EQ(host::scoreGeneration(two, setup, genomes, 4, nullptr).fitness, a.fitness);
+}
+
+// a farm that scores without flying: fitness from the genome's index and the episode's seed
+class ScriptedFarm final : public host::EpisodeFarm {
+ public:
+  std::vector<std::vector<host::EpisodeJob>> batches;
+  std::vector<host::EpisodeScore> fly(std::span<const neat::Genome>,
+                                      std::span<const host::EpisodeJob> jobs,
+                                      const std::atomic<bool>*) override {
+    batches.emplace_back(jobs.begin(), jobs.end());
+    std::vector<host::EpisodeScore> out;
+    for (const auto& j : jobs) {
+      host::EpisodeScore e;
+      e.flown = true;
+      e.completed = true;
+      e.fitness = static_cast<double>((j.genome * 7919u + j.seed % 1000u) % 1000u);
+      out.push_back(e);
+    }
+    return out;
+  }
+};
+
+TEST(StagedEvaluation, OnlyTheBestOnTheFirstTrialFlyTheRest) {
+  const auto setup = smallSetup({"train.trials=3", "train.staged_keep=0.5",
+                                 "train.validation_top=2", "neat.population_size=8"});
+  neat::Population pop(setup.neat, 3);
+  const auto& genomes = pop.genomes();
+  ASSERT_EQ(genomes.size(), 8u);
+  ScriptedFarm farm;
+  const auto r = host::scoreGeneration(farm, setup, genomes, 2, nullptr);
+  ASSERT_EQ(farm.batches.size(), 2u);
+  ASSERT_EQ(farm.batches[0].size(), 8u);  // every genome, the first trial
+  ASSERT_EQ(farm.batches[1].size(), 8u);  // four genomes, the other two trials
+  EXPECT_EQ(r.episodes, 16);
+  const auto first = host::trainingEpisodeSeed(setup.seed, 2, 0);
+  std::vector<double> first_fitness(8);
+  for (const auto& j : farm.batches[0]) {
+    EXPECT_EQ(j.seed, first);
+    first_fitness[j.genome] = static_cast<double>((j.genome * 7919u + j.seed % 1000u) % 1000u);
+  }
+  std::set<std::uint32_t> promoted;
+  for (const auto& j : farm.batches[1]) {
+    EXPECT_NE(j.seed, first);
+    promoted.insert(j.genome);
+  }
+  ASSERT_EQ(promoted.size(), 4u);
+  double lowest_promoted = 1e9;
+  for (std::uint32_t g = 0; g < 8; ++g) {
+    if (!promoted.count(g)) continue;
+    lowest_promoted = std::min(lowest_promoted, r.fitness[g]);
+    for (std::uint32_t o = 0; o < 8; ++o) {
+      if (!promoted.count(o)) {
+        EXPECT_GE(first_fitness[g], first_fitness[o]) << g << " " << o;
+      }
+    }
+  }
+  for (std::uint32_t g = 0; g < 8; ++g) {
+    if (promoted.count(g)) continue;
+    // judged on one episode, below every genome judged on three
+    EXPECT_LE(r.fitness[g], lowest_promoted);
+    EXPECT_LE(r.fitness[g], first_fitness[g]);
+  }
+  EXPECT_EQ(r.tally.completed, 8);
+}
+
+TEST(StagedEvaluation, KeepsAtLeastValidationsGenomesAndIsOffAtOne) {
+  ScriptedFarm few;
+  const auto keep_few =
+      smallSetup({"train.trials=3", "train.staged_keep=0.1", "train.validation_episodes=2",
+                  "train.validation_top=3", "neat.population_size=8"});
+  neat::Population pop(keep_few.neat, 3);
+  (void)host::scoreGeneration(few, keep_few, pop.genomes(), 0, nullptr);
+  ASSERT_EQ(few.batches.size(), 2u);
+  EXPECT_EQ(few.batches[1].size(), 6u);  // 3 genomes (not 1) x 2 trials
+  ScriptedFarm all;
+  const auto off = smallSetup({"train.trials=3", "neat.population_size=8"});
+  const auto r = host::scoreGeneration(all, off, pop.genomes(), 0, nullptr);
+  ASSERT_EQ(all.batches.size(), 1u);
+  EXPECT_EQ(all.batches[0].size(), 24u);
+  EXPECT_EQ(r.episodes, 24);
+}
+
+TEST(StagedEvaluation, FlownEpisodesGiveTheSameScoresOnAnyNumberOfWorkers) {
+  const auto setup = smallSetup({"train.trials=3", "train.staged_keep=0.5"});
+  neat::Population pop(setup.neat, 3);
+  host::LocalFarm one(setup, 1), two(setup, 2);
+  const auto a = host::scoreGeneration(one, setup, pop.genomes(), 1, nullptr);
+  const auto b = host::scoreGeneration(two, setup, pop.genomes(), 1, nullptr);
+  EXPECT_EQ(a.fitness, b.fitness);
+  EXPECT_EQ(a.episodes, 6 + 3 * 2);
 }
 
 TEST(RobustTraining, ValidationSeedsAreNeverTrainingSeeds) {

@@ -1,6 +1,8 @@
 #include "neatpilot/host/training/generation_scoring.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace host {
 namespace {
@@ -35,33 +37,80 @@ ValidationScore scoreEpisodes(std::span<const EpisodeScore> episodes, const Aggr
   return score;
 }
 
+namespace {
+
+// how many genomes fly the rest of the trials after the first: all without staging, else the
+// share kept (at least the genomes validation takes, so that they are judged on every trial)
+std::size_t promotedCount(const TrainingSetup& setup, std::size_t genomes) {
+  const double keep = setup.episodes.staged_keep;
+  if (keep >= 1.0 || setup.episodes.trials <= 1) return genomes;
+  const auto kept = static_cast<std::size_t>(std::ceil(keep * static_cast<double>(genomes)));
+  const int validated = setup.episodes.validation_episodes > 0 ? setup.episodes.validation_top : 1;
+  const auto floor = static_cast<std::size_t>(std::max(1, validated));
+  return std::min(genomes, std::max(kept, floor));
+}
+
+}  // namespace
+
 GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
                                  std::span<const neat::Genome> genomes, int generation,
                                  const std::atomic<bool>* stop) {
   // common random numbers: the same K episodes for every genome of this generation
   const auto k = static_cast<std::size_t>(setup.episodes.trials);
+  const auto n = genomes.size();
+  const auto seed = [&](std::size_t t) {
+    return trainingEpisodeSeed(setup.seed, generation, static_cast<int>(t));
+  };
+  const std::size_t promoted = promotedCount(setup, n);
+  // staged: every genome flies the first trial, the best `promoted` of them the others
   std::vector<EpisodeJob> jobs;
-  jobs.reserve(genomes.size() * k);
-  for (std::size_t g = 0; g < genomes.size(); ++g) {
-    for (std::size_t t = 0; t < k; ++t) {
-      jobs.push_back({static_cast<std::uint32_t>(g),
-                      trainingEpisodeSeed(setup.seed, generation, static_cast<int>(t))});
+  jobs.reserve(n * k);
+  const std::size_t first_stage_trials = promoted < n ? 1 : k;
+  for (std::size_t g = 0; g < n; ++g) {
+    for (std::size_t t = 0; t < first_stage_trials; ++t) {
+      jobs.push_back({static_cast<std::uint32_t>(g), seed(t)});
     }
   }
-  const auto scores = farm.fly(genomes, jobs, stop);
+  auto scores = farm.fly(genomes, jobs, stop);
   GenerationScores r;
   if (!allFlown(scores)) {
     r.interrupted = true;
     return r;
   }
-  r.episodes = static_cast<std::int64_t>(jobs.size());
-  r.fitness.resize(genomes.size());
-  std::vector<double> fitness(k);
-  for (std::size_t g = 0; g < genomes.size(); ++g) {
+  // per genome, its flown episodes' scores in trial order
+  std::vector<std::vector<EpisodeScore>> flown(n);
+  for (std::size_t j = 0; j < jobs.size(); ++j) flown[jobs[j].genome].push_back(scores[j]);
+  std::vector<bool> is_promoted(n, promoted == n);
+  if (promoted < n) {
+    std::vector<std::size_t> order(n);
+    for (std::size_t g = 0; g < n; ++g) order[g] = g;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return flown[a][0].fitness > flown[b][0].fitness;
+    });
+    order.resize(promoted);
+    std::sort(order.begin(), order.end());
+    std::vector<EpisodeJob> rest;
+    for (const auto g : order) {
+      is_promoted[g] = true;
+      for (std::size_t t = 1; t < k; ++t) rest.push_back({static_cast<std::uint32_t>(g), seed(t)});
+    }
+    const auto more = farm.fly(genomes, rest, stop);
+    if (!allFlown(more)) {
+      r.interrupted = true;
+      return r;
+    }
+    for (std::size_t j = 0; j < rest.size(); ++j) flown[rest[j].genome].push_back(more[j]);
+    r.episodes = static_cast<std::int64_t>(rest.size());
+  }
+  r.episodes += static_cast<std::int64_t>(jobs.size());
+  r.fitness.resize(n);
+  std::vector<double> fitness;
+  double lowest_promoted = std::numeric_limits<double>::infinity();
+  for (std::size_t g = 0; g < n; ++g) {
     bool all_completed = true, all_succeeded = true;
-    for (std::size_t t = 0; t < k; ++t) {
-      const auto& e = scores[g * k + t];
-      fitness[t] = e.fitness;
+    fitness.clear();
+    for (const auto& e : flown[g]) {
+      fitness.push_back(e.fitness);
       all_completed = all_completed && e.completed;
       all_succeeded = all_succeeded && e.succeeded;
       r.tally.crashes += e.crashed;
@@ -70,8 +119,14 @@ GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
       r.tally.alignment_events += static_cast<int>(e.alignment_events);
     }
     r.fitness[g] = aggregateFitness(fitness, setup.aggregate);
+    if (is_promoted[g]) lowest_promoted = std::min(lowest_promoted, r.fitness[g]);
     r.tally.completed += all_completed;
     r.tally.succeeded += all_succeeded;
+  }
+  // a genome judged on one episode never ranks above one judged on all of them: one lucky
+  // episode must not outbid three
+  for (std::size_t g = 0; g < n; ++g) {
+    if (!is_promoted[g]) r.fitness[g] = std::min(r.fitness[g], lowest_promoted);
   }
   return r;
 }

@@ -85,6 +85,9 @@ constexpr FieldSetting<neat::NeatParams> kNeatFields[] = {
 constexpr FieldSetting<EpisodeCounts> kEpisodeCountFields[] = {
     {"train.trials", &EpisodeCounts::trials, 1, 1000, "episodes",
      "episodes per genome; every genome of a generation meets the same ones"},
+    {"train.staged_keep", &EpisodeCounts::staged_keep, 0, 1, "",
+     "staged evaluation: the share of genomes, best on the first trial, that fly the other "
+     "trials (at least validation_top); the rest rank below them on that one (1: off)"},
     {"train.reflight_top", &EpisodeCounts::reflight_top, 1, 100000, "genomes",
      "hybrid: how many of each generation's best genomes re-fly on train.reflight_fc"},
     {"train.reflight_every", &EpisodeCounts::reflight_every, 1, 100000, "generations",

@@ -31,6 +31,9 @@ double aggregateFitness(std::span<const double> episodes, const AggregateSpec& a
 struct EpisodeCounts {
   // common random numbers: every genome of a generation flies the same `trials` episodes
   int trials = 1;
+  // staged: every genome flies the first trial, only this share of them (the best there, at
+  // least validation_top) the others; 1 flies every genome on every trial
+  double staged_keep = 1;
   // held out: the best `validation_top` genomes of each generation fly `validation_episodes`
   // fixed episodes that training never sees; the champion is the best of them there
   int validation_episodes = 0;
