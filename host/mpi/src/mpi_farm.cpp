@@ -58,7 +58,13 @@ std::string chunkText(std::uint64_t id, std::span<const neat::Genome> genomes,
     first = false;
   }
   nlohmann::json js = nlohmann::json::array();
-  for (const auto& j : jobs) js.push_back({j.genome, std::to_string(j.seed)});
+  for (const auto& j : jobs) {
+    if (j.duration_s > 0) {
+      js.push_back({j.genome, std::to_string(j.seed), j.duration_s});
+    } else {
+      js.push_back({j.genome, std::to_string(j.seed)});
+    }
+  }
   return text + "],\"jobs\":" + js.dump() + "}";
 }
 
@@ -359,7 +365,8 @@ std::vector<host::EpisodeScore> MpiFarm::fly(std::span<const neat::Genome> genom
     s.local.run(s.local.size(), [&](std::size_t w, std::size_t) {
       while (const auto c = queue.take()) {
         for (std::size_t i = queue.begin(*c); i < queue.end(*c); ++i) {
-          out[i] = s.local.flyJob(w, genomes[jobs[i].genome], jobs[i].seed, stop);
+          out[i] =
+              s.local.flyJob(w, genomes[jobs[i].genome], jobs[i].seed, stop, jobs[i].duration_s);
         }
         queue.finish(*c);
       }
@@ -412,7 +419,8 @@ int runWorker(MpiWorld& world, int threads, const std::atomic<bool>* stop) {
     std::vector<host::EpisodeJob> jobs;
     for (const auto& job : j.at("jobs")) {
       jobs.push_back({local_index.at(job.at(0).get<std::uint32_t>()),
-                      std::stoull(job.at(1).get<std::string>())});
+                      std::stoull(job.at(1).get<std::string>()),
+                      job.size() > 2 ? job.at(2).get<double>() : 0.0});
     }
     const auto scores = pool.fly(genomes, jobs, stop);
     reply.resize(sizeof id + scores.size() * sizeof(host::EpisodeScore));

@@ -41,7 +41,9 @@ fs::path freshDir(const std::string& name) {
   return d;
 }
 
-// a run small enough for a test, with trials and validation so that both batch kinds cross
+// a run small enough for a test, with trials and validation so that both batch kinds cross,
+// staged trials (a second batch of training jobs) and short episodes early (jobs that carry
+// their length)
 std::vector<std::string> trainOptions(const fs::path& out, int generations) {
   return {
       "--config",      std::string(NEATPILOT_SOURCE_DIR) + "/configs/experiments/quick_hover.ini",
@@ -49,6 +51,9 @@ std::vector<std::string> trainOptions(const fs::path& out, int generations) {
       "--set",         "scenario.duration_s=8",
       "--set",         "train.trials=2",
       "--set",         "train.validation_episodes=3",
+      "--set",         "train.staged_keep=0.5",
+      "--set",         "train.short_episode_s=4",
+      "--set",         "train.short_generations=2",
       "--generations", std::to_string(generations),
       "--seed",        "4",
       "--out",         out.string()};
@@ -90,8 +95,8 @@ class MpiTrain : public ::testing::Test {
   }
 
   void expectSameRun(const fs::path& a, const fs::path& b) {
-    for (const char* f :
-         {"generations.csv", "champion.json", "champion_telemetry.csv", "validation_seeds.csv"}) {
+    for (const char* f : {"generations.csv", "champion.json", "champion_telemetry.csv",
+                          "champion.bbl", "validation_seeds.csv"}) {
       EXPECT_EQ(fileText(a / f), fileText(b / f)) << f << " differs between " << a << " and " << b;
     }
     EXPECT_FALSE(fileText(a / "generations.csv").empty());

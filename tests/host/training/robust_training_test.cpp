@@ -137,6 +137,31 @@ TEST(StagedEvaluation, FlownEpisodesGiveTheSameScoresOnAnyNumberOfWorkers) {
   EXPECT_EQ(a.episodes, 6 + 3 * 2);
 }
 
+TEST(Curriculum, EarlyGenerationsFlyShortEpisodesAndValidationTheFullLength) {
+  const auto setup = smallSetup({"train.short_episode_s=1.5", "train.short_generations=2",
+                                 "train.validation_episodes=2", "train.validation_top=2"});
+  neat::Population pop(setup.neat, 3);
+  auto genomes = pop.genomes();
+  ScriptedFarm farm;
+  for (int generation : {0, 1, 2}) {
+    (void)host::scoreGeneration(farm, setup, genomes, generation, nullptr);
+    for (const auto& j : farm.batches.back()) {
+      EXPECT_EQ(j.duration_s, generation < 2 ? 1.5 : 0.0) << generation;
+    }
+  }
+  (void)host::validateBest(farm, setup, genomes, host::validationEpisodeSeeds(setup), nullptr);
+  for (const auto& j : farm.batches.back()) EXPECT_EQ(j.duration_s, 0.0);
+  // and a job's length is the flight's: 1.5 s against scenario.duration_s = 3
+  host::LocalFarm local(setup, 1);
+  const auto seed = host::trainingEpisodeSeed(setup.seed, 0, 0);
+  const auto short_flight = local.flyGenome(0, genomes[0], seed, nullptr, nullptr, 1.5);
+  const auto full_flight = local.flyGenome(0, genomes[0], seed, nullptr, nullptr);
+  EXPECT_NEAR(short_flight.session.flown_s, 1.5, 0.01);
+  EXPECT_NEAR(full_flight.session.flown_s, 3.0, 0.01);
+  // the same episode's start: the short flight's score is not the full one's
+  EXPECT_NE(short_flight.fitness.total, full_flight.fitness.total);
+}
+
 TEST(RobustTraining, ValidationSeedsAreNeverTrainingSeeds) {
   std::set<std::uint64_t> training;
   for (int g = 0; g < 1000; ++g) {

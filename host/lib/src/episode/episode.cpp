@@ -39,7 +39,8 @@ EpisodeFlier::EpisodeFlier(const EpisodeConditions& conditions, FcConnection& fc
       fc_(fc),
       varied_model_(conditions.model),
       varied_env_(conditions.environment),
-      task_(makeTask(conditions.task, conditions.session)) {
+      session_(conditions.session),
+      task_(makeTask(conditions.task, session_)) {
   if (!c_.randomization.enabled) {
     sim_ = std::make_unique<sim::Simulator>(c_.model, c_.environment);
   }
@@ -58,7 +59,7 @@ const sim::AirframeModel& EpisodeFlier::lastModel() const {
 
 EpisodeOutcome EpisodeFlier::fly(hil::Pilot& pilot, std::uint64_t seed,
                                  hil::TelemetrySink* telemetry, const std::atomic<bool>* stop,
-                                 const char* real_motors_refusal) {
+                                 const char* real_motors_refusal, double duration_s) {
   if (c_.randomization.enabled) {
     // the episode's own airframe, IMU biases and wind; ODE's body takes its mass when built
     sim_.reset();
@@ -80,7 +81,8 @@ EpisodeOutcome EpisodeFlier::fly(hil::Pilot& pilot, std::uint64_t seed,
   }
   EpisodeOutcome o;
   task_->prepare(seed);
-  o.session = hil::runSession(*sim_, backend, pilot, *task_, c_.session, telemetry, stop);
+  session_.duration_s = duration_s > 0 ? duration_s : c_.session.duration_s;
+  o.session = hil::runSession(*sim_, backend, pilot, *task_, session_, telemetry, stop);
   backend.stop();
   o.fitness = task_->score(o.session);
   return o;

@@ -42,17 +42,17 @@ std::vector<EpisodeScore> LocalFarm::fly(std::span<const neat::Genome> genomes,
                                          const std::atomic<bool>* stop) {
   std::vector<EpisodeScore> out(jobs.size());
   run(jobs.size(), [&](std::size_t w, std::size_t i) {
-    out[i] = flyJob(w, genomes[jobs[i].genome], jobs[i].seed, stop);
+    out[i] = flyJob(w, genomes[jobs[i].genome], jobs[i].seed, stop, jobs[i].duration_s);
     out[i].worker = static_cast<std::uint16_t>(w);
   });
   return out;
 }
 
 EpisodeScore LocalFarm::flyJob(std::size_t worker, const neat::Genome& genome, std::uint64_t seed,
-                               const std::atomic<bool>* stop) {
+                               const std::atomic<bool>* stop, double duration_s) {
   EpisodeScore r;
   if (stop && stop->load()) return r;
-  const auto o = flyGenome(worker, genome, seed, nullptr, stop);
+  const auto o = flyGenome(worker, genome, seed, nullptr, stop, duration_s);
   if (o.session.end == hil::SessionEnd::Interrupted) return r;
   r.flown = true;
   r.fitness = o.fitness.total;
@@ -67,12 +67,13 @@ EpisodeScore LocalFarm::flyJob(std::size_t worker, const neat::Genome& genome, s
 
 EpisodeOutcome LocalFarm::flyGenome(std::size_t worker, const neat::Genome& genome,
                                     std::uint64_t seed, hil::TelemetrySink* telemetry,
-                                    const std::atomic<bool>* stop) {
+                                    const std::atomic<bool>* stop, double duration_s) {
   auto& flier = workers_[worker]->flier;
   GenomePilot pilot(genome, setup_.io);
   auto o = flier.fly(pilot, seed, telemetry, stop,
                      "training flies on loopback, SITL or the virtual FC, never on a board "
-                     "that can spin motors");
+                     "that can spin motors",
+                     duration_s);
   const auto& backend = flier.backend();
   if (o.session.end == hil::SessionEnd::LinkLost) {
     throw msp::TransportError(msp::TransportErrorKind::Disconnected,

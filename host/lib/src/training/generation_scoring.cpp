@@ -62,13 +62,17 @@ GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
     return trainingEpisodeSeed(setup.seed, generation, static_cast<int>(t));
   };
   const std::size_t promoted = promotedCount(setup, n);
+  const auto& counts = setup.episodes;
+  const double duration_s = counts.short_episode_s > 0 && generation < counts.short_generations
+                                ? counts.short_episode_s
+                                : 0.0;
   // staged: every genome flies the first trial, the best `promoted` of them the others
   std::vector<EpisodeJob> jobs;
   jobs.reserve(n * k);
   const std::size_t first_stage_trials = promoted < n ? 1 : k;
   for (std::size_t g = 0; g < n; ++g) {
     for (std::size_t t = 0; t < first_stage_trials; ++t) {
-      jobs.push_back({static_cast<std::uint32_t>(g), seed(t)});
+      jobs.push_back({static_cast<std::uint32_t>(g), seed(t), duration_s});
     }
   }
   auto scores = farm.fly(genomes, jobs, stop);
@@ -92,7 +96,9 @@ GenerationScores scoreGeneration(EpisodeFarm& farm, const TrainingSetup& setup,
     std::vector<EpisodeJob> rest;
     for (const auto g : order) {
       is_promoted[g] = true;
-      for (std::size_t t = 1; t < k; ++t) rest.push_back({static_cast<std::uint32_t>(g), seed(t)});
+      for (std::size_t t = 1; t < k; ++t) {
+        rest.push_back({static_cast<std::uint32_t>(g), seed(t), duration_s});
+      }
     }
     const auto more = farm.fly(genomes, rest, stop);
     if (!allFlown(more)) {

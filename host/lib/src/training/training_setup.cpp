@@ -85,6 +85,11 @@ constexpr FieldSetting<neat::NeatParams> kNeatFields[] = {
 constexpr FieldSetting<EpisodeCounts> kEpisodeCountFields[] = {
     {"train.trials", &EpisodeCounts::trials, 1, 1000, "episodes",
      "episodes per genome; every genome of a generation meets the same ones"},
+    {"train.short_episode_s", &EpisodeCounts::short_episode_s, 0, 36000, "s",
+     "curriculum: the length of the episodes of the first train.short_generations generations "
+     "(0: every generation flies scenario.duration_s); validation flies the full length"},
+    {"train.short_generations", &EpisodeCounts::short_generations, 0, 100000, "generations",
+     "curriculum: how many generations, from the first, fly train.short_episode_s"},
     {"train.staged_keep", &EpisodeCounts::staged_keep, 0, 1, "",
      "staged evaluation: the share of genomes, best on the first trial, that fly the other "
      "trials (at least validation_top); the rest rank below them on that one (1: off)"},

@@ -51,8 +51,11 @@ class EpisodeFlier {
   /// With `real_motors_refusal` set, a backend that may spin real motors is refused with it.
   /// Throws what start() throws (FcNotReady, TransportError); a session's own ending (a lost
   /// link, an FC that never arms) is in the outcome, not thrown.
+  /// `duration_s` > 0 flies that long instead of the conditions' episode length (a training
+  /// curriculum's short episodes); the task scores the flight at that length.
   EpisodeOutcome fly(hil::Pilot& pilot, std::uint64_t seed, hil::TelemetrySink* telemetry,
-                     const std::atomic<bool>* stop, const char* real_motors_refusal);
+                     const std::atomic<bool>* stop, const char* real_motors_refusal,
+                     double duration_s = 0);
   hil::FcBackend& backend() { return *fc_.backend; }
   /// This flier's task, as the last episode left it (its course, its stage).
   const EpisodeTask& task() const { return *task_; }
@@ -65,7 +68,8 @@ class EpisodeFlier {
   sim::AirframeModel varied_model_;
   sim::EnvironmentSpec varied_env_;
   std::unique_ptr<sim::Simulator> sim_;
-  std::unique_ptr<EpisodeTask> task_;
+  hil::SessionSpec session_;           // the conditions' own, but for the episode's length
+  std::unique_ptr<EpisodeTask> task_;  // reads session_
   hil::OnboardPilot* onboard_ = nullptr;
   int onboard_every_ = 1;
 };

@@ -16,6 +16,7 @@ namespace host {
 struct EpisodeJob {
   std::uint32_t genome = 0;
   std::uint64_t seed = 0;
+  double duration_s = 0;  // > 0: the episode's length instead of the run's (a curriculum)
 };
 
 /// What scoring needs of one episode. Plain bytes, so that it crosses a process boundary as is.

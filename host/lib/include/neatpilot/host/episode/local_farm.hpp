@@ -34,13 +34,14 @@ class LocalFarm final : public EpisodeFarm {
 
   /// One job on `worker`'s kit, in the caller's thread (the MPI farm runs its own batches).
   EpisodeScore flyJob(std::size_t worker, const neat::Genome& genome, std::uint64_t seed,
-                      const std::atomic<bool>* stop);
+                      const std::atomic<bool>* stop, double duration_s = 0);
 
   /// One episode of `genome` on `worker`'s kit, in the caller's thread. A lost link or an FC
   /// that never arms throws: training cannot go on, and scoring every episode zero would hide
   /// why.
   EpisodeOutcome flyGenome(std::size_t worker, const neat::Genome& genome, std::uint64_t seed,
-                           hil::TelemetrySink* telemetry, const std::atomic<bool>* stop);
+                           hil::TelemetrySink* telemetry, const std::atomic<bool>* stop,
+                           double duration_s = 0);
 
   /// `worker`'s FC backend (what a flight log names as the FC that flew).
   const hil::FcBackend& backend(std::size_t worker) const;

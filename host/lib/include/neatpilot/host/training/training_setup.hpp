@@ -34,6 +34,10 @@ struct EpisodeCounts {
   // staged: every genome flies the first trial, only this share of them (the best there, at
   // least validation_top) the others; 1 flies every genome on every trial
   double staged_keep = 1;
+  // a curriculum: the first `short_generations` generations fly episodes of `short_episode_s`
+  // (0: every generation flies the full length); validation always flies the full length
+  double short_episode_s = 0;
+  int short_generations = 0;
   // held out: the best `validation_top` genomes of each generation fly `validation_episodes`
   // fixed episodes that training never sees; the champion is the best of them there
   int validation_episodes = 0;
