@@ -36,17 +36,9 @@ TEST(BetaflightSitlBlackbox, ItsDecoderReadsEveryRowAsNeatpilotWroteIt) {
   ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
   const auto theirs = nptest::readBlackboxCsv((dir / "sitl.01.csv").string());
   const auto ours = nptest::readBlackboxCsv(csv);
-  ASSERT_EQ(theirs.columns, ours.columns);
-  ASSERT_EQ(theirs.rows.size(), ours.rows.size());
   // 10 s of exchanges at SITL's 500 Hz, each one logged
   EXPECT_NEAR(static_cast<double>(ours.rows.size()), 5000, 5);
-  for (std::size_t c = 0; c < ours.columns.size(); ++c) {
-    const double unit = ours.columns[c] == "vbatLatest (V)" ? 0.01 : 1.0;
-    for (std::size_t row = 0; row < ours.rows.size(); ++row) {
-      ASSERT_LE(std::abs(theirs.rows[row][c] - ours.rows[row][c]), 0.5 * unit + 1e-6)
-          << ours.columns[c] << " row " << row;
-    }
-  }
+  EXPECT_EQ(nptest::firstDifferenceBeyondRounding(theirs, ours), "");
   // the firmware that flew names itself in the header, with the PID gains it reported
   const auto header = nptest::readBlackboxFile(log).header;
   EXPECT_EQ(header.at("Firmware revision").rfind("Betaflight 20", 0), 0u)

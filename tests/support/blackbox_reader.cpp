@@ -1,5 +1,6 @@
 #include "blackbox_reader.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -286,6 +287,24 @@ BlackboxCsv readBlackboxCsv(const std::string& path) {
     csv.rows.push_back(std::move(row));
   }
   return csv;
+}
+
+std::string firstDifferenceBeyondRounding(const BlackboxCsv& a, const BlackboxCsv& b) {
+  if (a.columns != b.columns) return "the columns differ";
+  if (a.rows.size() != b.rows.size()) {
+    return std::to_string(a.rows.size()) + " rows against " + std::to_string(b.rows.size());
+  }
+  for (std::size_t c = 0; c < a.columns.size(); ++c) {
+    const double unit = a.columns[c] == "vbatLatest (V)" ? 0.01 : 1.0;
+    for (std::size_t r = 0; r < a.rows.size(); ++r) {
+      const double x = a.rows[r].at(c), y = b.rows[r].at(c);
+      if (std::abs(x - y) > 0.5 * unit + 1e-6) {
+        return a.columns[c] + " row " + std::to_string(r) + ": " + std::to_string(x) + " vs " +
+               std::to_string(y);
+      }
+    }
+  }
+  return "";
 }
 
 DecodedBlackbox readBlackboxFile(const std::string& path) {

@@ -27,6 +27,11 @@ struct BlackboxCsv {
 };
 BlackboxCsv readBlackboxCsv(const std::string& path);
 
+/// The first cell where two CSVs of blackbox_decode's layout differ by more than half a unit
+/// of the log (0.01 V for the battery), as "column row: a vs b"; empty when none does (or when
+/// their columns or row counts differ, said so).
+std::string firstDifferenceBeyondRounding(const BlackboxCsv& a, const BlackboxCsv& b);
+
 /// Throws std::runtime_error on anything that is not a well-formed log.
 DecodedBlackbox readBlackbox(const std::string& bytes);
 DecodedBlackbox readBlackboxFile(const std::string& path);

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "blackbox_reader.hpp"
 #include "run_process.hpp"
@@ -98,6 +101,60 @@ TEST(FlyBlackbox, ALoopbackFlightsLogHoldsEveryLoopAsItsCsvSays) {
   EXPECT_GT(column_max("rcCommand[3]"), 1300);
   EXPECT_GT(column_max("simPosition[2]"), 100);  // above 1 m
   EXPECT_GT(column_max("setpoint[3]"), 200);
+  // and in Betaflight's units: 1 g is acc_1G (2048) on z while the quad rests before arming,
+  // the battery full at 4.2 V a cell (16.8 V), the sticks centred at 0 and 1000
+  const auto& rest = log.frames.front();
+  EXPECT_NEAR(static_cast<double>(rest[log.column("accSmooth[2]")]), 2048, 0.05 * 2048);
+  EXPECT_NEAR(static_cast<double>(rest[log.column("accSmooth[0]")]), 0, 0.05 * 2048);
+  EXPECT_NEAR(static_cast<double>(rest[log.column("vbatLatest")]), 1680, 5);
+  EXPECT_EQ(rest[log.column("rcCommand[0]")], 0);
+  EXPECT_EQ(rest[log.column("rcCommand[3]")], 1000);
+  EXPECT_EQ(rest[log.column("motor[0]")], 48);  // disarmed: DShot's lowest
+}
+
+// the log's height and gyro against the telemetry CSV (written apart from the log) at the same
+// moments: in cm and deg/s, not in metres or rad/s; a telemetry row at t is the log's frame at
+// t (both take the IMU sample and the truth of that moment)
+TEST(FlyBlackbox, ItsUnitsAreTheTelemetrysInBetaflightsScale) {
+  const auto dir =
+      fs::temp_directory_path() / ("neatpilot_bbl_units_" + std::to_string(::getpid()));
+  const auto telemetry = (dir / "t.csv").string();
+  fs::create_directories(dir);
+  const auto f = flyWithBlackbox("units", {"--telemetry", telemetry});
+  ASSERT_EQ(f.result.exit_code, 0) << f.result.err;
+  const auto log = nptest::readBlackboxFile(f.log);
+  std::ifstream in(telemetry);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  std::vector<std::string> names;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
+  const auto at = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  const std::size_t t_col = at("time_s"), z_col = at("z_m"), gx_col = at("imu_gx_radps"),
+                    gz_col = at("imu_gz_radps");
+  ASSERT_LT(gz_col, names.size());
+  const int z = log.column("simPosition[2]"), gx = log.column("gyroUnfilt[0]"),
+            gz = log.column("gyroUnfilt[2]");
+  int compared = 0;
+  double largest_rate = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) {
+      row.push_back(line.empty() ? 0.0 : std::atof(line.c_str()));
+    }
+    const auto frame = static_cast<std::size_t>(std::llround(row[t_col] * 1000));
+    if (frame >= log.frames.size()) continue;
+    const auto& v = log.frames[frame];
+    ASSERT_NEAR(static_cast<double>(v[z]), row[z_col] * 100, 0.5 + 1e-3) << row[t_col];
+    ASSERT_NEAR(static_cast<double>(v[gx]), row[gx_col] * 180 / M_PI, 0.5 + 1e-3) << row[t_col];
+    ASSERT_NEAR(static_cast<double>(v[gz]), row[gz_col] * 180 / M_PI, 0.5 + 1e-3) << row[t_col];
+    largest_rate = std::max(largest_rate, std::abs(row[gx_col]) * 180 / M_PI);
+    ++compared;
+  }
+  EXPECT_GT(compared, 900);  // 100 Hz over 10 s
+  EXPECT_GT(largest_rate, 1.0) << "the gyro never moved: the comparison proved nothing";
+  fs::remove_all(dir);
 }
 
 TEST(FlyBlackbox, BetaflightsDecoderReadsEveryRowAsNeatpilotWroteIt) {
@@ -111,16 +168,8 @@ TEST(FlyBlackbox, BetaflightsDecoderReadsEveryRowAsNeatpilotWroteIt) {
   ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
   const auto theirs = nptest::readBlackboxCsv((f.dir / "flight.01.csv").string());
   const auto ours = nptest::readBlackboxCsv(f.csv);
-  ASSERT_EQ(theirs.columns, ours.columns);
-  ASSERT_EQ(theirs.rows.size(), ours.rows.size());
-  ASSERT_EQ(theirs.rows.size(), 10000u);
-  for (std::size_t c = 0; c < ours.columns.size(); ++c) {
-    const double unit = ours.columns[c] == "vbatLatest (V)" ? 0.01 : 1.0;
-    for (std::size_t r = 0; r < ours.rows.size(); ++r) {
-      ASSERT_LE(std::abs(theirs.rows[r][c] - ours.rows[r][c]), 0.5 * unit + 1e-6)
-          << ours.columns[c] << " row " << r;
-    }
-  }
+  EXPECT_EQ(ours.rows.size(), 10000u);
+  EXPECT_EQ(nptest::firstDifferenceBeyondRounding(theirs, ours), "");
 }
 
 TEST(FlyBlackbox, ARateDenominatorLogsEveryNthLoop) {
